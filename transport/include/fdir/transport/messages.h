@@ -1,0 +1,98 @@
+// Plain C++ mirrors of the message types in idl/fdir_msgs.idl.
+//
+// Processes only ever see these structs: the vendor types that fastddsgen and
+// idlc generate stay inside the backend adapters (transport/src/*). Every field
+// here has the same name, order and width as in the IDL so that the adapters
+// are a straight copy. Arrays are fixed-size (kMaxStates, kMaxInputs) with the
+// used length carried in n / m, because both vendors interoperate reliably only
+// on plain final structs of primitives and fixed arrays.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace fdir::transport {
+
+inline constexpr int kMaxStates = 12;  // n of one vehicle model (augmented states stay agent-side)
+inline constexpr int kMaxInputs = 6;   // m of one vehicle model
+inline constexpr int kMaxVehicles = 64;  // ids 0..63: lost/pinned sets are 64-bit masks
+
+using StateArray = std::array<double, kMaxStates>;
+using InputArray = std::array<double, kMaxInputs>;
+
+/// Plant -> agent i (topic MeasurementTopic(i)): the vehicle's own measured state at step k.
+struct Measurement {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  double t = 0.0;          // simulated time of step k, s
+  int32_t n = 0;
+  StateArray x{};
+  uint64_t lost_mask = 0;  // bit j set: the plant has declared vehicle j lost
+};
+
+/// Agent i -> the agents that listen to it (topic StateTopic(i)): its shared state at step k.
+/// The leader also carries its input u_0, which every follower feeds forward (k_i0 u_0).
+struct VehicleState {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  double t = 0.0;
+  int32_t n = 0;
+  StateArray x{};
+  int32_t m = 0;           // > 0 only on the leader's messages
+  InputArray u0{};
+};
+
+/// Agent i -> plant (topic kCommandTopic): actuator command for step k, held over [t_k, t_k+1).
+struct Command {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  int32_t m = 0;
+  InputArray u{};
+};
+
+/// Plant -> monitor (topic kPlantTruthTopic): ground truth, never read by agents.
+struct PlantTruth {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  double t = 0.0;
+  int32_t n = 0;
+  StateArray x{};
+  int32_t m = 0;
+  InputArray u_commanded{};  // the command the plant held over step k
+  InputArray u_applied{};    // what the actuators produced (after faults)
+};
+
+/// Agent i -> monitor (topic kTelemetryTopic): what the controller computed at step k.
+struct Telemetry {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  double t = 0.0;
+  int32_t n = 0;
+  StateArray e{};            // consensus (or, for the leader, reference-tracking) error
+  int32_t m = 0;
+  InputArray u{};            // full command
+  InputArray u_feedback{};   // feedback part K e (the part the team cost weighs)
+};
+
+/// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake.
+struct ParticipantStatus {
+  int32_t vehicle = 0;       // vehicle id, or kMonitorId for the monitor
+  int32_t state = 0;         // ParticipantState
+  double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
+};
+inline constexpr int32_t kMonitorId = -1;
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3 };
+
+/// Plant -> everyone (topic kRunStatusTopic): the run's phase and clock.
+struct RunStatus {
+  int32_t state = 0;         // RunState
+  int64_t step = 0;          // last step published
+  int64_t steps_total = 0;
+  double t = 0.0;
+  uint64_t lost_mask = 0;
+  int64_t deadline_misses = 0;
+  double wall_seconds = 0.0; // wall time from start to finish of the stepping
+};
+enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
+
+}  // namespace fdir::transport

@@ -1,0 +1,113 @@
+// The transport boundary: one small publish / subscribe / wait interface with a
+// Fast DDS 2.9 and a Cyclone DDS 0.10 implementation, chosen at run time.
+//
+// Usage (the same for every process):
+//   auto p = CreateParticipant({.backend = ParseBackend("cyclone"), .domain_id = 7});
+//   auto w = p->CreateWriter<Command>(kCommandTopic);
+//   auto r = p->CreateReader<Measurement>(MeasurementTopic(3));
+//   while (p->WaitForData(100ms)) { Measurement m; while (r->Take(&m)) { ... } }
+//
+// QoS is fixed for the whole project: reliable, keep-all, volatile. Topics are
+// keyless; the vehicle id travels as a field. Discovery is unicast on
+// 127.0.0.1 only unless NetworkOptions opens other interfaces.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdir/transport/messages.h"
+
+namespace fdir::transport {
+
+enum class Backend { kFastDds, kCyclone };
+
+/// "fast" | "cyclone" -> Backend. @throws std::invalid_argument naming the value.
+Backend ParseBackend(const std::string& name);
+std::string BackendName(Backend backend);
+
+struct NetworkOptions {
+  // Interface the participant binds to and sends from. "127.0.0.1" keeps every
+  // packet on loopback (the default for runs, tests and CI).
+  std::string interface_address = "127.0.0.1";
+  // Unicast discovery peers (hosts); loopback by default.
+  std::vector<std::string> peers = {"127.0.0.1"};
+  // Participants per host that unicast discovery reaches (port range probed).
+  int max_participants_per_host = 100;
+};
+
+struct ParticipantOptions {
+  Backend backend = Backend::kCyclone;
+  int domain_id = 0;  // 0..232 (RTPS port formula)
+  NetworkOptions network;
+};
+
+template <typename T>
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  virtual void Write(const T& sample) = 0;
+  /// Number of readers discovered and matched on this topic.
+  virtual int MatchedReaders() const = 0;
+  /// Blocks until every matched reader acknowledged all samples (or timeout).
+  virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+};
+
+template <typename T>
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  /// Takes the oldest unread sample; false when there is none.
+  virtual bool Take(T* sample) = 0;
+  virtual int MatchedWriters() const = 0;
+};
+
+/// Message types the transport carries. Each has a specialization of the
+/// Create* templates, defined once in participant.cc.
+enum class MessageType {
+  kMeasurement, kVehicleState, kCommand, kPlantTruth, kTelemetry,
+  kParticipantStatus, kRunStatus,
+};
+template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
+
+class Participant {
+ public:
+  virtual ~Participant() = default;
+  virtual Backend backend() const = 0;
+
+  template <typename T>
+  std::unique_ptr<Writer<T>> CreateWriter(const std::string& topic);
+  template <typename T>
+  std::unique_ptr<Reader<T>> CreateReader(const std::string& topic);
+
+  /// Blocks until any reader of this participant received data since the
+  /// previous call returned, or until timeout; false on timeout. No wake-up is
+  /// lost: data that arrives between two calls makes the next one return at once.
+  virtual bool WaitForData(std::chrono::nanoseconds timeout) = 0;
+  /// Makes a pending or the next WaitForData return true (e.g. from a signal handler thread).
+  virtual void Wake() = 0;
+
+ protected:
+  // Type-erased hooks each backend implements; `sample` points to the plain struct.
+  class ErasedWriter {
+   public:
+    virtual ~ErasedWriter() = default;
+    virtual void Write(const void* sample) = 0;
+    virtual int MatchedReaders() const = 0;
+    virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+  };
+  class ErasedReader {
+   public:
+    virtual ~ErasedReader() = default;
+    virtual bool Take(void* sample) = 0;
+    virtual int MatchedWriters() const = 0;
+  };
+  virtual std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type, const std::string& topic) = 0;
+  virtual std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type, const std::string& topic) = 0;
+};
+
+/// @throws std::runtime_error naming the backend, domain and cause when DDS refuses.
+std::unique_ptr<Participant> CreateParticipant(const ParticipantOptions& options);
+
+}  // namespace fdir::transport

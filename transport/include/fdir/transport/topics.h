@@ -1,0 +1,18 @@
+// Topic names, identical on both backends. Per-vehicle topics let an agent
+// subscribe only to the vehicles it listens to.
+#pragma once
+
+#include <string>
+
+namespace fdir::transport {
+
+inline constexpr const char* kCommandTopic = "fdir_command";
+inline constexpr const char* kPlantTruthTopic = "fdir_plant_truth";
+inline constexpr const char* kTelemetryTopic = "fdir_telemetry";
+inline constexpr const char* kParticipantStatusTopic = "fdir_participant_status";
+inline constexpr const char* kRunStatusTopic = "fdir_run_status";
+
+inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + std::to_string(vehicle); }
+inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }
+
+}  // namespace fdir::transport
