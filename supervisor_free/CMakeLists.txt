@@ -1,0 +1,24 @@
+# supervisor_free: the math of the supervisor-free (distributed) reconfiguration of ch3.md.
+# Pure library: Eigen + CSDP (Debian libsdp-dev) + LAPACK/BLAS; no I/O, no DDS, no global state.
+# Users include "supervisor_free/<name>.h" (include root: supervisor_free/include).
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(LAPACK REQUIRED)  # also finds BLAS; CSDP needs both
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
+find_library(CSDP_LIBRARY sdp REQUIRED)
+
+add_library(fdir_supervisor_free STATIC
+  src/linalg.cc
+  src/graph.cc
+  src/riccati.cc
+  src/certification.cc
+  src/consensus_gain.cc
+)
+target_include_directories(fdir_supervisor_free
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CSDP_INCLUDE_DIR})
+target_compile_features(fdir_supervisor_free PUBLIC cxx_std_20)
+target_link_libraries(fdir_supervisor_free
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${CSDP_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES} m)
+set_target_properties(fdir_supervisor_free PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,11 @@
+# Unit tests of supervisor_free (GoogleTest).
+include(GoogleTest)
+add_executable(supervisor_free_tests
+  case_study.h
+  graph_test.cc
+  riccati_test.cc
+  certification_test.cc
+  consensus_gain_test.cc
+)
+target_link_libraries(supervisor_free_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+gtest_discover_tests(supervisor_free_tests DISCOVERY_TIMEOUT 60)
