@@ -13,6 +13,7 @@ add_library(fdir_supervisor_free STATIC
   src/riccati.cc
   src/certification.cc
   src/consensus_gain.cc
+  src/sdp.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
