@@ -21,10 +21,11 @@ enable_testing()
 
 # Libraries first (math free of I/O and DDS), then the processes over them.
 add_subdirectory(supervisor_free)
-add_subdirectory(fdi)
+# fdi/ (the FDI module) joins the build with its first sources.
 add_subdirectory(idl)
 add_subdirectory(transport)
 add_subdirectory(scenario)
+add_subdirectory(runtime)
 add_subdirectory(sim_plant)
 add_subdirectory(agent)
 add_subdirectory(monitor)

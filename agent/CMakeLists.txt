@@ -1,0 +1,11 @@
+# Control laws and start-up design (no DDS), the agent node and the auv_agent process.
+add_library(fdir_agent STATIC src/consensus_controller.cc src/startup_design.cc)
+target_include_directories(fdir_agent PUBLIC include)
+target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free)
+
+add_library(fdir_agent_node STATIC src/agent_node.cc)
+target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)
+
+add_executable(auv_agent src/main.cc)
+target_link_libraries(auv_agent PRIVATE fdir_agent_node)
+install(TARGETS auv_agent)

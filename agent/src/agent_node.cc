@@ -1,0 +1,263 @@
+#include "fdir/agent/agent_node.h"
+
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "fdir/agent/startup_design.h"
+#include "fdir/runtime/shutdown.h"
+#include "fdir/scenario/graph_checks.h"
+#include "fdir/transport/topics.h"
+#include "supervisor_free/graph.h"
+
+namespace fdir::agent {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+Eigen::VectorXd ToVector(const transport::StateArray& a, int n) {
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+template <typename Array>
+void CopyTo(const Eigen::VectorXd& v, Array* out) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) (*out)[static_cast<size_t>(i)] = v(i);
+}
+
+std::chrono::nanoseconds Seconds(double s) { return std::chrono::nanoseconds(static_cast<long long>(s * 1e9)); }
+
+}  // namespace
+
+NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicle_id) {
+  NeighbourhoodView view;
+  view.self = vehicle_id;
+  view.leader = scenario.LeaderId();
+  const supervisor_free::Graph graph = scenario::GraphOf(scenario);
+  if (view.leader && vehicle_id == *view.leader) {
+    // The leader listens to no one; every follower takes its u_0 (k_i0 u_0, ch3.md §2).
+    view.listeners = static_cast<int>(scenario.FollowerIds().size());
+    return view;
+  }
+  const supervisor_free::LocalRows rows = supervisor_free::LocalRowsOf(graph, vehicle_id);
+  view.pinned = rows.pinning > 0;
+  view.in_neighbours = rows.neighbours;
+  view.sources = view.in_neighbours;
+  if (view.leader) view.sources.insert(view.sources.begin(), *view.leader);
+  for (int other : scenario.FollowerIds()) {
+    if (other == vehicle_id) continue;
+    const auto others_in = supervisor_free::InNeighbours(graph, other);
+    if (std::find(others_in.begin(), others_in.end(), vehicle_id) != others_in.end()) ++view.listeners;
+  }
+  return view;
+}
+
+AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transport::Participant* participant)
+    : scenario_(scenario),
+      id_(vehicle_id),
+      participant_(participant),
+      view_(NeighbourhoodOf(scenario, vehicle_id)),
+      n_(scenario.ModelOf(vehicle_id).n()),
+      m_(scenario.ModelOf(vehicle_id).m()) {
+  const bool is_leader = view_.leader && *view_.leader == id_;
+  if (is_leader) {
+    leader_.emplace(DesignLeaderGain(scenario), scenario.ModelOf(id_).C, *scenario.reference);
+    spdlog::info("vehicle {} (leader): tracking gain designed, {} listeners", id_, view_.listeners);
+  } else {
+    const StartupDesign design = DesignFollowerAtStartup(scenario, id_);
+    follower_.emplace(design.gains);
+    certificate_ = design.certificate;
+    spdlog::info("vehicle {}: healthy gain by {}, certificate max Re eig = {:.5f}; pinned {}, {} in-neighbours, {} listeners",
+                 id_, design.method, certificate_, view_.pinned, view_.in_neighbours.size(), view_.listeners);
+  }
+  measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
+  run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  for (int source : view_.sources)
+    state_readers_[source] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(source));
+  if (view_.listeners > 0) state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
+  command_writer_ = participant_->CreateWriter<transport::Command>(transport::kCommandTopic);
+  telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
+  status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+}
+
+void AgentNode::SetGains(FollowerGains gains) {
+  if (!follower_) throw std::logic_error("the leader has no consensus gains to replace");
+  follower_->SetGains(std::move(gains));
+}
+
+bool AgentNode::Ready() const {
+  if (measurement_reader_->MatchedWriters() < 1 || run_reader_->MatchedWriters() < 1) return false;
+  for (const auto& [source, reader] : state_readers_)
+    if (reader->MatchedWriters() < 1) return false;
+  if (state_writer_ && state_writer_->MatchedReaders() < view_.listeners) return false;
+  return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
+         status_writer_->MatchedReaders() >= 1;
+}
+
+bool AgentNode::Handshake() {
+  auto next_announce = Clock::now();
+  while (!runtime::ShutdownRequested()) {
+    transport::RunStatus run;
+    while (run_reader_->Take(&run)) {
+      if (run.state == transport::kRunning) return true;
+      if (run.state == transport::kAborted || run.state == transport::kFinished) return false;
+    }
+    DrainStates();  // a fast neighbour may already be at step 0
+    if (Clock::now() >= next_announce && Ready()) {
+      transport::ParticipantStatus status;
+      status.vehicle = id_;
+      status.state = transport::kReady;
+      status.certificate = certificate_;
+      status_writer_->Write(status);
+      next_announce = Clock::now() + 100ms;
+    }
+    participant_->WaitForData(20ms);
+  }
+  return false;
+}
+
+void AgentNode::DrainStates() {
+  transport::VehicleState s;
+  for (auto& [source, reader] : state_readers_) {
+    while (reader->Take(&s)) {
+      if (s.vehicle != source) continue;
+      inbox_[source][s.step] = s;
+      newest_[source] = s;
+    }
+  }
+}
+
+bool AgentNode::NeighboursComplete(long step) const {
+  for (int source : view_.sources) {
+    if (dropped_.count(source)) continue;
+    const auto it = inbox_.find(source);
+    if (it == inbox_.end() || !it->second.count(step)) return false;
+  }
+  return true;
+}
+
+void AgentNode::PublishState(const transport::Measurement& m, const std::optional<Eigen::VectorXd>& u0) {
+  if (!state_writer_) return;
+  transport::VehicleState s;
+  s.vehicle = id_;
+  s.step = m.step;
+  s.t = m.t;
+  s.n = n_;
+  s.x = m.x;
+  if (u0) {
+    s.m = m_;
+    CopyTo(*u0, &s.u0);
+  }
+  state_writer_->Write(s);
+}
+
+void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
+  const Eigen::VectorXd x = ToVector(m.x, n_);
+  const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
+  ControlOutput out;
+  if (leader_) {
+    out = leader_->Compute(x, m.t);
+  } else {
+    // The state of step k of each source (lockstep) or the newest one (realtime).
+    auto state_of = [&](int source) -> const transport::VehicleState* {
+      if (dropped_.count(source)) return nullptr;
+      if (lockstep) {
+        const auto& box = inbox_[source];
+        const auto it = box.find(m.step);
+        return it == box.end() ? nullptr : &it->second;
+      }
+      const auto it = newest_.find(source);
+      return it == newest_.end() ? nullptr : &it->second;
+    };
+    std::optional<Eigen::VectorXd> x_leader, u0;
+    if (view_.leader) {
+      if (const auto* s = state_of(*view_.leader)) {
+        if (view_.pinned) x_leader = ToVector(s->x, n_);
+        u0 = Eigen::Map<const Eigen::VectorXd>(s->u0.data(), m_);
+      }
+    }
+    std::vector<Eigen::VectorXd> neighbours;
+    for (int j : view_.in_neighbours)
+      if (const auto* s = state_of(j)) neighbours.push_back(ToVector(s->x, n_));
+    out = follower_->Compute(x, x_leader, neighbours, u0);
+  }
+  transport::Command c;
+  c.vehicle = id_;
+  c.step = m.step;
+  c.m = m_;
+  CopyTo(out.u, &c.u);
+  command_writer_->Write(c);
+  transport::Telemetry t;
+  t.vehicle = id_;
+  t.step = m.step;
+  t.t = m.t;
+  t.n = n_;
+  CopyTo(out.e, &t.e);
+  t.m = m_;
+  CopyTo(out.u, &t.u);
+  CopyTo(out.u_feedback, &t.u_feedback);
+  telemetry_writer_->Write(t);
+  // Old inbox entries are never needed again.
+  for (auto& [source, box] : inbox_) box.erase(box.begin(), box.lower_bound(m.step));
+}
+
+int AgentNode::Run() {
+  if (!Handshake()) {
+    spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
+    return 1;
+  }
+  const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
+  const auto neighbour_timeout = lockstep ? Seconds(scenario_.timing.lost_timeout / 2.0)
+                                          : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
+  while (exit_code_ < 0) {
+    if (runtime::ShutdownRequested()) return 1;
+    transport::RunStatus run;
+    while (run_reader_->Take(&run)) {
+      if (run.state == transport::kFinished) exit_code_ = 0;
+      if (run.state == transport::kAborted) exit_code_ = 1;
+    }
+    transport::Measurement m;
+    while (measurement_reader_->Take(&m)) pending_.push_back(m);
+    DrainStates();
+    while (!pending_.empty()) {
+      const transport::Measurement& current = pending_.front();
+      if (current.lost_mask & (uint64_t{1} << id_)) {
+        spdlog::error("vehicle {}: the plant declared this vehicle lost; stopping", id_);
+        return 4;
+      }
+      for (int source : view_.sources)
+        if ((current.lost_mask & (uint64_t{1} << source)) && dropped_.insert(source).second)
+          spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant; dropped", id_, source);
+      if (state_published_step_ < current.step) {
+        std::optional<Eigen::VectorXd> u0;
+        if (leader_) u0 = leader_->Compute(ToVector(current.x, n_), current.t).u;
+        PublishState(current, u0);
+        state_published_step_ = current.step;
+        waiting_since_ = Clock::now();
+      }
+      if (!NeighboursComplete(current.step)) {
+        if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
+        if (lockstep) {
+          for (int source : view_.sources)
+            if (!dropped_.count(source) && !inbox_[source].count(current.step)) {
+              spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s; dropped", id_, source,
+                           current.step, scenario_.timing.lost_timeout / 2.0);
+              dropped_.insert(source);
+            }
+        }
+      }
+      ComputeAndPublish(current);
+      pending_.pop_front();
+    }
+    if (exit_code_ >= 0) break;
+    const auto wait = pending_.empty() ? std::chrono::nanoseconds(100ms)
+                                       : std::max<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns);
+    participant_->WaitForData(wait);
+  }
+  command_writer_->WaitForAcknowledgments(5s);
+  telemetry_writer_->WaitForAcknowledgments(5s);
+  spdlog::info("vehicle {}: run {}", id_, exit_code_ == 0 ? "finished" : "aborted");
+  return exit_code_;
+}
+
+}  // namespace fdir::agent

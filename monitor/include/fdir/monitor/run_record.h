@@ -1,0 +1,56 @@
+// Everything the monitor heard during a run, indexed by vehicle and step, and
+// the figures of the results contract computed from it (no I/O here).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fdir/scenario/scenario.h"
+#include "fdir/transport/messages.h"
+
+namespace fdir::monitor {
+
+struct StepRecord {
+  bool has_truth = false, has_telemetry = false;
+  transport::PlantTruth truth;
+  transport::Telemetry telemetry;
+};
+
+class RunRecord {
+ public:
+  explicit RunRecord(const scenario::Scenario& scenario);
+
+  void Add(const transport::PlantTruth& truth);
+  void Add(const transport::Telemetry& telemetry);
+  /// True when every step 0..last of every vehicle has its truth, and its
+  /// telemetry unless the vehicle is in `lost_mask` (an agent gone silent).
+  bool Complete(long last_step, uint64_t lost_mask) const;
+
+  const scenario::Scenario& scenario() const { return scenario_; }
+  long steps_recorded() const;  // number of steps with truth for every vehicle
+  const std::vector<StepRecord>& steps(int vehicle) const { return records_.at(vehicle); }
+  long ignored_samples() const { return ignored_; }
+
+ private:
+  StepRecord* Slot(int vehicle, long step);  // null (and counted) outside the mission
+
+  const scenario::Scenario& scenario_;
+  std::map<int, std::vector<StepRecord>> records_;
+  long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
+};
+
+/// Per-vehicle figures of the results contract.
+struct TeamFigures {
+  std::map<int, double> J_per_vehicle;  // followers: 1/2 int (e'Qe + u_fb'R u_fb) dt, trapezoid
+  double J = 0.0;
+  double final_consensus_error = 0.0;   // max over live followers of |e_i(T)|
+  double final_output_error = 0.0;      // max over live followers of |y_i(T) - y_0(T)| (LF) / - mean y (LL)
+};
+
+TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask);
+
+}  // namespace fdir::monitor

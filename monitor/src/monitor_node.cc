@@ -1,0 +1,83 @@
+#include "fdir/monitor/monitor_node.h"
+
+#include <filesystem>
+
+#include <spdlog/spdlog.h>
+
+#include "fdir/runtime/shutdown.h"
+#include "fdir/transport/topics.h"
+
+namespace fdir::monitor {
+namespace {
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+}  // namespace
+
+MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, std::string out_dir,
+                         std::string backends)
+    : scenario_(scenario), participant_(participant), out_dir_(std::move(out_dir)), backends_(std::move(backends)), record_(scenario) {
+  truth_reader_ = participant_->CreateReader<transport::PlantTruth>(transport::kPlantTruthTopic);
+  telemetry_reader_ = participant_->CreateReader<transport::Telemetry>(transport::kTelemetryTopic);
+  run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+}
+
+void MonitorNode::Drain() {
+  transport::PlantTruth truth;
+  while (truth_reader_->Take(&truth)) record_.Add(truth);
+  transport::Telemetry telemetry;
+  while (telemetry_reader_->Take(&telemetry)) record_.Add(telemetry);
+  transport::RunStatus run;
+  while (run_reader_->Take(&run)) {
+    if (run.state == transport::kRunning) running_ = true;
+    if (run.state == transport::kFinished || run.state == transport::kAborted) final_status_ = run;
+  }
+}
+
+int MonitorNode::Run() {
+  std::filesystem::create_directories(out_dir_);
+  const int vehicles = static_cast<int>(scenario_.vehicles.size());
+  auto next_announce = Clock::now();
+  // Start-up: announce readiness once every producer is matched.
+  while (!running_ && !final_status_) {
+    if (runtime::ShutdownRequested()) return 1;
+    Drain();
+    const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
+                       run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1;
+    if (ready && Clock::now() >= next_announce) {
+      transport::ParticipantStatus status;
+      status.vehicle = transport::kMonitorId;
+      status.state = transport::kReady;
+      status_writer_->Write(status);
+      next_announce = Clock::now() + 100ms;
+    }
+    participant_->WaitForData(20ms);
+  }
+  spdlog::info("team_monitor: recording");
+  while (!final_status_) {
+    if (runtime::ShutdownRequested()) break;
+    participant_->WaitForData(200ms);
+    Drain();
+  }
+  // The plant's end marker may overtake the last samples on other topics.
+  const auto deadline = Clock::now() + 10s;
+  if (final_status_) {
+    while (!record_.Complete(final_status_->step - 1, final_status_->lost_mask) && Clock::now() < deadline) {
+      participant_->WaitForData(50ms);
+      Drain();
+    }
+  }
+  RunOutcome outcome;
+  outcome.status = final_status_ && final_status_->state == transport::kFinished ? "finished" : "aborted";
+  outcome.last_status = final_status_.value_or(transport::RunStatus{});
+  outcome.backends = backends_;
+  if (final_status_ && !record_.Complete(final_status_->step - 1, final_status_->lost_mask))
+    spdlog::error("team_monitor: samples are missing after the end of the run (recorded {} complete steps)", record_.steps_recorded());
+  WriteTrajectory(record_, out_dir_ + "/trajectory.csv");
+  WriteSummary(record_, outcome, out_dir_ + "/summary.json");
+  WritePlots(record_, out_dir_);
+  spdlog::info("team_monitor: results in {} ({} steps, status {})", out_dir_, record_.steps_recorded(), outcome.status);
+  return outcome.status == "finished" ? 0 : 1;
+}
+
+}  // namespace fdir::monitor

@@ -1,0 +1,154 @@
+#include "fdir/monitor/results_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fdir::monitor {
+namespace {
+
+std::ofstream OpenOrThrow(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(17);
+  return out;
+}
+
+nlohmann::json BackendsObject(const std::string& text) {
+  nlohmann::json j = nlohmann::json::object();
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t eq = item.find('=');
+    if (eq != std::string::npos) j[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return j;
+}
+
+}  // namespace
+
+void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std::string& path) {
+  const auto& s = record.scenario();
+  const uint64_t lost = outcome.last_status.lost_mask;
+  const TeamFigures figures = ComputeFigures(record, lost);
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["status"] = outcome.status;
+  j["mode"] = scenario::TimeModeName(s.timing.mode);
+  j["backends"] = BackendsObject(outcome.backends);
+  j["duration"] = s.timing.duration;
+  j["control_period"] = s.timing.control_period;
+  j["steps"] = record.steps_recorded();
+  j["wall_seconds"] = outcome.last_status.wall_seconds;
+  j["real_time_factor"] = outcome.last_status.wall_seconds > 0 ? s.timing.duration / outcome.last_status.wall_seconds : 0.0;
+  j["J"] = figures.J;
+  j["J_per_vehicle"] = nlohmann::json::object();
+  for (const auto& [id, J] : figures.J_per_vehicle) j["J_per_vehicle"][std::to_string(id)] = J;
+  j["final_consensus_error"] = figures.final_consensus_error;
+  j["final_output_error"] = figures.final_output_error;
+  j["deadline_misses"] = outcome.last_status.deadline_misses;
+  j["faults"] = nlohmann::json::array();
+  for (const auto& f : s.faults) {
+    nlohmann::json fj = {{"t", f.t}, {"vehicle", f.vehicle}, {"actuator", f.actuator}, {"type", scenario::FaultTypeName(f.type)}};
+    if (f.type == scenario::FaultType::kLoe) fj["effectiveness"] = f.effectiveness;
+    if (f.value) fj["value"] = *f.value;
+    j["faults"].push_back(fj);
+  }
+  j["reconfigurations"] = nlohmann::json::array();
+  j["lost_vehicles"] = nlohmann::json::array();
+  for (int id : s.VehicleIds())
+    if (lost & (uint64_t{1} << id)) j["lost_vehicles"].push_back(id);
+  j["ignored_samples"] = record.ignored_samples();
+  auto out = OpenOrThrow(path);
+  out << j.dump(2) << "\n";
+}
+
+void WriteTrajectory(const RunRecord& record, const std::string& path) {
+  const auto& s = record.scenario();
+  const int n = s.models.begin()->second.n(), m = s.models.begin()->second.m();
+  auto out = OpenOrThrow(path);
+  out << "t,id";
+  for (int i = 1; i <= n; ++i) out << ",x" << i;
+  for (int i = 1; i <= m; ++i) out << ",u" << i;
+  for (int i = 1; i <= n; ++i) out << ",e" << i;
+  out << "\n";
+  const long steps = record.steps_recorded();
+  for (long k = 0; k < steps; ++k) {
+    for (int id : s.VehicleIds()) {
+      const StepRecord& r = record.steps(id)[static_cast<size_t>(k)];
+      out << r.truth.t << ',' << id;
+      for (int i = 0; i < n; ++i) out << ',' << r.truth.x[static_cast<size_t>(i)];
+      for (int i = 0; i < m; ++i) out << ',' << r.truth.u_commanded[static_cast<size_t>(i)];
+      // e is what the agent reported; nan once its agent is gone.
+      for (int i = 0; i < n; ++i) out << ',' << (r.has_telemetry ? r.telemetry.e[static_cast<size_t>(i)] : NAN);
+      out << "\n";
+    }
+  }
+}
+
+void WritePlots(const RunRecord& record, const std::string& out_dir) {
+  const auto& s = record.scenario();
+  const auto& model = s.models.begin()->second;
+  const int n = model.n(), m = model.m();
+  const auto leader = s.LeaderId();
+  // Output 1 of the model (depth for the Sentry): y = C x, one curve per vehicle.
+  std::ostringstream y_expr;
+  {
+    bool first = true;
+    for (int i = 0; i < n; ++i) {
+      const double c = model.C(0, i);
+      if (c == 0.0) continue;
+      y_expr << (first ? "" : "+") << "(" << c << ")*column(" << 3 + i << ")";
+      first = false;
+    }
+  }
+  std::ostringstream e_norm;
+  for (int i = 0; i < n; ++i) e_norm << (i ? "+" : "") << "column(" << 3 + n + m + i << ")**2";
+  std::ostringstream script;
+  script << "set datafile separator ','\n"
+         << "set terminal pngcairo size 1200,700 font 'sans,11'\n"
+         << "set key outside right\nset grid\n"
+         << "set xlabel 'time [s]'\n"
+         << "csv = '" << out_dir << "/trajectory.csv'\n"
+         << "set output '" << out_dir << "/outputs.png'\n"
+         << "set title '" << s.name << ": output y_1 = C_1 x of every vehicle" << (leader ? " against the leader" : "") << "'\n"
+         << "set ylabel 'y_1 (depth [m] for the Sentry model)'\n"
+         << "plot ";
+  bool first = true;
+  for (int id : s.VehicleIds()) {
+    const bool is_leader = leader && id == *leader;
+    script << (first ? "" : ", ") << "csv every ::1 using 1:(column(2)==" << id << " ? " << y_expr.str()
+           << " : 1/0) with lines lw " << (is_leader ? 3 : 1.5) << " title '" << (is_leader ? "leader " : "vehicle ") << id << "'";
+    first = false;
+  }
+  if (leader && s.reference) {
+    // The reference as piecewise-linear points.
+    script << ", '-' using 1:2 with lines dt 2 lc rgb 'black' title 'reference'\n";
+    for (size_t k = 0; k < s.reference->t.size(); ++k) script << s.reference->t[k] << "," << s.reference->y[k](0) << "\n";
+    script << "e\n";
+  } else {
+    script << "\n";
+  }
+  script << "set output '" << out_dir << "/consensus_error.png'\n"
+         << "set title '" << s.name << ": consensus error norms |e_i|'\n"
+         << "set ylabel '|e_i| (Euclidean norm, state units)'\nset logscale y\n"
+         << "plot ";
+  first = true;
+  for (int id : s.FollowerIds()) {
+    script << (first ? "" : ", ") << "csv every ::1 using 1:(column(2)==" << id << " ? sqrt(" << e_norm.str()
+           << ") : 1/0) with lines lw 1.5 title 'vehicle " << id << "'";
+    first = false;
+  }
+  script << "\n";
+  FILE* gnuplot = popen("gnuplot 2>&1", "w");
+  if (!gnuplot) throw std::runtime_error("cannot start gnuplot (apt-get install gnuplot-nox)");
+  const std::string text = script.str();
+  fwrite(text.data(), 1, text.size(), gnuplot);
+  const int status = pclose(gnuplot);
+  if (status != 0) throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) + ") drawing the plots in " + out_dir);
+}
+
+}  // namespace fdir::monitor

@@ -1,0 +1,107 @@
+#include "fdir/monitor/run_record.h"
+
+#include <cmath>
+
+#include "supervisor_free/team_cost.h"
+
+namespace fdir::monitor {
+
+RunRecord::RunRecord(const scenario::Scenario& scenario) : scenario_(scenario) {
+  const size_t steps = static_cast<size_t>(scenario.timing.Steps()) + 1;
+  for (int id : scenario.VehicleIds()) records_[id].resize(steps);
+}
+
+StepRecord* RunRecord::Slot(int vehicle, long step) {
+  auto it = records_.find(vehicle);
+  if (it == records_.end() || step < 0 || step >= static_cast<long>(it->second.size())) {
+    ++ignored_;
+    return nullptr;
+  }
+  return &it->second[static_cast<size_t>(step)];
+}
+
+void RunRecord::Add(const transport::PlantTruth& truth) {
+  if (StepRecord* r = Slot(truth.vehicle, truth.step)) {
+    r->truth = truth;
+    r->has_truth = true;
+  }
+}
+
+void RunRecord::Add(const transport::Telemetry& telemetry) {
+  if (StepRecord* r = Slot(telemetry.vehicle, telemetry.step)) {
+    r->telemetry = telemetry;
+    r->has_telemetry = true;
+  }
+}
+
+bool RunRecord::Complete(long last_step, uint64_t lost_mask) const {
+  for (const auto& [id, steps] : records_) {
+    const bool lost = lost_mask & (uint64_t{1} << id);
+    for (long k = 0; k <= last_step && k < static_cast<long>(steps.size()); ++k) {
+      const auto& r = steps[static_cast<size_t>(k)];
+      if (!r.has_truth || (!lost && !r.has_telemetry)) return false;
+    }
+  }
+  return true;
+}
+
+long RunRecord::steps_recorded() const {
+  long count = 0;
+  const auto& any = records_.begin()->second;
+  for (size_t k = 0; k < any.size(); ++k) {
+    bool all = true;
+    for (const auto& [id, steps] : records_) all = all && steps[k].has_truth;
+    if (!all) break;
+    ++count;
+  }
+  return count;
+}
+
+TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
+  const auto& s = record.scenario();
+  TeamFigures figures;
+  const double dt = s.timing.control_period;
+  const long last = record.steps_recorded() - 1;
+  const auto leader = s.LeaderId();
+  for (int id : s.FollowerIds()) {
+    const auto& steps = record.steps(id);
+    const int n = s.ModelOf(id).n(), m = s.ModelOf(id).m();
+    // Stage cost from the agent's own report of e and of its feedback command.
+    std::vector<double> stage;
+    for (long k = 0; k <= last; ++k) {
+      const auto& r = steps[static_cast<size_t>(k)];
+      if (!r.has_telemetry) break;
+      const Eigen::Map<const Eigen::VectorXd> e(r.telemetry.e.data(), n);
+      const Eigen::Map<const Eigen::VectorXd> u(r.telemetry.u_feedback.data(), m);
+      stage.push_back(supervisor_free::StageCost(e, u, s.design.Q, s.design.R));
+    }
+    figures.J_per_vehicle[id] = supervisor_free::TrapezoidIntegral(stage, dt);
+    figures.J += figures.J_per_vehicle[id];
+    if (lost_mask & (uint64_t{1} << id)) continue;
+    if (last >= 0 && steps[static_cast<size_t>(last)].has_telemetry) {
+      const Eigen::Map<const Eigen::VectorXd> e(steps[static_cast<size_t>(last)].telemetry.e.data(), n);
+      figures.final_consensus_error = std::max(figures.final_consensus_error, e.norm());
+    }
+  }
+  if (last >= 0) {
+    // Output agreement at the end: against the leader (LF) or the team mean (LL).
+    auto output = [&](int id) {
+      const auto& r = record.steps(id)[static_cast<size_t>(last)];
+      const int n = s.ModelOf(id).n();
+      return Eigen::VectorXd(s.ModelOf(id).C * Eigen::Map<const Eigen::VectorXd>(r.truth.x.data(), n));
+    };
+    Eigen::VectorXd target;
+    if (leader) {
+      target = output(*leader);
+    } else {
+      target = Eigen::VectorXd::Zero(s.ModelOf(s.vehicles.front().id).p());
+      for (int id : s.FollowerIds()) target += output(id) / static_cast<double>(s.FollowerIds().size());
+    }
+    for (int id : s.FollowerIds())
+      if (!(lost_mask & (uint64_t{1} << id)))
+        figures.final_output_error = std::max(figures.final_output_error, (output(id) - target).norm());
+  }
+  return figures;
+}
+
+}  // namespace fdir::monitor

@@ -1,0 +1,68 @@
+#include "fdir/scenario/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdir::scenario {
+
+std::string TimeModeName(TimeMode mode) { return mode == TimeMode::kLockstep ? "lockstep" : "realtime"; }
+
+TimeMode ParseTimeMode(const std::string& text, const std::string& field) {
+  if (text == "lockstep") return TimeMode::kLockstep;
+  if (text == "realtime") return TimeMode::kRealtime;
+  throw ScenarioError(field, "'" + text + "' is not a time mode (expected lockstep or realtime)");
+}
+
+std::string FaultTypeName(FaultType type) {
+  switch (type) {
+    case FaultType::kLoe: return "loe";
+    case FaultType::kOutage: return "outage";
+    case FaultType::kStuck: return "stuck";
+    case FaultType::kClear: return "clear";
+  }
+  return "?";
+}
+
+long Timing::Steps() const { return std::lround(duration / control_period); }
+
+Eigen::VectorXd Reference::Evaluate(double time) const {
+  if (time <= t.front()) return y.front();
+  if (time >= t.back()) return y.back();
+  const auto upper = std::upper_bound(t.begin(), t.end(), time);
+  const size_t k = static_cast<size_t>(upper - t.begin());  // t[k-1] <= time < t[k]
+  const double s = (time - t[k - 1]) / (t[k] - t[k - 1]);
+  return (1.0 - s) * y[k - 1] + s * y[k];
+}
+
+std::optional<int> Scenario::LeaderId() const {
+  for (const auto& v : vehicles)
+    if (v.role == Role::kLeader) return v.id;
+  return std::nullopt;
+}
+
+const Vehicle& Scenario::VehicleById(int id) const {
+  for (const auto& v : vehicles)
+    if (v.id == id) return v;
+  throw std::out_of_range("no vehicle with id " + std::to_string(id));
+}
+
+bool Scenario::HasVehicle(int id) const {
+  return std::any_of(vehicles.begin(), vehicles.end(), [id](const Vehicle& v) { return v.id == id; });
+}
+
+const Model& Scenario::ModelOf(int vehicle_id) const { return models.at(VehicleById(vehicle_id).model); }
+
+std::vector<int> Scenario::VehicleIds() const {
+  std::vector<int> ids;
+  for (const auto& v : vehicles) ids.push_back(v.id);
+  return ids;
+}
+
+std::vector<int> Scenario::FollowerIds() const {
+  std::vector<int> ids;
+  for (const auto& v : vehicles)
+    if (v.role == Role::kFollower) ids.push_back(v.id);
+  return ids;
+}
+
+}  // namespace fdir::scenario

@@ -1,0 +1,383 @@
+// YAML -> Scenario with strict validation. Every check throws ScenarioError
+// with the field path (e.g. "vehicles[2].x0") and the offending value, so a
+// typo or a wrong dimension is caught before any process of a run starts.
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/scenario.h"
+
+namespace fdir::scenario {
+namespace {
+
+std::string Where(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return "";
+  return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+std::string Show(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  std::string text = out.c_str();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+// Rejects keys outside `allowed` and requires those in `required`.
+void CheckKeys(const YAML::Node& map, const std::string& field, const std::set<std::string>& allowed,
+               const std::set<std::string>& required) {
+  if (!map.IsMap()) throw ScenarioError(field, "expected a mapping, got '" + Show(map) + "'" + Where(map));
+  for (const auto& item : map) {
+    const std::string key = item.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ScenarioError(field.empty() ? key : field + "." + key,
+                          "unknown field" + Where(item.first) + " (allowed here: " + list + ")");
+    }
+  }
+  for (const auto& key : required)
+    if (!map[key]) throw ScenarioError(field.empty() ? key : field + "." + key, "required field is missing");
+}
+
+
+double ReadNumber(const YAML::Node& node, const std::string& field) {
+  if (!node.IsScalar()) throw ScenarioError(field, "expected a number, got '" + Show(node) + "'" + Where(node));
+  double value = 0.0;
+  if (!YAML::convert<double>::decode(node, value))
+    throw ScenarioError(field, "expected a number, got '" + node.Scalar() + "'" + Where(node));
+  if (!std::isfinite(value)) throw ScenarioError(field, "must be finite, got '" + node.Scalar() + "'" + Where(node));
+  return value;
+}
+
+int ReadInt(const YAML::Node& node, const std::string& field) {
+  const double value = ReadNumber(node, field);
+  if (value != std::floor(value) || std::fabs(value) > 1e9)
+    throw ScenarioError(field, "expected an integer, got '" + node.Scalar() + "'" + Where(node));
+  return static_cast<int>(value);
+}
+
+std::string ReadString(const YAML::Node& node, const std::string& field) {
+  if (!node.IsScalar()) throw ScenarioError(field, "expected a string, got '" + Show(node) + "'" + Where(node));
+  return node.Scalar();
+}
+
+bool ReadBool(const YAML::Node& node, const std::string& field) {
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
+    throw ScenarioError(field, "expected true or false, got '" + Show(node) + "'" + Where(node));
+  return value;
+}
+
+Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& field) {
+  if (!node.IsSequence()) throw ScenarioError(field, "expected a list of numbers, got '" + Show(node) + "'" + Where(node));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+  for (size_t i = 0; i < node.size(); ++i)
+    v(static_cast<Eigen::Index>(i)) = ReadNumber(node[i], field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& field) {
+  if (!node.IsSequence() || node.size() == 0)
+    throw ScenarioError(field, "expected a matrix as a list of rows, got '" + Show(node) + "'" + Where(node));
+  const size_t rows = node.size();
+  size_t cols = 0;
+  Eigen::MatrixXd M;
+  for (size_t i = 0; i < rows; ++i) {
+    const std::string row_field = field + "[" + std::to_string(i) + "]";
+    const Eigen::VectorXd row = ReadVector(node[i], row_field);
+    if (i == 0) {
+      cols = static_cast<size_t>(row.size());
+      if (cols == 0) throw ScenarioError(row_field, "a matrix row must not be empty");
+      M.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    } else if (static_cast<size_t>(row.size()) != cols) {
+      throw ScenarioError(row_field, "has " + std::to_string(row.size()) + " entries, row 0 has " +
+                                         std::to_string(cols) + Where(node[i]));
+    }
+    M.row(static_cast<Eigen::Index>(i)) = row.transpose();
+  }
+  return M;
+}
+
+// "identity", a positive number s (meaning s*I) or a full matrix of size `dim`.
+Eigen::MatrixXd ReadWeight(const YAML::Node& node, const std::string& field, int dim, bool must_be_diagonal) {
+  Eigen::MatrixXd W;
+  if (node.IsScalar() && node.Scalar() == "identity") {
+    W = Eigen::MatrixXd::Identity(dim, dim);
+  } else if (node.IsScalar()) {
+    const double s = ReadNumber(node, field);
+    if (s <= 0) throw ScenarioError(field, "a scalar weight must be > 0, got " + node.Scalar());
+    W = s * Eigen::MatrixXd::Identity(dim, dim);
+  } else {
+    W = ReadMatrix(node, field);
+    if (W.rows() != dim || W.cols() != dim)
+      throw ScenarioError(field, "must be " + std::to_string(dim) + " x " + std::to_string(dim) + ", got " +
+                                     std::to_string(W.rows()) + " x " + std::to_string(W.cols()));
+  }
+  if ((W - W.transpose()).norm() > 1e-12 * (1.0 + W.norm())) throw ScenarioError(field, "must be symmetric");
+  if (must_be_diagonal && !W.isDiagonal(0.0))
+    throw ScenarioError(field, "must be diagonal (the channel-wise fault designs need a diagonal R)");
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(W);
+  if (eig.eigenvalues().minCoeff() <= 0)
+    throw ScenarioError(field, "must be positive definite (smallest eigenvalue " +
+                                   std::to_string(eig.eigenvalues().minCoeff()) + ")");
+  return W;
+}
+
+void ParseTiming(const YAML::Node& node, Timing* timing) {
+  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "lost_timeout", "start_timeout"},
+            {"control_period", "duration"});
+  timing->control_period = ReadNumber(node["control_period"], "timing.control_period");
+  if (timing->control_period <= 0) throw ScenarioError("timing.control_period", "must be > 0");
+  timing->duration = ReadNumber(node["duration"], "timing.duration");
+  if (timing->duration <= 0) throw ScenarioError("timing.duration", "must be > 0");
+  if (timing->duration / timing->control_period > 1e8)
+    throw ScenarioError("timing.duration", "more than 1e8 control steps");
+  if (node["mode"]) timing->mode = ParseTimeMode(ReadString(node["mode"], "timing.mode"));
+  if (node["warp"]) {
+    timing->warp = ReadNumber(node["warp"], "timing.warp");
+    if (timing->warp <= 0) throw ScenarioError("timing.warp", "must be > 0, got " + node["warp"].Scalar());
+  }
+  if (node["lost_timeout"]) {
+    timing->lost_timeout = ReadNumber(node["lost_timeout"], "timing.lost_timeout");
+    if (timing->lost_timeout <= 0) throw ScenarioError("timing.lost_timeout", "must be > 0");
+  }
+  if (node["start_timeout"]) {
+    timing->start_timeout = ReadNumber(node["start_timeout"], "timing.start_timeout");
+    if (timing->start_timeout <= 0) throw ScenarioError("timing.start_timeout", "must be > 0");
+  }
+}
+
+void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
+  if (!node.IsMap() || node.size() == 0) throw ScenarioError("models", "expected a mapping of named models");
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    const std::string field = "models." + name;
+    CheckKeys(item.second, field, {"A", "B", "C"}, {"A", "B"});
+    Model model;
+    model.name = name;
+    model.A = ReadMatrix(item.second["A"], field + ".A");
+    if (model.A.rows() != model.A.cols())
+      throw ScenarioError(field + ".A", "must be square (n x n), got " + std::to_string(model.A.rows()) + " x " +
+                                            std::to_string(model.A.cols()));
+    const int n = model.n();
+    if (n > 12) throw ScenarioError(field + ".A", "at most 12 states are supported, got " + std::to_string(n));
+    model.B = ReadMatrix(item.second["B"], field + ".B");
+    if (model.B.rows() != n)
+      throw ScenarioError(field + ".B", "must have n = " + std::to_string(n) + " rows, got " +
+                                            std::to_string(model.B.rows()));
+    if (model.m() > 6) throw ScenarioError(field + ".B", "at most 6 inputs are supported, got " + std::to_string(model.m()));
+    if (item.second["C"]) {
+      model.C = ReadMatrix(item.second["C"], field + ".C");
+      if (model.C.cols() != n)
+        throw ScenarioError(field + ".C", "must have n = " + std::to_string(n) + " columns, got " +
+                                              std::to_string(model.C.cols()));
+    } else {
+      model.C = Eigen::MatrixXd::Identity(n, n);
+    }
+    (*models)[name] = model;
+  }
+}
+
+void ParseVehicles(const YAML::Node& node, Scenario* s) {
+  if (!node.IsSequence() || node.size() == 0) throw ScenarioError("vehicles", "expected a non-empty list of vehicles");
+  std::set<int> ids;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string field = "vehicles[" + std::to_string(i) + "]";
+    CheckKeys(node[i], field, {"id", "role", "model", "x0"}, {"id", "model", "x0"});
+    Vehicle v;
+    v.id = ReadInt(node[i]["id"], field + ".id");
+    if (v.id < 0 || v.id > 63) throw ScenarioError(field + ".id", "must be in 0..63, got " + std::to_string(v.id));
+    if (!ids.insert(v.id).second) throw ScenarioError(field + ".id", "duplicate vehicle id " + std::to_string(v.id));
+    if (node[i]["role"]) {
+      const std::string role = ReadString(node[i]["role"], field + ".role");
+      if (role == "leader") v.role = Role::kLeader;
+      else if (role == "follower") v.role = Role::kFollower;
+      else throw ScenarioError(field + ".role", "'" + role + "' is not a role (expected leader or follower)");
+    }
+    v.model = ReadString(node[i]["model"], field + ".model");
+    if (!s->models.count(v.model)) throw ScenarioError(field + ".model", "no model named '" + v.model + "' in models");
+    v.x0 = ReadVector(node[i]["x0"], field + ".x0");
+    const int n = s->models.at(v.model).n();
+    if (v.x0.size() != n)
+      throw ScenarioError(field + ".x0", "expected " + std::to_string(n) + " numbers (model '" + v.model +
+                                             "' has n = " + std::to_string(n) + "), got " + std::to_string(v.x0.size()));
+    s->vehicles.push_back(v);
+  }
+  std::sort(s->vehicles.begin(), s->vehicles.end(), [](const Vehicle& a, const Vehicle& b) { return a.id < b.id; });
+  int leaders = 0;
+  for (const auto& v : s->vehicles) leaders += v.role == Role::kLeader;
+  if (leaders > 1) throw ScenarioError("vehicles", "at most one vehicle may have role leader, found " + std::to_string(leaders));
+  // The consensus designs assume identical agents (thesis Assumption 3.1).
+  const Model& first = s->models.at(s->vehicles.front().model);
+  for (const auto& v : s->vehicles) {
+    const Model& m = s->models.at(v.model);
+    if (m.n() != first.n() || m.m() != first.m())
+      throw ScenarioError("vehicles", "vehicle " + std::to_string(v.id) + " uses model '" + v.model +
+                                          "' whose dimensions differ from model '" + first.name + "'");
+  }
+}
+
+void ParseLeader(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "leader", {"reference"}, {"reference"});
+  CheckKeys(node["reference"], "leader.reference", {"points"}, {"points"});
+  const YAML::Node points = node["reference"]["points"];
+  if (!points.IsSequence() || points.size() == 0)
+    throw ScenarioError("leader.reference.points", "expected a non-empty list of [t, y...] points");
+  const int p = s->ModelOf(*s->LeaderId()).p();
+  Reference ref;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string field = "leader.reference.points[" + std::to_string(i) + "]";
+    const Eigen::VectorXd row = ReadVector(points[i], field);
+    if (row.size() != p + 1)
+      throw ScenarioError(field, "expected [t, y_1..y_" + std::to_string(p) + "] (" + std::to_string(p + 1) +
+                                     " numbers: the leader's model has " + std::to_string(p) + " outputs), got " +
+                                     std::to_string(row.size()));
+    if (!ref.t.empty() && row(0) <= ref.t.back())
+      throw ScenarioError(field, "times must increase, " + std::to_string(row(0)) + " follows " + std::to_string(ref.t.back()));
+    ref.t.push_back(row(0));
+    ref.y.push_back(row.tail(p));
+  }
+  s->reference = ref;
+}
+
+void ParseTopology(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "topology", {"directed", "edges"}, {"edges"});
+  if (node["directed"]) s->topology.directed = ReadBool(node["directed"], "topology.directed");
+  const YAML::Node edges = node["edges"];
+  if (!edges.IsSequence()) throw ScenarioError("topology.edges", "expected a list of [from, to] pairs");
+  std::set<std::pair<int, int>> seen;
+  const auto leader = s->LeaderId();
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const std::string field = "topology.edges[" + std::to_string(i) + "]";
+    if (!edges[i].IsSequence() || edges[i].size() != 2) throw ScenarioError(field, "expected [from, to], got '" + Show(edges[i]) + "'");
+    const int from = ReadInt(edges[i][0], field + "[0]");
+    const int to = ReadInt(edges[i][1], field + "[1]");
+    for (int id : {from, to})
+      if (!s->HasVehicle(id)) throw ScenarioError(field, "names vehicle " + std::to_string(id) + ", which is not in vehicles");
+    if (from == to) throw ScenarioError(field, "a self-loop [" + std::to_string(from) + ", " + std::to_string(to) + "] is not allowed");
+    if (s->topology.directed && leader && to == *leader)
+      throw ScenarioError(field, "the leader (vehicle " + std::to_string(*leader) + ") listens to no one: an edge into it is an error");
+    std::pair<int, int> key = s->topology.directed ? std::make_pair(from, to) : std::make_pair(std::min(from, to), std::max(from, to));
+    if (!seen.insert(key).second) throw ScenarioError(field, "duplicate edge [" + std::to_string(from) + ", " + std::to_string(to) + "]");
+    s->topology.edges.emplace_back(from, to);
+  }
+  const std::string problem = TopologyProblem(s->topology, s->VehicleIds(), leader);
+  if (!problem.empty()) throw ScenarioError("topology", problem);
+}
+
+void ParseDesign(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "design", {"method", "Q", "R"}, {});
+  if (node["method"]) s->design.method = ReadString(node["method"], "design.method");
+  static const std::set<std::string> kKnown = {"ch3_cost", "ch4_hinf", "ch5_switched", "ch6_output_regulation"};
+  if (!kKnown.count(s->design.method))
+    throw ScenarioError("design.method", "'" + s->design.method + "' is not a design method (expected ch3_cost, ch4_hinf, ch5_switched or ch6_output_regulation)");
+  if (s->design.method != "ch3_cost")
+    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost)");
+  const Model& model = s->models.at(s->vehicles.front().model);
+  s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", model.n(), false) : Eigen::MatrixXd::Identity(model.n(), model.n());
+  s->design.R = node["R"] ? ReadWeight(node["R"], "design.R", model.m(), true) : Eigen::MatrixXd::Identity(model.m(), model.m());
+}
+
+void ParseFaults(const YAML::Node& node, Scenario* s) {
+  if (!node.IsSequence()) throw ScenarioError("faults", "expected a list of faults");
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string field = "faults[" + std::to_string(i) + "]";
+    CheckKeys(node[i], field, {"t", "vehicle", "actuator", "type", "effectiveness", "value"}, {"t", "vehicle", "actuator", "type"});
+    Fault f;
+    f.t = ReadNumber(node[i]["t"], field + ".t");
+    if (f.t < 0 || f.t > s->timing.duration)
+      throw ScenarioError(field + ".t", "must lie in the mission [0, " + std::to_string(s->timing.duration) + "], got " + node[i]["t"].Scalar());
+    f.vehicle = ReadInt(node[i]["vehicle"], field + ".vehicle");
+    if (!s->HasVehicle(f.vehicle)) throw ScenarioError(field + ".vehicle", "no vehicle with id " + std::to_string(f.vehicle));
+    const int m = s->ModelOf(f.vehicle).m();
+    f.actuator = ReadInt(node[i]["actuator"], field + ".actuator");
+    if (f.actuator < 1 || f.actuator > m)
+      throw ScenarioError(field + ".actuator", "must be in 1.." + std::to_string(m) + " (actuators are numbered from 1), got " + std::to_string(f.actuator));
+    const std::string type = ReadString(node[i]["type"], field + ".type");
+    if (type == "loe") f.type = FaultType::kLoe;
+    else if (type == "outage") f.type = FaultType::kOutage;
+    else if (type == "stuck") f.type = FaultType::kStuck;
+    else if (type == "clear") f.type = FaultType::kClear;
+    else throw ScenarioError(field + ".type", "'" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
+    if (node[i]["effectiveness"]) {
+      if (f.type != FaultType::kLoe) throw ScenarioError(field + ".effectiveness", "only a loe fault takes an effectiveness");
+      f.effectiveness = ReadNumber(node[i]["effectiveness"], field + ".effectiveness");
+    } else if (f.type == FaultType::kLoe) {
+      throw ScenarioError(field + ".effectiveness", "a loe fault needs an effectiveness in (0, 1]");
+    }
+    if (f.type == FaultType::kLoe && !(f.effectiveness > 0.0 && f.effectiveness <= 1.0))
+      throw ScenarioError(field + ".effectiveness", "must be in (0, 1], got " + node[i]["effectiveness"].Scalar());
+    if (node[i]["value"]) {
+      if (f.type != FaultType::kStuck) throw ScenarioError(field + ".value", "only a stuck fault takes a value");
+      f.value = ReadNumber(node[i]["value"], field + ".value");
+    }
+    s->faults.push_back(f);
+  }
+}
+
+void ParseFdi(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "fdi", {"mode", "delay", "severity_error"}, {});
+  if (node["mode"]) {
+    const std::string mode = ReadString(node["mode"], "fdi.mode");
+    if (mode == "estimator") s->fdi.mode = FdiMode::kEstimator;
+    else if (mode == "oracle") s->fdi.mode = FdiMode::kOracle;
+    else throw ScenarioError("fdi.mode", "'" + mode + "' is not an FDI mode (expected estimator or oracle)");
+  }
+  if (node["delay"]) {
+    s->fdi.delay = ReadNumber(node["delay"], "fdi.delay");
+    if (s->fdi.delay < 0) throw ScenarioError("fdi.delay", "must be >= 0");
+  }
+  if (node["severity_error"]) s->fdi.severity_error = ReadNumber(node["severity_error"], "fdi.severity_error");
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) {
+  try {
+    YAML::Node root;
+    try {
+      root = YAML::Load(yaml_text);
+    } catch (const YAML::Exception& e) {
+      throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
+    }
+    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi"},
+              {"name", "timing", "models", "vehicles", "topology"});
+    Scenario s;
+    s.name = ReadString(root["name"], "name");
+    if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
+      throw ScenarioError("name", "must be a non-empty word without spaces or slashes, got '" + s.name + "'");
+    ParseTiming(root["timing"], &s.timing);
+    ParseModels(root["models"], &s.models);
+    ParseVehicles(root["vehicles"], &s);
+    if (s.LeaderId() && !root["leader"]) throw ScenarioError("leader", "required when a vehicle has role leader");
+    if (!s.LeaderId() && root["leader"]) throw ScenarioError("leader", "given, but no vehicle has role leader");
+    if (root["leader"]) ParseLeader(root["leader"], &s);
+    ParseTopology(root["topology"], &s);
+    ParseDesign(root["design"] ? root["design"] : YAML::Node(YAML::NodeType::Map), &s);
+    if (root["faults"]) ParseFaults(root["faults"], &s);
+    if (root["fdi"]) ParseFdi(root["fdi"], &s);
+    return s;
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(origin + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(origin, std::string("invalid YAML: ") + e.what());
+  }
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, "cannot read the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  Scenario s = ParseScenario(text.str(), path);
+  s.source = path;
+  return s;
+}
+
+}  // namespace fdir::scenario

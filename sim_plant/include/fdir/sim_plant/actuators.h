@@ -1,0 +1,44 @@
+// The actuators of one vehicle and the faults of thesis §2.4 acting on them.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace fdir::sim_plant {
+
+/// What one actuator channel currently does to its command u^k.
+struct ActuatorCondition {
+  enum class Kind { kHealthy, kLoe, kOutage, kStuck };
+  Kind kind = Kind::kHealthy;
+  double effectiveness = 1.0;  // kLoe: applied = effectiveness * command, in (0, 1]
+  double stuck_value = 0.0;    // kStuck: applied = stuck_value whatever the command
+};
+
+/// m actuator channels. Faults change channels independently, so several
+/// faults per vehicle (concurrent faults) compose.
+class Actuators {
+ public:
+  explicit Actuators(int m) : channels_(static_cast<size_t>(m)) {}
+
+  int size() const { return static_cast<int>(channels_.size()); }
+  const ActuatorCondition& channel(int k) const { return channels_.at(static_cast<size_t>(k)); }
+
+  /// Channel k (0-based) loses effectiveness: applied = effectiveness * command.
+  void SetLossOfEffectiveness(int k, double effectiveness);
+  /// Channel k produces zero.
+  void SetOutage(int k);
+  /// Channel k freezes at `value`, or at what it applies now (`last_applied`) when none is given.
+  void SetStuck(int k, std::optional<double> value, double last_applied);
+  /// Channel k is healthy again.
+  void Clear(int k);
+
+  /// u_applied = f(u_commanded) channel by channel. @param commanded m.
+  Eigen::VectorXd Apply(const Eigen::VectorXd& commanded) const;
+
+ private:
+  std::vector<ActuatorCondition> channels_;
+};
+
+}  // namespace fdir::sim_plant

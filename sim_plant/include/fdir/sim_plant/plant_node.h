@@ -1,0 +1,63 @@
+// The sim_plant process: owns simulated time and drives TeamPlant over DDS.
+//
+// Per step k (both modes): apply the faults due at t_k, publish every
+// vehicle's Measurement(k), collect Command(k), publish PlantTruth(k), advance.
+//   lockstep: step k+1 starts only when every live vehicle's Command(k) has
+//             arrived; a vehicle silent for timing.lost_timeout wall seconds is
+//             declared lost (zero command from then on) and the run goes on.
+//   realtime: step k+1 starts at wall time (k+1) dt / warp; a vehicle whose
+//             Command(k) is late keeps its previous command (zero-order hold)
+//             and the miss is counted.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "fdir/scenario/scenario.h"
+#include "fdir/sim_plant/team_plant.h"
+#include "fdir/transport/participant.h"
+
+namespace fdir::sim_plant {
+
+class PlantNode {
+ public:
+  PlantNode(const scenario::Scenario& scenario, transport::Participant* participant);
+
+  /// Runs the whole mission. Returns 0 when the mission ran to its end (lost
+  /// vehicles included), 1 when it was aborted (start-up timeout, signal).
+  int Run();
+
+ private:
+  bool WaitForTeam();
+  void PublishRunStatus(int32_t state);
+  void PublishMeasurements();
+  void DrainCommands();
+  bool CollectLockstep();   // false when interrupted
+  bool CollectRealtime(std::chrono::steady_clock::time_point tick_end);
+  void PublishTruth(const std::vector<VehicleTruth>& truth);
+  uint64_t lost_mask() const;
+
+  const scenario::Scenario& scenario_;
+  transport::Participant* participant_;
+  TeamPlant plant_;
+  long steps_total_;
+
+  std::vector<std::unique_ptr<transport::Writer<transport::Measurement>>> measurement_writers_;  // per vehicle
+  std::unique_ptr<transport::Writer<transport::PlantTruth>> truth_writer_;
+  std::unique_ptr<transport::Writer<transport::RunStatus>> status_writer_;
+  std::unique_ptr<transport::Reader<transport::Command>> command_reader_;
+  std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;
+
+  // Per step: who has answered, when each vehicle last answered (wall).
+  std::set<int> answered_;
+  std::vector<std::chrono::steady_clock::time_point> last_answer_;  // per vehicle index
+  std::vector<long> last_command_step_;                                // per vehicle index
+  std::set<int> ready_;
+  long deadline_misses_ = 0;
+  long rejected_commands_ = 0;
+  std::chrono::steady_clock::time_point run_start_;
+};
+
+}  // namespace fdir::sim_plant

@@ -1,0 +1,245 @@
+#include "fdir/sim_plant/plant_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "fdir/runtime/shutdown.h"
+#include "fdir/transport/topics.h"
+
+namespace fdir::sim_plant {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+template <typename Array>
+void CopyTo(const Eigen::VectorXd& v, Array* out) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) (*out)[static_cast<size_t>(i)] = v(i);
+}
+
+std::chrono::nanoseconds Seconds(double s) { return std::chrono::nanoseconds(static_cast<long long>(s * 1e9)); }
+
+}  // namespace
+
+PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant* participant)
+    : scenario_(scenario), participant_(participant), plant_(scenario), steps_total_(scenario.timing.Steps()) {
+  for (const auto& v : plant_.vehicles())
+    measurement_writers_.push_back(participant_->CreateWriter<transport::Measurement>(transport::MeasurementTopic(v.id)));
+  truth_writer_ = participant_->CreateWriter<transport::PlantTruth>(transport::kPlantTruthTopic);
+  status_writer_ = participant_->CreateWriter<transport::RunStatus>(transport::kRunStatusTopic);
+  command_reader_ = participant_->CreateReader<transport::Command>(transport::kCommandTopic);
+  participant_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  last_answer_.assign(plant_.vehicles().size(), Clock::now());
+  last_command_step_.assign(plant_.vehicles().size(), -1);
+}
+
+uint64_t PlantNode::lost_mask() const {
+  uint64_t mask = 0;
+  for (const auto& v : plant_.vehicles())
+    if (v.lost) mask |= uint64_t{1} << v.id;
+  return mask;
+}
+
+void PlantNode::PublishRunStatus(int32_t state) {
+  transport::RunStatus status;
+  status.state = state;
+  status.step = plant_.step();
+  status.steps_total = steps_total_;
+  status.t = plant_.time();
+  status.lost_mask = lost_mask();
+  status.deadline_misses = deadline_misses_;
+  status.wall_seconds = state == transport::kWaiting ? 0.0 : std::chrono::duration<double>(Clock::now() - run_start_).count();
+  status_writer_->Write(status);
+}
+
+bool PlantNode::WaitForTeam() {
+  const size_t vehicles = plant_.vehicles().size();
+  const auto deadline = Clock::now() + Seconds(scenario_.timing.start_timeout);
+  auto next_announce = Clock::now();
+  while (!runtime::ShutdownRequested()) {
+    transport::ParticipantStatus status;
+    while (participant_reader_->Take(&status)) {
+      if (status.state == transport::kReady) ready_.insert(status.vehicle);
+      if (status.state == transport::kFailed) {
+        spdlog::error("participant {} reported a start-up failure; aborting", status.vehicle);
+        return false;
+      }
+    }
+    bool matched = truth_writer_->MatchedReaders() >= 1 &&
+                   status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1 &&
+                   command_reader_->MatchedWriters() >= static_cast<int>(vehicles);
+    for (const auto& w : measurement_writers_) matched = matched && w->MatchedReaders() >= 1;
+    bool all_ready = ready_.count(transport::kMonitorId) > 0;
+    for (const auto& v : plant_.vehicles()) all_ready = all_ready && ready_.count(v.id) > 0;
+    if (matched && all_ready) return true;
+    const auto now = Clock::now();
+    if (now > deadline) {
+      std::string missing;
+      for (const auto& v : plant_.vehicles())
+        if (!ready_.count(v.id)) missing += " vehicle " + std::to_string(v.id);
+      if (!ready_.count(transport::kMonitorId)) missing += " team_monitor";
+      spdlog::error("start-up timeout after {} s: not ready:{}{}", scenario_.timing.start_timeout,
+                    missing.empty() ? " (none)" : missing, matched ? "" : " (and not every topic is matched)");
+      return false;
+    }
+    if (now >= next_announce) {
+      PublishRunStatus(transport::kWaiting);
+      next_announce = now + 200ms;
+    }
+    participant_->WaitForData(50ms);
+  }
+  return false;
+}
+
+void PlantNode::PublishMeasurements() {
+  const uint64_t mask = lost_mask();
+  for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
+    const VehicleTruth& v = plant_.vehicles()[i];
+    if (v.lost) continue;
+    transport::Measurement m;
+    m.vehicle = v.id;
+    m.step = plant_.step();
+    m.t = plant_.time();
+    m.n = static_cast<int32_t>(v.x.size());
+    CopyTo(v.x, &m.x);
+    m.lost_mask = mask;
+    measurement_writers_[i]->Write(m);
+  }
+}
+
+void PlantNode::DrainCommands() {
+  transport::Command c;
+  while (command_reader_->Take(&c)) {
+    if (!plant_.HasVehicle(c.vehicle)) {
+      spdlog::warn("ignored a command from unknown vehicle {}", c.vehicle);
+      continue;
+    }
+    if (c.step != plant_.step()) continue;  // late (realtime) or duplicate: the step has gone
+    const auto& v = plant_.vehicle(c.vehicle);
+    size_t index = 0;
+    while (plant_.vehicles()[index].id != c.vehicle) ++index;
+    if (v.lost) continue;
+    last_answer_[index] = Clock::now();
+    last_command_step_[index] = c.step;
+    answered_.insert(c.vehicle);
+    const int m = static_cast<int>(v.u_commanded.size());
+    bool valid = c.m == m;
+    Eigen::VectorXd u(m);
+    for (int k = 0; k < m && valid; ++k) {
+      u(k) = c.u[static_cast<size_t>(k)];
+      valid = std::isfinite(u(k));
+    }
+    if (!valid) {
+      ++rejected_commands_;
+      spdlog::error("rejected the command of vehicle {} at step {}: {} (the previous command is held)", c.vehicle, c.step,
+                    c.m != m ? "it has " + std::to_string(c.m) + " inputs, the model has " + std::to_string(m)
+                             : std::string("a non-finite input"));
+      continue;
+    }
+    plant_.SetCommand(c.vehicle, u);
+  }
+}
+
+bool PlantNode::CollectLockstep() {
+  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
+  auto live_all_answered = [&] {
+    for (const auto& v : plant_.vehicles())
+      if (!v.lost && !answered_.count(v.id)) return false;
+    return true;
+  };
+  DrainCommands();
+  while (!live_all_answered()) {
+    if (runtime::ShutdownRequested()) return false;
+    const auto now = Clock::now();
+    if (now >= deadline) {
+      for (const auto& v : plant_.vehicles())
+        if (!v.lost && !answered_.count(v.id)) {
+          spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
+                       scenario_.timing.lost_timeout);
+          plant_.MarkLost(v.id);
+        }
+      break;
+    }
+    participant_->WaitForData(std::min<std::chrono::nanoseconds>(deadline - now, 100ms));
+    DrainCommands();
+  }
+  return true;
+}
+
+bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
+  DrainCommands();
+  while (Clock::now() < tick_end) {
+    if (runtime::ShutdownRequested()) return false;
+    participant_->WaitForData(tick_end - Clock::now());
+    DrainCommands();
+  }
+  const auto now = Clock::now();
+  for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
+    const VehicleTruth& v = plant_.vehicles()[i];
+    if (v.lost || answered_.count(v.id)) continue;
+    ++deadline_misses_;  // the previous command is held (zero-order hold)
+    if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
+      spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
+                   scenario_.timing.lost_timeout);
+      plant_.MarkLost(v.id);
+    }
+  }
+  return true;
+}
+
+void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
+  for (const auto& v : truth) {
+    transport::PlantTruth t;
+    t.vehicle = v.id;
+    t.step = plant_.step() - 1;  // Advance() has moved on
+    t.t = static_cast<double>(t.step) * plant_.control_period();
+    t.n = static_cast<int32_t>(v.x.size());
+    CopyTo(v.x, &t.x);
+    t.m = static_cast<int32_t>(v.u_commanded.size());
+    CopyTo(v.u_commanded, &t.u_commanded);
+    CopyTo(v.u_applied, &t.u_applied);
+    truth_writer_->Write(t);
+  }
+}
+
+int PlantNode::Run() {
+  spdlog::info("sim_plant: {} vehicles, {} steps of {} s, mode {}, waiting for the team", plant_.vehicles().size(), steps_total_,
+               plant_.control_period(), scenario::TimeModeName(scenario_.timing.mode));
+  if (!WaitForTeam()) {
+    PublishRunStatus(transport::kAborted);
+    status_writer_->WaitForAcknowledgments(2s);
+    return 1;
+  }
+  run_start_ = Clock::now();
+  for (auto& t : last_answer_) t = run_start_;
+  PublishRunStatus(transport::kRunning);
+  const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
+  const double wall_period = plant_.control_period() / scenario_.timing.warp;
+  bool completed = true;
+  for (long k = 0; k <= steps_total_; ++k) {
+    for (const auto& applied : plant_.ApplyDueFaults())
+      spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", applied.t, applied.fault.vehicle,
+                   applied.fault.actuator, scenario::FaultTypeName(applied.fault.type));
+    answered_.clear();
+    PublishMeasurements();
+    const bool ok = lockstep ? CollectLockstep()
+                             : CollectRealtime(run_start_ + Seconds(wall_period * static_cast<double>(k + 1)));
+    if (!ok) {
+      completed = false;
+      break;
+    }
+    PublishTruth(plant_.Advance());
+  }
+  PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
+  truth_writer_->WaitForAcknowledgments(10s);
+  status_writer_->WaitForAcknowledgments(10s);
+  const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
+  spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
+               completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  return completed ? 0 : 1;
+}
+
+}  // namespace fdir::sim_plant

@@ -1,0 +1,137 @@
+// Scenario validation: every bad input gives one error naming the field.
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "fdir/scenario/scenario.h"
+
+namespace fdir::scenario {
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kDefault = std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml";
+
+// The default scenario with one substring replaced.
+std::string Edited(const std::string& from, const std::string& to) {
+  std::string text = ReadFile(kDefault);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the scenario";
+  return text.replace(at, from.size(), to);
+}
+
+// Expects ParseScenario to fail with an error naming `field` and containing `words`.
+void ExpectError(const std::string& text, const std::string& field, const std::string& words) {
+  try {
+    ParseScenario(text, "test.yaml");
+    FAIL() << "accepted a scenario that should fail on " << field;
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "test.yaml: " + field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, DefaultScenarioLoads) {
+  const Scenario s = LoadScenario(kDefault);
+  EXPECT_EQ(s.name, "ch3-leader-follower");
+  EXPECT_EQ(s.vehicles.size(), 7u);
+  EXPECT_EQ(s.LeaderId(), 0);
+  EXPECT_EQ(s.timing.Steps(), 20000);
+  const Model& m = s.ModelOf(3);
+  EXPECT_EQ(m.n(), 4);
+  EXPECT_EQ(m.m(), 2);
+  EXPECT_DOUBLE_EQ(m.A(1, 1), -0.35);  // the sign the PDF lost
+  EXPECT_EQ(s.topology.edges.size(), 9u);
+  EXPECT_TRUE(s.design.Q.isIdentity());
+  EXPECT_DOUBLE_EQ(s.reference->Evaluate(200)(0), 525.0);  // trapezoid ramp midpoint
+  EXPECT_DOUBLE_EQ(s.reference->Evaluate(5000)(0), 500.0);
+}
+
+TEST(Scenario, LeaderlessScenarioLoads) {
+  const Scenario s = LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leaderless.yaml");
+  EXPECT_FALSE(s.LeaderId().has_value());
+  EXPECT_EQ(s.FollowerIds().size(), 6u);
+}
+
+TEST(Scenario, UnknownFieldIsNamed) {
+  ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  contrl_period: 0.05"), "timing.contrl_period",
+              "unknown field");
+  ExpectError(Edited("name: ch3-leader-follower", "name: x\nnmae: y"), "nmae", "unknown field");
+}
+
+TEST(Scenario, MissingRequiredField) {
+  ExpectError(Edited("  duration: 1000.0\n", ""), "timing.duration", "missing");
+}
+
+TEST(Scenario, ANotSquare) {
+  ExpectError(Edited("[0, 1, 0, 0]]\n    B:", "[0, 1, 0]]\n    B:"), "models.sentry_diving.A[3]", "has 3 entries");
+  ExpectError(Edited(", [0, 1, 0, 0]]\n    B:", "]\n    B:"), "models.sentry_diving.A", "square");
+}
+
+TEST(Scenario, BWrongRows) {
+  ExpectError(Edited("[0, 0], [0, 0]]", "[0, 0]]"), "models.sentry_diving.B", "n = 4 rows");
+}
+
+TEST(Scenario, X0WrongLength) {
+  ExpectError(Edited("x0: [2, 0, 450, -1]", "x0: [2, 0, 450]"), "vehicles[1].x0", "expected 4 numbers");
+}
+
+TEST(Scenario, NonFiniteNumbers) {
+  ExpectError(Edited("x0: [2, 0, 450, -1]", "x0: [2, .nan, 450, -1]"), "vehicles[1].x0[1]", "finite");
+  ExpectError(Edited("control_period: 0.05", "control_period: .inf"), "timing.control_period", "finite");
+  ExpectError(Edited("[-0.51, 0.56", "[.nan, 0.56"), "models.sentry_diving.A[0][0]", "finite");
+  ExpectError(Edited("control_period: 0.05", "control_period: fast"), "timing.control_period", "expected a number");
+}
+
+TEST(Scenario, NoSpanningTreeFromLeader) {
+  // Without [0, 3] and [0, 6] the leader reaches no one.
+  ExpectError(Edited("[[0, 3], [0, 6], ", "["), "topology", "no spanning tree rooted at the leader");
+  // Follower 5 hangs only on 3; removing that edge isolates it.
+  ExpectError(Edited(", [3, 5]]", "]"), "topology", "vehicle(s) 5");
+}
+
+TEST(Scenario, UnknownVehicleIds) {
+  ExpectError(Edited("[3, 5]]", "[3, 9]]"), "topology.edges[8]", "vehicle 9");
+  ExpectError(Edited("fdi:\n", "faults:\n  - {t: 200, vehicle: 12, actuator: 1, type: outage}\nfdi:\n"), "faults[0].vehicle",
+              "no vehicle with id 12");
+}
+
+TEST(Scenario, BadFaults) {
+  auto with_fault = [](const std::string& fault) { return Edited("fdi:\n", "faults:\n  - " + fault + "\nfdi:\n"); };
+  ExpectError(with_fault("{t: 200, vehicle: 1, actuator: 3, type: outage}"), "faults[0].actuator", "1..2");
+  ExpectError(with_fault("{t: 200, vehicle: 1, actuator: 1, type: loe, effectiveness: 1.5}"), "faults[0].effectiveness",
+              "(0, 1]");
+  ExpectError(with_fault("{t: 200, vehicle: 1, actuator: 1, type: loe}"), "faults[0].effectiveness", "needs");
+  ExpectError(with_fault("{t: 200, vehicle: 1, actuator: 1, type: broken}"), "faults[0].type", "not a fault type");
+  ExpectError(with_fault("{t: 2000, vehicle: 1, actuator: 1, type: outage}"), "faults[0].t", "mission");
+  ExpectError(with_fault("{t: 20, vehicle: 1, actuator: 1, type: stuck, value: .nan}"), "faults[0].value", "finite");
+  EXPECT_NO_THROW(ParseScenario(with_fault("{t: 20, vehicle: 1, actuator: 2, type: stuck, value: 1.0}")));
+}
+
+TEST(Scenario, BadWeightsAndModes) {
+  ExpectError(Edited("R: identity", "R: [[1, 0.1], [0.1, 1]]"), "design.R", "diagonal");
+  ExpectError(Edited("Q: identity", "Q: [[1, 0], [0, 1]]"), "design.Q", "4 x 4");
+  ExpectError(Edited("Q: identity", "Q: -1"), "design.Q", "> 0");
+  ExpectError(Edited("mode: lockstep", "mode: fast"), "timing.mode", "lockstep or realtime");
+  ExpectError(Edited("method: ch3_cost", "method: ch9"), "design.method", "not a design method");
+}
+
+TEST(Scenario, DirectedEdgeIntoLeaderIsAnError) {
+  ExpectError(Edited("directed: false\n  edges: [[0, 3]", "directed: true\n  edges: [[3, 0], [0, 3]"), "topology.edges[0]",
+              "listens to no one");
+}
+
+TEST(Scenario, UnreadableFileAndInvalidYaml) {
+  EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), ScenarioError);
+  ExpectError("name: [unclosed", "(yaml)", "YAML");
+}
+
+}  // namespace
+}  // namespace fdir::scenario

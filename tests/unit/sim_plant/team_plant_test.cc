@@ -1,0 +1,66 @@
+// TeamPlant: faults act on schedule and channel by channel (thesis §2.4).
+#include <gtest/gtest.h>
+
+#include "fdir/sim_plant/team_plant.h"
+
+namespace fdir::sim_plant {
+namespace {
+
+scenario::Scenario TwoVehicles() {
+  return scenario::ParseScenario(R"(
+name: t
+timing: {control_period: 0.1, duration: 10}
+models:
+  m: {A: [[0, 1], [0, 0]], B: [[0, 0], [1, 1]]}
+vehicles:
+  - {id: 0, role: leader, model: m, x0: [0, 0]}
+  - {id: 1, model: m, x0: [1, 0]}
+leader: {reference: {points: [[0, 0, 0]]}}
+topology: {edges: [[0, 1]]}
+faults:
+  - {t: 0.3, vehicle: 1, actuator: 1, type: loe, effectiveness: 0.5}
+  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck}
+  - {t: 0.5, vehicle: 1, actuator: 1, type: outage}
+  - {t: 0.7, vehicle: 1, actuator: 1, type: clear}
+)");
+}
+
+TEST(TeamPlant, FaultsActFromTheirStepChannelByChannel) {
+  TeamPlant plant(TwoVehicles());
+  Eigen::VectorXd u(2);
+  u << 2.0, 4.0;
+  std::vector<Eigen::VectorXd> applied;
+  for (int k = 0; k < 8; ++k) {
+    const auto faults = plant.ApplyDueFaults();
+    if (k == 3) {
+      EXPECT_EQ(faults.size(), 2u);
+    }
+    plant.SetCommand(1, u * (k + 1));
+    applied.push_back(plant.Advance()[1].u_applied);
+  }
+  EXPECT_DOUBLE_EQ(applied[2](0), 6.0);        // healthy before t = 0.3
+  EXPECT_DOUBLE_EQ(applied[3](0), 0.5 * 8.0);  // loe 0.5 from step 3
+  EXPECT_DOUBLE_EQ(applied[3](1), 12.0);       // stuck at the value applied at the fault time (step 2)
+  EXPECT_DOUBLE_EQ(applied[6](1), 12.0);       // and stays there
+  EXPECT_DOUBLE_EQ(applied[5](0), 0.0);        // outage from t = 0.5
+  EXPECT_DOUBLE_EQ(applied[7](0), 16.0);       // clear at t = 0.7
+  EXPECT_DOUBLE_EQ(applied[7](1), 12.0);       // the other channel is still stuck
+}
+
+TEST(TeamPlant, IntegratesEveryVehicleAndHoldsZeroForLost) {
+  TeamPlant plant(TwoVehicles());
+  Eigen::VectorXd u(2);
+  u << 1.0, 0.0;
+  plant.SetCommand(0, u);
+  plant.MarkLost(1);
+  plant.SetCommand(1, u);  // ignored: no controller any more
+  const auto taken = plant.Advance();
+  EXPECT_EQ(taken[1].u_commanded.norm(), 0.0);
+  EXPECT_NEAR(plant.vehicle(0).x(1), 0.1, 1e-12);   // double integrator, u = 1 for 0.1 s
+  EXPECT_NEAR(plant.vehicle(0).x(0), 0.005, 1e-12);
+  EXPECT_NEAR(plant.vehicle(1).x(0), 1.0, 1e-12);
+  EXPECT_EQ(plant.step(), 1);
+}
+
+}  // namespace
+}  // namespace fdir::sim_plant
