@@ -70,6 +70,14 @@ enum class MessageType {
   kParticipantStatus, kRunStatus,
 };
 template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
+template <MessageType V> struct MessageTypeConstant { static constexpr MessageType value = V; };
+template <> struct MessageTypeOf<Measurement> : MessageTypeConstant<MessageType::kMeasurement> {};
+template <> struct MessageTypeOf<VehicleState> : MessageTypeConstant<MessageType::kVehicleState> {};
+template <> struct MessageTypeOf<Command> : MessageTypeConstant<MessageType::kCommand> {};
+template <> struct MessageTypeOf<PlantTruth> : MessageTypeConstant<MessageType::kPlantTruth> {};
+template <> struct MessageTypeOf<Telemetry> : MessageTypeConstant<MessageType::kTelemetry> {};
+template <> struct MessageTypeOf<ParticipantStatus> : MessageTypeConstant<MessageType::kParticipantStatus> {};
+template <> struct MessageTypeOf<RunStatus> : MessageTypeConstant<MessageType::kRunStatus> {};
 
 class Participant {
  public:

@@ -1,0 +1,81 @@
+// transport_echo <fast|cyclone> <domain_id>
+//
+// Helper process of the cross-process tests: republishes every sample of every
+// message type from topic echo_in_<type> to echo_out_<type>. Exits when its
+// standard input closes (the parent test finished or died).
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+#include <thread>
+#include <tuple>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::transport {
+namespace {
+
+template <typename T>
+class Channel {
+ public:
+  Channel(Participant& participant, const std::string& name)
+      : reader_(participant.CreateReader<T>("echo_in_" + name)),
+        writer_(participant.CreateWriter<T>("echo_out_" + name)) {}
+  void Pump() {
+    T sample{};
+    while (reader_->Take(&sample)) writer_->Write(sample);
+  }
+
+ private:
+  std::unique_ptr<Reader<T>> reader_;
+  std::unique_ptr<Writer<T>> writer_;
+};
+
+int Run(Backend backend, int domain_id) {
+  ParticipantOptions options;
+  options.backend = backend;
+  options.domain_id = domain_id;
+  auto participant = CreateParticipant(options);
+  std::tuple channels{
+      Channel<Measurement>(*participant, "measurement"),
+      Channel<VehicleState>(*participant, "vehicle_state"),
+      Channel<Command>(*participant, "command"),
+      Channel<PlantTruth>(*participant, "plant_truth"),
+      Channel<Telemetry>(*participant, "telemetry"),
+      Channel<ParticipantStatus>(*participant, "participant_status"),
+      Channel<RunStatus>(*participant, "run_status"),
+  };
+  std::atomic<bool> stop{false};
+  std::thread stdin_watch([&] {
+    char buffer[64];
+    while (read(STDIN_FILENO, buffer, sizeof buffer) > 0) {
+    }
+    stop = true;
+    participant->Wake();
+  });
+  while (!stop) {
+    participant->WaitForData(std::chrono::seconds(1));
+    std::apply([](auto&... channel) { (channel.Pump(), ...); }, channels);
+  }
+  stdin_watch.join();
+  return 0;
+}
+
+}  // namespace
+}  // namespace fdir::transport
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s <fast|cyclone> <domain_id>\n", argv[0]);
+    return 2;
+  }
+  try {
+    return fdir::transport::Run(fdir::transport::ParseBackend(argv[1]), std::stoi(argv[2]));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "transport_echo: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,180 @@
+#include "message_samples.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include <gtest/gtest.h>
+
+namespace fdir::transport::testing {
+namespace {
+
+// Integers beyond 32 bits and with the sign bit set catch width and
+// signedness mistakes; doubles with long mantissas catch float truncation.
+int32_t Int32(int seed, int field) { return -1'000'003 * (field + 1) - 17 * seed; }
+int64_t Int64(int seed, int field) {
+  return -(int64_t{0x1'2345'6789} * (field + 1)) - 1009LL * seed;
+}
+uint64_t Mask(int seed) { return 0x8000'0000'0000'0001ULL ^ (uint64_t{0xA5A5'A5A5} << (seed % 31)); }
+double Real(int seed, int field) { return -0.1 * (field + 1) + 1.0 / (7.0 + seed) + 1e-300 * field; }
+
+template <std::size_t N>
+std::array<double, N> Array(int seed, int field) {
+  std::array<double, N> a{};
+  for (std::size_t i = 0; i < N; ++i) a[i] = Real(seed, field * 100 + static_cast<int>(i)) * (i + 1);
+  return a;
+}
+
+}  // namespace
+
+Measurement MakeMeasurement(int seed) {
+  Measurement s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.t = Real(seed, 2);
+  s.n = Int32(seed, 3);
+  s.x = Array<kMaxStates>(seed, 4);
+  s.lost_mask = Mask(seed);
+  return s;
+}
+
+VehicleState MakeVehicleState(int seed) {
+  VehicleState s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.t = Real(seed, 2);
+  s.n = Int32(seed, 3);
+  s.x = Array<kMaxStates>(seed, 4);
+  s.m = Int32(seed, 5);
+  s.u0 = Array<kMaxInputs>(seed, 6);
+  return s;
+}
+
+Command MakeCommand(int seed) {
+  Command s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.m = Int32(seed, 2);
+  s.u = Array<kMaxInputs>(seed, 3);
+  return s;
+}
+
+PlantTruth MakePlantTruth(int seed) {
+  PlantTruth s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.t = Real(seed, 2);
+  s.n = Int32(seed, 3);
+  s.x = Array<kMaxStates>(seed, 4);
+  s.m = Int32(seed, 5);
+  s.u_commanded = Array<kMaxInputs>(seed, 6);
+  s.u_applied = Array<kMaxInputs>(seed, 7);
+  return s;
+}
+
+Telemetry MakeTelemetry(int seed) {
+  Telemetry s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.t = Real(seed, 2);
+  s.n = Int32(seed, 3);
+  s.e = Array<kMaxStates>(seed, 4);
+  s.m = Int32(seed, 5);
+  s.u = Array<kMaxInputs>(seed, 6);
+  s.u_feedback = Array<kMaxInputs>(seed, 7);
+  return s;
+}
+
+ParticipantStatus MakeParticipantStatus(int seed) {
+  ParticipantStatus s;
+  s.vehicle = Int32(seed, 0);
+  s.state = Int32(seed, 1);
+  s.certificate = Real(seed, 2);
+  return s;
+}
+
+RunStatus MakeRunStatus(int seed) {
+  RunStatus s;
+  s.state = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.steps_total = Int64(seed, 2);
+  s.t = Real(seed, 3);
+  s.lost_mask = Mask(seed);
+  s.deadline_misses = Int64(seed, 5);
+  s.wall_seconds = Real(seed, 6);
+  return s;
+}
+
+template <> Measurement Make<Measurement>(int seed) { return MakeMeasurement(seed); }
+template <> VehicleState Make<VehicleState>(int seed) { return MakeVehicleState(seed); }
+template <> Command Make<Command>(int seed) { return MakeCommand(seed); }
+template <> PlantTruth Make<PlantTruth>(int seed) { return MakePlantTruth(seed); }
+template <> Telemetry Make<Telemetry>(int seed) { return MakeTelemetry(seed); }
+template <> ParticipantStatus Make<ParticipantStatus>(int seed) { return MakeParticipantStatus(seed); }
+template <> RunStatus Make<RunStatus>(int seed) { return MakeRunStatus(seed); }
+
+void ExpectSame(const Measurement& expected, const Measurement& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.t, actual.t);
+  EXPECT_EQ(expected.n, actual.n);
+  EXPECT_EQ(expected.x, actual.x);
+  EXPECT_EQ(expected.lost_mask, actual.lost_mask);
+}
+
+void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.t, actual.t);
+  EXPECT_EQ(expected.n, actual.n);
+  EXPECT_EQ(expected.x, actual.x);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.u0, actual.u0);
+}
+
+void ExpectSame(const Command& expected, const Command& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.u, actual.u);
+}
+
+void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.t, actual.t);
+  EXPECT_EQ(expected.n, actual.n);
+  EXPECT_EQ(expected.x, actual.x);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.u_commanded, actual.u_commanded);
+  EXPECT_EQ(expected.u_applied, actual.u_applied);
+}
+
+void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.t, actual.t);
+  EXPECT_EQ(expected.n, actual.n);
+  EXPECT_EQ(expected.e, actual.e);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.u, actual.u);
+  EXPECT_EQ(expected.u_feedback, actual.u_feedback);
+}
+
+void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.state, actual.state);
+  EXPECT_EQ(expected.certificate, actual.certificate);
+}
+
+void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
+  EXPECT_EQ(expected.state, actual.state);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.steps_total, actual.steps_total);
+  EXPECT_EQ(expected.t, actual.t);
+  EXPECT_EQ(expected.lost_mask, actual.lost_mask);
+  EXPECT_EQ(expected.deadline_misses, actual.deadline_misses);
+  EXPECT_EQ(expected.wall_seconds, actual.wall_seconds);
+}
+
+}  // namespace fdir::transport::testing

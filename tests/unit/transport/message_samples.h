@@ -1,0 +1,30 @@
+// Test samples with a distinct, non-default value in every field of every
+// message type, and field-by-field gtest comparisons (so a failure names the
+// field that did not survive the trip).
+#pragma once
+
+#include "fdir/transport/messages.h"
+
+namespace fdir::transport::testing {
+
+// `seed` varies every field; equal seeds give equal samples.
+Measurement MakeMeasurement(int seed);
+VehicleState MakeVehicleState(int seed);
+Command MakeCommand(int seed);
+PlantTruth MakePlantTruth(int seed);
+Telemetry MakeTelemetry(int seed);
+ParticipantStatus MakeParticipantStatus(int seed);
+RunStatus MakeRunStatus(int seed);
+
+// Make<T>(seed) for templated tests.
+template <typename T> T Make(int seed);
+
+void ExpectSame(const Measurement& expected, const Measurement& actual);
+void ExpectSame(const VehicleState& expected, const VehicleState& actual);
+void ExpectSame(const Command& expected, const Command& actual);
+void ExpectSame(const PlantTruth& expected, const PlantTruth& actual);
+void ExpectSame(const Telemetry& expected, const Telemetry& actual);
+void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual);
+void ExpectSame(const RunStatus& expected, const RunStatus& actual);
+
+}  // namespace fdir::transport::testing

@@ -1,0 +1,58 @@
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::transport {
+namespace {
+
+TEST(ParseBackend, AcceptsBothNames) {
+  EXPECT_EQ(ParseBackend("fast"), Backend::kFastDds);
+  EXPECT_EQ(ParseBackend("cyclone"), Backend::kCyclone);
+}
+
+TEST(ParseBackend, RoundTripsBackendName) {
+  for (Backend backend : {Backend::kFastDds, Backend::kCyclone}) {
+    EXPECT_EQ(ParseBackend(BackendName(backend)), backend);
+  }
+}
+
+TEST(ParseBackend, RejectsUnknownNamesNamingTheValue) {
+  for (const std::string bad : {"xyz", "", "Fast", "cyclonedds", "fast "}) {
+    try {
+      ParseBackend(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("'" + bad + "'"), std::string::npos) << message;
+      EXPECT_NE(message.find("expected fast or cyclone"), std::string::npos) << message;
+    }
+  }
+}
+
+TEST(CreateParticipant, RejectsDomainOutOfRange) {
+  for (Backend backend : {Backend::kFastDds, Backend::kCyclone}) {
+    for (int domain : {-1, 233, 1000}) {
+      ParticipantOptions options;
+      options.backend = backend;
+      options.domain_id = domain;
+      EXPECT_THROW(CreateParticipant(options), std::invalid_argument)
+          << BackendName(backend) << " domain " << domain;
+    }
+  }
+}
+
+TEST(CreateParticipant, RejectsMalformedAddresses) {
+  for (Backend backend : {Backend::kFastDds, Backend::kCyclone}) {
+    ParticipantOptions options;
+    options.backend = backend;
+    options.domain_id = 199;  // never reached: the options fail first
+    options.network.peers = {"127.0.0.1", "not an <address>"};
+    EXPECT_THROW(CreateParticipant(options), std::invalid_argument) << BackendName(backend);
+  }
+}
+
+}  // namespace
+}  // namespace fdir::transport

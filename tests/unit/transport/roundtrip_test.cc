@@ -1,0 +1,113 @@
+// Every field of every message type survives Fast->Fast, Cyclone->Cyclone,
+// Fast->Cyclone and Cyclone->Fast (two participants in this process, one
+// domain), and a burst arrives complete and in order.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fdir/transport/participant.h"
+#include "message_samples.h"
+#include "test_support.h"
+
+namespace fdir::transport::testing {
+namespace {
+
+struct Pair {
+  Backend writer;
+  Backend reader;
+  int index;  // added to the test's base domain id
+};
+
+const Pair kPairs[] = {
+    {Backend::kFastDds, Backend::kFastDds, 0},
+    {Backend::kCyclone, Backend::kCyclone, 1},
+    {Backend::kFastDds, Backend::kCyclone, 2},
+    {Backend::kCyclone, Backend::kFastDds, 3},
+};
+
+class RoundTripTest : public ::testing::TestWithParam<Pair> {
+ protected:
+  void Connect(int base_domain) {
+    const int domain = base_domain + GetParam().index;
+    writer_side_ = MakeParticipant(GetParam().writer, domain);
+    reader_side_ = MakeParticipant(GetParam().reader, domain);
+  }
+
+  // Writes three distinct samples of T and expects them back, field by field, in order.
+  template <typename T>
+  void ExpectRoundTrip(const std::string& topic) {
+    SCOPED_TRACE(topic);
+    auto writer = writer_side_->CreateWriter<T>(topic);
+    auto reader = reader_side_->CreateReader<T>(topic);
+    ASSERT_TRUE(WaitForMatch(*writer, *reader)) << "no match on " << topic;
+    for (int seed = 1; seed <= 3; ++seed) writer->Write(Make<T>(seed));
+    for (int seed = 1; seed <= 3; ++seed) {
+      T received{};
+      ASSERT_TRUE(ReceiveOne(*reader_side_, *reader, &received)) << "sample " << seed;
+      ExpectSame(Make<T>(seed), received);
+    }
+    T extra{};
+    EXPECT_FALSE(reader->Take(&extra));
+  }
+
+  std::unique_ptr<Participant> writer_side_;
+  std::unique_ptr<Participant> reader_side_;
+};
+
+TEST_P(RoundTripTest, EveryFieldOfEveryType) {
+  Connect(domains::kRoundTrip);
+  ExpectRoundTrip<Measurement>("rt_measurement");
+  ExpectRoundTrip<VehicleState>("rt_vehicle_state");
+  ExpectRoundTrip<Command>("rt_command");
+  ExpectRoundTrip<PlantTruth>("rt_plant_truth");
+  ExpectRoundTrip<Telemetry>("rt_telemetry");
+  ExpectRoundTrip<ParticipantStatus>("rt_participant_status");
+  ExpectRoundTrip<RunStatus>("rt_run_status");
+}
+
+// Keep-all history: a burst far beyond any default history depth is neither
+// dropped nor reordered.
+TEST_P(RoundTripTest, BurstArrivesCompleteAndInOrder) {
+  Connect(domains::kBurst);
+  auto writer = writer_side_->CreateWriter<Command>("burst");
+  auto reader = reader_side_->CreateReader<Command>("burst");
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
+  constexpr int kCount = 5000;
+  for (int i = 0; i < kCount; ++i) {
+    Command command = MakeCommand(i);
+    command.step = i;
+    writer->Write(command);
+  }
+  for (int i = 0; i < kCount; ++i) {
+    Command received{};
+    ASSERT_TRUE(ReceiveOne(*reader_side_, *reader, &received)) << "lost sample " << i;
+    ASSERT_EQ(received.step, i);
+    ASSERT_EQ(received.u, MakeCommand(i).u);
+  }
+  EXPECT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairs, RoundTripTest, ::testing::ValuesIn(kPairs),
+                         [](const ::testing::TestParamInfo<Pair>& info) {
+                           return PairName(info.param.writer, info.param.reader);
+                         });
+
+// Cyclone shares one domain object per process: participants with identical
+// options share it, different options are refused rather than silently ignored.
+TEST(CycloneDomainSharing, SameOptionsShareDifferentOptionsThrow) {
+  auto first = MakeParticipant(Backend::kCyclone, domains::kSharedDomain);
+  auto second = MakeParticipant(Backend::kCyclone, domains::kSharedDomain);
+  ParticipantOptions other;
+  other.backend = Backend::kCyclone;
+  other.domain_id = domains::kSharedDomain;
+  other.network.max_participants_per_host = 50;
+  EXPECT_THROW(CreateParticipant(other), std::runtime_error);
+  // Once every participant is gone the domain may be created anew.
+  first.reset();
+  second.reset();
+  EXPECT_NO_THROW(CreateParticipant(other));
+}
+
+}  // namespace
+}  // namespace fdir::transport::testing

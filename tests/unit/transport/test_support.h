@@ -1,0 +1,72 @@
+// Shared helpers of the transport tests: the DDS domain of every test (each
+// test its own, so tests running in parallel never hear each other) and
+// waits with deadlines.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::transport::testing {
+
+// Domain ids 150..199 belong to these tests.
+namespace domains {
+inline constexpr int kRoundTrip = 150;       // + pair index (4 pairs)
+inline constexpr int kBurst = 154;           // + pair index
+inline constexpr int kCrossProcess = 158;    // + pair index
+inline constexpr int kDataBetweenCalls = 162;  // + backend index (2 backends)
+inline constexpr int kLockstepPingPong = 164;  // + pair index
+inline constexpr int kWriterThread = 168;    // + backend index
+inline constexpr int kWake = 170;            // + backend index
+inline constexpr int kTimeout = 172;         // + backend index
+inline constexpr int kSharedDomain = 174;
+inline constexpr int kDiscoveryCheck = 175;  // the ctest run of transport_discovery_check
+// 180..199: by-hand runs (40-participant discovery check, latency).
+}  // namespace domains
+
+inline int BackendIndex(Backend backend) { return backend == Backend::kFastDds ? 0 : 1; }
+
+inline std::unique_ptr<Participant> MakeParticipant(Backend backend, int domain_id) {
+  ParticipantOptions options;
+  options.backend = backend;
+  options.domain_id = domain_id;
+  return CreateParticipant(options);
+}
+
+// Discovery on loopback takes well under a second; allow for a loaded machine.
+inline constexpr std::chrono::seconds kMatchTimeout{20};
+
+// Polls (test code only) until the writer sees `readers` readers and the reader
+// sees `writers` writers.
+template <typename W, typename R>
+bool WaitForMatch(const W& writer, const R& reader, int readers = 1, int writers = 1,
+                  std::chrono::milliseconds timeout = kMatchTimeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (writer.MatchedReaders() < readers || reader.MatchedWriters() < writers) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// Waits (event driven) until `reader` yields a sample or `timeout` passes.
+template <typename T>
+bool ReceiveOne(Participant& participant, Reader<T>& reader, T* sample,
+                std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!reader.Take(sample)) {
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds::zero()) return false;
+    participant.WaitForData(left);
+  }
+  return true;
+}
+
+inline std::string PairName(Backend writer, Backend reader) {
+  return BackendName(writer) + "_to_" + BackendName(reader);
+}
+
+}  // namespace fdir::transport::testing

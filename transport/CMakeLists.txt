@@ -1,0 +1,22 @@
+# The transport boundary: publish / subscribe / wait over Fast DDS or Cyclone
+# DDS, chosen at run time. Public headers (include/) are vendor free; the
+# generated types and vendor SDKs are private to src/.
+find_package(Threads REQUIRED)
+
+add_library(fdir_transport STATIC
+  src/participant.cc
+  src/fast_convert.cc
+  src/fast_qos.cc
+  src/fast_participant.cc
+  src/cyclone_config.cc
+  src/cyclone_convert.cc
+  src/cyclone_domain.cc
+  src/cyclone_participant.cc)
+target_include_directories(fdir_transport
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(fdir_transport PUBLIC cxx_std_20)
+target_link_libraries(fdir_transport
+  PRIVATE fdir_idl_fast fdir_idl_cyclone
+  PUBLIC Threads::Threads)
+set_target_properties(fdir_transport PROPERTIES POSITION_INDEPENDENT_CODE ON)

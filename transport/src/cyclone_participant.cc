@@ -1,0 +1,222 @@
+// Cyclone DDS 0.10 backend of Participant.
+//
+// All DDS entities of one participant live in a shared CycloneCore; writers
+// and readers hold a reference to it, so they may outlive the Participant
+// object. Readers signal the core's WakeSignal from a data-available listener.
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <dds/dds.h>
+
+#include "backends.h"
+#include "cyclone_config.h"
+#include "cyclone_convert.h"
+#include "cyclone_domain.h"
+#include "message_types.h"
+#include "wake_signal.h"
+
+namespace fdir::transport::internal {
+namespace {
+
+// How long a write may block when a reader lags (writer history full).
+constexpr dds_duration_t kMaxBlockingTime = DDS_SECS(1);
+
+// Reliable, keep-all, volatile; resource limits stay unlimited (Cyclone's default).
+class CycloneQos {
+ public:
+  CycloneQos() : qos_(dds_create_qos()) {
+    dds_qset_reliability(qos_, DDS_RELIABILITY_RELIABLE, kMaxBlockingTime);
+    dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
+  }
+  ~CycloneQos() { dds_delete_qos(qos_); }
+  CycloneQos(const CycloneQos&) = delete;
+  CycloneQos& operator=(const CycloneQos&) = delete;
+  const dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+class CycloneCore {
+ public:
+  CycloneCore(int domain_id, const NetworkOptions& network) : domain_id_(domain_id) {
+    AcquireCycloneDomain(domain_id, MakeCycloneConfig(network));
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+    if (participant_ < 0) {
+      const dds_return_t error = participant_;
+      ReleaseCycloneDomain(domain_id);
+      Fail("dds_create_participant", error);
+    }
+  }
+  ~CycloneCore() {
+    dds_delete(participant_);
+    ReleaseCycloneDomain(domain_id_);
+  }
+  CycloneCore(const CycloneCore&) = delete;
+  CycloneCore& operator=(const CycloneCore&) = delete;
+
+  [[noreturn]] void Fail(const std::string& what, dds_return_t error) const {
+    throw std::runtime_error("cyclone participant on domain " + std::to_string(domain_id_) + ": " +
+                             what + " failed: " + dds_strretcode(error));
+  }
+
+  // One topic entity per name, reused by every reader and writer on it.
+  template <typename Plain>
+  dds_entity_t GetTopic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const dds_topic_descriptor_t* descriptor = CycloneTypeOf<Plain>::Descriptor();
+    auto found = topics_.find(name);
+    if (found != topics_.end()) {
+      if (found->second.descriptor != descriptor) {
+        throw std::runtime_error("cyclone participant on domain " + std::to_string(domain_id_) +
+                                 ": topic '" + name + "' already has type " +
+                                 found->second.descriptor->m_typename + ", not " +
+                                 descriptor->m_typename);
+      }
+      return found->second.handle;
+    }
+    const dds_entity_t topic =
+        dds_create_topic(participant_, descriptor, name.c_str(), qos_.get(), nullptr);
+    if (topic < 0) Fail("dds_create_topic '" + name + "'", topic);
+    topics_.emplace(name, TopicEntry{topic, descriptor});
+    return topic;
+  }
+
+  dds_entity_t participant() const { return participant_; }
+  const dds_qos_t* qos() const { return qos_.get(); }
+  WakeSignal& wake() { return wake_; }
+
+ private:
+  struct TopicEntry {
+    dds_entity_t handle;
+    const dds_topic_descriptor_t* descriptor;
+  };
+
+  const int domain_id_;
+  const CycloneQos qos_;
+  dds_entity_t participant_ = 0;
+  std::mutex mutex_;  // guards topics_
+  std::map<std::string, TopicEntry> topics_;
+  WakeSignal wake_;
+};
+
+void OnDataAvailable(dds_entity_t /*reader*/, void* wake) { static_cast<WakeSignal*>(wake)->Notify(); }
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& options)
+      : core_(std::make_shared<CycloneCore>(options.domain_id, options.network)) {}
+
+  Backend backend() const override { return Backend::kCyclone; }
+  bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
+  void Wake() override { core_->wake().Notify(); }
+
+ protected:
+  std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type,
+                                                   const std::string& topic) override {
+    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedWriter> {
+      return std::make_unique<TypedWriter<typename decltype(plain)::type>>(core_, topic);
+    });
+  }
+  std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type,
+                                                   const std::string& topic) override {
+    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedReader> {
+      return std::make_unique<TypedReader<typename decltype(plain)::type>>(core_, topic);
+    });
+  }
+
+ private:
+  template <typename Plain>
+  using CycloneType = typename CycloneTypeOf<Plain>::Type;
+
+  template <typename Plain>
+  class TypedWriter final : public ErasedWriter {
+   public:
+    TypedWriter(std::shared_ptr<CycloneCore> core, const std::string& topic)
+        : core_(std::move(core)), topic_(topic) {
+      writer_ = dds_create_writer(core_->participant(), core_->GetTopic<Plain>(topic),
+                                  core_->qos(), nullptr);
+      if (writer_ < 0) core_->Fail("dds_create_writer '" + topic + "'", writer_);
+    }
+    ~TypedWriter() override { dds_delete(writer_); }
+
+    void Write(const void* sample) override {
+      CycloneType<Plain> wire;
+      ToCyclone(*static_cast<const Plain*>(sample), &wire);
+      const dds_return_t result = dds_write(writer_, &wire);
+      if (result < 0) core_->Fail("dds_write '" + topic_ + "'", result);
+    }
+    int MatchedReaders() const override {
+      dds_publication_matched_status_t status{};
+      dds_get_publication_matched_status(writer_, &status);
+      return static_cast<int>(status.current_count);
+    }
+    bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+      return dds_wait_for_acks(writer_, DDS_MSECS(std::max<int64_t>(timeout.count(), 0))) ==
+             DDS_RETCODE_OK;
+    }
+
+   private:
+    std::shared_ptr<CycloneCore> core_;
+    std::string topic_;
+    dds_entity_t writer_ = 0;
+  };
+
+  template <typename Plain>
+  class TypedReader final : public ErasedReader {
+   public:
+    TypedReader(std::shared_ptr<CycloneCore> core, const std::string& topic)
+        : core_(std::move(core)) {
+      dds_listener_t* listener = dds_create_listener(nullptr);
+      // reset_on_invoke: every arriving sample raises the status anew, so every
+      // one invokes the callback even if earlier ones are still unread.
+      dds_lset_data_available_arg(listener, &OnDataAvailable, &core_->wake(), true);
+      reader_ = dds_create_reader(core_->participant(), core_->GetTopic<Plain>(topic),
+                                  core_->qos(), listener);
+      dds_delete_listener(listener);  // the reader keeps its own copy
+      if (reader_ < 0) core_->Fail("dds_create_reader '" + topic + "'", reader_);
+    }
+    // dds_delete returns only when no callback of this reader is running.
+    ~TypedReader() override { dds_delete(reader_); }
+
+    bool Take(void* sample) override {
+      CycloneType<Plain> wire;
+      void* buffers[1] = {&wire};
+      dds_sample_info_t info;
+      // Skip lifecycle-only samples (e.g. a writer's unregistration).
+      while (dds_take(reader_, buffers, &info, 1, 1) > 0) {
+        if (info.valid_data) {
+          FromCyclone(wire, static_cast<Plain*>(sample));
+          return true;
+        }
+      }
+      return false;
+    }
+    int MatchedWriters() const override {
+      dds_subscription_matched_status_t status{};
+      dds_get_subscription_matched_status(reader_, &status);
+      return static_cast<int>(status.current_count);
+    }
+
+   private:
+    std::shared_ptr<CycloneCore> core_;
+    dds_entity_t reader_ = 0;
+  };
+
+  std::shared_ptr<CycloneCore> core_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> CreateCycloneParticipant(const ParticipantOptions& options) {
+  return std::make_unique<CycloneParticipant>(options);
+}
+
+}  // namespace fdir::transport::internal

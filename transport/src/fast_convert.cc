@@ -1,0 +1,143 @@
+#include "fast_convert.h"
+
+#include <type_traits>
+
+namespace fdir::transport::internal {
+namespace {
+
+// The generated arrays must be the very std::array types of messages.h, so a
+// change of kMaxStates/kMaxInputs without the IDL fails here, not on the wire.
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::Measurement().x())>, StateArray>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::Command().u())>, InputArray>);
+
+}  // namespace
+
+void ToFast(const Measurement& in, fdir_msgs::Measurement* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->t(in.t);
+  out->n(in.n);
+  out->x(in.x);
+  out->lost_mask(in.lost_mask);
+}
+
+void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->t(in.t);
+  out->n(in.n);
+  out->x(in.x);
+  out->m(in.m);
+  out->u0(in.u0);
+}
+
+void ToFast(const Command& in, fdir_msgs::Command* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->m(in.m);
+  out->u(in.u);
+}
+
+void ToFast(const PlantTruth& in, fdir_msgs::PlantTruth* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->t(in.t);
+  out->n(in.n);
+  out->x(in.x);
+  out->m(in.m);
+  out->u_commanded(in.u_commanded);
+  out->u_applied(in.u_applied);
+}
+
+void ToFast(const Telemetry& in, fdir_msgs::Telemetry* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->t(in.t);
+  out->n(in.n);
+  out->e(in.e);
+  out->m(in.m);
+  out->u(in.u);
+  out->u_feedback(in.u_feedback);
+}
+
+void ToFast(const ParticipantStatus& in, fdir_msgs::ParticipantStatus* out) {
+  out->vehicle(in.vehicle);
+  out->state(in.state);
+  out->certificate(in.certificate);
+}
+
+void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out) {
+  out->state(in.state);
+  out->step(in.step);
+  out->steps_total(in.steps_total);
+  out->t(in.t);
+  out->lost_mask(in.lost_mask);
+  out->deadline_misses(in.deadline_misses);
+  out->wall_seconds(in.wall_seconds);
+}
+
+void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->t = in.t();
+  out->n = in.n();
+  out->x = in.x();
+  out->lost_mask = in.lost_mask();
+}
+
+void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->t = in.t();
+  out->n = in.n();
+  out->x = in.x();
+  out->m = in.m();
+  out->u0 = in.u0();
+}
+
+void FromFast(const fdir_msgs::Command& in, Command* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->m = in.m();
+  out->u = in.u();
+}
+
+void FromFast(const fdir_msgs::PlantTruth& in, PlantTruth* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->t = in.t();
+  out->n = in.n();
+  out->x = in.x();
+  out->m = in.m();
+  out->u_commanded = in.u_commanded();
+  out->u_applied = in.u_applied();
+}
+
+void FromFast(const fdir_msgs::Telemetry& in, Telemetry* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->t = in.t();
+  out->n = in.n();
+  out->e = in.e();
+  out->m = in.m();
+  out->u = in.u();
+  out->u_feedback = in.u_feedback();
+}
+
+void FromFast(const fdir_msgs::ParticipantStatus& in, ParticipantStatus* out) {
+  out->vehicle = in.vehicle();
+  out->state = in.state();
+  out->certificate = in.certificate();
+}
+
+void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out) {
+  out->state = in.state();
+  out->step = in.step();
+  out->steps_total = in.steps_total();
+  out->t = in.t();
+  out->lost_mask = in.lost_mask();
+  out->deadline_misses = in.deadline_misses();
+  out->wall_seconds = in.wall_seconds();
+}
+
+}  // namespace fdir::transport::internal

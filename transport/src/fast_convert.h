@@ -1,0 +1,38 @@
+// Plain struct <-> Fast DDS generated type (fdir_idl_fast): FastTypeOf<Plain>
+// names the generated TopicDataType, ToFast/FromFast copy the fields.
+// Internal to the Fast DDS backend.
+#pragma once
+
+#include "fdir/transport/messages.h"
+#include "fdir_idl_fast/fdir_msgsPubSubTypes.h"
+
+namespace fdir::transport::internal {
+
+template <typename Plain> struct FastTypeOf;
+template <> struct FastTypeOf<Measurement> { using PubSubType = fdir_msgs::MeasurementPubSubType; };
+template <> struct FastTypeOf<VehicleState> { using PubSubType = fdir_msgs::VehicleStatePubSubType; };
+template <> struct FastTypeOf<Command> { using PubSubType = fdir_msgs::CommandPubSubType; };
+template <> struct FastTypeOf<PlantTruth> { using PubSubType = fdir_msgs::PlantTruthPubSubType; };
+template <> struct FastTypeOf<Telemetry> { using PubSubType = fdir_msgs::TelemetryPubSubType; };
+template <> struct FastTypeOf<ParticipantStatus> {
+  using PubSubType = fdir_msgs::ParticipantStatusPubSubType;
+};
+template <> struct FastTypeOf<RunStatus> { using PubSubType = fdir_msgs::RunStatusPubSubType; };
+
+void ToFast(const Measurement& in, fdir_msgs::Measurement* out);
+void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out);
+void ToFast(const Command& in, fdir_msgs::Command* out);
+void ToFast(const PlantTruth& in, fdir_msgs::PlantTruth* out);
+void ToFast(const Telemetry& in, fdir_msgs::Telemetry* out);
+void ToFast(const ParticipantStatus& in, fdir_msgs::ParticipantStatus* out);
+void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out);
+
+void FromFast(const fdir_msgs::Measurement& in, Measurement* out);
+void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out);
+void FromFast(const fdir_msgs::Command& in, Command* out);
+void FromFast(const fdir_msgs::PlantTruth& in, PlantTruth* out);
+void FromFast(const fdir_msgs::Telemetry& in, Telemetry* out);
+void FromFast(const fdir_msgs::ParticipantStatus& in, ParticipantStatus* out);
+void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out);
+
+}  // namespace fdir::transport::internal

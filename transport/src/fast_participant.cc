@@ -1,0 +1,240 @@
+// Fast DDS 2.9 backend of Participant.
+//
+// All DDS entities of one participant live in a shared FastCore; writers and
+// readers hold a reference to it, so they may outlive the Participant object
+// without dangling. Readers signal the core's WakeSignal from their listener.
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "backends.h"
+#include "fast_convert.h"
+#include "fast_qos.h"
+#include "message_types.h"
+#include "wake_signal.h"
+
+namespace fdir::transport::internal {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+class FastCore {
+ public:
+  FastCore(int domain_id, const NetworkOptions& network) : domain_id_(domain_id) {
+    // Fast DDS logs warnings to stdout; processes print their own diagnostics.
+    static std::once_flag quiet_log;
+    std::call_once(quiet_log, [] { dds::Log::SetVerbosity(dds::Log::Kind::Error); });
+
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(domain_id, MakeFastParticipantQos(network));
+    if (participant_ == nullptr) Fail("DDS refused to create the DomainParticipant");
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      Destroy();
+      Fail("DDS refused to create the publisher/subscriber");
+    }
+  }
+  ~FastCore() { Destroy(); }
+  FastCore(const FastCore&) = delete;
+  FastCore& operator=(const FastCore&) = delete;
+
+  [[noreturn]] void Fail(const std::string& cause) const {
+    throw std::runtime_error("fast participant on domain " + std::to_string(domain_id_) + ": " +
+                             cause);
+  }
+
+  // One Topic per name and participant (Fast DDS refuses a second one).
+  template <typename Plain>
+  dds::Topic* GetTopic(const std::string& name) {
+    dds::TypeSupport type(new typename FastTypeOf<Plain>::PubSubType());
+    const std::string type_name = type.get_type_name();
+    auto found = topics_.find(name);
+    if (found != topics_.end()) {
+      if (found->second->get_type_name() != type_name) {
+        Fail("topic '" + name + "' already has type " + found->second->get_type_name() +
+             ", not " + type_name);
+      }
+      return found->second;
+    }
+    if (participant_->find_type(type_name).empty() &&
+        type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      Fail("cannot register type " + type_name);
+    }
+    dds::Topic* topic = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) Fail("cannot create topic '" + name + "'");
+    topics_.emplace(name, topic);
+    return topic;
+  }
+
+  std::mutex& mutex() { return mutex_; }
+  dds::Publisher* publisher() { return publisher_; }
+  dds::Subscriber* subscriber() { return subscriber_; }
+  WakeSignal& wake() { return wake_; }
+
+ private:
+  void Destroy() {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+  }
+
+  const int domain_id_;
+  std::mutex mutex_;  // guards entity creation/deletion and topics_
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+  WakeSignal wake_;
+};
+
+class WakeListener final : public dds::DataReaderListener {
+ public:
+  explicit WakeListener(WakeSignal* wake) : wake_(wake) {}
+  void on_data_available(dds::DataReader* /*reader*/) override { wake_->Notify(); }
+
+ private:
+  WakeSignal* wake_;
+};
+
+eprosima::fastrtps::Duration_t ToFastDuration(std::chrono::milliseconds timeout) {
+  const auto ms = std::max<int64_t>(timeout.count(), 0);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000),
+                                        static_cast<uint32_t>(ms % 1000) * 1'000'000u);
+}
+
+class FastParticipant final : public Participant {
+ public:
+  explicit FastParticipant(const ParticipantOptions& options)
+      : core_(std::make_shared<FastCore>(options.domain_id, options.network)) {}
+
+  Backend backend() const override { return Backend::kFastDds; }
+  bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
+  void Wake() override { core_->wake().Notify(); }
+
+ protected:
+  std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type,
+                                                   const std::string& topic) override {
+    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedWriter> {
+      return std::make_unique<TypedWriter<typename decltype(plain)::type>>(core_, topic);
+    });
+  }
+  std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type,
+                                                   const std::string& topic) override {
+    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedReader> {
+      return std::make_unique<TypedReader<typename decltype(plain)::type>>(core_, topic);
+    });
+  }
+
+ private:
+  template <typename Plain>
+  using FastType = typename FastTypeOf<Plain>::PubSubType::type;
+
+  template <typename Plain>
+  class TypedWriter final : public ErasedWriter {
+   public:
+    TypedWriter(std::shared_ptr<FastCore> core, const std::string& topic) : core_(std::move(core)) {
+      std::lock_guard<std::mutex> lock(core_->mutex());
+      writer_ = core_->publisher()->create_datawriter(core_->GetTopic<Plain>(topic),
+                                                      MakeFastWriterQos(), nullptr,
+                                                      dds::StatusMask::none());
+      if (writer_ == nullptr) core_->Fail("cannot create a writer on '" + topic + "'");
+    }
+    ~TypedWriter() override {
+      std::lock_guard<std::mutex> lock(core_->mutex());
+      core_->publisher()->delete_datawriter(writer_);
+    }
+
+    void Write(const void* sample) override {
+      FastType<Plain> wire;
+      ToFast(*static_cast<const Plain*>(sample), &wire);
+      if (!writer_->write(&wire)) {
+        core_->Fail("write on '" + writer_->get_topic()->get_name() + "' failed");
+      }
+    }
+    int MatchedReaders() const override {
+      dds::PublicationMatchedStatus status;
+      writer_->get_publication_matched_status(status);
+      return status.current_count;
+    }
+    bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+      return writer_->wait_for_acknowledgments(ToFastDuration(timeout)) ==
+             ReturnCode_t::RETCODE_OK;
+    }
+
+   private:
+    std::shared_ptr<FastCore> core_;
+    dds::DataWriter* writer_ = nullptr;
+  };
+
+  template <typename Plain>
+  class TypedReader final : public ErasedReader {
+   public:
+    TypedReader(std::shared_ptr<FastCore> core, const std::string& topic)
+        : core_(std::move(core)), listener_(&core_->wake()) {
+      std::lock_guard<std::mutex> lock(core_->mutex());
+      reader_ = core_->subscriber()->create_datareader(core_->GetTopic<Plain>(topic),
+                                                       MakeFastReaderQos(), &listener_,
+                                                       dds::StatusMask::data_available());
+      if (reader_ == nullptr) core_->Fail("cannot create a reader on '" + topic + "'");
+    }
+    ~TypedReader() override {
+      std::lock_guard<std::mutex> lock(core_->mutex());
+      reader_->set_listener(nullptr);  // before listener_ goes away
+      core_->subscriber()->delete_datareader(reader_);
+    }
+
+    bool Take(void* sample) override {
+      FastType<Plain> wire;
+      dds::SampleInfo info;
+      // Skip lifecycle-only samples (e.g. a writer's unregistration).
+      while (reader_->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {
+          FromFast(wire, static_cast<Plain*>(sample));
+          return true;
+        }
+      }
+      return false;
+    }
+    int MatchedWriters() const override {
+      dds::SubscriptionMatchedStatus status;
+      reader_->get_subscription_matched_status(status);
+      return status.current_count;
+    }
+
+   private:
+    std::shared_ptr<FastCore> core_;
+    WakeListener listener_;
+    dds::DataReader* reader_ = nullptr;
+  };
+
+  std::shared_ptr<FastCore> core_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> CreateFastParticipant(const ParticipantOptions& options) {
+  return std::make_unique<FastParticipant>(options);
+}
+
+}  // namespace fdir::transport::internal

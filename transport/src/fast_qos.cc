@@ -1,0 +1,95 @@
+#include "fast_qos.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace fdir::transport::internal {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+// Enough for any burst of the lockstep loop; a writer blocks only beyond it.
+constexpr int32_t kMaxSamples = 100000;
+// Retransmissions of a lost packet wait for a heartbeat: keep that short.
+const Duration_t kHeartbeatPeriod(0, 100'000'000);
+// How long Write may block when a reader lags by kMaxSamples samples.
+const Duration_t kMaxBlockingTime(1, 0);
+
+bool IsAnyAddress(const std::string& address) { return address.empty() || address == "0.0.0.0"; }
+
+// Port 0: Fast DDS fills in the well-known port of the participant (unicast
+// locators) or probes the first maxInitialPeersRange ports (initial peers).
+Locator_t UdpLocator(const std::string& address, const char* what) {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  if (!IPLocator::setIPv4(locator, address)) {
+    throw std::invalid_argument(std::string("invalid IPv4 ") + what + " '" + address + "'");
+  }
+  locator.port = 0;
+  return locator;
+}
+
+template <typename EndpointQos>
+void ApplyCommonQos(EndpointQos* qos) {
+  qos->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos->durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos->history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  qos->resource_limits().max_samples = kMaxSamples;
+  qos->resource_limits().max_samples_per_instance = kMaxSamples;
+  qos->data_sharing().off();
+}
+
+}  // namespace
+
+dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network) {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name("fdir_transport");
+
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);
+  if (!IsAnyAddress(network.interface_address)) {
+    udp->interfaceWhiteList.push_back(network.interface_address);
+  }
+  qos.transport().user_transports.push_back(udp);
+  // Also drops the shared-memory transport, whose segments outlive killed processes.
+  qos.transport().use_builtin_transports = false;
+
+  auto& builtin = qos.wire_protocol().builtin;
+  for (const std::string& peer : network.peers) {
+    builtin.initialPeersList.push_back(UdpLocator(peer, "discovery peer"));
+  }
+  // Explicit unicast locators keep Fast DDS from adding its default multicast
+  // discovery locator. Without peers, multicast is the only way to discover.
+  if (!network.peers.empty() && !IsAnyAddress(network.interface_address)) {
+    builtin.metatrafficUnicastLocatorList.push_back(
+        UdpLocator(network.interface_address, "interface address"));
+    qos.wire_protocol().default_unicast_locator_list.push_back(
+        UdpLocator(network.interface_address, "interface address"));
+  }
+  builtin.avoid_builtin_multicast = true;
+  return qos;
+}
+
+dds::DataWriterQos MakeFastWriterQos() {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  ApplyCommonQos(&qos);
+  qos.reliability().max_blocking_time = kMaxBlockingTime;
+  qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // send from Write: lowest latency
+  qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  return qos;
+}
+
+dds::DataReaderQos MakeFastReaderQos() {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  ApplyCommonQos(&qos);
+  return qos;
+}
+
+}  // namespace fdir::transport::internal

@@ -1,0 +1,20 @@
+// The project's fixed QoS and network setup, expressed for Fast DDS 2.9.
+#pragma once
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::transport::internal {
+
+// UDPv4 only (no shared memory), bound to network.interface_address, unicast
+// discovery to network.peers. @throws std::invalid_argument on a bad address.
+eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network);
+
+// Reliable, keep-all, volatile, no data sharing (it would leave /dev/shm files).
+eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos();
+eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos();
+
+}  // namespace fdir::transport::internal

@@ -1,0 +1,28 @@
+// Run-time MessageType -> compile-time plain struct, for the backends'
+// type-erased factories: VisitMessageType(type, f) calls
+// f(std::type_identity<Plain>{}) with the struct that `type` names.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::transport::internal {
+
+template <typename F>
+decltype(auto) VisitMessageType(MessageType type, F&& f) {
+  switch (type) {
+    case MessageType::kMeasurement: return f(std::type_identity<Measurement>{});
+    case MessageType::kVehicleState: return f(std::type_identity<VehicleState>{});
+    case MessageType::kCommand: return f(std::type_identity<Command>{});
+    case MessageType::kPlantTruth: return f(std::type_identity<PlantTruth>{});
+    case MessageType::kTelemetry: return f(std::type_identity<Telemetry>{});
+    case MessageType::kParticipantStatus: return f(std::type_identity<ParticipantStatus>{});
+    case MessageType::kRunStatus: return f(std::type_identity<RunStatus>{});
+  }
+  throw std::invalid_argument("unknown MessageType " + std::to_string(static_cast<int>(type)));
+}
+
+}  // namespace fdir::transport::internal

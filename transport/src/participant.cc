@@ -1,0 +1,104 @@
+// Backend-independent part of the transport: names, option checks, dispatch to
+// a backend, and the typed Writer<T>/Reader<T> wrappers over the type-erased
+// hooks each backend implements.
+#include "fdir/transport/participant.h"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "backends.h"
+
+namespace fdir::transport {
+
+Backend ParseBackend(const std::string& name) {
+  if (name == "fast") return Backend::kFastDds;
+  if (name == "cyclone") return Backend::kCyclone;
+  throw std::invalid_argument("unknown DDS backend '" + name + "' (expected fast or cyclone)");
+}
+
+std::string BackendName(Backend backend) {
+  switch (backend) {
+    case Backend::kFastDds: return "fast";
+    case Backend::kCyclone: return "cyclone";
+  }
+  return "unknown(" + std::to_string(static_cast<int>(backend)) + ")";
+}
+
+namespace {
+
+// RTPS well-known ports: 7400 + 250 * domain + offset (<= 11) + 2 * index.
+// Both vendors refuse domains whose ports leave the 16-bit range.
+constexpr int kMaxDomainId = 232;
+
+void ValidateOptions(const ParticipantOptions& options) {
+  const std::string where = BackendName(options.backend) + " participant on domain " +
+                            std::to_string(options.domain_id) + ": ";
+  if (options.domain_id < 0 || options.domain_id > kMaxDomainId) {
+    throw std::invalid_argument(where + "domain id must be in 0.." + std::to_string(kMaxDomainId));
+  }
+  const int per_host = options.network.max_participants_per_host;
+  const int last_port = 7400 + 250 * options.domain_id + 11 + 2 * (per_host - 1);
+  if (per_host < 1 || last_port > 65535) {
+    throw std::invalid_argument(where + "max_participants_per_host " + std::to_string(per_host) +
+                                " is out of range for this domain");
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Participant> CreateParticipant(const ParticipantOptions& options) {
+  ValidateOptions(options);
+  switch (options.backend) {
+    case Backend::kFastDds: return internal::CreateFastParticipant(options);
+    case Backend::kCyclone: return internal::CreateCycloneParticipant(options);
+  }
+  throw std::invalid_argument("unknown DDS backend " + BackendName(options.backend));
+}
+
+// The typed wrappers are local classes: they may name the protected
+// ErasedWriter/ErasedReader exactly as these member functions may.
+template <typename T>
+std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
+  class TypedWriter final : public Writer<T> {
+   public:
+    explicit TypedWriter(std::unique_ptr<ErasedWriter> impl) : impl_(std::move(impl)) {}
+    void Write(const T& sample) override { impl_->Write(&sample); }
+    int MatchedReaders() const override { return impl_->MatchedReaders(); }
+    bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+      return impl_->WaitForAcknowledgments(timeout);
+    }
+
+   private:
+    std::unique_ptr<ErasedWriter> impl_;
+  };
+  return std::make_unique<TypedWriter>(CreateErasedWriter(MessageTypeOf<T>::value, topic));
+}
+
+template <typename T>
+std::unique_ptr<Reader<T>> Participant::CreateReader(const std::string& topic) {
+  class TypedReader final : public Reader<T> {
+   public:
+    explicit TypedReader(std::unique_ptr<ErasedReader> impl) : impl_(std::move(impl)) {}
+    bool Take(T* sample) override { return impl_->Take(sample); }
+    int MatchedWriters() const override { return impl_->MatchedWriters(); }
+
+   private:
+    std::unique_ptr<ErasedReader> impl_;
+  };
+  return std::make_unique<TypedReader>(CreateErasedReader(MessageTypeOf<T>::value, topic));
+}
+
+#define FDIR_TRANSPORT_INSTANTIATE(T)                                                        \
+  template std::unique_ptr<Writer<T>> Participant::CreateWriter<T>(const std::string&); \
+  template std::unique_ptr<Reader<T>> Participant::CreateReader<T>(const std::string&);
+FDIR_TRANSPORT_INSTANTIATE(Measurement)
+FDIR_TRANSPORT_INSTANTIATE(VehicleState)
+FDIR_TRANSPORT_INSTANTIATE(Command)
+FDIR_TRANSPORT_INSTANTIATE(PlantTruth)
+FDIR_TRANSPORT_INSTANTIATE(Telemetry)
+FDIR_TRANSPORT_INSTANTIATE(ParticipantStatus)
+FDIR_TRANSPORT_INSTANTIATE(RunStatus)
+#undef FDIR_TRANSPORT_INSTANTIATE
+
+}  // namespace fdir::transport
