@@ -14,6 +14,7 @@ add_library(fdir_supervisor_free STATIC
   src/certification.cc
   src/consensus_gain.cc
   src/sdp.cc
+  src/healthy_design.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
