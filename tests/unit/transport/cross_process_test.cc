@@ -62,19 +62,14 @@ class EchoProcess {
   int stdin_ = -1;
 };
 
-struct Pair {
-  Backend local;
-  Backend echo;
-  int index;
-};
-
-class CrossProcessTest : public ::testing::TestWithParam<Pair> {
+// first: this process, second: the transport_echo child.
+class CrossProcessTest : public ::testing::TestWithParam<BackendPair> {
  protected:
   void SetUp() override {
     const int domain = domains::kCrossProcess + GetParam().index;
-    echo_ = std::make_unique<EchoProcess>(GetParam().echo, domain);
+    echo_ = std::make_unique<EchoProcess>(GetParam().second, domain);
     ASSERT_TRUE(echo_->started());
-    local_ = MakeParticipant(GetParam().local, domain);
+    local_ = MakeParticipant(GetParam().first, domain);
   }
 
   template <typename T>
@@ -146,22 +141,16 @@ TEST_P(CrossProcessTest, EveryTypeAndPingPong) {
   std::sort(round_trip_us.begin(), round_trip_us.end());
   const double median = round_trip_us[round_trip_us.size() / 2];
   const double p99 = round_trip_us[round_trip_us.size() * 99 / 100];
-  std::cout << "cross-process round trip " << BackendName(GetParam().local) << " -> "
-            << BackendName(GetParam().echo) << " -> " << BackendName(GetParam().local)
+  std::cout << "cross-process round trip " << BackendName(GetParam().first) << " -> "
+            << BackendName(GetParam().second) << " -> " << BackendName(GetParam().first)
             << ": median " << median << " us, p99 " << p99 << " us\n";
   RecordProperty("median_round_trip_us", static_cast<int>(median));
 }
 
-const Pair kPairs[] = {
-    {Backend::kFastDds, Backend::kFastDds, 0},
-    {Backend::kCyclone, Backend::kCyclone, 1},
-    {Backend::kFastDds, Backend::kCyclone, 2},
-    {Backend::kCyclone, Backend::kFastDds, 3},
-};
-INSTANTIATE_TEST_SUITE_P(Pairs, CrossProcessTest, ::testing::ValuesIn(kPairs),
-                         [](const ::testing::TestParamInfo<Pair>& info) {
-                           return BackendName(info.param.local) + "_with_" +
-                                  BackendName(info.param.echo) + "_echo";
+INSTANTIATE_TEST_SUITE_P(Pairs, CrossProcessTest, ::testing::ValuesIn(kAllPairs),
+                         [](const ::testing::TestParamInfo<BackendPair>& info) {
+                           return BackendName(info.param.first) + "_with_" +
+                                  BackendName(info.param.second) + "_echo";
                          });
 
 }  // namespace

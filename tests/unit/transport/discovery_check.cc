@@ -4,8 +4,9 @@
 // One of N processes (any mix of backends, each with a distinct id 0..N-1)
 // launched together on one host. Each publishes its id on one topic and
 // listens to everyone's; it reports when it has heard all N (itself included),
-// then stays until every process says it has heard all N too, so that nobody
-// leaves before the slowest one discovered it. Exit status 0 when all N were
+// then stays until every process says it has heard all N too (and its last
+// announcement is acknowledged), so that nobody leaves before the slowest one
+// discovered it. Exit status 0 when all N were
 // heard within the timeout. run_discovery_check.sh launches a whole team.
 #include <algorithm>
 #include <chrono>
@@ -62,11 +63,12 @@ int Run(const Args& args) {
   std::vector<bool> heard(args.count, false), done(args.count, false);
   int heard_count = 0, done_count = 0;
   double discovered_after = -1.0;
+  int peak_readers = 0, peak_writers = 0;  // endpoints matched on the topic, self included
   // Announce periodically: a late joiner gets the next announcement (volatile).
   constexpr auto kPeriod = std::chrono::milliseconds(250);
   auto next_announce = Clock::now();
-  auto leave_at = Clock::time_point::max();
-  while (Clock::now() < std::min(deadline, leave_at)) {
+  bool acknowledged = false;
+  while (Clock::now() < deadline) {
     if (Clock::now() >= next_announce) {
       ParticipantStatus status;
       status.vehicle = args.id;
@@ -76,6 +78,8 @@ int Run(const Args& args) {
       next_announce += kPeriod;
     }
     participant->WaitForData(next_announce - Clock::now());
+    peak_readers = std::max(peak_readers, writer->MatchedReaders());
+    peak_writers = std::max(peak_writers, reader->MatchedWriters());
     ParticipantStatus status;
     while (reader->Take(&status)) {
       if (status.vehicle < 0 || status.vehicle >= args.count) continue;
@@ -91,9 +95,16 @@ int Run(const Args& args) {
     if (heard_count == args.count && discovered_after < 0) {
       discovered_after = std::chrono::duration<double>(Clock::now() - start).count();
     }
-    // Everyone has heard everyone: announce a little longer for stragglers' acks.
-    if (done_count == args.count && leave_at == Clock::time_point::max()) {
-      leave_at = Clock::now() + 2 * kPeriod;
+    // Everyone has heard everyone. Leave once every reader acknowledged our
+    // last announcement, so that nobody still waits for our kDone.
+    if (done_count == args.count) {
+      ParticipantStatus last;
+      last.vehicle = args.id;
+      last.state = kDone;
+      last.certificate = static_cast<double>(args.backend);
+      writer->Write(last);
+      acknowledged = writer->WaitForAcknowledgments(std::chrono::seconds(10));
+      break;
     }
   }
   std::string missing;
@@ -105,9 +116,9 @@ int Run(const Args& args) {
   const bool ok = heard_count == args.count;
   std::printf(
       "discovery_check id=%d backend=%s heard=%d/%d done=%d/%d discovered_after=%.2fs "
-      "matched_readers=%d matched_writers=%d missing=[%s] result=%s\n",
+      "peak_matched_readers=%d peak_matched_writers=%d acknowledged=%s missing=[%s] result=%s\n",
       args.id, BackendName(args.backend).c_str(), heard_count, args.count, done_count, args.count,
-      discovered_after, writer->MatchedReaders(), reader->MatchedWriters(), missing.c_str(),
+      discovered_after, peak_readers, peak_writers, acknowledged ? "yes" : "no", missing.c_str(),
       ok ? "OK" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -13,25 +13,12 @@
 namespace fdir::transport::testing {
 namespace {
 
-struct Pair {
-  Backend writer;
-  Backend reader;
-  int index;  // added to the test's base domain id
-};
-
-const Pair kPairs[] = {
-    {Backend::kFastDds, Backend::kFastDds, 0},
-    {Backend::kCyclone, Backend::kCyclone, 1},
-    {Backend::kFastDds, Backend::kCyclone, 2},
-    {Backend::kCyclone, Backend::kFastDds, 3},
-};
-
-class RoundTripTest : public ::testing::TestWithParam<Pair> {
+class RoundTripTest : public ::testing::TestWithParam<BackendPair> {
  protected:
   void Connect(int base_domain) {
     const int domain = base_domain + GetParam().index;
-    writer_side_ = MakeParticipant(GetParam().writer, domain);
-    reader_side_ = MakeParticipant(GetParam().reader, domain);
+    writer_side_ = MakeParticipant(GetParam().first, domain);
+    reader_side_ = MakeParticipant(GetParam().second, domain);
   }
 
   // Writes three distinct samples of T and expects them back, field by field, in order.
@@ -88,9 +75,9 @@ TEST_P(RoundTripTest, BurstArrivesCompleteAndInOrder) {
   EXPECT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, RoundTripTest, ::testing::ValuesIn(kPairs),
-                         [](const ::testing::TestParamInfo<Pair>& info) {
-                           return PairName(info.param.writer, info.param.reader);
+INSTANTIATE_TEST_SUITE_P(Pairs, RoundTripTest, ::testing::ValuesIn(kAllPairs),
+                         [](const ::testing::TestParamInfo<BackendPair>& info) {
+                           return PairName(info.param.first, info.param.second);
                          });
 
 // Cyclone shares one domain object per process: participants with identical

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <thread>
 
@@ -67,6 +68,23 @@ bool ReceiveOne(Participant& participant, Reader<T>& reader, T* sample,
 
 inline std::string PairName(Backend writer, Backend reader) {
   return BackendName(writer) + "_to_" + BackendName(reader);
+}
+
+// The four backend combinations every interoperability test covers.
+struct BackendPair {
+  Backend first;   // the writer (or the side driving the exchange)
+  Backend second;  // the reader (or the echoing side)
+  int index;       // added to the test's base domain id
+};
+inline constexpr BackendPair kAllPairs[] = {
+    {Backend::kFastDds, Backend::kFastDds, 0},
+    {Backend::kCyclone, Backend::kCyclone, 1},
+    {Backend::kFastDds, Backend::kCyclone, 2},
+    {Backend::kCyclone, Backend::kFastDds, 3},
+};
+// Readable parameter values in gtest and ctest output.
+inline void PrintTo(const BackendPair& pair, std::ostream* os) {
+  *os << PairName(pair.first, pair.second);
 }
 
 }  // namespace fdir::transport::testing

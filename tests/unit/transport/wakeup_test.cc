@@ -128,18 +128,12 @@ INSTANTIATE_TEST_SUITE_P(Backends, WakeupTest,
 
 // The lockstep pattern of the simulation: strictly alternating ping and pong,
 // each side blocking in WaitForData. Also prints the in-process round trip.
-struct Pair {
-  Backend ping;
-  Backend pong;
-  int index;
-};
-
-class LockstepTest : public ::testing::TestWithParam<Pair> {};
+class LockstepTest : public ::testing::TestWithParam<BackendPair> {};
 
 TEST_P(LockstepTest, PingPongNeverStalls) {
   const int domain = domains::kLockstepPingPong + GetParam().index;
-  auto ping_side = MakeParticipant(GetParam().ping, domain);
-  auto pong_side = MakeParticipant(GetParam().pong, domain);
+  auto ping_side = MakeParticipant(GetParam().first, domain);
+  auto pong_side = MakeParticipant(GetParam().second, domain);
   auto ping_writer = ping_side->CreateWriter<Command>("ping");
   auto ping_reader = pong_side->CreateReader<Command>("ping");
   auto pong_writer = pong_side->CreateWriter<Command>("pong");
@@ -181,20 +175,14 @@ TEST_P(LockstepTest, PingPongNeverStalls) {
   std::sort(round_trip_us.begin(), round_trip_us.end());
   const double median = round_trip_us[round_trip_us.size() / 2];
   const double p99 = round_trip_us[round_trip_us.size() * 99 / 100];
-  std::cout << "in-process round trip " << PairName(GetParam().ping, GetParam().pong)
+  std::cout << "in-process round trip " << PairName(GetParam().first, GetParam().second)
             << ": median " << median << " us, p99 " << p99 << " us\n";
   RecordProperty("median_round_trip_us", static_cast<int>(median));
 }
 
-const Pair kPairs[] = {
-    {Backend::kFastDds, Backend::kFastDds, 0},
-    {Backend::kCyclone, Backend::kCyclone, 1},
-    {Backend::kFastDds, Backend::kCyclone, 2},
-    {Backend::kCyclone, Backend::kFastDds, 3},
-};
-INSTANTIATE_TEST_SUITE_P(Pairs, LockstepTest, ::testing::ValuesIn(kPairs),
-                         [](const ::testing::TestParamInfo<Pair>& info) {
-                           return PairName(info.param.ping, info.param.pong);
+INSTANTIATE_TEST_SUITE_P(Pairs, LockstepTest, ::testing::ValuesIn(kAllPairs),
+                         [](const ::testing::TestParamInfo<BackendPair>& info) {
+                           return PairName(info.param.first, info.param.second);
                          });
 
 }  // namespace
