@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 
 add_library(fdir_transport STATIC
   src/participant.cc
+  src/address.cc
   src/fast_convert.cc
   src/fast_qos.cc
   src/fast_participant.cc

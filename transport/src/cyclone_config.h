@@ -11,7 +11,8 @@ namespace fdir::transport::internal {
 
 // Binds to network.interface_address, no multicast, unicast discovery of
 // network.peers probing max_participants_per_host participant indices, and no
-// tracing. @throws std::invalid_argument on an address that is not plain text.
+// tracing. @throws std::invalid_argument on an address that is neither an
+// IPv4 literal nor a resolvable host name.
 std::string MakeCycloneConfig(const NetworkOptions& network);
 
 }  // namespace fdir::transport::internal

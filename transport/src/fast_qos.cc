@@ -7,6 +7,8 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "address.h"
+
 namespace fdir::transport::internal {
 namespace {
 
@@ -22,15 +24,14 @@ const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
 
-bool IsAnyAddress(const std::string& address) { return address.empty() || address == "0.0.0.0"; }
-
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
-Locator_t UdpLocator(const std::string& address, const char* what) {
+Locator_t UdpLocator(const std::string& host, const char* what) {
   Locator_t locator;
   locator.kind = LOCATOR_KIND_UDPv4;
+  const std::string address = ResolveIPv4(host, what);
   if (!IPLocator::setIPv4(locator, address)) {
-    throw std::invalid_argument(std::string("invalid IPv4 ") + what + " '" + address + "'");
+    throw std::invalid_argument(std::string("invalid ") + what + " '" + host + "'");
   }
   locator.port = 0;
   return locator;
@@ -55,7 +56,7 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network) 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);
   if (!IsAnyAddress(network.interface_address)) {
-    udp->interfaceWhiteList.push_back(network.interface_address);
+    udp->interfaceWhiteList.push_back(ResolveIPv4(network.interface_address, "interface address"));
   }
   qos.transport().user_transports.push_back(udp);
   // Also drops the shared-memory transport, whose segments outlive killed processes.

@@ -10,7 +10,7 @@ target_link_libraries(transport_discovery_check PRIVATE fdir_transport)
 
 add_executable(transport_unit_tests
   message_samples.cc
-  parse_backend_test.cc
+  options_test.cc
   roundtrip_test.cc
   wakeup_test.cc
   cross_process_test.cc)

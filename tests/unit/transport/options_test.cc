@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "fdir/transport/participant.h"
+#include "test_support.h"
 
 namespace fdir::transport {
 namespace {
@@ -51,6 +52,18 @@ TEST(CreateParticipant, RejectsMalformedAddresses) {
     options.domain_id = 199;  // never reached: the options fail first
     options.network.peers = {"127.0.0.1", "not an <address>"};
     EXPECT_THROW(CreateParticipant(options), std::invalid_argument) << BackendName(backend);
+  }
+}
+
+// Host names mean the same on both backends (Fast DDS itself takes IPv4 only).
+TEST(CreateParticipant, ResolvesHostNames) {
+  for (Backend backend : {Backend::kFastDds, Backend::kCyclone}) {
+    ParticipantOptions options;
+    options.backend = backend;
+    options.domain_id = testing::domains::kHostNamePeers + testing::BackendIndex(backend);
+    options.network.interface_address = "localhost";
+    options.network.peers = {"localhost"};
+    EXPECT_NO_THROW(CreateParticipant(options)) << BackendName(backend);
   }
 }
 
