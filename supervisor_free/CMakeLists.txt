@@ -15,6 +15,10 @@ add_library(fdir_supervisor_free STATIC
   src/consensus_gain.cc
   src/sdp.cc
   src/healthy_design.cc
+  src/faults.cc
+  src/stuck_compensation.cc
+  src/reconfiguration_lmi.cc
+  src/reconfiguration.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

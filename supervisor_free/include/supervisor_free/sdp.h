@@ -30,7 +30,9 @@ enum class SdpStatus {
   kOptimal,           ///< CSDP code 0
   kReducedAccuracy,   ///< CSDP code 3: solved to reduced accuracy (check residuals)
   kInfeasible,        ///< CSDP code 2: no y satisfies the LMIs (certificate X found)
-  kUnbounded,         ///< CSDP code 1: the objective is unbounded below on the LMIs
+  kUnbounded,         ///< CSDP code 1 ("primal infeasible"): a direction d with sum d_i F_i >= 0
+                      ///< and c'd < 0 exists; unbounded if the LMIs are feasible, but for weakly
+                      ///< infeasible LMIs CSDP may report this instead of kInfeasible
   kNumericalTrouble,  ///< CSDP codes 4..9: max iterations, stuck, singular, NaN
 };
 

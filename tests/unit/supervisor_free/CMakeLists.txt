@@ -8,6 +8,7 @@ add_executable(supervisor_free_tests
   consensus_gain_test.cc
   sdp_test.cc
   healthy_design_test.cc
+  reconfiguration_test.cc
 )
 target_link_libraries(supervisor_free_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
 gtest_discover_tests(supervisor_free_tests DISCOVERY_TIMEOUT 60)
