@@ -1,6 +1,7 @@
 #include "fdir/monitor/monitor_node.h"
 
 #include <filesystem>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -54,9 +55,11 @@ int MonitorNode::Run() {
     participant_->WaitForData(20ms);
   }
   spdlog::info("team_monitor: recording");
+  // The monitor is not on the lockstep's critical path: it drains in batches
+  // instead of waking for every sample (keep-all QoS holds them meanwhile).
   while (!final_status_) {
     if (runtime::ShutdownRequested()) break;
-    participant_->WaitForData(200ms);
+    std::this_thread::sleep_for(20ms);
     Drain();
   }
   // The plant's end marker may overtake the last samples on other topics.

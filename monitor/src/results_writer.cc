@@ -1,5 +1,6 @@
 #include "fdir/monitor/results_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -92,58 +93,51 @@ void WriteTrajectory(const RunRecord& record, const std::string& path) {
 void WritePlots(const RunRecord& record, const std::string& out_dir) {
   const auto& s = record.scenario();
   const auto& model = s.models.begin()->second;
-  const int n = model.n(), m = model.m();
+  const int n = model.n();
   const auto leader = s.LeaderId();
-  // Output 1 of the model (depth for the Sentry): y = C x, one curve per vehicle.
-  std::ostringstream y_expr;
-  {
-    bool first = true;
-    for (int i = 0; i < n; ++i) {
-      const double c = model.C(0, i);
-      if (c == 0.0) continue;
-      y_expr << (first ? "" : "+") << "(" << c << ")*column(" << 3 + i << ")";
-      first = false;
+  const long steps = record.steps_recorded();
+  const long stride = std::max<long>(1, steps / 4000);  // a few thousand points per curve is plenty for a PNG
+  // Curves go to gnuplot inline, one '-' block each, so nothing but the PNGs is left behind.
+  std::ostringstream outputs_plot, outputs_data, errors_plot, errors_data;
+  outputs_data.precision(10);
+  errors_data.precision(10);
+  for (int id : s.VehicleIds()) {
+    const bool is_leader = leader && id == *leader;
+    outputs_plot << (outputs_plot.tellp() > 0 ? ", " : "") << "'-' using 1:2 with lines lw " << (is_leader ? 3 : 1.5)
+                 << " title '" << (is_leader ? "leader " : "vehicle ") << id << "'";
+    for (long k = 0; k < steps; k += stride) {
+      const auto& r = record.steps(id)[static_cast<size_t>(k)];
+      const Eigen::Map<const Eigen::VectorXd> x(r.truth.x.data(), n);
+      outputs_data << r.truth.t << ' ' << (model.C.row(0) * x) << '\n';
     }
+    outputs_data << "e\n";
+    if (is_leader) continue;
+    errors_plot << (errors_plot.tellp() > 0 ? ", " : "") << "'-' using 1:2 with lines lw 1.5 title 'vehicle " << id << "'";
+    for (long k = 0; k < steps; k += stride) {
+      const auto& r = record.steps(id)[static_cast<size_t>(k)];
+      if (!r.has_telemetry) continue;
+      const double norm = Eigen::Map<const Eigen::VectorXd>(r.telemetry.e.data(), n).norm();
+      errors_data << r.truth.t << ' ' << std::max(norm, 1e-16) << '\n';  // log scale: no zeros
+    }
+    errors_data << "e\n";
   }
-  std::ostringstream e_norm;
-  for (int i = 0; i < n; ++i) e_norm << (i ? "+" : "") << "column(" << 3 + n + m + i << ")**2";
+  if (leader && s.reference) {
+    outputs_plot << ", '-' using 1:2 with lines dt 2 lw 1.5 lc rgb 'black' title 'reference'";
+    for (size_t k = 0; k < s.reference->t.size(); ++k) outputs_data << s.reference->t[k] << ' ' << s.reference->y[k](0) << '\n';
+    outputs_data << s.timing.duration << ' ' << s.reference->Evaluate(s.timing.duration)(0) << "\ne\n";
+  }
   std::ostringstream script;
-  script << "set datafile separator ','\n"
-         << "set terminal pngcairo size 1200,700 font 'sans,11'\n"
-         << "set key outside right\nset grid\n"
-         << "set xlabel 'time [s]'\n"
-         << "csv = '" << out_dir << "/trajectory.csv'\n"
+  script << "set terminal pngcairo size 1200,700 font 'sans,11'\n"
+         << "set key outside right\nset grid\nset xlabel 'time [s]'\n"
          << "set output '" << out_dir << "/outputs.png'\n"
          << "set title '" << s.name << ": output y_1 = C_1 x of every vehicle" << (leader ? " against the leader" : "") << "'\n"
          << "set ylabel 'y_1 (depth [m] for the Sentry model)'\n"
-         << "plot ";
-  bool first = true;
-  for (int id : s.VehicleIds()) {
-    const bool is_leader = leader && id == *leader;
-    script << (first ? "" : ", ") << "csv every ::1 using 1:(column(2)==" << id << " ? " << y_expr.str()
-           << " : 1/0) with lines lw " << (is_leader ? 3 : 1.5) << " title '" << (is_leader ? "leader " : "vehicle ") << id << "'";
-    first = false;
-  }
-  if (leader && s.reference) {
-    // The reference as piecewise-linear points.
-    script << ", '-' using 1:2 with lines dt 2 lc rgb 'black' title 'reference'\n";
-    for (size_t k = 0; k < s.reference->t.size(); ++k) script << s.reference->t[k] << "," << s.reference->y[k](0) << "\n";
-    script << "e\n";
-  } else {
-    script << "\n";
-  }
-  script << "set output '" << out_dir << "/consensus_error.png'\n"
+         << "plot " << outputs_plot.str() << "\n" << outputs_data.str()
+         << "set output '" << out_dir << "/consensus_error.png'\n"
          << "set title '" << s.name << ": consensus error norms |e_i|'\n"
-         << "set ylabel '|e_i| (Euclidean norm, state units)'\nset logscale y\n"
-         << "plot ";
-  first = true;
-  for (int id : s.FollowerIds()) {
-    script << (first ? "" : ", ") << "csv every ::1 using 1:(column(2)==" << id << " ? sqrt(" << e_norm.str()
-           << ") : 1/0) with lines lw 1.5 title 'vehicle " << id << "'";
-    first = false;
-  }
-  script << "\n";
-  FILE* gnuplot = popen("gnuplot 2>&1", "w");
+         << "set ylabel '|e_i| (Euclidean norm, state units)'\nset logscale y\nset format y '10^{%L}'\n"
+         << "plot " << errors_plot.str() << "\n" << errors_data.str();
+  FILE* gnuplot = popen("gnuplot", "w");
   if (!gnuplot) throw std::runtime_error("cannot start gnuplot (apt-get install gnuplot-nox)");
   const std::string text = script.str();
   fwrite(text.data(), 1, text.size(), gnuplot);

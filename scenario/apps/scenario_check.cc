@@ -1,0 +1,26 @@
+// scenario_check FILE: validates a scenario and prints what a launcher needs
+// (name, vehicle ids, leader, mode) as one JSON line; exit 2 with the error
+// naming the field otherwise.
+#include <iostream>
+
+#include "fdir/scenario/scenario.h"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: scenario_check SCENARIO.yaml\n";
+    return 2;
+  }
+  try {
+    const auto s = fdir::scenario::LoadScenario(argv[1]);
+    std::cout << "{\"name\": \"" << s.name << "\", \"vehicles\": [";
+    for (size_t i = 0; i < s.vehicles.size(); ++i) std::cout << (i ? ", " : "") << s.vehicles[i].id;
+    std::cout << "], \"leader\": " << (s.LeaderId() ? std::to_string(*s.LeaderId()) : "null") << ", \"mode\": \""
+              << fdir::scenario::TimeModeName(s.timing.mode) << "\", \"duration\": " << s.timing.duration
+              << ", \"warp\": " << s.timing.warp << ", \"start_timeout\": " << s.timing.start_timeout
+              << ", \"lost_timeout\": " << s.timing.lost_timeout << "}\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "invalid scenario: " << e.what() << "\n";
+    return 2;
+  }
+}

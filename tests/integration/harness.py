@@ -1,0 +1,117 @@
+"""Shared helpers of the distributed integration tests.
+
+Every test launches the real processes through launch_scripts/run_scenario,
+exactly as a user does, on loopback, in a DDS domain of its own (passed by
+CTest), and checks that no process of its domain is left behind.
+"""
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+RUN_SCENARIO = os.path.join(REPO, "launch_scripts", "run_scenario")
+SCENARIOS = os.path.join(REPO, "scenarios")
+
+
+class TestFailure(AssertionError):
+    pass
+
+
+def check(condition, message):
+    if not condition:
+        raise TestFailure(message)
+
+
+def scenario_text(name="ch3_leader_follower.yaml", **replacements):
+    """The text of a shipped scenario with `key: value` lines replaced (e.g. duration='200.0')."""
+    with open(os.path.join(SCENARIOS, name)) as f:
+        text = f.read()
+    for key, value in replacements.items():
+        pattern = re.compile(r"^(\s*)%s:.*$" % re.escape(key), re.M)
+        if pattern.search(text):
+            text = pattern.sub(lambda m: "%s%s: %s" % (m.group(1), key, value), text, count=1)
+        else:  # add it under timing:
+            text = text.replace("timing:\n", "timing:\n  %s: %s\n" % (key, value), 1)
+    return text
+
+
+def write_scenario(directory, text, filename="scenario.yaml"):
+    path = os.path.join(directory, filename)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
+    """Runs run_scenario; returns (exit status, summary dict or None, stderr+stdout)."""
+    cmd = [sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain), "--dds", dds] + list(extra)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    summary = None
+    path = os.path.join(out_dir, "summary.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            summary = json.load(f)
+    return proc.returncode, summary, proc.stdout + proc.stderr
+
+
+def processes_of_domain(domain):
+    """PIDs of project processes started with --domain <domain> (none may survive a test)."""
+    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
+    pids = []
+    for line in out.splitlines()[1:]:
+        pid, _, args = line.strip().partition(" ")
+        if re.search(r"(sim_plant|auv_agent|team_monitor|graph_switcher)\b", args) and \
+                re.search(r"--domain %d(\s|$)" % domain, args):
+            pids.append(int(pid))
+    return pids
+
+
+def assert_no_process_left(domain):
+    time.sleep(0.2)
+    left = processes_of_domain(domain)
+    check(not left, "processes left behind in domain %d: %s" % (domain, left))
+
+
+def read_trajectory(out_dir):
+    """{vehicle id: list of row dicts (floats)} from trajectory.csv."""
+    rows = {}
+    with open(os.path.join(out_dir, "trajectory.csv")) as f:
+        for row in csv.DictReader(f):
+            rows.setdefault(int(row["id"]), []).append({k: float(v) for k, v in row.items()})
+    return rows
+
+
+def figures(summary):
+    """The numbers of a summary that must not depend on timing or backend."""
+    keys = ("J", "final_consensus_error", "final_output_error", "steps")
+    out = {k: summary[k] for k in keys}
+    out.update({"J_" + k: v for k, v in summary["J_per_vehicle"].items()})
+    return out
+
+
+def main(test):
+    """Runs test(domain, tmpdir) and prints a CTest-friendly verdict."""
+    domain = int(sys.argv[1])
+    with tempfile.TemporaryDirectory(prefix="fdir-it-") as tmp:
+        try:
+            test(domain, tmp)
+        except TestFailure as e:
+            print("FAILED: %s" % e)
+            assert_quietly_clean(domain)
+            print("0 passed, 1 failed")
+            sys.exit(1)
+        assert_no_process_left(domain)
+    print("1 passed, 0 failed")
+
+
+def assert_quietly_clean(domain):
+    for pid in processes_of_domain(domain):
+        try:
+            os.kill(pid, 9)
+        except OSError:
+            pass
