@@ -26,6 +26,7 @@ inline constexpr int kTimeout = 172;         // + backend index
 inline constexpr int kSharedDomain = 174;
 inline constexpr int kDiscoveryCheck = 175;  // the ctest run of transport_discovery_check
 inline constexpr int kHostNamePeers = 176;   // + backend index
+inline constexpr int kUnreadSamples = 178;   // + backend index
 // 180..199: by-hand runs (40-participant discovery check, latency).
 }  // namespace domains
 

@@ -52,6 +52,33 @@ TEST_P(WakeupTest, DataArrivedBetweenCallsIsReportedAtOnce) {
   }
 }
 
+// A reader that leaves samples unread must still be woken by the next one:
+// every arrival counts, not only the first after a drain.
+TEST_P(WakeupTest, ArrivalWakesEvenWithUnreadSamples) {
+  auto writer_side = MakeParticipant(GetParam(), Domain(domains::kUnreadSamples));
+  auto reader_side = MakeParticipant(GetParam(), Domain(domains::kUnreadSamples));
+  auto writer = writer_side->CreateWriter<Command>("unread");
+  auto reader = reader_side->CreateReader<Command>("unread");
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
+  reader_side->WaitForData(nanoseconds::zero());
+
+  Command received{};
+  for (int i = 0; i < 5; ++i) {
+    SCOPED_TRACE(i);
+    writer->Write(MakeCommand(i));
+    ASSERT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
+    std::this_thread::sleep_for(milliseconds(20));
+    EXPECT_TRUE(reader_side->WaitForData(nanoseconds::zero()));
+    if (i % 2 == 1) {  // take one, only every other time
+      ASSERT_TRUE(reader->Take(&received));
+    }
+    EXPECT_FALSE(reader_side->WaitForData(milliseconds(20)));
+  }
+  int left = 0;
+  while (reader->Take(&received)) ++left;
+  EXPECT_EQ(left, 3);
+}
+
 // A writer thread with irregular pacing; the reader only ever blocks in
 // WaitForData. A lost wake-up shows as a 5 s stall.
 TEST_P(WakeupTest, WriterThreadNeverStallsTheReader) {
