@@ -218,7 +218,9 @@ TEST(Reconfiguration, NeighbourProtectionLmiIsInfeasible) {
     // v in ker B', instead (kUnbounded); either way there is no optimal P.
     const SdpSolution only_b = SolveNeighbourProtectionLmi(LmiData(c, d), pr, false);
     EXPECT_FALSE(only_b.ok()) << only_b.message;
-    if (ch.xi_bound.sum() > 0.0 || !ch.lost.empty()) EXPECT_EQ(only_b.status, SdpStatus::kInfeasible);
+    if (ch.xi_bound.sum() > 0.0 || !ch.lost.empty()) {
+      EXPECT_EQ(only_b.status, SdpStatus::kInfeasible);
+    }
     // Independent check of the reduced form: X(P) = d P E_tilde P^h - P^h F P^h = 0 has no
     // symmetric solution (least-squares residual bounded away from 0).
     const SymmetricBasis basis(4);

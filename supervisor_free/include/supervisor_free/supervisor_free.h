@@ -1,0 +1,24 @@
+// Umbrella header of supervisor_free: the math of ch3.md (no I/O, no DDS, no global state).
+//   graph.h               Laplacian blocks, pinning, spanning trees, Rows_i
+//   riccati.h             CARE (B R^-1 B' or general G), Lyapunov
+//   sdp.h                 LMI / SDP / LP layer over CSDP
+//   certification.h       closed-loop certificates (per eigenvalue, team, local)
+//   consensus_gain.h      ARE consensus gain K = -c R^-1 B' P (FLAW-1 fallback)
+//   healthy_design.h      Theorem 3.1 (reduced SDP), certified, with fallback
+//   faults.h              fault description and channel sets
+//   reconfiguration_lmi.h LMI (a) local/Kronecker/ARE forms, LMI (b) (FLAW-3)
+//   stuck_compensation.h  Theorem 3.3 B-1/B-2, stuck steady-state error
+//   reconfiguration.h     per-mode design, certification, ReconfigureAgent (on-line entry point)
+#pragma once
+
+#include "supervisor_free/certification.h"
+#include "supervisor_free/consensus_gain.h"
+#include "supervisor_free/design_error.h"
+#include "supervisor_free/faults.h"
+#include "supervisor_free/graph.h"
+#include "supervisor_free/healthy_design.h"
+#include "supervisor_free/reconfiguration.h"
+#include "supervisor_free/reconfiguration_lmi.h"
+#include "supervisor_free/riccati.h"
+#include "supervisor_free/sdp.h"
+#include "supervisor_free/stuck_compensation.h"
