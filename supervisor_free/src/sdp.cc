@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 
@@ -133,6 +134,14 @@ struct SdpWork {
   sparseblock** byblocks = nullptr;
   constraintmatrix fill{};
 };
+
+// CSDP 6.2's op_o() keeps its work-matrix table in a function-static pointer that it mallocs and
+// frees on every call, so two concurrent sdp() calls corrupt each other's memory. All calls into
+// CSDP are serialised here; this mutex is the only static object of the library.
+std::mutex& CsdpMutex() {
+  static std::mutex m;
+  return m;
+}
 
 SdpStatus StatusOf(int code) {
   switch (code) {
@@ -340,6 +349,7 @@ SdpSolution SdpProblem::Solve(const SdpOptions& options) const {
     }
   }
 
+  std::lock_guard<std::mutex> csdp_lock(CsdpMutex());
   makefill(k_, ws.C, ws.constraints, &work.fill, work.work1, 0);
   sort_entries(k_, ws.C, ws.constraints);
   initsoln(ws.n, k_, ws.C, ws.a, ws.constraints, &ws.X, &ws.y, &ws.Z);

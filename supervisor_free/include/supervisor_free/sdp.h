@@ -9,8 +9,9 @@
 // This is CSDP's dual form  min a'y  s.t.  sum_i y_i A_i - C = Z >= 0  with a = c, A_i = blkdiag(F_bi,
 // diag g_li), C = -blkdiag(F_b0, diag g_l0). CSDP is called through its sdp() routine with explicit
 // parameters and print level 0: nothing is printed and no param.csdp file is read, so the result does
-// not depend on the working directory. No global state of ours; every Solve() owns its CSDP memory
-// (CSDP 6.2 itself keeps no global state, so concurrent solves on different problems are fine).
+// not depend on the working directory. Every Solve() owns its CSDP memory. CSDP 6.2 is not
+// reentrant (op_o keeps a function-static work pointer), so Solve() serialises the CSDP part with a
+// process-wide mutex: concurrent Solve() calls are safe but do not run CSDP in parallel.
 //
 // Status is always reported (never silently ignored): CSDP return codes map to
 //   0 -> kOptimal, 3 -> kReducedAccuracy, 2 -> kInfeasible (the LMI has no solution: CSDP's "dual

@@ -10,5 +10,6 @@ add_executable(supervisor_free_tests
   healthy_design_test.cc
   reconfiguration_test.cc
 )
-target_link_libraries(supervisor_free_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+find_package(Threads REQUIRED)
+target_link_libraries(supervisor_free_tests PRIVATE fdir_supervisor_free GTest::gtest_main Threads::Threads)
 gtest_discover_tests(supervisor_free_tests DISCOVERY_TIMEOUT 60)

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "case_study.h"
 #include "supervisor_free/design_error.h"
 
@@ -102,6 +105,31 @@ TEST(HealthyDesign, RejectsBadInput) {
   g.leader = 0;
   g.edges = {{0, 1}, {2, 3}};
   EXPECT_THROW(DesignHealthy(A, B, kI4, kI2, g), DesignError);  // no spanning tree
+}
+
+}  // namespace
+}  // namespace fdir::supervisor_free
+
+namespace fdir::supervisor_free {
+namespace {
+
+TEST(HealthyDesign, ConcurrentSolvesAgreeWithSerial) {
+  // CSDP 6.2 is not reentrant (static work pointer in op_o); SdpProblem::Solve serialises it, so
+  // concurrent designs are safe and give identical results.
+  const Eigen::MatrixXd A = testing::CaseA(), B = testing::CaseB();
+  const Eigen::MatrixXd I4 = Eigen::MatrixXd::Identity(4, 4), I2 = Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::MatrixXd ref = DesignHealthy(A, B, I4, I2, testing::CaseGraphLF()).P;
+  std::vector<double> diff(2, 0.0);
+  auto work = [&](int k) {
+    for (int r = 0; r < 20; ++r)
+      diff[static_cast<size_t>(k)] = std::max(
+          diff[static_cast<size_t>(k)], (DesignHealthy(A, B, I4, I2, testing::CaseGraphLF()).P - ref).norm());
+  };
+  std::thread t0(work, 0), t1(work, 1);
+  t0.join();
+  t1.join();
+  EXPECT_EQ(diff[0], 0.0);
+  EXPECT_EQ(diff[1], 0.0);
 }
 
 }  // namespace
