@@ -1,7 +1,7 @@
 # Control laws and start-up design (no DDS), the agent node and the auv_agent process.
-add_library(fdir_agent STATIC src/consensus_controller.cc src/startup_design.cc)
+add_library(fdir_agent STATIC src/consensus_controller.cc src/gain_designer.cc)
 target_include_directories(fdir_agent PUBLIC include)
-target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free)
+target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free fdir_fdi)
 
 add_library(fdir_agent_node STATIC src/agent_node.cc)
 target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)

@@ -12,7 +12,11 @@
 # 3-5, and the leader pinned to followers 3 and 6 (undirected, connected, a
 # spanning tree rooted at the leader; eig(L22) = 0.274 ... 6.014).
 #
-# Weights: the thesis gives no Q, R; Q = R = I (ch3.md correction note).
+# Weights: the thesis gives no Q, R. Q = 100 I, R = I (ch3.md FLAW-1): with
+# Q = R = I the max-trace design of Theorem 3.1 is stable but slow (max Re eig
+# -0.0044, a 230 s time constant) and the local reconfiguration of an outage
+# leaves the team slightly unstable; Q = 100 I gives a healthy loop that has
+# settled within the mission and certified, team-stable reconfigurations.
 # Leader reference: the depth trapezoid of Figures 3.2-3.4.
 name: ch3-leader-follower
 timing:
@@ -40,7 +44,7 @@ topology:
   edges: [[0, 3], [0, 6], [1, 3], [1, 4], [1, 6], [2, 3], [2, 6], [3, 4], [3, 5]]
 design:
   method: ch3_cost
-  Q: identity
+  Q: 100
   R: identity
 fdi:
   mode: estimator

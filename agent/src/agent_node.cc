@@ -4,7 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "fdir/agent/startup_design.h"
+#include "fdir/agent/gain_designer.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/transport/topics.h"
@@ -64,11 +64,19 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
     leader_.emplace(DesignLeaderGain(scenario), scenario.ModelOf(id_).C, *scenario.reference);
     spdlog::info("vehicle {} (leader): tracking gain designed, {} listeners", id_, view_.listeners);
   } else {
-    const StartupDesign design = DesignFollowerAtStartup(scenario, id_);
-    follower_.emplace(design.gains);
-    certificate_ = design.certificate;
-    spdlog::info("vehicle {}: healthy gain by {}, certificate max Re eig = {:.5f}; pinned {}, {} in-neighbours, {} listeners",
-                 id_, design.method, certificate_, view_.pinned, view_.in_neighbours.size(), view_.listeners);
+    designer_.emplace(scenario, id_);
+    follower_.emplace(designer_->gains());
+    certificate_ = designer_->certificate();
+    spdlog::info("vehicle {}: healthy gain by {} in {:.2f} ms, certificate max Re eig = {:.5f}; pinned {}, {} in-neighbours, {} listeners",
+                 id_, designer_->healthy_method(), designer_->healthy().solve_ms, certificate_, view_.pinned,
+                 view_.in_neighbours.size(), view_.listeners);
+  }
+  last_command_ = Eigen::VectorXd::Zero(m_);
+  if (designer_ && scenario.fdi.mode == scenario::FdiMode::kOracle) {
+    oracle_.emplace(scenario.fdi.delay, scenario.fdi.severity_error);
+    for (const auto& f : scenario.faults)
+      if (f.vehicle == id_) own_faults_.push_back(f);
+    std::stable_sort(own_faults_.begin(), own_faults_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   }
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
@@ -80,9 +88,54 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
-void AgentNode::SetGains(FollowerGains gains) {
-  if (!follower_) throw std::logic_error("the leader has no consensus gains to replace");
-  follower_->SetGains(std::move(gains));
+supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const fdi::FaultReport& report, const std::string& fdi_mode) {
+  if (!designer_) throw std::logic_error("the leader does not reconfigure");
+  const auto preferred = scenario_.design.reconfiguration == scenario::ReconfigurationMode::kThesis
+                             ? supervisor_free::ReconfigurationMode::kThesis
+                             : supervisor_free::ReconfigurationMode::kLocal;
+  auto result = designer_->Reconfigure(report.faults, preferred);
+  ReconfigurationEvent event;
+  event.t_fault = report.t_fault;
+  event.t_detected = report.t_reported;
+  event.solve_ms = result.solve_ms;
+  event.fdi_mode = fdi_mode;
+  event.certificate = result.certificate.margin;
+  if (result.status == supervisor_free::DesignStatus::kCertified) {
+    follower_->SetGains(designer_->gains());
+    certificate_ = designer_->certificate();
+    event.t_reconfigured = report.t_reported;  // applied to the command of this very step
+    event.design_mode = supervisor_free::ToString(result.mode_used);
+    event.status = "certified";
+    spdlog::info("vehicle {}: reconfigured at t = {:.3f} s ({} mode, {:.3f} ms), certificate max Re eig = {:.5f}", id_,
+                 report.t_reported, event.design_mode, result.solve_ms, result.certificate.margin);
+  } else {
+    event.t_reconfigured = std::nan("");
+    event.design_mode = "none";
+    event.status = "uncertified";
+    spdlog::error("vehicle {}: no certified gain for the reported faults at t = {:.3f} s; keeping the current gain ({})", id_,
+                  report.t_reported, result.message);
+  }
+  reconfigurations_.push_back(event);
+  return result;
+}
+
+void AgentNode::RunOracle(const transport::Measurement& m) {
+  // The oracle learns each fault when the plant applies it (the first step at or
+  // after its time); a stuck fault without a value freezes at this agent's last command.
+  while (oracle_fed_ < own_faults_.size() && own_faults_[oracle_fed_].t <= m.t + 1e-9 * scenario_.timing.control_period) {
+    const scenario::Fault& f = own_faults_[oracle_fed_++];
+    fdi::TrueFault truth;
+    truth.t = m.t;
+    truth.actuator = f.actuator;
+    truth.type = f.type == scenario::FaultType::kLoe      ? fdi::TrueFault::Type::kLoe
+                 : f.type == scenario::FaultType::kOutage ? fdi::TrueFault::Type::kOutage
+                 : f.type == scenario::FaultType::kStuck  ? fdi::TrueFault::Type::kStuck
+                                                          : fdi::TrueFault::Type::kClear;
+    truth.effectiveness = f.effectiveness;
+    truth.stuck_value = f.value.value_or(last_command_(f.actuator - 1));
+    oracle_->OnTrueFault(truth);
+  }
+  if (const auto report = oracle_->Update(m.t)) Reconfigure(*report, "oracle");
 }
 
 bool AgentNode::Ready() const {
@@ -181,6 +234,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       if (const auto* s = state_of(j)) neighbours.push_back(ToVector(s->x, n_));
     out = follower_->Compute(x, x_leader, neighbours, u0);
   }
+  last_command_ = out.u;
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
@@ -246,7 +300,12 @@ int AgentNode::Run() {
             }
         }
       }
+      neighbour_wait_ += Clock::now() - *waiting_since_;
+      const auto compute_start = Clock::now();
+      if (oracle_) RunOracle(current);
       ComputeAndPublish(current);
+      compute_time_ += Clock::now() - compute_start;
+      ++steps_computed_;
       pending_.pop_front();
     }
     if (exit_code_ >= 0) break;
@@ -256,7 +315,11 @@ int AgentNode::Run() {
   }
   command_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
-  spdlog::info("vehicle {}: run {}", id_, exit_code_ == 0 ? "finished" : "aborted");
+  const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
+  spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
+               exit_code_ == 0 ? "finished" : "aborted",
+               std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
+               std::chrono::duration<double, std::micro>(compute_time_).count() / steps);
   return exit_code_;
 }
 

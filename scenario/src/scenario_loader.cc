@@ -272,7 +272,13 @@ void ParseTopology(const YAML::Node& node, Scenario* s) {
 }
 
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration"}, {});
+  if (node["reconfiguration"]) {
+    const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
+    if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
+    else if (mode == "thesis") s->design.reconfiguration = ReconfigurationMode::kThesis;
+    else throw ScenarioError("design.reconfiguration", "'" + mode + "' is not a reconfiguration mode (expected local or thesis)");
+  }
   if (node["method"]) s->design.method = ReadString(node["method"], "design.method");
   static const std::set<std::string> kKnown = {"ch3_cost", "ch4_hinf", "ch5_switched", "ch6_output_regulation"};
   if (!kKnown.count(s->design.method))

@@ -219,19 +219,29 @@ int PlantNode::Run() {
   const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
   const double wall_period = plant_.control_period() / scenario_.timing.warp;
   bool completed = true;
+  // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
+  std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
   for (long k = 0; k <= steps_total_; ++k) {
     for (const auto& applied : plant_.ApplyDueFaults())
       spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", applied.t, applied.fault.vehicle,
                    applied.fault.actuator, scenario::FaultTypeName(applied.fault.type));
     answered_.clear();
+    const auto publish_start = Clock::now();
     PublishMeasurements();
+    const auto wait_start = Clock::now();
     const bool ok = lockstep ? CollectLockstep()
                              : CollectRealtime(run_start_ + Seconds(wall_period * static_cast<double>(k + 1)));
     if (!ok) {
       completed = false;
       break;
     }
-    PublishTruth(plant_.Advance());
+    const auto integrate_start = Clock::now();
+    const auto truth = plant_.Advance();
+    const auto integrate_end = Clock::now();
+    PublishTruth(truth);
+    publish_time += (wait_start - publish_start) + (Clock::now() - integrate_end);
+    wait_time += integrate_start - wait_start;
+    integrate_time += integrate_end - integrate_start;
   }
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
   truth_writer_->WaitForAcknowledgments(10s);
@@ -239,6 +249,10 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  const double steps = std::max<double>(1.0, static_cast<double>(plant_.step()));
+  auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
+  spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",
+               per_step_us(publish_time), per_step_us(wait_time), per_step_us(integrate_time));
   return completed ? 0 : 1;
 }
 

@@ -49,7 +49,7 @@ TEST(Scenario, DefaultScenarioLoads) {
   EXPECT_EQ(m.m(), 2);
   EXPECT_DOUBLE_EQ(m.A(1, 1), -0.35);  // the sign the PDF lost
   EXPECT_EQ(s.topology.edges.size(), 9u);
-  EXPECT_TRUE(s.design.Q.isIdentity());
+  EXPECT_TRUE(s.design.Q.isApprox(100 * Eigen::MatrixXd::Identity(4, 4)));
   EXPECT_DOUBLE_EQ(s.reference->Evaluate(200)(0), 525.0);  // trapezoid ramp midpoint
   EXPECT_DOUBLE_EQ(s.reference->Evaluate(5000)(0), 500.0);
 }
@@ -117,8 +117,8 @@ TEST(Scenario, BadFaults) {
 
 TEST(Scenario, BadWeightsAndModes) {
   ExpectError(Edited("R: identity", "R: [[1, 0.1], [0.1, 1]]"), "design.R", "diagonal");
-  ExpectError(Edited("Q: identity", "Q: [[1, 0], [0, 1]]"), "design.Q", "4 x 4");
-  ExpectError(Edited("Q: identity", "Q: -1"), "design.Q", "> 0");
+  ExpectError(Edited("Q: 100", "Q: [[1, 0], [0, 1]]"), "design.Q", "4 x 4");
+  ExpectError(Edited("Q: 100", "Q: -1"), "design.Q", "> 0");
   ExpectError(Edited("mode: lockstep", "mode: fast"), "timing.mode", "lockstep or realtime");
   ExpectError(Edited("method: ch3_cost", "method: ch9"), "design.method", "not a design method");
 }

@@ -20,7 +20,9 @@
 #include <set>
 #include <vector>
 
+#include "fdi/oracle_fdi.h"
 #include "fdir/agent/consensus_controller.h"
+#include "fdir/agent/gain_designer.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
 
@@ -45,8 +47,17 @@ class AgentNode {
   /// 4 when the plant declared this vehicle lost.
   int Run();
 
-  /// On-line gain replacement (reconfiguration): applied from the next step on.
-  void SetGains(FollowerGains gains);
+  /// On-line re-design for the faults an FDI reports (all of this agent's
+  /// faults in force): the certified gain is applied from the next command on;
+  /// an uncertified design changes nothing. Returns the design result.
+  supervisor_free::ReconfigurationResult Reconfigure(const fdi::FaultReport& report, const std::string& fdi_mode);
+
+  /// One reconfiguration, as summary.json reports it.
+  struct ReconfigurationEvent {
+    double t_fault = 0, t_detected = 0, t_reconfigured = 0, solve_ms = 0, certificate = 0;
+    std::string fdi_mode, design_mode, status;
+  };
+  const std::vector<ReconfigurationEvent>& reconfigurations() const { return reconfigurations_; }
 
  private:
   bool Handshake();
@@ -55,6 +66,7 @@ class AgentNode {
   bool NeighboursComplete(long step) const;
   void ComputeAndPublish(const transport::Measurement& m);
   void PublishState(const transport::Measurement& m, const std::optional<Eigen::VectorXd>& u0);
+  void RunOracle(const transport::Measurement& m);
 
   const scenario::Scenario& scenario_;
   const int id_;
@@ -63,6 +75,12 @@ class AgentNode {
   int n_, m_;
   std::optional<LeaderController> leader_;
   std::optional<FollowerController> follower_;
+  std::optional<GainDesigner> designer_;
+  std::optional<fdi::OracleFdi> oracle_;
+  size_t oracle_fed_ = 0;  // scenario faults of this vehicle handed to the oracle so far
+  std::vector<scenario::Fault> own_faults_;
+  Eigen::VectorXd last_command_;
+  std::vector<ReconfigurationEvent> reconfigurations_;
   double certificate_ = 0.0;
 
   std::unique_ptr<transport::Reader<transport::Measurement>> measurement_reader_;
@@ -80,6 +98,8 @@ class AgentNode {
   std::optional<std::chrono::steady_clock::time_point> waiting_since_;
   long state_published_step_ = -1;
   int exit_code_ = -1;
+  std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0};  // benchmark figures
+  long steps_computed_ = 0;
 };
 
 }  // namespace fdir::agent

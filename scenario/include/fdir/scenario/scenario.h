@@ -77,10 +77,15 @@ struct Topology {
   std::vector<std::pair<int, int>> edges;  // [from, to]: `to` receives the state of `from`
 };
 
+enum class ReconfigurationMode { kLocal, kThesis };
+
 struct Design {
   std::string method = "ch3_cost";
   Eigen::MatrixXd Q;  // n x n SPD
   Eigen::MatrixXd R;  // m x m SPD diagonal
+  // Mode an agent tries first when it re-designs after a fault (ch3.md §5.3):
+  // local (the working variant, default) or thesis (the literal LMI); the other is the fallback.
+  ReconfigurationMode reconfiguration = ReconfigurationMode::kLocal;
 };
 
 enum class FaultType { kLoe, kOutage, kStuck, kClear };

@@ -95,4 +95,35 @@ struct RunStatus {
 };
 enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
 
+/// Agent i -> its neighbours and the monitor (topic FdirStatusTopic(i)): what its
+/// FDI found and what it did about it (thesis §3.2.3: a neighbour's later
+/// design uses the reconfigured gain K_i^r and effective input B Γ̂_i).
+struct FdirStatus {
+  int32_t vehicle = 0;
+  int64_t step = 0;
+  double t = 0.0;
+  int32_t event = 0;         // FdirEvent
+  int32_t fdi_mode = 0;      // FdiModeId
+  int32_t m = 0;
+  std::array<int32_t, kMaxInputs> fault_type{};  // per actuator: FaultTypeId
+  InputArray effectiveness{};  // Γ̂^k (LOE), 1 healthy, 0 outage/stuck
+  InputArray bound{};          // ξ_M^k
+  InputArray stuck_value{};    // û^k (stuck)
+  InputArray confidence{};     // FDI confidence in [0, 1] per actuator
+  double t_fault = 0.0;        // when the fault began (estimated by the FDI, or the oracle's truth)
+  double t_detected = 0.0;
+  double t_reconfigured = 0.0; // NaN until a gain was applied
+  double solve_ms = 0.0;
+  int32_t n = 0;
+  std::array<double, kMaxStates * kMaxStates> P{};  // P_i, n x n, row-major
+  std::array<double, kMaxInputs * kMaxStates> K{};  // K_i in force, m x n, row-major
+  double certificate = 0.0;    // max Re eig of the certified local closed loop
+  int32_t design_mode = 0;     // DesignModeId of the gain in force
+  int32_t certified = 0;       // 1: the gain in force was certified for this report
+};
+enum FdirEvent : int32_t { kFdirDetected = 1, kFdirIsolated = 2, kFdirReconfigured = 3, kFdirUncertified = 4, kFdirCleared = 5 };
+enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutage = 2, kChannelStuck = 3, kChannelAmbiguous = 4 };
+enum FdiModeId : int32_t { kFdiEstimator = 0, kFdiOracle = 1 };
+enum DesignModeId : int32_t { kDesignHealthy = 0, kDesignThesis = 1, kDesignLocal = 2 };
+
 }  // namespace fdir::transport

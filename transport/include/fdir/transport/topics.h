@@ -14,5 +14,6 @@ inline constexpr const char* kRunStatusTopic = "fdir_run_status";
 
 inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + std::to_string(vehicle); }
 inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }
+inline std::string FdirStatusTopic(int vehicle) { return "fdir_fdir_status_" + std::to_string(vehicle); }
 
 }  // namespace fdir::transport

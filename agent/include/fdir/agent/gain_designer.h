@@ -1,0 +1,48 @@
+// An agent's own gain design, at start-up and on line (supervisor-free: only
+// what the agent knows locally goes in).
+//
+// Start-up: the healthy design of Theorem 3.1 (max-trace SDP, exact
+// per-eigenvalue reduction, certified; the ARE consensus design when the
+// certificate fails, ch3.md FLAW-1). On line: ReconfigureAgent for the
+// reported faults, trying the preferred mode (thesis | local), then the other;
+// a gain is applied only when its certificate holds, otherwise the current
+// gain is kept and the result says `uncertified`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fdir/agent/consensus_controller.h"
+#include "fdir/scenario/scenario.h"
+#include "supervisor_free/healthy_design.h"
+#include "supervisor_free/reconfiguration.h"
+
+namespace fdir::agent {
+
+class GainDesigner {
+ public:
+  /// Designs the healthy gain of follower `vehicle_id`. @throws supervisor_free::DesignError.
+  GainDesigner(const scenario::Scenario& scenario, int vehicle_id);
+
+  const supervisor_free::HealthyDesign& healthy() const { return healthy_; }
+  /// The gains in force (healthy until a certified reconfiguration replaces them).
+  const FollowerGains& gains() const { return gains_; }
+  double certificate() const { return certificate_; }
+  std::string healthy_method() const;
+
+  /// Re-designs for `faults` (all faults of this agent now in force). When
+  /// certified the new gains are in force on return; otherwise nothing changes.
+  supervisor_free::ReconfigurationResult Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
+                                                     supervisor_free::ReconfigurationMode preferred);
+
+ private:
+  supervisor_free::HealthyDesign healthy_;
+  supervisor_free::AgentDesignContext context_;
+  FollowerGains gains_;
+  double certificate_ = 0.0;
+};
+
+/// Leader tracking gain K_L = -R^-1 B' Ric(A, B, Q, R) (m x n).
+Eigen::MatrixXd DesignLeaderGain(const scenario::Scenario& scenario);
+
+}  // namespace fdir::agent

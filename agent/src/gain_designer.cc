@@ -1,0 +1,49 @@
+#include "fdir/agent/gain_designer.h"
+
+#include "fdir/scenario/graph_checks.h"
+#include "supervisor_free/design_error.h"
+#include "supervisor_free/riccati.h"
+
+namespace fdir::agent {
+
+GainDesigner::GainDesigner(const scenario::Scenario& scenario, int vehicle_id) {
+  const scenario::Model& model = scenario.ModelOf(vehicle_id);
+  const auto graph = scenario::GraphOf(scenario);
+  healthy_ = supervisor_free::DesignHealthy(model.A, model.B, scenario.design.Q, scenario.design.R, graph);
+  if (!healthy_.certificate.certified)
+    throw supervisor_free::DesignError("healthy gain of vehicle " + std::to_string(vehicle_id) +
+                                       " not certified: max Re eig = " + std::to_string(healthy_.certificate.margin));
+  context_ = supervisor_free::MakeHealthyContext(model.A, model.B, scenario.design.Q, scenario.design.R, graph, vehicle_id, healthy_);
+  gains_.K = healthy_.K;
+  gains_.feedforward = Eigen::MatrixXd::Identity(model.m(), model.m());  // k_i0 = 1 (L22 1 + L21 = 0)
+  if (!scenario.LeaderId()) gains_.feedforward.setZero();
+  gains_.bias = Eigen::VectorXd::Zero(model.m());
+  certificate_ = healthy_.certificate.margin;
+}
+
+std::string GainDesigner::healthy_method() const {
+  return healthy_.method == supervisor_free::HealthyMethod::kTheorem31 ? "theorem_3_1"
+                                                                       : "riccati_consensus (" + healthy_.note + ")";
+}
+
+supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
+                                                                 supervisor_free::ReconfigurationMode preferred) {
+  auto result = supervisor_free::ReconfigureAgent(context_, faults, preferred);
+  if (result.status == supervisor_free::DesignStatus::kCertified) {
+    gains_ = {result.K, result.FF, result.ubar};
+    certificate_ = result.certificate.margin;
+    context_.P_current = result.P;
+    context_.K_current = result.K;
+    context_.FF_current = result.FF;
+    context_.ubar_current = result.ubar;
+  }
+  return result;
+}
+
+Eigen::MatrixXd DesignLeaderGain(const scenario::Scenario& scenario) {
+  const scenario::Model& model = scenario.ModelOf(*scenario.LeaderId());
+  const auto care = supervisor_free::SolveCare(model.A, model.B, scenario.design.Q, scenario.design.R);
+  return -scenario.design.R.llt().solve(model.B.transpose() * care.P);
+}
+
+}  // namespace fdir::agent
