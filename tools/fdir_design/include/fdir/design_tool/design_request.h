@@ -1,0 +1,71 @@
+// The command line of fdir_design: what to design, parsed and checked before any solver runs.
+//
+//   fdir_design SCENARIO.yaml [--vehicle ID] [--fault SPEC]... [--mode thesis|local] [--json]
+//
+// SPEC is a comma-separated list of key=value (one actuator fault, ch3.md §5-§7):
+//   actuator       channel k, 1-based (thesis numbering), in 1..m            (required)
+//   type           loe | outage | stuck                                      (required)
+//   effectiveness  loe only: Gamma_hat^k in (0, 1]                            (required for loe)
+//   bound          loe only: xi_M^k >= 0, Gamma_hat^k - 2 xi_M^k >= 0         (default 0)
+//   value          stuck only: the stuck command u_hat^k (rad), finite       (required for stuck)
+// Several --fault flags are concurrent faults of the same vehicle (on different actuators); they
+// need --vehicle, a follower (LF) or agent (LL) id. Without --fault the healthy team design is
+// reported. Every problem is a RequestError naming the field and the offending value; the tool
+// exits with kExitUsage for them.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fdir/scenario/scenario.h"
+#include "supervisor_free/faults.h"
+#include "supervisor_free/reconfiguration.h"
+
+namespace fdir::design_tool {
+
+/// Exit status of fdir_design.
+inline constexpr int kExitOk = 0;           ///< designed and certified
+inline constexpr int kExitDesignError = 1;  ///< DesignError (infeasible, all actuators lost, ...)
+inline constexpr int kExitUsage = 2;        ///< bad command line, fault spec or scenario
+inline constexpr int kExitUncertified = 3;  ///< no mode certified: JSON printed, current gain kept
+
+/// A command-line problem; what() reads "<field>: <problem>".
+class RequestError : public std::runtime_error {
+ public:
+  RequestError(const std::string& field, const std::string& problem)
+      : std::runtime_error(field + ": " + problem), field_(field) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+struct DesignRequest {
+  std::string scenario_path;
+  std::optional<int> vehicle;
+  std::vector<supervisor_free::ActuatorFault> faults;  ///< concurrent faults of `vehicle`
+  std::vector<std::string> fault_specs;                ///< the --fault texts, same order
+  supervisor_free::ReconfigurationMode mode = supervisor_free::ReconfigurationMode::kLocal;
+  bool json = false;
+  bool help = false;
+};
+
+/// One SPEC (see above) -> fault. Checks everything that does not need the scenario (syntax, keys,
+/// finite numbers, effectiveness in (0, 1], bound >= 0, Gamma_hat - 2 xi_M >= 0, keys that do not
+/// apply to the type). @throws RequestError with field "--fault '<spec>': <key>".
+supervisor_free::ActuatorFault ParseFaultSpec(const std::string& spec);
+
+/// Arguments after argv[0] -> request. @throws RequestError (unknown option, missing value, no or
+/// two scenario files, --fault without --vehicle, a bad SPEC).
+DesignRequest ParseDesignArgs(const std::vector<std::string>& args);
+
+/// Checks the request against the scenario: the vehicle exists and is not the leader, every
+/// actuator is in 1..m of its model, no two faults share an actuator. @throws RequestError.
+void ValidateRequest(const DesignRequest& request, const scenario::Scenario& scenario);
+
+/// The usage text (--help).
+std::string Usage();
+
+}  // namespace fdir::design_tool

@@ -1,0 +1,284 @@
+#include "fdir/design_tool/design_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "fdir/scenario/graph_checks.h"
+#include "supervisor_free/certification.h"
+#include "supervisor_free/design_error.h"
+#include "supervisor_free/graph.h"
+#include "supervisor_free/healthy_design.h"
+#include "supervisor_free/reconfiguration.h"
+#include "supervisor_free/stuck_compensation.h"
+
+namespace fdir::design_tool {
+namespace {
+
+namespace sf = supervisor_free;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using nlohmann::json;
+
+// NaN and infinities have no JSON literal; nlohmann prints them as null, so do it explicitly.
+json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json Rows(const MatrixXd& M) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(Number(M(i, j)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json Vector(const VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(Number(v(i)));
+  return out;
+}
+
+json OneBased(const std::vector<int>& channels) {
+  json out = json::array();
+  for (int k : channels) out.push_back(k + 1);
+  return out;
+}
+
+json Lambdas(const std::vector<std::complex<double>>& lambdas) {
+  bool real = true;
+  for (const auto& l : lambdas) real = real && l.imag() == 0.0;
+  json out = json::array();
+  for (const auto& l : lambdas) out.push_back(real ? Number(l.real()) : json::array({Number(l.real()), Number(l.imag())}));
+  return out;
+}
+
+const char* MethodName(sf::HealthyMethod method) {
+  return method == sf::HealthyMethod::kTheorem31 ? "theorem_3_1" : "riccati_consensus_fallback";
+}
+
+// The chapter-3 designs assume identical agents (one A, B for the whole team, leader included).
+const scenario::Model& TeamModel(const scenario::Scenario& s) {
+  const scenario::Model& first = s.ModelOf(s.vehicles.front().id);
+  for (const scenario::Vehicle& v : s.vehicles) {
+    const scenario::Model& m = s.ModelOf(v.id);
+    if (m.A != first.A || m.B != first.B)
+      throw sf::DesignError("fdir_design: the chapter 3 designs need identical vehicles, but vehicle " +
+                            std::to_string(v.id) + " uses model '" + m.name + "', which differs from model '" +
+                            first.name + "' of vehicle " + std::to_string(s.vehicles.front().id));
+  }
+  return first;
+}
+
+json FaultJson(const sf::ActuatorFault& f, const std::string& spec) {
+  json j = {{"actuator", f.actuator}, {"type", sf::ToString(f.type)}, {"spec", spec}};
+  if (f.type == sf::FaultType::kLoe) {
+    j["effectiveness"] = Number(f.effectiveness);
+    j["bound"] = Number(f.bound);
+  }
+  if (f.type == sf::FaultType::kStuck) j["value"] = Number(f.stuck_value);
+  return j;
+}
+
+json HealthyJson(const sf::HealthyDesign& h) {
+  std::string note = h.note;
+  if (note.empty()) {
+    std::ostringstream s;
+    s << "Theorem 3.1 max-trace SDP gain certified: max Re eig(A + lambda_k B K) = " << h.certificate.margin
+      << " < -" << h.certificate.min_decay;
+    note = s.str();
+  }
+  json j = {{"method", MethodName(h.method)},
+            {"note", note},
+            {"certificate", Number(h.certificate.margin)},
+            {"certified", h.certificate.certified},
+            {"theorem31_certificate", Number(h.theorem31_certificate.margin)},
+            {"sdp_status", h.sdp.message},
+            {"solve_ms", Number(h.solve_ms)}};
+  return j;
+}
+
+// Whole-team spectrum (ch3.md §8 V) with `self` on its new loop and every other vehicle healthy.
+sf::Certificate TeamCertificate(const sf::Graph& graph, const MatrixXd& A,
+                                const MatrixXd& B, const MatrixXd& K_healthy, int self, const MatrixXd& B_eff,
+                                const MatrixXd& K) {
+  const bool lf = graph.leader.has_value();
+  const MatrixXd L = lf ? sf::FollowerLaplacianOf(graph).L22 : sf::LaplacianOf(graph);
+  const std::vector<int> ids = sf::FollowerIds(graph);
+  std::vector<sf::AgentLoop> loops;
+  for (int id : ids) loops.push_back(id == self ? sf::AgentLoop{B_eff, K} : sf::AgentLoop{B, K_healthy});
+  return sf::CertifyTeam(A, L, loops, lf);
+}
+
+}  // namespace
+
+DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s) {
+  const scenario::Model& model = TeamModel(s);
+  const MatrixXd& A = model.A;
+  const MatrixXd& B = model.B;
+  const MatrixXd& Q = s.design.Q;
+  const MatrixXd& R = s.design.R;
+  const Eigen::Index n = A.rows(), m = B.cols();
+  const sf::Graph graph = scenario::GraphOf(s);
+  const bool lf = graph.leader.has_value();
+  const sf::HealthyDesign healthy = sf::DesignHealthy(A, B, Q, R, graph);
+
+  DesignReport report;
+  json& j = report.json;
+  j["scenario"] = s.name;
+  j["architecture"] = lf ? "leader_follower" : "leaderless";
+  j["lambdas"] = Lambdas(healthy.lambdas);
+  if (request.vehicle) j["vehicle"] = *request.vehicle;
+
+  if (request.faults.empty()) {
+    const json h = HealthyJson(healthy);
+    j["P"] = Rows(healthy.P);
+    j["K"] = Rows(healthy.K);
+    // k_i0 = 1 (L22 1 + L21 = 0): the leader input is fed forward unchanged; no leader in LL.
+    j["feedforward"] = Rows(lf ? MatrixXd(MatrixXd::Identity(m, m)) : MatrixXd(MatrixXd::Zero(m, m)));
+    j["stuck_compensation"] = Vector(VectorXd::Zero(m));
+    j["stuck_residual"] = Vector(VectorXd::Zero(n));
+    j["certificate"] = Number(healthy.certificate.margin);
+    j["mode"] = "healthy";
+    j["method"] = h["method"];
+    j["note"] = h["note"];
+    j["status"] = healthy.certificate.certified ? "certified" : "uncertified";
+    j["theorem31_certificate"] = h["theorem31_certificate"];
+    j["sdp_status"] = h["sdp_status"];
+    j["solve_ms"] = Number(healthy.solve_ms);
+    report.exit_code = healthy.certificate.certified ? kExitOk : kExitUncertified;
+    return report;
+  }
+
+  const int id = *request.vehicle;
+  const sf::AgentDesignContext ctx = sf::MakeHealthyContext(A, B, Q, R, graph, id, healthy);
+  const sf::ReconfigurationResult r = sf::ReconfigureAgent(ctx, request.faults, request.mode);
+  const sf::ChannelSets ch = sf::AnalyseFaults(static_cast<int>(m), request.faults);
+  const bool certified = r.status == sf::DesignStatus::kCertified;
+
+  json faults = json::array();
+  for (size_t k = 0; k < request.faults.size(); ++k) faults.push_back(FaultJson(request.faults[k], request.fault_specs[k]));
+  json attempts = json::array();
+  for (const sf::ReconfigurationAttempt& a : r.attempts)
+    attempts.push_back({{"mode", sf::ToString(a.mode)},
+                        {"designed", a.designed},
+                        {"certificate", a.designed ? Number(a.certificate.margin) : json(nullptr)},
+                        {"certified", a.designed && a.certificate.certified},
+                        {"message", a.message},
+                        {"solve_ms", Number(a.solve_ms)}});
+  const sf::Certificate team = TeamCertificate(graph, A, B, healthy.K, id, r.B_eff, r.K);
+
+  j["faults"] = faults;
+  j["P"] = Rows(r.P);
+  j["K"] = Rows(r.K);
+  j["feedforward"] = Rows(r.FF);
+  j["stuck_compensation"] = Vector(r.ubar);
+  j["stuck_residual"] = Vector(r.Pi);
+  j["certificate"] = Number(r.certificate.margin);
+  j["mode"] = certified ? sf::ToString(r.mode_used) : "healthy";
+  j["requested_mode"] = sf::ToString(request.mode);
+  j["status"] = sf::ToString(r.status);
+  j["solve_ms"] = Number(r.solve_ms);
+  j["message"] = r.message;
+  j["attempts"] = attempts;
+  j["stuck_method"] = sf::ToString(r.stuck_method);
+  j["channels"] = {{"usable", OneBased(ch.usable)},
+                   {"lost", OneBased(ch.lost)},
+                   {"stuck", OneBased(ch.stuck)},
+                   {"effectiveness", Vector(ch.gamma_hat)},
+                   {"bound", Vector(ch.xi_bound)}};
+  j["B_eff"] = Rows(r.B_eff);
+  j["degree"] = Number(ctx.rows.degree);
+  j["neighbours"] = ctx.rows.neighbours;
+  j["team_certificate"] = Number(team.margin);
+  j["healthy"] = HealthyJson(healthy);
+  report.exit_code = certified ? kExitOk : kExitUncertified;
+  return report;
+}
+
+std::string HumanSummary(const json& j) {
+  auto num = [](const json& v) {
+    if (v.is_null()) return std::string("nan");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>() + 0.0);  // + 0.0: no "-0"
+    return std::string(buf);
+  };
+  auto vec = [&](const json& v) {
+    std::string s = "(";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+    return s + ")";
+  };
+  auto mat = [&](const std::string& name, const json& M) {
+    std::string s;
+    for (size_t i = 0; i < M.size(); ++i) s += "  " + (i ? std::string(name.size(), ' ') : name) + (i ? "   " : " = ") + vec(M[i]) + "\n";
+    return s;
+  };
+  std::ostringstream o;
+  o << "scenario " << j.value("scenario", "") << " (" << j.value("architecture", "") << ")";
+  if (!j.contains("faults")) {
+    o << ": healthy design, method " << j["method"].get<std::string>() << "\n";
+    o << "  " << j["note"].get<std::string>() << "\n";
+  } else {
+    o << ": vehicle " << j["vehicle"].get<int>() << " after";
+    for (const json& f : j["faults"]) o << " [" << f["spec"].get<std::string>() << "]";
+    o << "\n  mode " << j["mode"].get<std::string>() << " (requested " << j["requested_mode"].get<std::string>()
+      << "), " << j["message"].get<std::string>() << "\n";
+  }
+  o << "  status " << j["status"].get<std::string>() << ", certificate (max Re eig) " << num(j["certificate"]);
+  if (j.contains("team_certificate")) o << ", team " << num(j["team_certificate"]);
+  o << ", solve " << num(j["solve_ms"]) << " ms\n";
+  o << mat("P", j["P"]) << mat("K", j["K"]) << mat("feedforward", j["feedforward"]);
+  o << "  stuck compensation " << vec(j["stuck_compensation"]);
+  if (j.contains("stuck_method")) o << " [" << j["stuck_method"].get<std::string>() << "]";
+  o << ", residual " << vec(j["stuck_residual"]) << "\n";
+  return o.str();
+}
+
+int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  DesignRequest request;
+  try {
+    request = ParseDesignArgs(args);
+  } catch (const RequestError& e) {
+    err << "fdir_design: " << e.what() << "\n" << Usage();
+    return kExitUsage;
+  }
+  if (request.help) {
+    out << Usage();
+    return kExitOk;
+  }
+  scenario::Scenario s;
+  try {
+    s = scenario::LoadScenario(request.scenario_path);
+  } catch (const scenario::ScenarioError& e) {
+    err << "fdir_design: invalid scenario: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  try {
+    ValidateRequest(request, s);
+  } catch (const RequestError& e) {
+    err << "fdir_design: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  DesignReport report;
+  try {
+    report = RunDesign(request, s);
+  } catch (const supervisor_free::DesignError& e) {
+    err << "fdir_design: design failed: " << e.what() << "\n";
+    return kExitDesignError;
+  } catch (const std::exception& e) {
+    err << "fdir_design: design failed (unexpected error): " << e.what() << "\n";
+    return kExitDesignError;
+  }
+  if (request.json) {
+    out << report.json.dump() << "\n";
+  } else {
+    out << HumanSummary(report.json);
+  }
+  if (report.exit_code == kExitUncertified)
+    err << "fdir_design: not certified"
+        << (report.json.contains("vehicle") ? " (vehicle " + std::to_string(report.json["vehicle"].get<int>()) + ")" : "")
+        << ": " << report.json.value("message", report.json.value("note", "")) << "\n";
+  return report.exit_code;
+}
+
+}  // namespace fdir::design_tool
