@@ -23,7 +23,7 @@ enable_testing()
 
 # Libraries first (math free of I/O and DDS), then the processes over them.
 add_subdirectory(supervisor_free)
-# fdi/ (the FDI module) joins the build with its first sources.
+add_subdirectory(fdi)
 add_subdirectory(idl)
 add_subdirectory(transport)
 add_subdirectory(scenario)
