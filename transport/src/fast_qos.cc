@@ -23,6 +23,12 @@ constexpr int32_t kMaxSamples = 100000;
 const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
+// Fast DDS 2.9 grows a writer's per-reader bookkeeping one slot at a time past
+// allocated_samples, so each write costs O(unacknowledged samples) when a
+// reader hangs or dies (until its lease expires). Reserving this many slots
+// up front keeps writes O(1) that long; with dynamic payloads a slot costs
+// only tens of bytes.
+constexpr int32_t kWriterReservedSamples = 20000;
 
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
@@ -83,6 +89,8 @@ dds::DataWriterQos MakeFastWriterQos() {
   ApplyCommonQos(&qos);
   qos.reliability().max_blocking_time = kMaxBlockingTime;
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // send from Write: lowest latency
+  qos.resource_limits().allocated_samples = kWriterReservedSamples;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   return qos;
 }

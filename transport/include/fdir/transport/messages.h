@@ -40,6 +40,9 @@ struct VehicleState {
   StateArray x{};
   int32_t m = 0;           // > 0 only on the leader's messages
   InputArray u0{};
+  // FdirStatus reports the sender has published before this state: a listener
+  // applies them all before it computes this step (deterministic lockstep).
+  int32_t fdir_reports = 0;
 };
 
 /// Agent i -> plant (topic kCommandTopic): actuator command for step k, held over [t_k, t_k+1).
