@@ -7,14 +7,31 @@
 namespace fdir::transport::internal {
 namespace {
 
+// messages.h and the IDL must list the same fields: the generated C structs
+// then have exactly the plain structs' layout. A field added on one side only
+// almost always fails here (update idl/fdir_msgs.idl and both converters).
+#define FDIR_SAME_LAYOUT(Name)                                              \
+  static_assert(sizeof(fdir_msgs_##Name) == sizeof(Name) &&                 \
+                    alignof(fdir_msgs_##Name) == alignof(Name),             \
+                #Name " in messages.h and idl/fdir_msgs.idl differ");
+FDIR_SAME_LAYOUT(Measurement)
+FDIR_SAME_LAYOUT(VehicleState)
+FDIR_SAME_LAYOUT(Command)
+FDIR_SAME_LAYOUT(PlantTruth)
+FDIR_SAME_LAYOUT(Telemetry)
+FDIR_SAME_LAYOUT(ParticipantStatus)
+FDIR_SAME_LAYOUT(RunStatus)
+FDIR_SAME_LAYOUT(FdirStatus)
+#undef FDIR_SAME_LAYOUT
+
 // Sizes are part of the signatures, so an IDL array that drifts from
 // kMaxStates/kMaxInputs fails to compile instead of truncating on the wire.
-template <std::size_t N>
-void CopyArray(const std::array<double, N>& in, double (&out)[N]) {
+template <typename T, std::size_t N>
+void CopyArray(const std::array<T, N>& in, T (&out)[N]) {
   std::copy(in.begin(), in.end(), out);
 }
-template <std::size_t N>
-void CopyArray(const double (&in)[N], std::array<double, N>* out) {
+template <typename T, std::size_t N>
+void CopyArray(const T (&in)[N], std::array<T, N>* out) {
   std::copy(in, in + N, out->begin());
 }
 
@@ -37,6 +54,7 @@ void ToCyclone(const VehicleState& in, fdir_msgs_VehicleState* out) {
   CopyArray(in.x, out->x);
   out->m = in.m;
   CopyArray(in.u0, out->u0);
+  out->fdir_reports = in.fdir_reports;
 }
 
 void ToCyclone(const Command& in, fdir_msgs_Command* out) {
@@ -84,6 +102,30 @@ void ToCyclone(const RunStatus& in, fdir_msgs_RunStatus* out) {
   out->wall_seconds = in.wall_seconds;
 }
 
+void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out) {
+  out->vehicle = in.vehicle;
+  out->step = in.step;
+  out->t = in.t;
+  out->event = in.event;
+  out->fdi_mode = in.fdi_mode;
+  out->m = in.m;
+  CopyArray(in.fault_type, out->fault_type);
+  CopyArray(in.effectiveness, out->effectiveness);
+  CopyArray(in.bound, out->bound);
+  CopyArray(in.stuck_value, out->stuck_value);
+  CopyArray(in.confidence, out->confidence);
+  out->t_fault = in.t_fault;
+  out->t_detected = in.t_detected;
+  out->t_reconfigured = in.t_reconfigured;
+  out->solve_ms = in.solve_ms;
+  out->n = in.n;
+  CopyArray(in.P, out->P);
+  CopyArray(in.K, out->K);
+  out->certificate = in.certificate;
+  out->design_mode = in.design_mode;
+  out->certified = in.certified;
+}
+
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle;
   out->step = in.step;
@@ -101,6 +143,7 @@ void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out) {
   CopyArray(in.x, &out->x);
   out->m = in.m;
   CopyArray(in.u0, &out->u0);
+  out->fdir_reports = in.fdir_reports;
 }
 
 void FromCyclone(const fdir_msgs_Command& in, Command* out) {
@@ -146,6 +189,30 @@ void FromCyclone(const fdir_msgs_RunStatus& in, RunStatus* out) {
   out->lost_mask = in.lost_mask;
   out->deadline_misses = in.deadline_misses;
   out->wall_seconds = in.wall_seconds;
+}
+
+void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out) {
+  out->vehicle = in.vehicle;
+  out->step = in.step;
+  out->t = in.t;
+  out->event = in.event;
+  out->fdi_mode = in.fdi_mode;
+  out->m = in.m;
+  CopyArray(in.fault_type, &out->fault_type);
+  CopyArray(in.effectiveness, &out->effectiveness);
+  CopyArray(in.bound, &out->bound);
+  CopyArray(in.stuck_value, &out->stuck_value);
+  CopyArray(in.confidence, &out->confidence);
+  out->t_fault = in.t_fault;
+  out->t_detected = in.t_detected;
+  out->t_reconfigured = in.t_reconfigured;
+  out->solve_ms = in.solve_ms;
+  out->n = in.n;
+  CopyArray(in.P, &out->P);
+  CopyArray(in.K, &out->K);
+  out->certificate = in.certificate;
+  out->design_mode = in.design_mode;
+  out->certified = in.certified;
 }
 
 }  // namespace fdir::transport::internal

@@ -21,6 +21,7 @@ FDIR_CYCLONE_TYPE(PlantTruth)
 FDIR_CYCLONE_TYPE(Telemetry)
 FDIR_CYCLONE_TYPE(ParticipantStatus)
 FDIR_CYCLONE_TYPE(RunStatus)
+FDIR_CYCLONE_TYPE(FdirStatus)
 #undef FDIR_CYCLONE_TYPE
 
 void ToCyclone(const Measurement& in, fdir_msgs_Measurement* out);
@@ -30,6 +31,7 @@ void ToCyclone(const PlantTruth& in, fdir_msgs_PlantTruth* out);
 void ToCyclone(const Telemetry& in, fdir_msgs_Telemetry* out);
 void ToCyclone(const ParticipantStatus& in, fdir_msgs_ParticipantStatus* out);
 void ToCyclone(const RunStatus& in, fdir_msgs_RunStatus* out);
+void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out);
 
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out);
 void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out);
@@ -38,5 +40,6 @@ void FromCyclone(const fdir_msgs_PlantTruth& in, PlantTruth* out);
 void FromCyclone(const fdir_msgs_Telemetry& in, Telemetry* out);
 void FromCyclone(const fdir_msgs_ParticipantStatus& in, ParticipantStatus* out);
 void FromCyclone(const fdir_msgs_RunStatus& in, RunStatus* out);
+void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out);
 
 }  // namespace fdir::transport::internal

@@ -9,6 +9,12 @@ namespace {
 // change of kMaxStates/kMaxInputs without the IDL fails here, not on the wire.
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::Measurement().x())>, StateArray>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::Command().u())>, InputArray>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus().fault_type())>,
+                             decltype(FdirStatus::fault_type)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus().P())>,
+                             decltype(FdirStatus::P)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus().K())>,
+                             decltype(FdirStatus::K)>);
 
 }  // namespace
 
@@ -29,6 +35,7 @@ void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out) {
   out->x(in.x);
   out->m(in.m);
   out->u0(in.u0);
+  out->fdir_reports(in.fdir_reports);
 }
 
 void ToFast(const Command& in, fdir_msgs::Command* out) {
@@ -76,6 +83,30 @@ void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out) {
   out->wall_seconds(in.wall_seconds);
 }
 
+void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out) {
+  out->vehicle(in.vehicle);
+  out->step(in.step);
+  out->t(in.t);
+  out->event(in.event);
+  out->fdi_mode(in.fdi_mode);
+  out->m(in.m);
+  out->fault_type(in.fault_type);
+  out->effectiveness(in.effectiveness);
+  out->bound(in.bound);
+  out->stuck_value(in.stuck_value);
+  out->confidence(in.confidence);
+  out->t_fault(in.t_fault);
+  out->t_detected(in.t_detected);
+  out->t_reconfigured(in.t_reconfigured);
+  out->solve_ms(in.solve_ms);
+  out->n(in.n);
+  out->P(in.P);
+  out->K(in.K);
+  out->certificate(in.certificate);
+  out->design_mode(in.design_mode);
+  out->certified(in.certified);
+}
+
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle();
   out->step = in.step();
@@ -93,6 +124,7 @@ void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out) {
   out->x = in.x();
   out->m = in.m();
   out->u0 = in.u0();
+  out->fdir_reports = in.fdir_reports();
 }
 
 void FromFast(const fdir_msgs::Command& in, Command* out) {
@@ -138,6 +170,30 @@ void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out) {
   out->lost_mask = in.lost_mask();
   out->deadline_misses = in.deadline_misses();
   out->wall_seconds = in.wall_seconds();
+}
+
+void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out) {
+  out->vehicle = in.vehicle();
+  out->step = in.step();
+  out->t = in.t();
+  out->event = in.event();
+  out->fdi_mode = in.fdi_mode();
+  out->m = in.m();
+  out->fault_type = in.fault_type();
+  out->effectiveness = in.effectiveness();
+  out->bound = in.bound();
+  out->stuck_value = in.stuck_value();
+  out->confidence = in.confidence();
+  out->t_fault = in.t_fault();
+  out->t_detected = in.t_detected();
+  out->t_reconfigured = in.t_reconfigured();
+  out->solve_ms = in.solve_ms();
+  out->n = in.n();
+  out->P = in.P();
+  out->K = in.K();
+  out->certificate = in.certificate();
+  out->design_mode = in.design_mode();
+  out->certified = in.certified();
 }
 
 }  // namespace fdir::transport::internal

@@ -18,6 +18,7 @@ template <> struct FastTypeOf<ParticipantStatus> {
   using PubSubType = fdir_msgs::ParticipantStatusPubSubType;
 };
 template <> struct FastTypeOf<RunStatus> { using PubSubType = fdir_msgs::RunStatusPubSubType; };
+template <> struct FastTypeOf<FdirStatus> { using PubSubType = fdir_msgs::FdirStatusPubSubType; };
 
 void ToFast(const Measurement& in, fdir_msgs::Measurement* out);
 void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out);
@@ -26,6 +27,7 @@ void ToFast(const PlantTruth& in, fdir_msgs::PlantTruth* out);
 void ToFast(const Telemetry& in, fdir_msgs::Telemetry* out);
 void ToFast(const ParticipantStatus& in, fdir_msgs::ParticipantStatus* out);
 void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out);
+void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out);
 
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out);
 void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out);
@@ -34,5 +36,6 @@ void FromFast(const fdir_msgs::PlantTruth& in, PlantTruth* out);
 void FromFast(const fdir_msgs::Telemetry& in, Telemetry* out);
 void FromFast(const fdir_msgs::ParticipantStatus& in, ParticipantStatus* out);
 void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out);
+void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out);
 
 }  // namespace fdir::transport::internal

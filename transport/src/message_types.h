@@ -21,6 +21,7 @@ decltype(auto) VisitMessageType(MessageType type, F&& f) {
     case MessageType::kTelemetry: return f(std::type_identity<Telemetry>{});
     case MessageType::kParticipantStatus: return f(std::type_identity<ParticipantStatus>{});
     case MessageType::kRunStatus: return f(std::type_identity<RunStatus>{});
+    case MessageType::kFdirStatus: return f(std::type_identity<FdirStatus>{});
   }
   throw std::invalid_argument("unknown MessageType " + std::to_string(static_cast<int>(type)));
 }

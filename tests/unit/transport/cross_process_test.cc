@@ -118,6 +118,7 @@ TEST_P(CrossProcessTest, EveryTypeAndPingPong) {
   ExpectEchoed<Telemetry>("telemetry");
   ExpectEchoed<ParticipantStatus>("participant_status");
   ExpectEchoed<RunStatus>("run_status");
+  ExpectEchoed<FdirStatus>("fdir_status");
   ExpectEchoed<Command>("command");
 
   // Ping-pong over the command channel: one write, wait, take per round.

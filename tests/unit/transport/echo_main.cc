@@ -47,6 +47,7 @@ int Run(Backend backend, int domain_id) {
       Channel<Telemetry>(*participant, "telemetry"),
       Channel<ParticipantStatus>(*participant, "participant_status"),
       Channel<RunStatus>(*participant, "run_status"),
+      Channel<FdirStatus>(*participant, "fdir_status"),
   };
   std::atomic<bool> stop{false};
   std::thread stdin_watch([&] {

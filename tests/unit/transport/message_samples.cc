@@ -1,8 +1,10 @@
 #include "message_samples.h"
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -21,9 +23,19 @@ double Real(int seed, int field) { return -0.1 * (field + 1) + 1.0 / (7.0 + seed
 template <std::size_t N>
 std::array<double, N> Array(int seed, int field) {
   std::array<double, N> a{};
-  for (std::size_t i = 0; i < N; ++i) a[i] = Real(seed, field * 100 + static_cast<int>(i)) * (i + 1);
+  for (std::size_t i = 0; i < N; ++i) a[i] = Real(seed, field * 1000 + static_cast<int>(i)) * (i + 1);
   return a;
 }
+
+template <std::size_t N>
+std::array<int32_t, N> IntArray(int seed, int field) {
+  std::array<int32_t, N> a{};
+  for (std::size_t i = 0; i < N; ++i) a[i] = Int32(seed, field * 1000 + static_cast<int>(i));
+  return a;
+}
+
+// NaN != NaN, so compare doubles by their bits (also tells -0.0 from 0.0).
+uint64_t Bits(double value) { return std::bit_cast<uint64_t>(value); }
 
 }  // namespace
 
@@ -47,6 +59,7 @@ VehicleState MakeVehicleState(int seed) {
   s.x = Array<kMaxStates>(seed, 4);
   s.m = Int32(seed, 5);
   s.u0 = Array<kMaxInputs>(seed, 6);
+  s.fdir_reports = Int32(seed, 7);
   return s;
 }
 
@@ -105,6 +118,32 @@ RunStatus MakeRunStatus(int seed) {
   return s;
 }
 
+FdirStatus MakeFdirStatus(int seed) {
+  FdirStatus s;
+  s.vehicle = Int32(seed, 0);
+  s.step = Int64(seed, 1);
+  s.t = Real(seed, 2);
+  s.event = Int32(seed, 3);
+  s.fdi_mode = Int32(seed, 4);
+  s.m = Int32(seed, 5);
+  s.fault_type = IntArray<kMaxInputs>(seed, 6);
+  s.effectiveness = Array<kMaxInputs>(seed, 7);
+  s.bound = Array<kMaxInputs>(seed, 8);
+  s.stuck_value = Array<kMaxInputs>(seed, 9);
+  s.confidence = Array<kMaxInputs>(seed, 10);
+  s.t_fault = Real(seed, 11);
+  s.t_detected = Real(seed, 12);
+  s.t_reconfigured = seed % 2 == 0 ? std::numeric_limits<double>::quiet_NaN() : Real(seed, 13);
+  s.solve_ms = Real(seed, 14);
+  s.n = Int32(seed, 15);
+  s.P = Array<kMaxStates * kMaxStates>(seed, 16);
+  s.K = Array<kMaxInputs * kMaxStates>(seed, 17);
+  s.certificate = Real(seed, 18);
+  s.design_mode = Int32(seed, 19);
+  s.certified = Int32(seed, 20);
+  return s;
+}
+
 template <> Measurement Make<Measurement>(int seed) { return MakeMeasurement(seed); }
 template <> VehicleState Make<VehicleState>(int seed) { return MakeVehicleState(seed); }
 template <> Command Make<Command>(int seed) { return MakeCommand(seed); }
@@ -112,6 +151,7 @@ template <> PlantTruth Make<PlantTruth>(int seed) { return MakePlantTruth(seed);
 template <> Telemetry Make<Telemetry>(int seed) { return MakeTelemetry(seed); }
 template <> ParticipantStatus Make<ParticipantStatus>(int seed) { return MakeParticipantStatus(seed); }
 template <> RunStatus Make<RunStatus>(int seed) { return MakeRunStatus(seed); }
+template <> FdirStatus Make<FdirStatus>(int seed) { return MakeFdirStatus(seed); }
 
 void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.vehicle, actual.vehicle);
@@ -130,6 +170,7 @@ void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
   EXPECT_EQ(expected.x, actual.x);
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u0, actual.u0);
+  EXPECT_EQ(expected.fdir_reports, actual.fdir_reports);
 }
 
 void ExpectSame(const Command& expected, const Command& actual) {
@@ -175,6 +216,30 @@ void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.deadline_misses, actual.deadline_misses);
   EXPECT_EQ(expected.wall_seconds, actual.wall_seconds);
+}
+
+void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(Bits(expected.t), Bits(actual.t));
+  EXPECT_EQ(expected.event, actual.event);
+  EXPECT_EQ(expected.fdi_mode, actual.fdi_mode);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.fault_type, actual.fault_type);
+  EXPECT_EQ(expected.effectiveness, actual.effectiveness);
+  EXPECT_EQ(expected.bound, actual.bound);
+  EXPECT_EQ(expected.stuck_value, actual.stuck_value);
+  EXPECT_EQ(expected.confidence, actual.confidence);
+  EXPECT_EQ(Bits(expected.t_fault), Bits(actual.t_fault));
+  EXPECT_EQ(Bits(expected.t_detected), Bits(actual.t_detected));
+  EXPECT_EQ(Bits(expected.t_reconfigured), Bits(actual.t_reconfigured));
+  EXPECT_EQ(Bits(expected.solve_ms), Bits(actual.solve_ms));
+  EXPECT_EQ(expected.n, actual.n);
+  EXPECT_EQ(expected.P, actual.P);
+  EXPECT_EQ(expected.K, actual.K);
+  EXPECT_EQ(Bits(expected.certificate), Bits(actual.certificate));
+  EXPECT_EQ(expected.design_mode, actual.design_mode);
+  EXPECT_EQ(expected.certified, actual.certified);
 }
 
 }  // namespace fdir::transport::testing

@@ -15,6 +15,7 @@ PlantTruth MakePlantTruth(int seed);
 Telemetry MakeTelemetry(int seed);
 ParticipantStatus MakeParticipantStatus(int seed);
 RunStatus MakeRunStatus(int seed);
+FdirStatus MakeFdirStatus(int seed);  // t_reconfigured is NaN for even seeds
 
 // Make<T>(seed) for templated tests.
 template <typename T> T Make(int seed);
@@ -26,5 +27,6 @@ void ExpectSame(const PlantTruth& expected, const PlantTruth& actual);
 void ExpectSame(const Telemetry& expected, const Telemetry& actual);
 void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual);
 void ExpectSame(const RunStatus& expected, const RunStatus& actual);
+void ExpectSame(const FdirStatus& expected, const FdirStatus& actual);  // doubles bit for bit
 
 }  // namespace fdir::transport::testing

@@ -51,6 +51,7 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<Telemetry>("rt_telemetry");
   ExpectRoundTrip<ParticipantStatus>("rt_participant_status");
   ExpectRoundTrip<RunStatus>("rt_run_status");
+  ExpectRoundTrip<FdirStatus>("rt_fdir_status");
 }
 
 // Keep-all history: a burst far beyond any default history depth is neither

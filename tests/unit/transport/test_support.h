@@ -24,7 +24,7 @@ inline constexpr int kWriterThread = 168;    // + backend index
 inline constexpr int kWake = 170;            // + backend index
 inline constexpr int kTimeout = 172;         // + backend index
 inline constexpr int kSharedDomain = 174;
-inline constexpr int kDiscoveryCheck = 175;  // the ctest run of transport_discovery_check
+inline constexpr int kDiscoveryCheck = 175;  // ctest run of transport_discovery_check (in CMakeLists.txt)
 inline constexpr int kHostNamePeers = 176;   // + backend index
 inline constexpr int kUnreadSamples = 178;   // + backend index
 // 180..199: by-hand runs (40-participant discovery check, latency).

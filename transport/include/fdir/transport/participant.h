@@ -67,7 +67,7 @@ class Reader {
 /// Create* templates, defined once in participant.cc.
 enum class MessageType {
   kMeasurement, kVehicleState, kCommand, kPlantTruth, kTelemetry,
-  kParticipantStatus, kRunStatus,
+  kParticipantStatus, kRunStatus, kFdirStatus,
 };
 template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
 template <MessageType V> struct MessageTypeConstant { static constexpr MessageType value = V; };
@@ -78,6 +78,7 @@ template <> struct MessageTypeOf<PlantTruth> : MessageTypeConstant<MessageType::
 template <> struct MessageTypeOf<Telemetry> : MessageTypeConstant<MessageType::kTelemetry> {};
 template <> struct MessageTypeOf<ParticipantStatus> : MessageTypeConstant<MessageType::kParticipantStatus> {};
 template <> struct MessageTypeOf<RunStatus> : MessageTypeConstant<MessageType::kRunStatus> {};
+template <> struct MessageTypeOf<FdirStatus> : MessageTypeConstant<MessageType::kFdirStatus> {};
 
 class Participant {
  public:
