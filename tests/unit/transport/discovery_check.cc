@@ -103,7 +103,9 @@ int Run(const Args& args) {
       last.state = kDone;
       last.certificate = static_cast<double>(args.backend);
       writer->Write(last);
-      acknowledged = writer->WaitForAcknowledgments(std::chrono::seconds(10));
+      // Fast DDS 2.9 drops a departed Cyclone reader only when its lease (10 s)
+      // expires, so a Fast writer may wait here in vain: do not wait that long.
+      acknowledged = writer->WaitForAcknowledgments(std::chrono::seconds(3));
       break;
     }
   }
