@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/agent/gain_designer.h"
+#include "fdir/runtime/conversions.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/transport/topics.h"
@@ -15,17 +16,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-Eigen::VectorXd ToVector(const transport::StateArray& a, int n) {
-  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
-}
-
-template <typename Array>
-void CopyTo(const Eigen::VectorXd& v, Array* out) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) (*out)[static_cast<size_t>(i)] = v(i);
-}
-
-std::chrono::nanoseconds Seconds(double s) { return std::chrono::nanoseconds(static_cast<long long>(s * 1e9)); }
+using runtime::CopyTo;
+using runtime::Seconds;
+using runtime::ToVector;
 
 }  // namespace
 
@@ -83,12 +76,18 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   for (int source : view_.sources)
     state_readers_[source] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(source));
   if (view_.listeners > 0) state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
+  if (designer_) {
+    fdir_writer_ = participant_->CreateWriter<transport::FdirStatus>(transport::FdirStatusTopic(id_));
+    for (int j : view_.in_neighbours)
+      fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
+  }
   command_writer_ = participant_->CreateWriter<transport::Command>(transport::kCommandTopic);
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
-supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const fdi::FaultReport& report, const std::string& fdi_mode) {
+supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report,
+                                                              const std::string& fdi_mode) {
   if (!designer_) throw std::logic_error("the leader does not reconfigure");
   const auto preferred = scenario_.design.reconfiguration == scenario::ReconfigurationMode::kThesis
                              ? supervisor_free::ReconfigurationMode::kThesis
@@ -116,7 +115,104 @@ supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const fdi::FaultRe
                   report.t_reported, result.message);
   }
   reconfigurations_.push_back(event);
+  PublishFdir(m, report, result, fdi_mode);
   return result;
+}
+
+void AgentNode::PublishFdir(const transport::Measurement& m, const fdi::FaultReport& report,
+                            const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode) {
+  const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
+  transport::FdirStatus s;
+  s.vehicle = id_;
+  s.step = m.step;
+  s.t = m.t;
+  s.event = certified ? transport::kFdirReconfigured : transport::kFdirUncertified;
+  s.fdi_mode = fdi_mode == "oracle" ? transport::kFdiOracle : transport::kFdiEstimator;
+  s.m = m_;
+  s.effectiveness.fill(0.0);
+  for (int k = 0; k < m_; ++k) {
+    s.fault_type[static_cast<size_t>(k)] = transport::kChannelHealthy;
+    s.effectiveness[static_cast<size_t>(k)] = 1.0;
+    s.confidence[static_cast<size_t>(k)] = 1.0;
+  }
+  for (const auto& f : report.faults) {
+    const auto k = static_cast<size_t>(f.actuator - 1);
+    switch (f.type) {
+      case supervisor_free::FaultType::kLoe:
+        s.fault_type[k] = transport::kChannelLoe;
+        s.effectiveness[k] = f.effectiveness;
+        s.bound[k] = f.bound;
+        break;
+      case supervisor_free::FaultType::kOutage:
+        s.fault_type[k] = transport::kChannelOutage;
+        s.effectiveness[k] = 0.0;
+        break;
+      case supervisor_free::FaultType::kStuck:
+        s.fault_type[k] = transport::kChannelStuck;
+        s.effectiveness[k] = 0.0;
+        s.stuck_value[k] = f.stuck_value;
+        break;
+    }
+  }
+  s.t_fault = report.t_fault;
+  s.t_detected = report.t_reported;
+  s.t_reconfigured = certified ? report.t_reported : std::nan("");
+  s.solve_ms = result.solve_ms;
+  s.n = n_;
+  // The gain in force (the new one, or the kept one when uncertified) and its Lyapunov matrix.
+  const Eigen::MatrixXd& P = designer_->lyapunov();
+  const Eigen::MatrixXd& K = designer_->gains().K;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) s.P[static_cast<size_t>(i * n_ + j)] = P(i, j);
+  for (int i = 0; i < m_; ++i)
+    for (int j = 0; j < n_; ++j) s.K[static_cast<size_t>(i * n_ + j)] = K(i, j);
+  s.certificate = designer_->certificate();
+  s.design_mode = !certified ? transport::kDesignHealthy
+                  : result.mode_used == supervisor_free::ReconfigurationMode::kThesis ? transport::kDesignThesis
+                                                                                      : transport::kDesignLocal;
+  s.certified = certified ? 1 : 0;
+  fdir_writer_->Write(s);
+  ++fdir_reports_published_;
+}
+
+void AgentNode::DrainFdir() {
+  transport::FdirStatus s;
+  for (auto& [source, reader] : fdir_readers_)
+    while (reader->Take(&s))
+      if (s.vehicle == source && s.n == n_ && s.m == m_) fdir_inbox_[source].push_back(s);
+}
+
+bool AgentNode::FdirComplete(long step) const {
+  for (const auto& [source, reader] : fdir_readers_) {
+    if (dropped_.count(source)) continue;
+    const auto box = inbox_.find(source);
+    if (box == inbox_.end()) continue;
+    const auto state = box->second.find(step);
+    if (state == box->second.end()) continue;
+    const auto pending = fdir_inbox_.find(source);
+    const size_t have = fdir_applied_.count(source) ? fdir_applied_.at(source) : 0;
+    if (have + (pending == fdir_inbox_.end() ? 0 : pending->second.size()) < static_cast<size_t>(state->second.fdir_reports))
+      return false;
+  }
+  return true;
+}
+
+void AgentNode::ApplyNeighbourFdir() {
+  const Eigen::MatrixXd& B = scenario_.ModelOf(id_).B;
+  for (auto& [source, box] : fdir_inbox_) {
+    for (const transport::FdirStatus& s : box) {
+      ++fdir_applied_[source];
+      // The neighbour's actuators as it estimates them, and the gain it now applies.
+      Eigen::MatrixXd B_eff = B;
+      for (int k = 0; k < m_; ++k) B_eff.col(k) *= s.effectiveness[static_cast<size_t>(k)];
+      Eigen::MatrixXd K(m_, n_);
+      for (int i = 0; i < m_; ++i)
+        for (int j = 0; j < n_; ++j) K(i, j) = s.K[static_cast<size_t>(i * n_ + j)];
+      designer_->UpdateNeighbour(source, B_eff, K, Eigen::VectorXd());
+      spdlog::info("vehicle {}: neighbour {} reports a reconfigured loop (t = {:.3f} s); later designs use it", id_, source, s.t);
+    }
+    box.clear();
+  }
 }
 
 void AgentNode::RunOracle(const transport::Measurement& m) {
@@ -135,7 +231,7 @@ void AgentNode::RunOracle(const transport::Measurement& m) {
     truth.stuck_value = f.value.value_or(last_command_(f.actuator - 1));
     oracle_->OnTrueFault(truth);
   }
-  if (const auto report = oracle_->Update(m.t)) Reconfigure(*report, "oracle");
+  if (const auto report = oracle_->Update(m.t)) Reconfigure(m, *report, "oracle");
 }
 
 bool AgentNode::Ready() const {
@@ -143,6 +239,10 @@ bool AgentNode::Ready() const {
   for (const auto& [source, reader] : state_readers_)
     if (reader->MatchedWriters() < 1) return false;
   if (state_writer_ && state_writer_->MatchedReaders() < view_.listeners) return false;
+  // FDIR reports go to the followers that listen to this one, and to the monitor.
+  if (fdir_writer_ && fdir_writer_->MatchedReaders() < view_.listeners + 1) return false;
+  for (const auto& [source, reader] : fdir_readers_)
+    if (reader->MatchedWriters() < 1) return false;
   return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
          status_writer_->MatchedReaders() >= 1;
 }
@@ -201,6 +301,7 @@ void AgentNode::PublishState(const transport::Measurement& m, const std::optiona
     s.m = m_;
     CopyTo(*u0, &s.u0);
   }
+  s.fdir_reports = fdir_reports_published_;
   state_writer_->Write(s);
 }
 
@@ -289,7 +390,8 @@ int AgentNode::Run() {
         state_published_step_ = current.step;
         waiting_since_ = Clock::now();
       }
-      if (!NeighboursComplete(current.step)) {
+      if (designer_) DrainFdir();
+      if (!NeighboursComplete(current.step) || (designer_ && !FdirComplete(current.step))) {
         if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
         if (lockstep) {
           for (int source : view_.sources)
@@ -302,6 +404,7 @@ int AgentNode::Run() {
       }
       neighbour_wait_ += Clock::now() - *waiting_since_;
       const auto compute_start = Clock::now();
+      if (designer_) ApplyNeighbourFdir();
       if (oracle_) RunOracle(current);
       ComputeAndPublish(current);
       compute_time_ += Clock::now() - compute_start;
@@ -314,6 +417,7 @@ int AgentNode::Run() {
     participant_->WaitForData(wait);
   }
   command_writer_->WaitForAcknowledgments(5s);
+  if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
   spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,

@@ -19,6 +19,16 @@ GainDesigner::GainDesigner(const scenario::Scenario& scenario, int vehicle_id) {
   if (!scenario.LeaderId()) gains_.feedforward.setZero();
   gains_.bias = Eigen::VectorXd::Zero(model.m());
   certificate_ = healthy_.certificate.margin;
+  B_eff_ = model.B;
+}
+
+void GainDesigner::UpdateNeighbour(int id, const Eigen::MatrixXd& B_eff, const Eigen::MatrixXd& K,
+                                   const Eigen::VectorXd& stuck_residual) {
+  for (auto& neighbour : context_.neighbours) {
+    if (neighbour.id != id) continue;
+    neighbour.loop = {B_eff, K};
+    neighbour.stuck_residual = stuck_residual;
+  }
 }
 
 std::string GainDesigner::healthy_method() const {
@@ -36,6 +46,7 @@ supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vect
     context_.K_current = result.K;
     context_.FF_current = result.FF;
     context_.ubar_current = result.ubar;
+    B_eff_ = result.B_eff;
   }
   return result;
 }

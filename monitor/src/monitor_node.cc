@@ -1,5 +1,6 @@
 #include "fdir/monitor/monitor_node.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <thread>
 
@@ -20,6 +21,8 @@ MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Particip
   truth_reader_ = participant_->CreateReader<transport::PlantTruth>(transport::kPlantTruthTopic);
   telemetry_reader_ = participant_->CreateReader<transport::Telemetry>(transport::kTelemetryTopic);
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  for (int id : scenario.FollowerIds())
+    fdir_readers_.push_back(participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(id)));
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
@@ -28,6 +31,9 @@ void MonitorNode::Drain() {
   while (truth_reader_->Take(&truth)) record_.Add(truth);
   transport::Telemetry telemetry;
   while (telemetry_reader_->Take(&telemetry)) record_.Add(telemetry);
+  transport::FdirStatus fdir;
+  for (auto& reader : fdir_readers_)
+    while (reader->Take(&fdir)) record_.Add(fdir);
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
     if (run.state == transport::kRunning) running_ = true;
@@ -44,7 +50,8 @@ int MonitorNode::Run() {
     if (runtime::ShutdownRequested()) return 1;
     Drain();
     const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
-                       run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1;
+                       run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1 &&
+                       std::all_of(fdir_readers_.begin(), fdir_readers_.end(), [](const auto& r) { return r->MatchedWriters() >= 1; });
     if (ready && Clock::now() >= next_announce) {
       transport::ParticipantStatus status;
       status.vehicle = transport::kMonitorId;

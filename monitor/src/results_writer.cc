@@ -59,6 +59,24 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     j["faults"].push_back(fj);
   }
   j["reconfigurations"] = nlohmann::json::array();
+  auto reports = record.fdir_reports();
+  std::stable_sort(reports.begin(), reports.end(), [](const auto& a, const auto& b) {
+    return a.step != b.step ? a.step < b.step : a.vehicle < b.vehicle;  // arrival order is not deterministic
+  });
+  for (const auto& r : reports) {
+    if (r.event != transport::kFdirReconfigured && r.event != transport::kFdirUncertified) continue;
+    static const char* kModes[] = {"healthy", "thesis", "local"};
+    nlohmann::json rj = {{"vehicle", r.vehicle},
+                         {"t_fault", r.t_fault},
+                         {"t_detected", r.t_detected},
+                         {"t_reconfigured", std::isfinite(r.t_reconfigured) ? nlohmann::json(r.t_reconfigured) : nlohmann::json()},
+                         {"solve_ms", r.solve_ms},
+                         {"fdi_mode", r.fdi_mode == transport::kFdiOracle ? "oracle" : "estimator"},
+                         {"status", r.certified ? "certified" : "uncertified"},
+                         {"design_mode", kModes[std::clamp(r.design_mode, 0, 2)]},
+                         {"certificate", r.certificate}};
+    j["reconfigurations"].push_back(rj);
+  }
   j["lost_vehicles"] = nlohmann::json::array();
   for (int id : s.VehicleIds())
     if (lost & (uint64_t{1} << id)) j["lost_vehicles"].push_back(id);

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fdir/runtime/conversions.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/transport/topics.h"
 
@@ -14,13 +15,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-template <typename Array>
-void CopyTo(const Eigen::VectorXd& v, Array* out) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) (*out)[static_cast<size_t>(i)] = v(i);
-}
-
-std::chrono::nanoseconds Seconds(double s) { return std::chrono::nanoseconds(static_cast<long long>(s * 1e9)); }
+using runtime::CopyTo;
+using runtime::Seconds;
 
 }  // namespace
 

@@ -262,6 +262,9 @@ MatrixXd SdpProblem::Evaluate(int block, const Eigen::VectorXd& y) const {
 
 SdpSolution SdpProblem::Solve(const SdpOptions& options) const {
   const auto t0 = std::chrono::steady_clock::now();
+  // Held for the whole solve, CSDP's allocations and frees included: CSDP is not
+  // reentrant, and its workspaces are released when this scope ends.
+  std::lock_guard<std::mutex> csdp_lock(CsdpMutex());
   if (blocks_.empty()) throw DesignError("SdpProblem::Solve: the problem has no blocks");
   // CSDP exit()s on a constraint matrix without entries; reject it here with a message.
   constexpr double kDrop = 0.0;  // exact zeros are not passed to CSDP
@@ -349,7 +352,6 @@ SdpSolution SdpProblem::Solve(const SdpOptions& options) const {
     }
   }
 
-  std::lock_guard<std::mutex> csdp_lock(CsdpMutex());
   makefill(k_, ws.C, ws.constraints, &work.fill, work.work1, 0);
   sort_entries(k_, ws.C, ws.constraints);
   initsoln(ws.n, k_, ws.C, ws.a, ws.constraints, &ws.X, &ws.y, &ws.Z);

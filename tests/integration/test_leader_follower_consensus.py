@@ -22,7 +22,8 @@ def test(domain, tmp):
     initial = max(abs(traj[v][0]["x3"] - traj[0][0]["x3"]) for v in range(1, 7))
     harness.check(initial > 50, "initial depth spread %.1f m: the test would not test anything" % initial)
     harness.check(summary["final_consensus_error"] < 1e-6, "final consensus error %g" % summary["final_consensus_error"])
-    harness.check(0 < summary["J"] < 1e7, "implausible team cost J = %g" % summary["J"])
+    # Q = 100 I: J is about 1.2e7 (the thesis reports J_A = 9.42e6 for its unstated weights).
+    harness.check(1e6 < summary["J"] < 1e8, "implausible team cost J = %g" % summary["J"])
     for name in ("outputs.png", "consensus_error.png"):
         with open(out + "/" + name, "rb") as f:
             harness.check(f.read(8) == b"\x89PNG\r\n\x1a\n", name + " is not a PNG")

@@ -26,7 +26,9 @@ TEST(GainDesigner, HealthyGainIsHurwitzForEveryEigenvalueOfL22) {
       }
       EXPECT_LT(d.certificate(), 0.0);
       EXPECT_EQ(d.healthy_method(), "theorem_3_1");  // the thesis design certifies with Q = R = I
-      if (s.LeaderId()) EXPECT_TRUE(d.gains().feedforward.isIdentity());  // k_i0 = 1
+      if (s.LeaderId()) {
+        EXPECT_TRUE(d.gains().feedforward.isIdentity());  // k_i0 = 1
+      }
     }
   }
 }

@@ -50,7 +50,8 @@ class AgentNode {
   /// On-line re-design for the faults an FDI reports (all of this agent's
   /// faults in force): the certified gain is applied from the next command on;
   /// an uncertified design changes nothing. Returns the design result.
-  supervisor_free::ReconfigurationResult Reconfigure(const fdi::FaultReport& report, const std::string& fdi_mode);
+  supervisor_free::ReconfigurationResult Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report,
+                                                     const std::string& fdi_mode);
 
   /// One reconfiguration, as summary.json reports it.
   struct ReconfigurationEvent {
@@ -67,6 +68,11 @@ class AgentNode {
   void ComputeAndPublish(const transport::Measurement& m);
   void PublishState(const transport::Measurement& m, const std::optional<Eigen::VectorXd>& u0);
   void RunOracle(const transport::Measurement& m);
+  void DrainFdir();
+  bool FdirComplete(long step) const;  // every FDIR report announced by the step-k states has arrived
+  void ApplyNeighbourFdir();
+  void PublishFdir(const transport::Measurement& m, const fdi::FaultReport& report,
+                   const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode);
 
   const scenario::Scenario& scenario_;
   const int id_;
@@ -81,6 +87,9 @@ class AgentNode {
   std::vector<scenario::Fault> own_faults_;
   Eigen::VectorXd last_command_;
   std::vector<ReconfigurationEvent> reconfigurations_;
+  std::map<int, std::vector<transport::FdirStatus>> fdir_inbox_;  // per in-neighbour, not yet applied
+  std::map<int, size_t> fdir_applied_;
+  int32_t fdir_reports_published_ = 0;
   double certificate_ = 0.0;
 
   std::unique_ptr<transport::Reader<transport::Measurement>> measurement_reader_;
@@ -90,6 +99,8 @@ class AgentNode {
   std::unique_ptr<transport::Writer<transport::Command>> command_writer_;
   std::unique_ptr<transport::Writer<transport::Telemetry>> telemetry_writer_;
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
+  std::unique_ptr<transport::Writer<transport::FdirStatus>> fdir_writer_;                   // followers
+  std::map<int, std::unique_ptr<transport::Reader<transport::FdirStatus>>> fdir_readers_;  // in-neighbours
 
   std::map<int, std::map<long, transport::VehicleState>> inbox_;  // per source, by step
   std::map<int, transport::VehicleState> newest_;                 // per source (realtime)

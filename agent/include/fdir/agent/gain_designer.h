@@ -30,6 +30,15 @@ class GainDesigner {
   double certificate() const { return certificate_; }
   std::string healthy_method() const;
 
+  /// A neighbour reported its reconfigured loop (FDIR message): its actuators
+  /// now produce B_eff (n x m) and it applies K (m x n). Later designs of this
+  /// agent use it (ch3.md §7, subsequent faults). Unknown ids are ignored.
+  void UpdateNeighbour(int id, const Eigen::MatrixXd& B_eff, const Eigen::MatrixXd& K, const Eigen::VectorXd& stuck_residual);
+
+  /// The effective input matrix of this agent's gain in force (B diag(Γ̂), zero columns on lost channels).
+  const Eigen::MatrixXd& effective_input() const { return B_eff_; }
+  const Eigen::MatrixXd& lyapunov() const { return context_.P_current; }
+
   /// Re-designs for `faults` (all faults of this agent now in force). When
   /// certified the new gains are in force on return; otherwise nothing changes.
   supervisor_free::ReconfigurationResult Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
@@ -39,6 +48,7 @@ class GainDesigner {
   supervisor_free::HealthyDesign healthy_;
   supervisor_free::AgentDesignContext context_;
   FollowerGains gains_;
+  Eigen::MatrixXd B_eff_;
   double certificate_ = 0.0;
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "fdir/monitor/results_writer.h"
@@ -29,6 +30,7 @@ class MonitorNode {
   std::unique_ptr<transport::Reader<transport::PlantTruth>> truth_reader_;
   std::unique_ptr<transport::Reader<transport::Telemetry>> telemetry_reader_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
+  std::vector<std::unique_ptr<transport::Reader<transport::FdirStatus>>> fdir_readers_;  // one per follower
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::optional<transport::RunStatus> final_status_;
   bool running_ = false;

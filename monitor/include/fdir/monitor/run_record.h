@@ -26,6 +26,8 @@ class RunRecord {
 
   void Add(const transport::PlantTruth& truth);
   void Add(const transport::Telemetry& telemetry);
+  void Add(const transport::FdirStatus& fdir) { fdir_reports_.push_back(fdir); }
+  const std::vector<transport::FdirStatus>& fdir_reports() const { return fdir_reports_; }
   /// True when every step 0..last of every vehicle has its truth, and its
   /// telemetry unless the vehicle is in `lost_mask` (an agent gone silent).
   bool Complete(long last_step, uint64_t lost_mask) const;
@@ -40,6 +42,7 @@ class RunRecord {
 
   const scenario::Scenario& scenario_;
   std::map<int, std::vector<StepRecord>> records_;
+  std::vector<transport::FdirStatus> fdir_reports_;  // in arrival order
   long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
 };
 
