@@ -28,14 +28,15 @@ std::string MakeCycloneConfig(const NetworkOptions& network) {
     xml << "</Peers>";
   }
   xml << "</Discovery>";
+  // Writer-history watermarks stay at Cyclone's defaults: raising them to let
+  // keep-all writers buffer for a dead reader tripled the lockstep step time.
+  // The lockstep stream topics are keep-last instead (message_types.h), so a
+  // dead reader cannot stall them.
   // Keep-all writers keep every sample a matched reader has not acknowledged.
   // Cyclone's default writer-history watermark (30 kB, adapting up to 500 kB)
   // makes a writer block, then fail, a few hundred samples after one reader
   // hangs or dies, long before its lease expires. Buffer instead, as Fast
   // DDS does up to its max_samples.
-  xml << "<Internal><Watermarks><WhcAdaptive>false</WhcAdaptive>"
-      << "<WhcHigh>64MB</WhcHigh><WhcHighInit>64MB</WhcHighInit>"
-      << "</Watermarks></Internal>";
   xml << "<Tracing><Verbosity>none</Verbosity></Tracing></Domain></CycloneDDS>";
   return xml.str();
 }

@@ -27,12 +27,16 @@ namespace {
 // How long a write may block when a reader lags (writer history full).
 constexpr dds_duration_t kMaxBlockingTime = DDS_SECS(1);
 
-// Reliable, keep-all, volatile; resource limits stay unlimited (Cyclone's default).
+// Reliable, volatile, keep-all (depth 0) or keep-last(depth); resource limits
+// stay unlimited (Cyclone's default).
 class CycloneQos {
  public:
-  CycloneQos() : qos_(dds_create_qos()) {
+  explicit CycloneQos(int32_t depth = 0) : qos_(dds_create_qos()) {
     dds_qset_reliability(qos_, DDS_RELIABILITY_RELIABLE, kMaxBlockingTime);
-    dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
+    if (depth > 0)
+      dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
+    else
+      dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
     dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
   }
   ~CycloneQos() { dds_delete_qos(qos_); }
@@ -141,8 +145,8 @@ class CycloneParticipant final : public Participant {
    public:
     TypedWriter(std::shared_ptr<CycloneCore> core, const std::string& topic)
         : core_(std::move(core)), topic_(topic) {
-      writer_ = dds_create_writer(core_->participant(), core_->GetTopic<Plain>(topic),
-                                  core_->qos(), nullptr);
+      const CycloneQos qos(kHistoryDepth<Plain>);
+      writer_ = dds_create_writer(core_->participant(), core_->GetTopic<Plain>(topic), qos.get(), nullptr);
       if (writer_ < 0) core_->Fail("dds_create_writer '" + topic + "'", writer_);
     }
     ~TypedWriter() override { dds_delete(writer_); }
@@ -178,8 +182,8 @@ class CycloneParticipant final : public Participant {
       // reset_on_invoke: every arriving sample raises the status anew, so every
       // one invokes the callback even if earlier ones are still unread.
       dds_lset_data_available_arg(listener, &OnDataAvailable, &core_->wake(), true);
-      reader_ = dds_create_reader(core_->participant(), core_->GetTopic<Plain>(topic),
-                                  core_->qos(), listener);
+      const CycloneQos qos(kHistoryDepth<Plain>);
+      reader_ = dds_create_reader(core_->participant(), core_->GetTopic<Plain>(topic), qos.get(), listener);
       dds_delete_listener(listener);  // the reader keeps its own copy
       if (reader_ < 0) core_->Fail("dds_create_reader '" + topic + "'", reader_);
     }

@@ -23,12 +23,6 @@ constexpr int32_t kMaxSamples = 100000;
 const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
-// Fast DDS 2.9 grows a writer's per-reader bookkeeping one slot at a time past
-// allocated_samples, so each write costs O(unacknowledged samples) when a
-// reader hangs or dies (until its lease expires). Reserving this many slots
-// up front keeps writes O(1) that long; with dynamic payloads a slot costs
-// only tens of bytes.
-constexpr int32_t kWriterReservedSamples = 20000;
 
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
@@ -44,10 +38,15 @@ Locator_t UdpLocator(const std::string& host, const char* what) {
 }
 
 template <typename EndpointQos>
-void ApplyCommonQos(EndpointQos* qos) {
+void ApplyCommonQos(EndpointQos* qos, int32_t depth) {
   qos->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   qos->durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  qos->history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  if (depth > 0) {
+    qos->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    qos->history().depth = depth;
+  } else {
+    qos->history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  }
   qos->resource_limits().max_samples = kMaxSamples;
   qos->resource_limits().max_samples_per_instance = kMaxSamples;
   qos->data_sharing().off();
@@ -84,20 +83,18 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network) 
   return qos;
 }
 
-dds::DataWriterQos MakeFastWriterQos() {
+dds::DataWriterQos MakeFastWriterQos(int32_t depth) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
-  ApplyCommonQos(&qos);
+  ApplyCommonQos(&qos, depth);
   qos.reliability().max_blocking_time = kMaxBlockingTime;
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // send from Write: lowest latency
-  qos.resource_limits().allocated_samples = kWriterReservedSamples;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   return qos;
 }
 
-dds::DataReaderQos MakeFastReaderQos() {
+dds::DataReaderQos MakeFastReaderQos(int32_t depth) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  ApplyCommonQos(&qos);
+  ApplyCommonQos(&qos, depth);
   return qos;
 }
 

@@ -15,7 +15,7 @@ namespace fdir::transport::internal {
 eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network);
 
 // Reliable, keep-all, volatile, no data sharing (it would leave /dev/shm files).
-eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos();
-eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos();
+eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth);
+eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos(int32_t depth);
 
 }  // namespace fdir::transport::internal

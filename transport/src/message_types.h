@@ -11,6 +11,21 @@
 
 namespace fdir::transport::internal {
 
+// History of each topic's endpoints. The lockstep loop's stream topics keep
+// the last kStreamHistoryDepth samples: a live reader is never more than a step
+// or two behind, and a dead reader then cannot make its writers buffer or
+// block until its lease expires. Record topics (what the monitor stores, FDIR
+// reports, run control) keep every sample: none may be lost.
+inline constexpr int32_t kStreamHistoryDepth = 64;
+template <typename Plain>
+inline constexpr int32_t kHistoryDepth = 0;  // 0: keep all
+template <>
+inline constexpr int32_t kHistoryDepth<Measurement> = kStreamHistoryDepth;
+template <>
+inline constexpr int32_t kHistoryDepth<VehicleState> = kStreamHistoryDepth;
+template <>
+inline constexpr int32_t kHistoryDepth<Command> = kStreamHistoryDepth;
+
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {
   switch (type) {
