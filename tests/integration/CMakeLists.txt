@@ -11,6 +11,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
   set_tests_properties(integration.${name} PROPERTIES
     ENVIRONMENT "FDIR_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
     TIMEOUT 900
-    LABELS integration)
+    LABELS integration
+    RUN_SERIAL TRUE)
   math(EXPR _domain "${_domain} + 1")
 endforeach()

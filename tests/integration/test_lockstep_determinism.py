@@ -9,7 +9,7 @@ def test(domain, tmp):
         rc, summary, log = harness.run(path, "%s/run%d" % (tmp, i), domain)
         harness.check(rc == 0, "run %d exited %d:\n%s" % (i, rc, log))
         results.append(harness.figures(summary))
-    harness.check(results[0] == results[1], "lockstep runs differ:\n%s\n%s" % results)
+    harness.check(results[0] == results[1], "lockstep runs differ:\n%s\n%s" % tuple(results))
     with open(tmp + "/run0/trajectory.csv") as a, open(tmp + "/run1/trajectory.csv") as b:
         harness.check(a.read() == b.read(), "trajectory.csv differs between two lockstep runs")
     print("identical figures: J = %r" % results[0]["J"])

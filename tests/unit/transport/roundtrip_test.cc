@@ -54,21 +54,22 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<FdirStatus>("rt_fdir_status");
 }
 
-// Keep-all history: a burst far beyond any default history depth is neither
-// dropped nor reordered.
+// Keep-all history (the record topics, here Telemetry): a burst far beyond any
+// default history depth is neither dropped nor reordered.
 TEST_P(RoundTripTest, BurstArrivesCompleteAndInOrder) {
   Connect(domains::kBurst);
-  auto writer = writer_side_->CreateWriter<Command>("burst");
-  auto reader = reader_side_->CreateReader<Command>("burst");
+  auto writer = writer_side_->CreateWriter<Telemetry>("burst");
+  auto reader = reader_side_->CreateReader<Telemetry>("burst");
   ASSERT_TRUE(WaitForMatch(*writer, *reader));
   constexpr int kCount = 5000;
   for (int i = 0; i < kCount; ++i) {
-    Command command = MakeCommand(i);
-    command.step = i;
-    writer->Write(command);
+    Telemetry sample{};
+    sample.step = i;
+    sample.u = MakeCommand(i).u;
+    writer->Write(sample);
   }
   for (int i = 0; i < kCount; ++i) {
-    Command received{};
+    Telemetry received{};
     ASSERT_TRUE(ReceiveOne(*reader_side_, *reader, &received)) << "lost sample " << i;
     ASSERT_EQ(received.step, i);
     ASSERT_EQ(received.u, MakeCommand(i).u);

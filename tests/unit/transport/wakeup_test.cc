@@ -84,13 +84,14 @@ TEST_P(WakeupTest, ArrivalWakesEvenWithUnreadSamples) {
 TEST_P(WakeupTest, WriterThreadNeverStallsTheReader) {
   auto writer_side = MakeParticipant(GetParam(), Domain(domains::kWriterThread));
   auto reader_side = MakeParticipant(GetParam(), Domain(domains::kWriterThread));
-  auto writer = writer_side->CreateWriter<Command>("writer_thread");
-  auto reader = reader_side->CreateReader<Command>("writer_thread");
+  // A keep-all topic: the reader may fall behind the writer without losing samples.
+  auto writer = writer_side->CreateWriter<Telemetry>("writer_thread");
+  auto reader = reader_side->CreateReader<Telemetry>("writer_thread");
   ASSERT_TRUE(WaitForMatch(*writer, *reader));
 
   constexpr int kCount = 3000;
   std::thread producer([&] {
-    Command command{};
+    Telemetry command{};
     for (int i = 0; i < kCount; ++i) {
       command.step = i;
       writer->Write(command);
@@ -100,7 +101,7 @@ TEST_P(WakeupTest, WriterThreadNeverStallsTheReader) {
   });
   int next = 0;
   bool in_order = true;
-  Command received{};
+  Telemetry received{};
   while (next < kCount && in_order) {
     if (!reader_side->WaitForData(std::chrono::seconds(5))) break;
     while (reader->Take(&received)) {
