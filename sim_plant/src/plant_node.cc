@@ -217,14 +217,18 @@ int PlantNode::Run() {
   bool completed = true;
   // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
-  for (long k = 0; k <= steps_total_; ++k) {
+  auto begin_step = [&] {
     for (const auto& applied : plant_.ApplyDueFaults())
       spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", applied.t, applied.fault.vehicle,
                    applied.fault.actuator, scenario::FaultTypeName(applied.fault.type));
     answered_.clear();
-    const auto publish_start = Clock::now();
     PublishMeasurements();
+  };
+  auto publish_start = Clock::now();
+  begin_step();
+  for (long k = 0; k <= steps_total_; ++k) {
     const auto wait_start = Clock::now();
+    publish_time += wait_start - publish_start;
     const bool ok = lockstep ? CollectLockstep()
                              : CollectRealtime(run_start_ + Seconds(wall_period * static_cast<double>(k + 1)));
     if (!ok) {
@@ -233,11 +237,13 @@ int PlantNode::Run() {
     }
     const auto integrate_start = Clock::now();
     const auto truth = plant_.Advance();
-    const auto integrate_end = Clock::now();
-    PublishTruth(truth);
-    publish_time += (wait_start - publish_start) + (Clock::now() - integrate_end);
+    publish_start = Clock::now();
     wait_time += integrate_start - wait_start;
-    integrate_time += integrate_end - integrate_start;
+    integrate_time += publish_start - integrate_start;
+    // The next step's measurements go out before this step's truth: the truth
+    // is only for the monitor, so it stays off the team's critical path.
+    if (k < steps_total_) begin_step();
+    PublishTruth(truth);
   }
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
   truth_writer_->WaitForAcknowledgments(10s);

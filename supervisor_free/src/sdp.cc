@@ -30,6 +30,18 @@ T* CAlloc(size_t count) {
   return static_cast<T*>(p);
 }
 
+// Frees a CSDP linked list of sparse blocks (allocated with malloc, as CSDP expects).
+void FreeSparseBlocks(sparseblock* p) {
+  while (p) {
+    sparseblock* next = p->next;
+    std::free(p->entries);
+    std::free(p->iindices);
+    std::free(p->jindices);
+    std::free(p);
+    p = next;
+  }
+}
+
 // Owns every CSDP structure of one solve; the destructor releases them whatever happens.
 class CsdpWorkspace {
  public:
@@ -56,15 +68,7 @@ class CsdpWorkspace {
     }
     if (constraints) {
       for (int i = 1; i <= k; ++i) {
-        sparseblock* p = constraints[i].blocks;
-        while (p) {
-          sparseblock* next = p->next;
-          std::free(p->entries);
-          std::free(p->iindices);
-          std::free(p->jindices);
-          std::free(p);
-          p = next;
-        }
+        FreeSparseBlocks(constraints[i].blocks);
       }
       std::free(constraints);
     }
@@ -107,15 +111,7 @@ struct SdpWork {
     for (auto* w : workvec) std::free(w);
     for (double* v : {diagO, besty, rhs, dy, dy1, Fp, O}) std::free(v);
     std::free(byblocks);
-    sparseblock* p = fill.blocks;
-    while (p) {
-      sparseblock* next = p->next;
-      std::free(p->entries);
-      std::free(p->iindices);
-      std::free(p->jindices);
-      std::free(p);
-      p = next;
-    }
+    FreeSparseBlocks(fill.blocks);
   }
   SdpWork(const SdpWork&) = delete;
   SdpWork& operator=(const SdpWork&) = delete;
