@@ -22,6 +22,8 @@ FDIR_SAME_LAYOUT(Telemetry)
 FDIR_SAME_LAYOUT(ParticipantStatus)
 FDIR_SAME_LAYOUT(RunStatus)
 FDIR_SAME_LAYOUT(FdirStatus)
+FDIR_SAME_LAYOUT(FaultCommand)
+FDIR_SAME_LAYOUT(FaultAck)
 #undef FDIR_SAME_LAYOUT
 
 // Sizes are part of the signatures, so an IDL array that drifts from
@@ -126,6 +128,25 @@ void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out) {
   out->certified = in.certified;
 }
 
+void ToCyclone(const FaultCommand& in, fdir_msgs_FaultCommand* out) {
+  out->request_id = in.request_id;
+  out->vehicle = in.vehicle;
+  out->actuator = in.actuator;
+  out->type = in.type;
+  out->effectiveness = in.effectiveness;
+  out->has_value = in.has_value;
+  out->value = in.value;
+  out->apply_now = in.apply_now;
+  out->t_apply = in.t_apply;
+}
+
+void ToCyclone(const FaultAck& in, fdir_msgs_FaultAck* out) {
+  out->request_id = in.request_id;
+  out->accepted = in.accepted;
+  out->t_apply = in.t_apply;
+  CopyArray(in.reason, out->reason);
+}
+
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle;
   out->step = in.step;
@@ -213,6 +234,25 @@ void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out) {
   out->certificate = in.certificate;
   out->design_mode = in.design_mode;
   out->certified = in.certified;
+}
+
+void FromCyclone(const fdir_msgs_FaultCommand& in, FaultCommand* out) {
+  out->request_id = in.request_id;
+  out->vehicle = in.vehicle;
+  out->actuator = in.actuator;
+  out->type = in.type;
+  out->effectiveness = in.effectiveness;
+  out->has_value = in.has_value;
+  out->value = in.value;
+  out->apply_now = in.apply_now;
+  out->t_apply = in.t_apply;
+}
+
+void FromCyclone(const fdir_msgs_FaultAck& in, FaultAck* out) {
+  out->request_id = in.request_id;
+  out->accepted = in.accepted;
+  out->t_apply = in.t_apply;
+  CopyArray(in.reason, &out->reason);
 }
 
 }  // namespace fdir::transport::internal

@@ -22,6 +22,8 @@ FDIR_CYCLONE_TYPE(Telemetry)
 FDIR_CYCLONE_TYPE(ParticipantStatus)
 FDIR_CYCLONE_TYPE(RunStatus)
 FDIR_CYCLONE_TYPE(FdirStatus)
+FDIR_CYCLONE_TYPE(FaultCommand)
+FDIR_CYCLONE_TYPE(FaultAck)
 #undef FDIR_CYCLONE_TYPE
 
 void ToCyclone(const Measurement& in, fdir_msgs_Measurement* out);
@@ -32,6 +34,8 @@ void ToCyclone(const Telemetry& in, fdir_msgs_Telemetry* out);
 void ToCyclone(const ParticipantStatus& in, fdir_msgs_ParticipantStatus* out);
 void ToCyclone(const RunStatus& in, fdir_msgs_RunStatus* out);
 void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out);
+void ToCyclone(const FaultCommand& in, fdir_msgs_FaultCommand* out);
+void ToCyclone(const FaultAck& in, fdir_msgs_FaultAck* out);
 
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out);
 void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out);
@@ -41,5 +45,7 @@ void FromCyclone(const fdir_msgs_Telemetry& in, Telemetry* out);
 void FromCyclone(const fdir_msgs_ParticipantStatus& in, ParticipantStatus* out);
 void FromCyclone(const fdir_msgs_RunStatus& in, RunStatus* out);
 void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out);
+void FromCyclone(const fdir_msgs_FaultCommand& in, FaultCommand* out);
+void FromCyclone(const fdir_msgs_FaultAck& in, FaultAck* out);
 
 }  // namespace fdir::transport::internal

@@ -15,6 +15,8 @@ static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus(
                              decltype(FdirStatus::P)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus().K())>,
                              decltype(FdirStatus::K)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FaultAck().reason())>,
+                             decltype(FaultAck::reason)>);
 
 }  // namespace
 
@@ -107,6 +109,25 @@ void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out) {
   out->certified(in.certified);
 }
 
+void ToFast(const FaultCommand& in, fdir_msgs::FaultCommand* out) {
+  out->request_id(in.request_id);
+  out->vehicle(in.vehicle);
+  out->actuator(in.actuator);
+  out->type(in.type);
+  out->effectiveness(in.effectiveness);
+  out->has_value(in.has_value);
+  out->value(in.value);
+  out->apply_now(in.apply_now);
+  out->t_apply(in.t_apply);
+}
+
+void ToFast(const FaultAck& in, fdir_msgs::FaultAck* out) {
+  out->request_id(in.request_id);
+  out->accepted(in.accepted);
+  out->t_apply(in.t_apply);
+  out->reason(in.reason);
+}
+
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle();
   out->step = in.step();
@@ -194,6 +215,25 @@ void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out) {
   out->certificate = in.certificate();
   out->design_mode = in.design_mode();
   out->certified = in.certified();
+}
+
+void FromFast(const fdir_msgs::FaultCommand& in, FaultCommand* out) {
+  out->request_id = in.request_id();
+  out->vehicle = in.vehicle();
+  out->actuator = in.actuator();
+  out->type = in.type();
+  out->effectiveness = in.effectiveness();
+  out->has_value = in.has_value();
+  out->value = in.value();
+  out->apply_now = in.apply_now();
+  out->t_apply = in.t_apply();
+}
+
+void FromFast(const fdir_msgs::FaultAck& in, FaultAck* out) {
+  out->request_id = in.request_id();
+  out->accepted = in.accepted();
+  out->t_apply = in.t_apply();
+  out->reason = in.reason();
 }
 
 }  // namespace fdir::transport::internal

@@ -19,6 +19,8 @@ template <> struct FastTypeOf<ParticipantStatus> {
 };
 template <> struct FastTypeOf<RunStatus> { using PubSubType = fdir_msgs::RunStatusPubSubType; };
 template <> struct FastTypeOf<FdirStatus> { using PubSubType = fdir_msgs::FdirStatusPubSubType; };
+template <> struct FastTypeOf<FaultCommand> { using PubSubType = fdir_msgs::FaultCommandPubSubType; };
+template <> struct FastTypeOf<FaultAck> { using PubSubType = fdir_msgs::FaultAckPubSubType; };
 
 void ToFast(const Measurement& in, fdir_msgs::Measurement* out);
 void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out);
@@ -28,6 +30,8 @@ void ToFast(const Telemetry& in, fdir_msgs::Telemetry* out);
 void ToFast(const ParticipantStatus& in, fdir_msgs::ParticipantStatus* out);
 void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out);
 void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out);
+void ToFast(const FaultCommand& in, fdir_msgs::FaultCommand* out);
+void ToFast(const FaultAck& in, fdir_msgs::FaultAck* out);
 
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out);
 void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out);
@@ -37,5 +41,7 @@ void FromFast(const fdir_msgs::Telemetry& in, Telemetry* out);
 void FromFast(const fdir_msgs::ParticipantStatus& in, ParticipantStatus* out);
 void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out);
 void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out);
+void FromFast(const fdir_msgs::FaultCommand& in, FaultCommand* out);
+void FromFast(const fdir_msgs::FaultAck& in, FaultAck* out);
 
 }  // namespace fdir::transport::internal

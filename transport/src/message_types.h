@@ -37,6 +37,8 @@ decltype(auto) VisitMessageType(MessageType type, F&& f) {
     case MessageType::kParticipantStatus: return f(std::type_identity<ParticipantStatus>{});
     case MessageType::kRunStatus: return f(std::type_identity<RunStatus>{});
     case MessageType::kFdirStatus: return f(std::type_identity<FdirStatus>{});
+    case MessageType::kFaultCommand: return f(std::type_identity<FaultCommand>{});
+    case MessageType::kFaultAck: return f(std::type_identity<FaultAck>{});
   }
   throw std::invalid_argument("unknown MessageType " + std::to_string(static_cast<int>(type)));
 }

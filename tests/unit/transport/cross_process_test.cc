@@ -119,6 +119,8 @@ TEST_P(CrossProcessTest, EveryTypeAndPingPong) {
   ExpectEchoed<ParticipantStatus>("participant_status");
   ExpectEchoed<RunStatus>("run_status");
   ExpectEchoed<FdirStatus>("fdir_status");
+  ExpectEchoed<FaultCommand>("fault_command");
+  ExpectEchoed<FaultAck>("fault_ack");
   ExpectEchoed<Command>("command");
 
   // Ping-pong over the command channel: one write, wait, take per round.

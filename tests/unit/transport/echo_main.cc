@@ -48,6 +48,8 @@ int Run(Backend backend, int domain_id) {
       Channel<ParticipantStatus>(*participant, "participant_status"),
       Channel<RunStatus>(*participant, "run_status"),
       Channel<FdirStatus>(*participant, "fdir_status"),
+      Channel<FaultCommand>(*participant, "fault_command"),
+      Channel<FaultAck>(*participant, "fault_ack"),
   };
   std::atomic<bool> stop{false};
   std::thread stdin_watch([&] {

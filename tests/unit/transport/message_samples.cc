@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
+#include <string_view>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +38,19 @@ std::array<int32_t, N> IntArray(int seed, int field) {
 
 // NaN != NaN, so compare doubles by their bits (also tells -0.0 from 0.0).
 uint64_t Bits(double value) { return std::bit_cast<uint64_t>(value); }
+
+// A NUL-terminated text in a fixed char array: odd seeds use every character
+// but the terminating NUL, even seeds a short text (the rest stays NUL).
+template <std::size_t N>
+std::array<char, N> Text(int seed) {
+  // "Γ̂ 5 ≠ ξ": UTF-8, so some chars are negative where char is signed.
+  const std::string stem = "seed " + std::to_string(seed) + ": actuator \xCE\x93\xCC\x82 5 \xE2\x89\xA0 \xCE\xBE rejected; ";
+  const std::size_t length = seed % 2 != 0 ? N - 1 : stem.size();
+  std::array<char, N> a{};
+  for (std::size_t i = 0; i < length; ++i) a[i] = stem[i % stem.size()];
+  a[length] = '\0';
+  return a;
+}
 
 }  // namespace
 
@@ -144,6 +159,29 @@ FdirStatus MakeFdirStatus(int seed) {
   return s;
 }
 
+FaultCommand MakeFaultCommand(int seed) {
+  FaultCommand s;
+  s.request_id = Int64(seed, 0);
+  s.vehicle = Int32(seed, 1);
+  s.actuator = Int32(seed, 2);
+  s.type = Int32(seed, 3);
+  s.effectiveness = Real(seed, 4);
+  s.has_value = Int32(seed, 5);
+  s.value = Real(seed, 6);
+  s.apply_now = Int32(seed, 7);
+  s.t_apply = Real(seed, 8);
+  return s;
+}
+
+FaultAck MakeFaultAck(int seed) {
+  FaultAck s;
+  s.request_id = Int64(seed, 0);
+  s.accepted = Int32(seed, 1);
+  s.t_apply = Real(seed, 2);
+  s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  return s;
+}
+
 template <> Measurement Make<Measurement>(int seed) { return MakeMeasurement(seed); }
 template <> VehicleState Make<VehicleState>(int seed) { return MakeVehicleState(seed); }
 template <> Command Make<Command>(int seed) { return MakeCommand(seed); }
@@ -152,6 +190,8 @@ template <> Telemetry Make<Telemetry>(int seed) { return MakeTelemetry(seed); }
 template <> ParticipantStatus Make<ParticipantStatus>(int seed) { return MakeParticipantStatus(seed); }
 template <> RunStatus Make<RunStatus>(int seed) { return MakeRunStatus(seed); }
 template <> FdirStatus Make<FdirStatus>(int seed) { return MakeFdirStatus(seed); }
+template <> FaultCommand Make<FaultCommand>(int seed) { return MakeFaultCommand(seed); }
+template <> FaultAck Make<FaultAck>(int seed) { return MakeFaultAck(seed); }
 
 void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.vehicle, actual.vehicle);
@@ -240,6 +280,30 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(Bits(expected.certificate), Bits(actual.certificate));
   EXPECT_EQ(expected.design_mode, actual.design_mode);
   EXPECT_EQ(expected.certified, actual.certified);
+}
+
+void ExpectSame(const FaultCommand& expected, const FaultCommand& actual) {
+  EXPECT_EQ(expected.request_id, actual.request_id);
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.actuator, actual.actuator);
+  EXPECT_EQ(expected.type, actual.type);
+  EXPECT_EQ(Bits(expected.effectiveness), Bits(actual.effectiveness));
+  EXPECT_EQ(expected.has_value, actual.has_value);
+  EXPECT_EQ(Bits(expected.value), Bits(actual.value));
+  EXPECT_EQ(expected.apply_now, actual.apply_now);
+  EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+}
+
+void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
+  EXPECT_EQ(expected.request_id, actual.request_id);
+  EXPECT_EQ(expected.accepted, actual.accepted);
+  EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  // The text first (a readable failure), then every byte including those after the NUL.
+  const auto text = [](const FaultAck& ack) {
+    return std::string_view(ack.reason.data(), std::char_traits<char>::length(ack.reason.data()));
+  };
+  EXPECT_EQ(text(expected), text(actual));
+  EXPECT_EQ(expected.reason, actual.reason);
 }
 
 }  // namespace fdir::transport::testing

@@ -16,6 +16,10 @@ Telemetry MakeTelemetry(int seed);
 ParticipantStatus MakeParticipantStatus(int seed);
 RunStatus MakeRunStatus(int seed);
 FdirStatus MakeFdirStatus(int seed);  // t_reconfigured is NaN for even seeds
+FaultCommand MakeFaultCommand(int seed);
+// reason: odd seeds fill all 159 characters before the NUL, even seeds a short
+// text; both carry non-ASCII (UTF-8) bytes, i.e. chars with the sign bit set.
+FaultAck MakeFaultAck(int seed);
 
 // Make<T>(seed) for templated tests.
 template <typename T> T Make(int seed);
@@ -28,5 +32,7 @@ void ExpectSame(const Telemetry& expected, const Telemetry& actual);
 void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual);
 void ExpectSame(const RunStatus& expected, const RunStatus& actual);
 void ExpectSame(const FdirStatus& expected, const FdirStatus& actual);  // doubles bit for bit
+void ExpectSame(const FaultCommand& expected, const FaultCommand& actual);  // doubles bit for bit
+void ExpectSame(const FaultAck& expected, const FaultAck& actual);  // all 160 reason bytes
 
 }  // namespace fdir::transport::testing

@@ -52,6 +52,8 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<ParticipantStatus>("rt_participant_status");
   ExpectRoundTrip<RunStatus>("rt_run_status");
   ExpectRoundTrip<FdirStatus>("rt_fdir_status");
+  ExpectRoundTrip<FaultCommand>("rt_fault_command");
+  ExpectRoundTrip<FaultAck>("rt_fault_ack");
 }
 
 // Keep-all history (the record topics, here Telemetry): a burst far beyond any

@@ -67,7 +67,7 @@ class Reader {
 /// Create* templates, defined once in participant.cc.
 enum class MessageType {
   kMeasurement, kVehicleState, kCommand, kPlantTruth, kTelemetry,
-  kParticipantStatus, kRunStatus, kFdirStatus,
+  kParticipantStatus, kRunStatus, kFdirStatus, kFaultCommand, kFaultAck,
 };
 template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
 template <MessageType V> struct MessageTypeConstant { static constexpr MessageType value = V; };
@@ -79,6 +79,8 @@ template <> struct MessageTypeOf<Telemetry> : MessageTypeConstant<MessageType::k
 template <> struct MessageTypeOf<ParticipantStatus> : MessageTypeConstant<MessageType::kParticipantStatus> {};
 template <> struct MessageTypeOf<RunStatus> : MessageTypeConstant<MessageType::kRunStatus> {};
 template <> struct MessageTypeOf<FdirStatus> : MessageTypeConstant<MessageType::kFdirStatus> {};
+template <> struct MessageTypeOf<FaultCommand> : MessageTypeConstant<MessageType::kFaultCommand> {};
+template <> struct MessageTypeOf<FaultAck> : MessageTypeConstant<MessageType::kFaultAck> {};
 
 class Participant {
  public:
