@@ -1,5 +1,5 @@
 # Plant physics (no DDS) and the sim_plant process over it.
-add_library(fdir_plant STATIC src/discretization.cc src/actuators.cc src/team_plant.cc)
+add_library(fdir_plant STATIC src/discretization.cc src/actuators.cc src/team_plant.cc src/fault_validation.cc)
 target_include_directories(fdir_plant PUBLIC include)
 target_link_libraries(fdir_plant PUBLIC Eigen3::Eigen fdir_scenario)
 

@@ -21,6 +21,8 @@ MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Particip
   truth_reader_ = participant_->CreateReader<transport::PlantTruth>(transport::kPlantTruthTopic);
   telemetry_reader_ = participant_->CreateReader<transport::Telemetry>(transport::kTelemetryTopic);
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  fault_command_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
+  fault_ack_reader_ = participant_->CreateReader<transport::FaultAck>(transport::kFaultAckTopic);
   for (int id : scenario.FollowerIds())
     fdir_readers_.push_back(participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(id)));
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
@@ -34,6 +36,10 @@ void MonitorNode::Drain() {
   transport::FdirStatus fdir;
   for (auto& reader : fdir_readers_)
     while (reader->Take(&fdir)) record_.Add(fdir);
+  transport::FaultCommand command;
+  while (fault_command_reader_->Take(&command)) record_.Add(command);
+  transport::FaultAck ack;
+  while (fault_ack_reader_->Take(&ack)) record_.Add(ack);
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
     if (run.state == transport::kRunning) running_ = true;

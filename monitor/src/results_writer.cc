@@ -56,6 +56,15 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     nlohmann::json fj = {{"t", f.t}, {"vehicle", f.vehicle}, {"actuator", f.actuator}, {"type", scenario::FaultTypeName(f.type)}};
     if (f.type == scenario::FaultType::kLoe) fj["effectiveness"] = f.effectiveness;
     if (f.value) fj["value"] = *f.value;
+    fj["source"] = "scenario";
+    j["faults"].push_back(fj);
+  }
+  static const char* kTypes[] = {"?", "loe", "outage", "stuck", "clear"};
+  for (const auto& [c, t_apply] : record.AcceptedFaultCommands()) {
+    nlohmann::json fj = {{"t", t_apply}, {"vehicle", c.vehicle}, {"actuator", c.actuator},
+                         {"type", kTypes[(c.type >= 1 && c.type <= 4) ? c.type : 0]}, {"source", "fault_inject"}};
+    if (c.type == transport::kFaultLoe) fj["effectiveness"] = c.effectiveness;
+    if (c.has_value) fj["value"] = c.value;
     j["faults"].push_back(fj);
   }
   j["reconfigurations"] = nlohmann::json::array();

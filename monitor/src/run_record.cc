@@ -34,6 +34,15 @@ void RunRecord::Add(const transport::Telemetry& telemetry) {
   }
 }
 
+std::vector<std::pair<transport::FaultCommand, double>> RunRecord::AcceptedFaultCommands() const {
+  std::vector<std::pair<transport::FaultCommand, double>> accepted;
+  for (const auto& ack : fault_acks_) {
+    const auto command = fault_commands_.find(ack.request_id);
+    if (ack.accepted && command != fault_commands_.end()) accepted.emplace_back(command->second, ack.t_apply);
+  }
+  return accepted;
+}
+
 bool RunRecord::Complete(long last_step, uint64_t lost_mask) const {
   for (const auto& [id, steps] : records_) {
     const bool lost = lost_mask & (uint64_t{1} << id);

@@ -8,6 +8,7 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/shutdown.h"
+#include "fdir/sim_plant/fault_validation.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::sim_plant {
@@ -28,6 +29,8 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   status_writer_ = participant_->CreateWriter<transport::RunStatus>(transport::kRunStatusTopic);
   command_reader_ = participant_->CreateReader<transport::Command>(transport::kCommandTopic);
   participant_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  fault_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
+  fault_ack_writer_ = participant_->CreateWriter<transport::FaultAck>(transport::kFaultAckTopic);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
 }
@@ -81,6 +84,7 @@ bool PlantNode::WaitForTeam() {
                     missing.empty() ? " (none)" : missing, matched ? "" : " (and not every topic is matched)");
       return false;
     }
+    HandleFaultCommands();  // commands before the start act from t = 0 or later
     if (now >= next_announce) {
       PublishRunStatus(transport::kWaiting);
       next_announce = now + 200ms;
@@ -186,6 +190,42 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
   return true;
 }
 
+void PlantNode::HandleFaultCommands() {
+  transport::FaultCommand command;
+  while (fault_reader_->Take(&command)) {
+    scenario::Fault fault;
+    fault.vehicle = command.vehicle;
+    fault.actuator = command.actuator;
+    fault.t = command.apply_now ? plant_.time() : command.t_apply;
+    fault.effectiveness = command.effectiveness;
+    if (command.has_value) fault.value = command.value;
+    std::string problem;
+    switch (command.type) {
+      case transport::kFaultLoe: fault.type = scenario::FaultType::kLoe; break;
+      case transport::kFaultOutage: fault.type = scenario::FaultType::kOutage; break;
+      case transport::kFaultStuck: fault.type = scenario::FaultType::kStuck; break;
+      case transport::kFaultClear: fault.type = scenario::FaultType::kClear; break;
+      default: problem = "unknown fault type " + std::to_string(command.type);
+    }
+    if (problem.empty()) problem = FaultProblem(fault, plant_);
+    transport::FaultAck ack;
+    ack.request_id = command.request_id;
+    ack.accepted = problem.empty() ? 1 : 0;
+    ack.t_apply = fault.t;
+    if (problem.empty()) {
+      plant_.ScheduleFault(fault);
+      spdlog::info("fault command {} accepted: vehicle {} actuator {} {} from t = {:.3f} s", command.request_id, fault.vehicle,
+                   fault.actuator, scenario::FaultTypeName(fault.type), fault.t);
+    } else {
+      spdlog::warn("fault command {} rejected: {}", command.request_id, problem);
+      const size_t length = std::min(problem.size(), ack.reason.size() - 1);
+      std::copy_n(problem.begin(), length, ack.reason.begin());
+      ack.reason[length] = '\0';
+    }
+    fault_ack_writer_->Write(ack);
+  }
+}
+
 void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
   for (const auto& v : truth) {
     transport::PlantTruth t;
@@ -218,6 +258,7 @@ int PlantNode::Run() {
   // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
   auto begin_step = [&] {
+    HandleFaultCommands();
     for (const auto& applied : plant_.ApplyDueFaults())
       spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", applied.t, applied.fault.vehicle,
                    applied.fault.actuator, scenario::FaultTypeName(applied.fault.type));

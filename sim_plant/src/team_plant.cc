@@ -1,5 +1,7 @@
 #include "fdir/sim_plant/team_plant.h"
 
+#include "fdir/sim_plant/fault_validation.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -17,7 +19,11 @@ TeamPlant::TeamPlant(const scenario::Scenario& scenario) : dt_(scenario.timing.c
     vehicles_.push_back(truth);
     discrete_.push_back(DiscretizeZeroOrderHold(model.A, model.B, dt_));
   }
-  for (const auto& f : scenario.faults) ScheduleFault(f);
+  for (const auto& f : scenario.faults) {
+    const std::string problem = FaultProblem(f, *this);
+    if (!problem.empty()) throw std::invalid_argument("scenario fault rejected: " + problem);
+    ScheduleFault(f);
+  }
 }
 
 int TeamPlant::index_of(int id) const {

@@ -1,7 +1,10 @@
 // TeamPlant: faults act on schedule and channel by channel (thesis §2.4).
 #include <gtest/gtest.h>
 
+#include "fdir/sim_plant/fault_validation.h"
 #include "fdir/sim_plant/team_plant.h"
+
+#include <cmath>
 
 namespace fdir::sim_plant {
 namespace {
@@ -60,6 +63,40 @@ TEST(TeamPlant, IntegratesEveryVehicleAndHoldsZeroForLost) {
   EXPECT_NEAR(plant.vehicle(0).x(0), 0.005, 1e-12);
   EXPECT_NEAR(plant.vehicle(1).x(0), 1.0, 1e-12);
   EXPECT_EQ(plant.step(), 1);
+}
+
+}  // namespace
+}  // namespace fdir::sim_plant
+
+namespace fdir::sim_plant {
+namespace {
+
+// Every fault, from the scenario or from a command, passes FaultProblem first.
+TEST(FaultValidation, NamesEachProblem) {
+  TeamPlant plant(TwoVehicles());
+  plant.Advance();  // t = 0.1 s
+  auto fault = [](int vehicle, int actuator, scenario::FaultType type) {
+    scenario::Fault f;
+    f.t = 1.0;
+    f.vehicle = vehicle;
+    f.actuator = actuator;
+    f.type = type;
+    return f;
+  };
+  EXPECT_EQ(FaultProblem(fault(1, 2, scenario::FaultType::kOutage), plant), "");
+  EXPECT_EQ(FaultProblem(fault(7, 1, scenario::FaultType::kOutage), plant), "unknown vehicle 7");
+  EXPECT_NE(FaultProblem(fault(1, 3, scenario::FaultType::kOutage), plant).find("out of range 1..2"), std::string::npos);
+  auto loe = fault(1, 1, scenario::FaultType::kLoe);
+  loe.effectiveness = 0.0;
+  EXPECT_NE(FaultProblem(loe, plant).find("outside (0, 1]"), std::string::npos);
+  loe.effectiveness = std::nan("");
+  EXPECT_NE(FaultProblem(loe, plant).find("outside (0, 1]"), std::string::npos);
+  auto stuck = fault(1, 1, scenario::FaultType::kStuck);
+  stuck.value = INFINITY;
+  EXPECT_NE(FaultProblem(stuck, plant).find("non-finite"), std::string::npos);
+  auto past = fault(1, 1, scenario::FaultType::kOutage);
+  past.t = 0.05;
+  EXPECT_NE(FaultProblem(past, plant).find("in the past"), std::string::npos);
 }
 
 }  // namespace

@@ -31,6 +31,8 @@ class MonitorNode {
   std::unique_ptr<transport::Reader<transport::Telemetry>> telemetry_reader_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::vector<std::unique_ptr<transport::Reader<transport::FdirStatus>>> fdir_readers_;  // one per follower
+  std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_command_reader_;
+  std::unique_ptr<transport::Reader<transport::FaultAck>> fault_ack_reader_;
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::optional<transport::RunStatus> final_status_;
   bool running_ = false;

@@ -28,6 +28,11 @@ class RunRecord {
   void Add(const transport::Telemetry& telemetry);
   void Add(const transport::FdirStatus& fdir) { fdir_reports_.push_back(fdir); }
   const std::vector<transport::FdirStatus>& fdir_reports() const { return fdir_reports_; }
+  /// Fault commands and the plant's answers (faults injected over the topic).
+  void Add(const transport::FaultCommand& command) { fault_commands_[command.request_id] = command; }
+  void Add(const transport::FaultAck& ack) { fault_acks_.push_back(ack); }
+  /// The accepted fault commands with the time the plant applies them, in acknowledgement order.
+  std::vector<std::pair<transport::FaultCommand, double>> AcceptedFaultCommands() const;
   /// True when every step 0..last of every vehicle has its truth, and its
   /// telemetry unless the vehicle is in `lost_mask` (an agent gone silent).
   bool Complete(long last_step, uint64_t lost_mask) const;
@@ -43,6 +48,8 @@ class RunRecord {
   const scenario::Scenario& scenario_;
   std::map<int, std::vector<StepRecord>> records_;
   std::vector<transport::FdirStatus> fdir_reports_;  // in arrival order
+  std::map<int64_t, transport::FaultCommand> fault_commands_;  // by request id
+  std::vector<transport::FaultAck> fault_acks_;
   long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
 };
 

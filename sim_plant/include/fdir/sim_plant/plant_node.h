@@ -37,6 +37,8 @@ class PlantNode {
   bool CollectLockstep();   // false when interrupted
   bool CollectRealtime(std::chrono::steady_clock::time_point tick_end);
   void PublishTruth(const std::vector<VehicleTruth>& truth);
+  /// Validates every FaultCommand received, schedules the accepted ones and answers each with a FaultAck.
+  void HandleFaultCommands();
   uint64_t lost_mask() const;
 
   const scenario::Scenario& scenario_;
@@ -49,6 +51,8 @@ class PlantNode {
   std::unique_ptr<transport::Writer<transport::RunStatus>> status_writer_;
   std::unique_ptr<transport::Reader<transport::Command>> command_reader_;
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;
+  std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_reader_;
+  std::unique_ptr<transport::Writer<transport::FaultAck>> fault_ack_writer_;
 
   // Per step: who has answered, when each vehicle last answered (wall).
   std::set<int> answered_;

@@ -129,4 +129,27 @@ enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutag
 enum FdiModeId : int32_t { kFdiEstimator = 0, kFdiOracle = 1 };
 enum DesignModeId : int32_t { kDesignHealthy = 0, kDesignThesis = 1, kDesignLocal = 2 };
 
+/// Operator (fault_inject) or scenario -> plant (topic kFaultCommandTopic): make
+/// an actuator misbehave from simulated time t_apply (thesis §2.4).
+struct FaultCommand {
+  int64_t request_id = 0;      // chosen by the sender, echoed in the FaultAck
+  int32_t vehicle = 0;
+  int32_t actuator = 0;        // 1-based
+  int32_t type = 0;            // FaultCommandType
+  double effectiveness = 1.0;  // loe: in (0, 1]
+  int32_t has_value = 0;       // stuck: 1 when `value` is given, else freeze at the current command
+  double value = 0.0;
+  int32_t apply_now = 1;       // 1: at the next step; 0: at t_apply
+  double t_apply = 0.0;        // simulated time, s
+};
+enum FaultCommandType : int32_t { kFaultLoe = 1, kFaultOutage = 2, kFaultStuck = 3, kFaultClear = 4 };
+
+/// Plant -> everyone (topic kFaultAckTopic): the answer to one FaultCommand.
+struct FaultAck {
+  int64_t request_id = 0;
+  int32_t accepted = 0;        // 1 accepted, 0 rejected (nothing changed)
+  double t_apply = 0.0;        // when it will act (accepted)
+  std::array<char, 160> reason{};  // rejected: why, NUL-terminated
+};
+
 }  // namespace fdir::transport

@@ -11,6 +11,8 @@ inline constexpr const char* kPlantTruthTopic = "fdir_plant_truth";
 inline constexpr const char* kTelemetryTopic = "fdir_telemetry";
 inline constexpr const char* kParticipantStatusTopic = "fdir_participant_status";
 inline constexpr const char* kRunStatusTopic = "fdir_run_status";
+inline constexpr const char* kFaultCommandTopic = "fdir_fault_command";
+inline constexpr const char* kFaultAckTopic = "fdir_fault_ack";
 
 inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + std::to_string(vehicle); }
 inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }

@@ -1,0 +1,17 @@
+// The one check every fault goes through before the plant applies it, whether
+// it comes from the scenario file or from a FaultCommand on the topic.
+#pragma once
+
+#include <string>
+
+#include "fdir/scenario/scenario.h"
+#include "fdir/sim_plant/team_plant.h"
+
+namespace fdir::sim_plant {
+
+/// "" when `fault` can be applied to `plant` at simulated time fault.t, else
+/// the reason (unknown vehicle, actuator out of range, effectiveness outside
+/// (0, 1], non-finite value, time in the past).
+std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant);
+
+}  // namespace fdir::sim_plant

@@ -1,0 +1,72 @@
+#include "fault_request.h"
+
+#include <cmath>
+
+#include "fdir/runtime/process_options.h"
+
+namespace fdir::tools {
+namespace {
+
+double Number(const std::map<std::string, std::string>& flags, const std::string& flag) {
+  const std::string& text = flags.at(flag);
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  // Non-finite numbers are passed on: the plant rejects them with its reason.
+  if (used != text.size()) throw runtime::UsageError("--" + flag + ": '" + text + "' is not a number");
+  return x;
+}
+
+int Integer(const std::map<std::string, std::string>& flags, const std::string& flag) {
+  const double x = Number(flags, flag);
+  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 1e9)
+    throw runtime::UsageError("--" + flag + ": '" + flags.at(flag) + "' is not an integer");
+  return static_cast<int>(x);
+}
+
+}  // namespace
+
+transport::FaultCommand ParseFaultRequest(const std::map<std::string, std::string>& flags) {
+  for (const char* required : {"vehicle", "actuator", "type"})
+    if (!flags.count(required)) throw runtime::UsageError(std::string("missing required flag --") + required);
+  transport::FaultCommand c;
+  c.vehicle = Integer(flags, "vehicle");
+  c.actuator = Integer(flags, "actuator");
+  const std::string& type = flags.at("type");
+  if (type == "loe") c.type = transport::kFaultLoe;
+  else if (type == "outage") c.type = transport::kFaultOutage;
+  else if (type == "stuck") c.type = transport::kFaultStuck;
+  else if (type == "clear") c.type = transport::kFaultClear;
+  else throw runtime::UsageError("--type: '" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  if (flags.count("effectiveness")) {
+    if (c.type != transport::kFaultLoe) throw runtime::UsageError("--effectiveness: only a loe fault takes an effectiveness");
+    c.effectiveness = Number(flags, "effectiveness");
+  } else if (c.type == transport::kFaultLoe) {
+    throw runtime::UsageError("--effectiveness: a loe fault needs an effectiveness in (0, 1]");
+  }
+  if (flags.count("value")) {
+    if (c.type != transport::kFaultStuck) throw runtime::UsageError("--value: only a stuck fault takes a value");
+    c.has_value = 1;
+    c.value = Number(flags, "value");
+  }
+  if (flags.count("at")) {
+    c.apply_now = 0;
+    c.t_apply = Number(flags, "at");
+  }
+  return c;
+}
+
+std::string DescribeFault(const transport::FaultCommand& c) {
+  static const char* kNames[] = {"?", "loe", "outage", "stuck", "clear"};
+  std::string text = "vehicle " + std::to_string(c.vehicle) + " actuator " + std::to_string(c.actuator) + " " +
+                     kNames[(c.type >= 1 && c.type <= 4) ? c.type : 0];
+  if (c.type == transport::kFaultLoe) text += " effectiveness " + std::to_string(c.effectiveness);
+  if (c.has_value) text += " value " + std::to_string(c.value);
+  return text;
+}
+
+}  // namespace fdir::tools
