@@ -229,6 +229,7 @@ void AgentNode::RunOracle(const transport::Measurement& m) {
                                                           : fdi::TrueFault::Type::kClear;
     truth.effectiveness = f.effectiveness;
     truth.stuck_value = f.value.value_or(last_command_(f.actuator - 1));
+    truth.delay = f.delay;
     oracle_->OnTrueFault(truth);
   }
   if (const auto report = oracle_->Update(m.t)) Reconfigure(m, *report, "oracle");
@@ -373,6 +374,8 @@ int AgentNode::Run() {
     }
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) pending_.push_back(m);
+    // In realtime a backlog is stale: act on the newest measurement only.
+    while (!lockstep && pending_.size() > 1) pending_.pop_front();
     DrainStates();
     while (!pending_.empty()) {
       const transport::Measurement& current = pending_.front();

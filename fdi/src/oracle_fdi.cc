@@ -20,9 +20,14 @@ void OracleFdi::OnTrueFault(const TrueFault& fault) { pending_.push_back(fault);
 std::optional<FaultReport> OracleFdi::Update(double t) {
   std::optional<FaultReport> report;
   // The tolerance absorbs t = k dt round-off, as the plant's fault schedule does.
-  while (!pending_.empty() && pending_.front().t + delay_ <= t + 1e-9) {
-    const TrueFault f = pending_.front();
-    pending_.erase(pending_.begin());
+  auto due = [&](const TrueFault& f) { return f.t + f.delay.value_or(delay_) <= t + 1e-9; };
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (!due(*it)) {
+      ++it;
+      continue;
+    }
+    const TrueFault f = *it;
+    it = pending_.erase(it);
     in_force_.erase(std::remove_if(in_force_.begin(), in_force_.end(),
                                    [&](const ActuatorFault& a) { return a.actuator == f.actuator; }),
                     in_force_.end());

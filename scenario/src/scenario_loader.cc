@@ -294,7 +294,8 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
   if (!node.IsSequence()) throw ScenarioError("faults", "expected a list of faults");
   for (size_t i = 0; i < node.size(); ++i) {
     const std::string field = "faults[" + std::to_string(i) + "]";
-    CheckKeys(node[i], field, {"t", "vehicle", "actuator", "type", "effectiveness", "value"}, {"t", "vehicle", "actuator", "type"});
+    CheckKeys(node[i], field, {"t", "vehicle", "actuator", "type", "effectiveness", "value", "delay"},
+              {"t", "vehicle", "actuator", "type"});
     Fault f;
     f.t = ReadNumber(node[i]["t"], field + ".t");
     if (f.t < 0 || f.t > s->timing.duration)
@@ -322,6 +323,10 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
     if (node[i]["value"]) {
       if (f.type != FaultType::kStuck) throw ScenarioError(field + ".value", "only a stuck fault takes a value");
       f.value = ReadNumber(node[i]["value"], field + ".value");
+    }
+    if (node[i]["delay"]) {
+      f.delay = ReadNumber(node[i]["delay"], field + ".delay");
+      if (*f.delay < 0) throw ScenarioError(field + ".delay", "must be >= 0, got " + node[i]["delay"].Scalar());
     }
     s->faults.push_back(f);
   }

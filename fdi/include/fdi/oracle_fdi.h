@@ -22,6 +22,7 @@ struct TrueFault {
   enum class Type { kLoe, kOutage, kStuck, kClear } type = Type::kLoe;
   double effectiveness = 1.0;  // kLoe
   double stuck_value = 0.0;    // kStuck: the frozen command
+  std::optional<double> delay; // this fault's report delay, when it differs from the oracle's Δ
 };
 
 /// What the FDI tells the agent: the faults in force as estimated, after a new detection.
@@ -36,7 +37,7 @@ class OracleFdi {
   /// @param delay Δ >= 0 (s), @param severity_error relative error of Γ̂ (e.g. 0.1 for 10 %).
   OracleFdi(double delay, double severity_error);
 
-  /// The plant applied `fault` (faults arrive in time order).
+  /// The plant applied `fault` (faults arrive in time order; per-fault delays may reorder the reports).
   void OnTrueFault(const TrueFault& fault);
 
   /// Call once per step with the current time: a report when a fault's delay

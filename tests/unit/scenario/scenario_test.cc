@@ -112,7 +112,9 @@ TEST(Scenario, BadFaults) {
   ExpectError(with_fault("{t: 200, vehicle: 1, actuator: 1, type: broken}"), "faults[0].type", "not a fault type");
   ExpectError(with_fault("{t: 2000, vehicle: 1, actuator: 1, type: outage}"), "faults[0].t", "mission");
   ExpectError(with_fault("{t: 20, vehicle: 1, actuator: 1, type: stuck, value: .nan}"), "faults[0].value", "finite");
+  ExpectError(with_fault("{t: 20, vehicle: 1, actuator: 1, type: outage, delay: -1}"), "faults[0].delay", ">= 0");
   EXPECT_NO_THROW(ParseScenario(with_fault("{t: 20, vehicle: 1, actuator: 2, type: stuck, value: 1.0}")));
+  EXPECT_EQ(ParseScenario(with_fault("{t: 20, vehicle: 1, actuator: 2, type: outage, delay: 1}")).faults[0].delay, 1.0);
 }
 
 TEST(Scenario, BadWeightsAndModes) {

@@ -253,6 +253,10 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     err << "fdir_design: invalid scenario: " << e.what() << "\n";
     return kExitUsage;
   }
+  if (!request.mode_given)
+    request.mode = s.design.reconfiguration == scenario::ReconfigurationMode::kThesis
+                       ? supervisor_free::ReconfigurationMode::kThesis
+                       : supervisor_free::ReconfigurationMode::kLocal;
   try {
     ValidateRequest(request, s);
   } catch (const RequestError& e) {

@@ -126,7 +126,7 @@ ActuatorFault ParseFaultSpec(const std::string& spec) {
 
 DesignRequest ParseDesignArgs(const std::vector<std::string>& args) {
   DesignRequest r;
-  bool mode_given = false;
+  bool& mode_given = r.mode_given;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     std::string arg = args[i];
@@ -222,7 +222,8 @@ std::string Usage() {
          "  SPEC  actuator=K,type=outage\n"
          "        actuator=K,type=loe,effectiveness=G[,bound=XI]   G in (0,1], XI >= 0, G - 2 XI >= 0\n"
          "        actuator=K,type=stuck,value=U                    U: the stuck command (rad)\n"
-         "  --mode  preferred reconfiguration mode (default local; the other one is tried next;\n"
+         "  --mode  preferred reconfiguration mode (default: the scenario's design.reconfiguration, local;\n"
+         "          the other one is tried next;\n"
          "          ignored without --fault)\n"
          "  --json  one JSON object: P, K, feedforward, stuck_compensation, stuck_residual,\n"
          "          certificate, mode, status, solve_ms (and more)\n"

@@ -99,6 +99,7 @@ struct Fault {
   FaultType type = FaultType::kLoe;
   double effectiveness = 1.0;    // loe: in (0, 1]
   std::optional<double> value;   // stuck: the frozen command; none = value at the fault time
+  std::optional<double> delay;   // oracle FDI: this fault's report delay Δ (default fdi.delay)
 };
 
 enum class FdiMode { kEstimator, kOracle };

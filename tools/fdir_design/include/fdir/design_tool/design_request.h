@@ -48,6 +48,7 @@ struct DesignRequest {
   std::vector<supervisor_free::ActuatorFault> faults;  ///< concurrent faults of `vehicle`
   std::vector<std::string> fault_specs;                ///< the --fault texts, same order
   supervisor_free::ReconfigurationMode mode = supervisor_free::ReconfigurationMode::kLocal;
+  bool mode_given = false;  ///< false: the scenario's design.reconfiguration decides (as in the agents)
   bool json = false;
   bool help = false;
 };
