@@ -158,7 +158,7 @@ void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
   for (const auto& item : node) {
     const std::string name = item.first.as<std::string>();
     const std::string field = "models." + name;
-    CheckKeys(item.second, field, {"A", "B", "C"}, {"A", "B"});
+    CheckKeys(item.second, field, {"A", "B", "C", "Bw"}, {"A", "B"});
     Model model;
     model.name = name;
     model.A = ReadMatrix(item.second["A"], field + ".A");
@@ -179,6 +179,12 @@ void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
                                               std::to_string(model.C.cols()));
     } else {
       model.C = Eigen::MatrixXd::Identity(n, n);
+    }
+    model.Bw = Eigen::MatrixXd::Zero(n, 0);
+    if (item.second["Bw"]) {
+      model.Bw = ReadMatrix(item.second["Bw"], field + ".Bw");
+      if (model.Bw.rows() != n)
+        throw ScenarioError(field + ".Bw", "must have n = " + std::to_string(n) + " rows, got " + std::to_string(model.Bw.rows()));
     }
     (*models)[name] = model;
   }
@@ -332,6 +338,38 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
   }
 }
 
+void ParseDisturbance(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "disturbance", {"measurement_noise_std", "current_intensity", "seed"}, {});
+  const int n = s->models.at(s->vehicles.front().model).n();
+  Disturbance& d = s->disturbance;
+  d.measurement_noise_std = Eigen::VectorXd::Zero(n);
+  if (node["measurement_noise_std"]) {
+    const YAML::Node std_node = node["measurement_noise_std"];
+    if (std_node.IsScalar()) {
+      d.measurement_noise_std.setConstant(ReadNumber(std_node, "disturbance.measurement_noise_std"));
+    } else {
+      d.measurement_noise_std = ReadVector(std_node, "disturbance.measurement_noise_std");
+      if (d.measurement_noise_std.size() != n)
+        throw ScenarioError("disturbance.measurement_noise_std", "expected one number or " + std::to_string(n) +
+                                                                     " (one per state), got " + std::to_string(d.measurement_noise_std.size()));
+    }
+    if (d.measurement_noise_std.minCoeff() < 0) throw ScenarioError("disturbance.measurement_noise_std", "must be >= 0");
+  }
+  if (node["current_intensity"]) {
+    d.current_intensity = ReadNumber(node["current_intensity"], "disturbance.current_intensity");
+    if (d.current_intensity < 0) throw ScenarioError("disturbance.current_intensity", "must be >= 0");
+    if (d.current_intensity > 0)
+      for (const auto& v : s->vehicles)
+        if (s->models.at(v.model).Bw.cols() == 0)
+          throw ScenarioError("disturbance.current_intensity", "is > 0 but model '" + v.model + "' has no Bw");
+  }
+  if (node["seed"]) {
+    const int seed = ReadInt(node["seed"], "disturbance.seed");
+    if (seed < 0) throw ScenarioError("disturbance.seed", "must be >= 0");
+    d.seed = static_cast<uint64_t>(seed);
+  }
+}
+
 void ParseFdi(const YAML::Node& node, Scenario* s) {
   CheckKeys(node, "fdi", {"mode", "delay", "severity_error"}, {});
   if (node["mode"]) {
@@ -357,7 +395,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     } catch (const YAML::Exception& e) {
       throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
     }
-    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi"},
+    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance"},
               {"name", "timing", "models", "vehicles", "topology"});
     Scenario s;
     s.name = ReadString(root["name"], "name");
@@ -373,6 +411,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     ParseDesign(root["design"] ? root["design"] : YAML::Node(YAML::NodeType::Map), &s);
     if (root["faults"]) ParseFaults(root["faults"], &s);
     if (root["fdi"]) ParseFdi(root["fdi"], &s);
+    ParseDisturbance(root["disturbance"] ? root["disturbance"] : YAML::Node(YAML::NodeType::Map), &s);
     return s;
   } catch (const ScenarioError& e) {
     throw ScenarioError(origin + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));

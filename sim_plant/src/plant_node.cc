@@ -104,7 +104,7 @@ void PlantNode::PublishMeasurements() {
     m.step = plant_.step();
     m.t = plant_.time();
     m.n = static_cast<int32_t>(v.x.size());
-    CopyTo(v.x, &m.x);
+    CopyTo(plant_.Measure(v.id), &m.x);
     m.lost_mask = mask;
     measurement_writers_[i]->Write(m);
   }

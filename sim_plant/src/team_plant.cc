@@ -3,21 +3,33 @@
 #include "fdir/sim_plant/fault_validation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace fdir::sim_plant {
 
-TeamPlant::TeamPlant(const scenario::Scenario& scenario) : dt_(scenario.timing.control_period) {
+TeamPlant::TeamPlant(const scenario::Scenario& scenario)
+    : dt_(scenario.timing.control_period), disturbance_(scenario.disturbance) {
   for (const auto& v : scenario.vehicles) {
     const scenario::Model& model = scenario.models.at(v.model);
+    // Separate seeded streams per vehicle and purpose: the numbers do not depend
+    // on how many vehicles there are or which ones are lost.
+    noise_rng_.emplace_back(disturbance_.seed * 1000003u + static_cast<uint64_t>(v.id) * 2u);
+    current_rng_.emplace_back(disturbance_.seed * 1000003u + static_cast<uint64_t>(v.id) * 2u + 1u);
     VehicleTruth truth;
     truth.id = v.id;
     truth.x = v.x0;
     truth.u_commanded = Eigen::VectorXd::Zero(model.m());
     truth.u_applied = Eigen::VectorXd::Zero(model.m());
     truth.actuators = Actuators(model.m());
+    truth.current = Eigen::VectorXd::Zero(model.Bw.cols());
     vehicles_.push_back(truth);
-    discrete_.push_back(DiscretizeZeroOrderHold(model.A, model.B, dt_));
+    // One exact discretisation of [B Bw]: the current is held over a step like the input.
+    Eigen::MatrixXd inputs(model.n(), model.m() + model.Bw.cols());
+    inputs << model.B, model.Bw;
+    const DiscreteModel d = DiscretizeZeroOrderHold(model.A, inputs, dt_);
+    discrete_.push_back({d.Ad, d.Bd.leftCols(model.m())});
+    disturbance_input_.push_back(d.Bd.rightCols(model.Bw.cols()));
   }
   for (const auto& f : scenario.faults) {
     const std::string problem = FaultProblem(f, *this);
@@ -79,12 +91,28 @@ void TeamPlant::MarkLost(int id) {
   v.u_commanded.setZero();
 }
 
+Eigen::VectorXd TeamPlant::Measure(int id) {
+  const int i = index_of(id);
+  const VehicleTruth& v = vehicle(id);
+  if (disturbance_.measurement_noise_std.size() == 0 || disturbance_.measurement_noise_std.maxCoeff() == 0) return v.x;
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd y = v.x;
+  for (Eigen::Index k = 0; k < y.size(); ++k)
+    y(k) += disturbance_.measurement_noise_std(k) * normal(noise_rng_[static_cast<size_t>(i)]);
+  return y;
+}
+
 std::vector<VehicleTruth> TeamPlant::Advance() {
   for (auto& v : vehicles_) v.u_applied = v.actuators.Apply(v.u_commanded);
   std::vector<VehicleTruth> taken = vehicles_;
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double step_std = std::sqrt(disturbance_.current_intensity * dt_);
   for (size_t i = 0; i < vehicles_.size(); ++i) {
     VehicleTruth& v = vehicles_[i];
-    v.x = discrete_[i].Ad * v.x + discrete_[i].Bd * v.u_applied;
+    v.x = discrete_[i].Ad * v.x + discrete_[i].Bd * v.u_applied + disturbance_input_[i] * v.current;
+    // Random walk: w(k+1) = w(k) + sqrt(q dt) N(0, 1) per channel.
+    if (step_std > 0)
+      for (Eigen::Index k = 0; k < v.current.size(); ++k) v.current(k) += step_std * normal(current_rng_[i]);
   }
   ++step_;
   return taken;

@@ -101,3 +101,71 @@ TEST(FaultValidation, NamesEachProblem) {
 
 }  // namespace
 }  // namespace fdir::sim_plant
+
+namespace fdir::sim_plant {
+namespace {
+
+scenario::Scenario Disturbed(const std::string& disturbance) {
+  return scenario::ParseScenario(R"(
+name: d
+timing: {control_period: 0.1, duration: 2000}
+models:
+  m: {A: [[0, 1], [0, -1]], B: [[0], [1]], Bw: [[0], [1]]}
+vehicles:
+  - {id: 0, model: m, x0: [0, 0]}
+  - {id: 1, model: m, x0: [0, 0]}
+topology: {edges: [[0, 1]]}
+)" + disturbance);
+}
+
+TEST(Disturbance, NoneMeansTheIdealModel) {
+  TeamPlant plant(Disturbed(""));
+  for (int k = 0; k < 100; ++k) plant.Advance();
+  EXPECT_EQ(plant.vehicle(1).x.norm(), 0.0);
+  EXPECT_EQ((plant.Measure(1) - plant.vehicle(1).x).norm(), 0.0);
+}
+
+TEST(Disturbance, MeasurementNoiseHasTheGivenSpreadAndIsReproducible) {
+  TeamPlant a(Disturbed("disturbance: {measurement_noise_std: [0.5, 0.0], seed: 7}"));
+  TeamPlant b(Disturbed("disturbance: {measurement_noise_std: [0.5, 0.0], seed: 7}"));
+  TeamPlant c(Disturbed("disturbance: {measurement_noise_std: [0.5, 0.0], seed: 8}"));
+  double sum = 0, sum2 = 0;
+  const int samples = 20000;
+  bool same = true, differs = false;
+  for (int k = 0; k < samples; ++k) {
+    const Eigen::VectorXd ya = a.Measure(0), yb = b.Measure(0), yc = c.Measure(0);
+    same = same && ya == yb;
+    differs = differs || ya != yc;
+    EXPECT_EQ(ya(1), 0.0);  // no noise on the second state
+    sum += ya(0);
+    sum2 += ya(0) * ya(0);
+  }
+  EXPECT_TRUE(same);
+  EXPECT_TRUE(differs);
+  EXPECT_NEAR(sum / samples, 0.0, 0.02);
+  EXPECT_NEAR(std::sqrt(sum2 / samples), 0.5, 0.02);
+}
+
+TEST(Disturbance, CurrentIsARandomWalkThroughBw) {
+  // Over many independent vehicles-worth of streams, Var w(T) = q T.
+  const double q = 0.04, T = 100.0;
+  double sum2 = 0;
+  const int runs = 200;
+  for (int seed = 0; seed < runs; ++seed) {
+    TeamPlant plant(Disturbed("disturbance: {current_intensity: 0.04, seed: " + std::to_string(seed) + "}"));
+    for (int k = 0; k < static_cast<int>(T / 0.1); ++k) plant.Advance();
+    sum2 += plant.vehicle(1).current(0) * plant.vehicle(1).current(0);
+    EXPECT_NE(plant.vehicle(1).x.norm(), 0.0);  // the current moved the vehicle
+  }
+  EXPECT_NEAR(sum2 / runs, q * T, 0.25 * q * T);
+}
+
+TEST(Disturbance, ScenarioChecks) {
+  EXPECT_THROW(Disturbed("disturbance: {measurement_noise_std: [0.5]}"), scenario::ScenarioError);
+  EXPECT_THROW(Disturbed("disturbance: {measurement_noise_std: -1}"), scenario::ScenarioError);
+  EXPECT_THROW(Disturbed("disturbance: {current_intensity: -0.1}"), scenario::ScenarioError);
+  EXPECT_THROW(Disturbed("disturbance: {noise: 1}"), scenario::ScenarioError);
+}
+
+}  // namespace
+}  // namespace fdir::sim_plant

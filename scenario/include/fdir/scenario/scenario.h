@@ -7,6 +7,7 @@
 // any process starts: every error names the offending field.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -44,12 +45,13 @@ struct Timing {
   long Steps() const;           // number of control steps in the mission
 };
 
-/// x' = A x + B u, y = C x.
+/// x' = A x + B u + Bw w, y = C x.
 struct Model {
   std::string name;
-  Eigen::MatrixXd A;  // n x n
-  Eigen::MatrixXd B;  // n x m
-  Eigen::MatrixXd C;  // p x n (identity when not given)
+  Eigen::MatrixXd A;   // n x n
+  Eigen::MatrixXd B;   // n x m
+  Eigen::MatrixXd C;   // p x n (identity when not given)
+  Eigen::MatrixXd Bw;  // n x q, disturbance (ocean current) input; n x 0 when not given
   int n() const { return static_cast<int>(A.rows()); }
   int m() const { return static_cast<int>(B.cols()); }
   int p() const { return static_cast<int>(C.rows()); }
@@ -110,6 +112,16 @@ struct Fdi {
   double severity_error = 0.0;  // oracle: relative error of the reported severity
 };
 
+/// What the plant adds to the ideal model: measurement noise and a random-walk
+/// ocean current w (w' = sqrt(current_intensity) * white noise, per channel of Bw).
+/// Reproducible: the same seed gives the same noise on every run and backend.
+struct Disturbance {
+  Eigen::VectorXd measurement_noise_std;  // n, standard deviation per state (zeros: none)
+  double current_intensity = 0.0;         // random-walk intensity (units of w^2 / s)
+  uint64_t seed = 1;
+  bool Any() const { return current_intensity > 0 || (measurement_noise_std.size() && measurement_noise_std.maxCoeff() > 0); }
+};
+
 struct Scenario {
   std::string name;
   std::string source;  // file the scenario was read from ("" when parsed from text)
@@ -121,6 +133,7 @@ struct Scenario {
   Design design;
   std::vector<Fault> faults;
   Fdi fdi;
+  Disturbance disturbance;
 
   std::optional<int> LeaderId() const;
   const Vehicle& VehicleById(int id) const;  // @throws std::out_of_range

@@ -3,6 +3,7 @@
 // No DDS, no clock: the plant process drives it step by step.
 #pragma once
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct VehicleTruth {
   Eigen::VectorXd u_applied;    // m
   Actuators actuators{0};
   bool lost = false;            // no controller: the plant holds zero command
+  Eigen::VectorXd current;      // q, ocean-current disturbance w held over the step
 };
 
 /// One fault as the plant applied it (the ground-truth fault log).
@@ -53,6 +55,10 @@ class TeamPlant {
   /// The vehicle's controller is gone: from now on it holds a zero command.
   void MarkLost(int id);
 
+  /// The measurement vehicle `id` gets at the current step: x plus the
+  /// scenario's measurement noise (one reproducible stream per vehicle).
+  Eigen::VectorXd Measure(int id);
+
   /// Resolves u_applied from the held commands, x <- Ad x + Bd u_applied for
   /// every vehicle, step <- step + 1. Returns the truth of the step just taken
   /// (x(t_k), commands and applied inputs over [t_k, t_k+1)).
@@ -66,6 +72,9 @@ class TeamPlant {
   long step_ = 0;
   std::vector<VehicleTruth> vehicles_;
   std::vector<DiscreteModel> discrete_;  // per vehicle, same order
+  std::vector<Eigen::MatrixXd> disturbance_input_;  // per vehicle, Bd of the current input Bw (n x q)
+  scenario::Disturbance disturbance_;
+  std::vector<std::mt19937_64> noise_rng_, current_rng_;  // per vehicle
   std::vector<scenario::Fault> pending_faults_;  // sorted by t, stable
 };
 
