@@ -11,6 +11,14 @@ const std::set<std::string> kCommonFlags = {"scenario", "dds", "domain", "mode",
                                             "dds-interface", "dds-peer", "log-level"};
 
 double ParseDouble(const std::string& flag, const std::string& value) {
+  const double x = ParseFlagNumber(flag, value);
+  if (!std::isfinite(x)) throw UsageError("--" + flag + ": '" + value + "' is not a finite number");
+  return x;
+}
+
+}  // namespace
+
+double ParseFlagNumber(const std::string& flag, const std::string& value) {
   size_t used = 0;
   double x = 0;
   try {
@@ -18,17 +26,16 @@ double ParseDouble(const std::string& flag, const std::string& value) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != value.size() || !std::isfinite(x)) throw UsageError("--" + flag + ": '" + value + "' is not a finite number");
+  if (used != value.size()) throw UsageError("--" + flag + ": '" + value + "' is not a number");
   return x;
 }
 
-int ParseInt(const std::string& flag, const std::string& value) {
-  const double x = ParseDouble(flag, value);
-  if (x != std::floor(x) || std::fabs(x) > 1e9) throw UsageError("--" + flag + ": '" + value + "' is not an integer");
+int ParseFlagInt(const std::string& flag, const std::string& value) {
+  const double x = ParseFlagNumber(flag, value);
+  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 1e9)
+    throw UsageError("--" + flag + ": '" + value + "' is not an integer");
   return static_cast<int>(x);
 }
-
-}  // namespace
 
 ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std::string>& extra_flags,
                                    const std::vector<std::string>& required) {
@@ -58,7 +65,7 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
         throw UsageError(std::string("--dds: ") + e.what());
       }
     } else if (flag == "domain") {
-      options.participant.domain_id = ParseInt(flag, value);
+      options.participant.domain_id = ParseFlagInt(flag, value);
       if (options.participant.domain_id < 0 || options.participant.domain_id > 232)
         throw UsageError("--domain: " + value + " is outside 0..232 (the RTPS port formula)");
     } else if (flag == "mode") {
@@ -99,7 +106,7 @@ scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options) {
 int ExtraInt(const ProcessOptions& options, const std::string& flag) {
   const auto it = options.extra.find(flag);
   if (it == options.extra.end()) throw UsageError("missing required flag --" + flag);
-  return ParseInt(flag, it->second);
+  return ParseFlagInt(flag, it->second);
 }
 
 std::string CommonUsage() {

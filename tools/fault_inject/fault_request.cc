@@ -7,25 +7,13 @@
 namespace fdir::tools {
 namespace {
 
+// Non-finite numbers are passed on: the plant rejects them with its reason.
 double Number(const std::map<std::string, std::string>& flags, const std::string& flag) {
-  const std::string& text = flags.at(flag);
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  // Non-finite numbers are passed on: the plant rejects them with its reason.
-  if (used != text.size()) throw runtime::UsageError("--" + flag + ": '" + text + "' is not a number");
-  return x;
+  return runtime::ParseFlagNumber(flag, flags.at(flag));
 }
 
 int Integer(const std::map<std::string, std::string>& flags, const std::string& flag) {
-  const double x = Number(flags, flag);
-  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 1e9)
-    throw runtime::UsageError("--" + flag + ": '" + flags.at(flag) + "' is not an integer");
-  return static_cast<int>(x);
+  return runtime::ParseFlagInt(flag, flags.at(flag));
 }
 
 }  // namespace

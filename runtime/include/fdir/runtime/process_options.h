@@ -36,6 +36,12 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
 /// The scenario with the command-line overrides applied (--mode, --warp).
 scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options);
 
+/// A flag's number ("nan" and "inf" included: callers that need finite values
+/// check, or pass them on to be rejected with a reason). @throws UsageError.
+double ParseFlagNumber(const std::string& flag, const std::string& value);
+/// A flag's integer. @throws UsageError naming the flag.
+int ParseFlagInt(const std::string& flag, const std::string& value);
+
 /// Integer value of an extra flag. @throws UsageError naming the flag.
 int ExtraInt(const ProcessOptions& options, const std::string& flag);
 
