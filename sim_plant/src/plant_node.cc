@@ -119,8 +119,7 @@ void PlantNode::DrainCommands() {
     }
     if (c.step != plant_.step()) continue;  // late (realtime) or duplicate: the step has gone
     const auto& v = plant_.vehicle(c.vehicle);
-    size_t index = 0;
-    while (plant_.vehicles()[index].id != c.vehicle) ++index;
+    const auto index = static_cast<size_t>(plant_.index_of(c.vehicle));
     if (v.lost) continue;
     last_answer_[index] = Clock::now();
     last_command_step_[index] = c.step;

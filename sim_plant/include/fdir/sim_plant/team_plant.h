@@ -44,6 +44,8 @@ class TeamPlant {
   const std::vector<VehicleTruth>& vehicles() const { return vehicles_; }
   const VehicleTruth& vehicle(int id) const;
   bool HasVehicle(int id) const { return index_of(id) >= 0; }
+  /// Position of vehicle `id` in vehicles() (-1 when there is none).
+  int index_of(int id) const;
 
   /// Schedules a fault to act from the first step with t_k >= fault.t.
   void ScheduleFault(const scenario::Fault& fault);
@@ -65,7 +67,6 @@ class TeamPlant {
   std::vector<VehicleTruth> Advance();
 
  private:
-  int index_of(int id) const;
   VehicleTruth& mutable_vehicle(int id);
 
   double dt_;
