@@ -24,6 +24,11 @@ FDIR_SAME_LAYOUT(RunStatus)
 FDIR_SAME_LAYOUT(FdirStatus)
 FDIR_SAME_LAYOUT(FaultCommand)
 FDIR_SAME_LAYOUT(FaultAck)
+FDIR_SAME_LAYOUT(FaultApplied)
+FDIR_SAME_LAYOUT(GraphState)
+FDIR_SAME_LAYOUT(NeighbourSet)
+FDIR_SAME_LAYOUT(GraphSwitchCommand)
+FDIR_SAME_LAYOUT(GraphSwitchAck)
 #undef FDIR_SAME_LAYOUT
 
 // Sizes are part of the signatures, so an IDL array that drifts from
@@ -46,6 +51,8 @@ void ToCyclone(const Measurement& in, fdir_msgs_Measurement* out) {
   out->n = in.n;
   CopyArray(in.x, out->x);
   out->lost_mask = in.lost_mask;
+  out->faults_applied = in.faults_applied;
+  out->graph_seq = in.graph_seq;
 }
 
 void ToCyclone(const VehicleState& in, fdir_msgs_VehicleState* out) {
@@ -147,6 +154,55 @@ void ToCyclone(const FaultAck& in, fdir_msgs_FaultAck* out) {
   CopyArray(in.reason, out->reason);
 }
 
+void ToCyclone(const FaultApplied& in, fdir_msgs_FaultApplied* out) {
+  out->step = in.step;
+  out->t = in.t;
+  out->vehicle = in.vehicle;
+  out->actuator = in.actuator;
+  out->type = in.type;
+  out->effectiveness = in.effectiveness;
+  out->stuck_value = in.stuck_value;
+  out->request_id = in.request_id;
+  out->scenario_index = in.scenario_index;
+}
+
+void ToCyclone(const GraphState& in, fdir_msgs_GraphState* out) {
+  out->seq = in.seq;
+  out->graph_index = in.graph_index;
+  CopyArray(in.name, out->name);
+  out->step_from = in.step_from;
+  out->t_switch = in.t_switch;
+  out->directed = in.directed;
+  out->edge_count = in.edge_count;
+  CopyArray(in.edge_from, out->edge_from);
+  CopyArray(in.edge_to, out->edge_to);
+}
+
+void ToCyclone(const NeighbourSet& in, fdir_msgs_NeighbourSet* out) {
+  out->vehicle = in.vehicle;
+  out->seq = in.seq;
+  out->step_from = in.step_from;
+  out->t_switch = in.t_switch;
+  out->pinned = in.pinned;
+  out->count = in.count;
+  CopyArray(in.in_neighbours, out->in_neighbours);
+}
+
+void ToCyclone(const GraphSwitchCommand& in, fdir_msgs_GraphSwitchCommand* out) {
+  out->request_id = in.request_id;
+  CopyArray(in.graph, out->graph);
+  out->apply_now = in.apply_now;
+  out->t_apply = in.t_apply;
+}
+
+void ToCyclone(const GraphSwitchAck& in, fdir_msgs_GraphSwitchAck* out) {
+  out->request_id = in.request_id;
+  out->accepted = in.accepted;
+  out->t_apply = in.t_apply;
+  out->seq = in.seq;
+  CopyArray(in.reason, out->reason);
+}
+
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle;
   out->step = in.step;
@@ -154,6 +210,8 @@ void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out) {
   out->n = in.n;
   CopyArray(in.x, &out->x);
   out->lost_mask = in.lost_mask;
+  out->faults_applied = in.faults_applied;
+  out->graph_seq = in.graph_seq;
 }
 
 void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out) {
@@ -252,6 +310,56 @@ void FromCyclone(const fdir_msgs_FaultAck& in, FaultAck* out) {
   out->request_id = in.request_id;
   out->accepted = in.accepted;
   out->t_apply = in.t_apply;
+  CopyArray(in.reason, &out->reason);
+}
+
+
+void FromCyclone(const fdir_msgs_FaultApplied& in, FaultApplied* out) {
+  out->step = in.step;
+  out->t = in.t;
+  out->vehicle = in.vehicle;
+  out->actuator = in.actuator;
+  out->type = in.type;
+  out->effectiveness = in.effectiveness;
+  out->stuck_value = in.stuck_value;
+  out->request_id = in.request_id;
+  out->scenario_index = in.scenario_index;
+}
+
+void FromCyclone(const fdir_msgs_GraphState& in, GraphState* out) {
+  out->seq = in.seq;
+  out->graph_index = in.graph_index;
+  CopyArray(in.name, &out->name);
+  out->step_from = in.step_from;
+  out->t_switch = in.t_switch;
+  out->directed = in.directed;
+  out->edge_count = in.edge_count;
+  CopyArray(in.edge_from, &out->edge_from);
+  CopyArray(in.edge_to, &out->edge_to);
+}
+
+void FromCyclone(const fdir_msgs_NeighbourSet& in, NeighbourSet* out) {
+  out->vehicle = in.vehicle;
+  out->seq = in.seq;
+  out->step_from = in.step_from;
+  out->t_switch = in.t_switch;
+  out->pinned = in.pinned;
+  out->count = in.count;
+  CopyArray(in.in_neighbours, &out->in_neighbours);
+}
+
+void FromCyclone(const fdir_msgs_GraphSwitchCommand& in, GraphSwitchCommand* out) {
+  out->request_id = in.request_id;
+  CopyArray(in.graph, &out->graph);
+  out->apply_now = in.apply_now;
+  out->t_apply = in.t_apply;
+}
+
+void FromCyclone(const fdir_msgs_GraphSwitchAck& in, GraphSwitchAck* out) {
+  out->request_id = in.request_id;
+  out->accepted = in.accepted;
+  out->t_apply = in.t_apply;
+  out->seq = in.seq;
   CopyArray(in.reason, &out->reason);
 }
 

@@ -24,6 +24,11 @@ FDIR_CYCLONE_TYPE(RunStatus)
 FDIR_CYCLONE_TYPE(FdirStatus)
 FDIR_CYCLONE_TYPE(FaultCommand)
 FDIR_CYCLONE_TYPE(FaultAck)
+FDIR_CYCLONE_TYPE(FaultApplied)
+FDIR_CYCLONE_TYPE(GraphState)
+FDIR_CYCLONE_TYPE(NeighbourSet)
+FDIR_CYCLONE_TYPE(GraphSwitchCommand)
+FDIR_CYCLONE_TYPE(GraphSwitchAck)
 #undef FDIR_CYCLONE_TYPE
 
 void ToCyclone(const Measurement& in, fdir_msgs_Measurement* out);
@@ -36,6 +41,11 @@ void ToCyclone(const RunStatus& in, fdir_msgs_RunStatus* out);
 void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out);
 void ToCyclone(const FaultCommand& in, fdir_msgs_FaultCommand* out);
 void ToCyclone(const FaultAck& in, fdir_msgs_FaultAck* out);
+void ToCyclone(const FaultApplied& in, fdir_msgs_FaultApplied* out);
+void ToCyclone(const GraphState& in, fdir_msgs_GraphState* out);
+void ToCyclone(const NeighbourSet& in, fdir_msgs_NeighbourSet* out);
+void ToCyclone(const GraphSwitchCommand& in, fdir_msgs_GraphSwitchCommand* out);
+void ToCyclone(const GraphSwitchAck& in, fdir_msgs_GraphSwitchAck* out);
 
 void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out);
 void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out);
@@ -47,5 +57,10 @@ void FromCyclone(const fdir_msgs_RunStatus& in, RunStatus* out);
 void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out);
 void FromCyclone(const fdir_msgs_FaultCommand& in, FaultCommand* out);
 void FromCyclone(const fdir_msgs_FaultAck& in, FaultAck* out);
+void FromCyclone(const fdir_msgs_FaultApplied& in, FaultApplied* out);
+void FromCyclone(const fdir_msgs_GraphState& in, GraphState* out);
+void FromCyclone(const fdir_msgs_NeighbourSet& in, NeighbourSet* out);
+void FromCyclone(const fdir_msgs_GraphSwitchCommand& in, GraphSwitchCommand* out);
+void FromCyclone(const fdir_msgs_GraphSwitchAck& in, GraphSwitchAck* out);
 
 }  // namespace fdir::transport::internal

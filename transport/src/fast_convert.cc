@@ -17,6 +17,11 @@ static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus(
                              decltype(FdirStatus::K)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FaultAck().reason())>,
                              decltype(FaultAck::reason)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::GraphState().edge_from())>,
+                             decltype(GraphState::edge_from)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::NeighbourSet().in_neighbours())>,
+                             decltype(NeighbourSet::in_neighbours)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::GraphSwitchCommand().graph())>, GraphName>);
 
 }  // namespace
 
@@ -27,6 +32,8 @@ void ToFast(const Measurement& in, fdir_msgs::Measurement* out) {
   out->n(in.n);
   out->x(in.x);
   out->lost_mask(in.lost_mask);
+  out->faults_applied(in.faults_applied);
+  out->graph_seq(in.graph_seq);
 }
 
 void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out) {
@@ -128,6 +135,55 @@ void ToFast(const FaultAck& in, fdir_msgs::FaultAck* out) {
   out->reason(in.reason);
 }
 
+void ToFast(const FaultApplied& in, fdir_msgs::FaultApplied* out) {
+  out->step(in.step);
+  out->t(in.t);
+  out->vehicle(in.vehicle);
+  out->actuator(in.actuator);
+  out->type(in.type);
+  out->effectiveness(in.effectiveness);
+  out->stuck_value(in.stuck_value);
+  out->request_id(in.request_id);
+  out->scenario_index(in.scenario_index);
+}
+
+void ToFast(const GraphState& in, fdir_msgs::GraphState* out) {
+  out->seq(in.seq);
+  out->graph_index(in.graph_index);
+  out->name(in.name);
+  out->step_from(in.step_from);
+  out->t_switch(in.t_switch);
+  out->directed(in.directed);
+  out->edge_count(in.edge_count);
+  out->edge_from(in.edge_from);
+  out->edge_to(in.edge_to);
+}
+
+void ToFast(const NeighbourSet& in, fdir_msgs::NeighbourSet* out) {
+  out->vehicle(in.vehicle);
+  out->seq(in.seq);
+  out->step_from(in.step_from);
+  out->t_switch(in.t_switch);
+  out->pinned(in.pinned);
+  out->count(in.count);
+  out->in_neighbours(in.in_neighbours);
+}
+
+void ToFast(const GraphSwitchCommand& in, fdir_msgs::GraphSwitchCommand* out) {
+  out->request_id(in.request_id);
+  out->graph(in.graph);
+  out->apply_now(in.apply_now);
+  out->t_apply(in.t_apply);
+}
+
+void ToFast(const GraphSwitchAck& in, fdir_msgs::GraphSwitchAck* out) {
+  out->request_id(in.request_id);
+  out->accepted(in.accepted);
+  out->t_apply(in.t_apply);
+  out->seq(in.seq);
+  out->reason(in.reason);
+}
+
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
   out->vehicle = in.vehicle();
   out->step = in.step();
@@ -135,6 +191,8 @@ void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
   out->n = in.n();
   out->x = in.x();
   out->lost_mask = in.lost_mask();
+  out->faults_applied = in.faults_applied();
+  out->graph_seq = in.graph_seq();
 }
 
 void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out) {
@@ -233,6 +291,56 @@ void FromFast(const fdir_msgs::FaultAck& in, FaultAck* out) {
   out->request_id = in.request_id();
   out->accepted = in.accepted();
   out->t_apply = in.t_apply();
+  out->reason = in.reason();
+}
+
+
+void FromFast(const fdir_msgs::FaultApplied& in, FaultApplied* out) {
+  out->step = in.step();
+  out->t = in.t();
+  out->vehicle = in.vehicle();
+  out->actuator = in.actuator();
+  out->type = in.type();
+  out->effectiveness = in.effectiveness();
+  out->stuck_value = in.stuck_value();
+  out->request_id = in.request_id();
+  out->scenario_index = in.scenario_index();
+}
+
+void FromFast(const fdir_msgs::GraphState& in, GraphState* out) {
+  out->seq = in.seq();
+  out->graph_index = in.graph_index();
+  out->name = in.name();
+  out->step_from = in.step_from();
+  out->t_switch = in.t_switch();
+  out->directed = in.directed();
+  out->edge_count = in.edge_count();
+  out->edge_from = in.edge_from();
+  out->edge_to = in.edge_to();
+}
+
+void FromFast(const fdir_msgs::NeighbourSet& in, NeighbourSet* out) {
+  out->vehicle = in.vehicle();
+  out->seq = in.seq();
+  out->step_from = in.step_from();
+  out->t_switch = in.t_switch();
+  out->pinned = in.pinned();
+  out->count = in.count();
+  out->in_neighbours = in.in_neighbours();
+}
+
+void FromFast(const fdir_msgs::GraphSwitchCommand& in, GraphSwitchCommand* out) {
+  out->request_id = in.request_id();
+  out->graph = in.graph();
+  out->apply_now = in.apply_now();
+  out->t_apply = in.t_apply();
+}
+
+void FromFast(const fdir_msgs::GraphSwitchAck& in, GraphSwitchAck* out) {
+  out->request_id = in.request_id();
+  out->accepted = in.accepted();
+  out->t_apply = in.t_apply();
+  out->seq = in.seq();
   out->reason = in.reason();
 }
 

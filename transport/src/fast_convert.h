@@ -21,6 +21,11 @@ template <> struct FastTypeOf<RunStatus> { using PubSubType = fdir_msgs::RunStat
 template <> struct FastTypeOf<FdirStatus> { using PubSubType = fdir_msgs::FdirStatusPubSubType; };
 template <> struct FastTypeOf<FaultCommand> { using PubSubType = fdir_msgs::FaultCommandPubSubType; };
 template <> struct FastTypeOf<FaultAck> { using PubSubType = fdir_msgs::FaultAckPubSubType; };
+template <> struct FastTypeOf<FaultApplied> { using PubSubType = fdir_msgs::FaultAppliedPubSubType; };
+template <> struct FastTypeOf<GraphState> { using PubSubType = fdir_msgs::GraphStatePubSubType; };
+template <> struct FastTypeOf<NeighbourSet> { using PubSubType = fdir_msgs::NeighbourSetPubSubType; };
+template <> struct FastTypeOf<GraphSwitchCommand> { using PubSubType = fdir_msgs::GraphSwitchCommandPubSubType; };
+template <> struct FastTypeOf<GraphSwitchAck> { using PubSubType = fdir_msgs::GraphSwitchAckPubSubType; };
 
 void ToFast(const Measurement& in, fdir_msgs::Measurement* out);
 void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out);
@@ -32,6 +37,11 @@ void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out);
 void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out);
 void ToFast(const FaultCommand& in, fdir_msgs::FaultCommand* out);
 void ToFast(const FaultAck& in, fdir_msgs::FaultAck* out);
+void ToFast(const FaultApplied& in, fdir_msgs::FaultApplied* out);
+void ToFast(const GraphState& in, fdir_msgs::GraphState* out);
+void ToFast(const NeighbourSet& in, fdir_msgs::NeighbourSet* out);
+void ToFast(const GraphSwitchCommand& in, fdir_msgs::GraphSwitchCommand* out);
+void ToFast(const GraphSwitchAck& in, fdir_msgs::GraphSwitchAck* out);
 
 void FromFast(const fdir_msgs::Measurement& in, Measurement* out);
 void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out);
@@ -43,5 +53,10 @@ void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out);
 void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out);
 void FromFast(const fdir_msgs::FaultCommand& in, FaultCommand* out);
 void FromFast(const fdir_msgs::FaultAck& in, FaultAck* out);
+void FromFast(const fdir_msgs::FaultApplied& in, FaultApplied* out);
+void FromFast(const fdir_msgs::GraphState& in, GraphState* out);
+void FromFast(const fdir_msgs::NeighbourSet& in, NeighbourSet* out);
+void FromFast(const fdir_msgs::GraphSwitchCommand& in, GraphSwitchCommand* out);
+void FromFast(const fdir_msgs::GraphSwitchAck& in, GraphSwitchAck* out);
 
 }  // namespace fdir::transport::internal

@@ -39,6 +39,11 @@ decltype(auto) VisitMessageType(MessageType type, F&& f) {
     case MessageType::kFdirStatus: return f(std::type_identity<FdirStatus>{});
     case MessageType::kFaultCommand: return f(std::type_identity<FaultCommand>{});
     case MessageType::kFaultAck: return f(std::type_identity<FaultAck>{});
+    case MessageType::kFaultApplied: return f(std::type_identity<FaultApplied>{});
+    case MessageType::kGraphState: return f(std::type_identity<GraphState>{});
+    case MessageType::kNeighbourSet: return f(std::type_identity<NeighbourSet>{});
+    case MessageType::kGraphSwitchCommand: return f(std::type_identity<GraphSwitchCommand>{});
+    case MessageType::kGraphSwitchAck: return f(std::type_identity<GraphSwitchAck>{});
   }
   throw std::invalid_argument("unknown MessageType " + std::to_string(static_cast<int>(type)));
 }

@@ -121,6 +121,11 @@ TEST_P(CrossProcessTest, EveryTypeAndPingPong) {
   ExpectEchoed<FdirStatus>("fdir_status");
   ExpectEchoed<FaultCommand>("fault_command");
   ExpectEchoed<FaultAck>("fault_ack");
+  ExpectEchoed<FaultApplied>("fault_applied");
+  ExpectEchoed<GraphState>("graph_state");
+  ExpectEchoed<NeighbourSet>("neighbour_set");
+  ExpectEchoed<GraphSwitchCommand>("graph_switch_command");
+  ExpectEchoed<GraphSwitchAck>("graph_switch_ack");
   ExpectEchoed<Command>("command");
 
   // Ping-pong over the command channel: one write, wait, take per round.

@@ -50,6 +50,11 @@ int Run(Backend backend, int domain_id) {
       Channel<FdirStatus>(*participant, "fdir_status"),
       Channel<FaultCommand>(*participant, "fault_command"),
       Channel<FaultAck>(*participant, "fault_ack"),
+      Channel<FaultApplied>(*participant, "fault_applied"),
+      Channel<GraphState>(*participant, "graph_state"),
+      Channel<NeighbourSet>(*participant, "neighbour_set"),
+      Channel<GraphSwitchCommand>(*participant, "graph_switch_command"),
+      Channel<GraphSwitchAck>(*participant, "graph_switch_ack"),
   };
   std::atomic<bool> stop{false};
   std::thread stdin_watch([&] {

@@ -62,6 +62,8 @@ Measurement MakeMeasurement(int seed) {
   s.n = Int32(seed, 3);
   s.x = Array<kMaxStates>(seed, 4);
   s.lost_mask = Mask(seed);
+  s.faults_applied = Int32(seed, 5);
+  s.graph_seq = Int32(seed, 6);
   return s;
 }
 
@@ -182,6 +184,65 @@ FaultAck MakeFaultAck(int seed) {
   return s;
 }
 
+FaultApplied MakeFaultApplied(int seed) {
+  FaultApplied s;
+  s.step = Int64(seed, 0);
+  s.t = Real(seed, 1);
+  s.vehicle = Int32(seed, 2);
+  s.actuator = Int32(seed, 3);
+  s.type = Int32(seed, 4);
+  s.effectiveness = Real(seed, 5);
+  s.stuck_value = Real(seed, 6);
+  s.request_id = Int64(seed, 7);
+  s.scenario_index = Int32(seed, 8);
+  return s;
+}
+
+GraphState MakeGraphState(int seed) {
+  GraphState s;
+  s.seq = Int32(seed, 0);
+  s.graph_index = Int32(seed, 1);
+  s.name = Text<kGraphNameLength>(seed);
+  s.step_from = Int64(seed, 3);
+  s.t_switch = Real(seed, 4);
+  s.directed = Int32(seed, 5);
+  s.edge_count = Int32(seed, 6);
+  s.edge_from = IntArray<kMaxGraphEdges>(seed, 7);
+  s.edge_to = IntArray<kMaxGraphEdges>(seed, 8);
+  return s;
+}
+
+NeighbourSet MakeNeighbourSet(int seed) {
+  NeighbourSet s;
+  s.vehicle = Int32(seed, 0);
+  s.seq = Int32(seed, 1);
+  s.step_from = Int64(seed, 2);
+  s.t_switch = Real(seed, 3);
+  s.pinned = Int32(seed, 4);
+  s.count = Int32(seed, 5);
+  s.in_neighbours = IntArray<kMaxVehicles>(seed, 6);
+  return s;
+}
+
+GraphSwitchCommand MakeGraphSwitchCommand(int seed) {
+  GraphSwitchCommand s;
+  s.request_id = Int64(seed, 0);
+  s.graph = Text<kGraphNameLength>(seed + 1);
+  s.apply_now = Int32(seed, 2);
+  s.t_apply = Real(seed, 3);
+  return s;
+}
+
+GraphSwitchAck MakeGraphSwitchAck(int seed) {
+  GraphSwitchAck s;
+  s.request_id = Int64(seed, 0);
+  s.accepted = Int32(seed, 1);
+  s.t_apply = Real(seed, 2);
+  s.seq = Int32(seed, 3);
+  s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  return s;
+}
+
 template <> Measurement Make<Measurement>(int seed) { return MakeMeasurement(seed); }
 template <> VehicleState Make<VehicleState>(int seed) { return MakeVehicleState(seed); }
 template <> Command Make<Command>(int seed) { return MakeCommand(seed); }
@@ -192,6 +253,11 @@ template <> RunStatus Make<RunStatus>(int seed) { return MakeRunStatus(seed); }
 template <> FdirStatus Make<FdirStatus>(int seed) { return MakeFdirStatus(seed); }
 template <> FaultCommand Make<FaultCommand>(int seed) { return MakeFaultCommand(seed); }
 template <> FaultAck Make<FaultAck>(int seed) { return MakeFaultAck(seed); }
+template <> FaultApplied Make<FaultApplied>(int seed) { return MakeFaultApplied(seed); }
+template <> GraphState Make<GraphState>(int seed) { return MakeGraphState(seed); }
+template <> NeighbourSet Make<NeighbourSet>(int seed) { return MakeNeighbourSet(seed); }
+template <> GraphSwitchCommand Make<GraphSwitchCommand>(int seed) { return MakeGraphSwitchCommand(seed); }
+template <> GraphSwitchAck Make<GraphSwitchAck>(int seed) { return MakeGraphSwitchAck(seed); }
 
 void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.vehicle, actual.vehicle);
@@ -200,6 +266,8 @@ void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.n, actual.n);
   EXPECT_EQ(expected.x, actual.x);
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
+  EXPECT_EQ(expected.faults_applied, actual.faults_applied);
+  EXPECT_EQ(expected.graph_seq, actual.graph_seq);
 }
 
 void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
@@ -303,6 +371,55 @@ void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
     return std::string_view(ack.reason.data(), std::char_traits<char>::length(ack.reason.data()));
   };
   EXPECT_EQ(text(expected), text(actual));
+  EXPECT_EQ(expected.reason, actual.reason);
+}
+
+void ExpectSame(const FaultApplied& expected, const FaultApplied& actual) {
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(Bits(expected.t), Bits(actual.t));
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.actuator, actual.actuator);
+  EXPECT_EQ(expected.type, actual.type);
+  EXPECT_EQ(Bits(expected.effectiveness), Bits(actual.effectiveness));
+  EXPECT_EQ(Bits(expected.stuck_value), Bits(actual.stuck_value));
+  EXPECT_EQ(expected.request_id, actual.request_id);
+  EXPECT_EQ(expected.scenario_index, actual.scenario_index);
+}
+
+void ExpectSame(const GraphState& expected, const GraphState& actual) {
+  EXPECT_EQ(expected.seq, actual.seq);
+  EXPECT_EQ(expected.graph_index, actual.graph_index);
+  EXPECT_EQ(expected.name, actual.name);
+  EXPECT_EQ(expected.step_from, actual.step_from);
+  EXPECT_EQ(Bits(expected.t_switch), Bits(actual.t_switch));
+  EXPECT_EQ(expected.directed, actual.directed);
+  EXPECT_EQ(expected.edge_count, actual.edge_count);
+  EXPECT_EQ(expected.edge_from, actual.edge_from);
+  EXPECT_EQ(expected.edge_to, actual.edge_to);
+}
+
+void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.seq, actual.seq);
+  EXPECT_EQ(expected.step_from, actual.step_from);
+  EXPECT_EQ(Bits(expected.t_switch), Bits(actual.t_switch));
+  EXPECT_EQ(expected.pinned, actual.pinned);
+  EXPECT_EQ(expected.count, actual.count);
+  EXPECT_EQ(expected.in_neighbours, actual.in_neighbours);
+}
+
+void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& actual) {
+  EXPECT_EQ(expected.request_id, actual.request_id);
+  EXPECT_EQ(expected.graph, actual.graph);
+  EXPECT_EQ(expected.apply_now, actual.apply_now);
+  EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+}
+
+void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
+  EXPECT_EQ(expected.request_id, actual.request_id);
+  EXPECT_EQ(expected.accepted, actual.accepted);
+  EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  EXPECT_EQ(expected.seq, actual.seq);
   EXPECT_EQ(expected.reason, actual.reason);
 }
 

@@ -20,6 +20,11 @@ FaultCommand MakeFaultCommand(int seed);
 // reason: odd seeds fill all 159 characters before the NUL, even seeds a short
 // text; both carry non-ASCII (UTF-8) bytes, i.e. chars with the sign bit set.
 FaultAck MakeFaultAck(int seed);
+FaultApplied MakeFaultApplied(int seed);
+GraphState MakeGraphState(int seed);
+NeighbourSet MakeNeighbourSet(int seed);
+GraphSwitchCommand MakeGraphSwitchCommand(int seed);
+GraphSwitchAck MakeGraphSwitchAck(int seed);
 
 // Make<T>(seed) for templated tests.
 template <typename T> T Make(int seed);
@@ -34,5 +39,10 @@ void ExpectSame(const RunStatus& expected, const RunStatus& actual);
 void ExpectSame(const FdirStatus& expected, const FdirStatus& actual);  // doubles bit for bit
 void ExpectSame(const FaultCommand& expected, const FaultCommand& actual);  // doubles bit for bit
 void ExpectSame(const FaultAck& expected, const FaultAck& actual);  // all 160 reason bytes
+void ExpectSame(const FaultApplied& expected, const FaultApplied& actual);
+void ExpectSame(const GraphState& expected, const GraphState& actual);
+void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual);
+void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& actual);
+void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual);
 
 }  // namespace fdir::transport::testing

@@ -54,6 +54,11 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<FdirStatus>("rt_fdir_status");
   ExpectRoundTrip<FaultCommand>("rt_fault_command");
   ExpectRoundTrip<FaultAck>("rt_fault_ack");
+  ExpectRoundTrip<FaultApplied>("rt_fault_applied");
+  ExpectRoundTrip<GraphState>("rt_graph_state");
+  ExpectRoundTrip<NeighbourSet>("rt_neighbour_set");
+  ExpectRoundTrip<GraphSwitchCommand>("rt_graph_switch_command");
+  ExpectRoundTrip<GraphSwitchAck>("rt_graph_switch_ack");
 }
 
 // Keep-all history (the record topics, here Telemetry): a burst far beyond any

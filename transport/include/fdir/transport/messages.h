@@ -28,6 +28,12 @@ struct Measurement {
   int32_t n = 0;
   StateArray x{};
   uint64_t lost_mask = 0;  // bit j set: the plant has declared vehicle j lost
+  // FaultApplied records of this vehicle the plant has published up to and
+  // including this step: an oracle FDI takes them all before it acts on step k.
+  int32_t faults_applied = 0;
+  // Graphs in force so far (GraphState.seq of the current one; 0: the scenario's
+  // first): a vehicle applies NeighbourSet seq before it acts on step k.
+  int32_t graph_seq = 0;
 };
 
 /// Agent i -> the agents that listen to it (topic StateTopic(i)): its shared state at step k.
@@ -149,6 +155,66 @@ struct FaultAck {
   int64_t request_id = 0;
   int32_t accepted = 0;        // 1 accepted, 0 rejected (nothing changed)
   double t_apply = 0.0;        // when it will act (accepted)
+  std::array<char, 160> reason{};  // rejected: why, NUL-terminated
+};
+
+/// Plant -> everyone (topic kFaultAppliedTopic): a fault the plant applied at
+/// step k (its ground-truth log). Only the monitor and oracle FDIs read it.
+struct FaultApplied {
+  int64_t step = 0;
+  double t = 0.0;
+  int32_t vehicle = 0;
+  int32_t actuator = 0;        // 1-based
+  int32_t type = 0;            // FaultCommandType
+  double effectiveness = 1.0;  // loe
+  double stuck_value = 0.0;    // stuck: the frozen applied value
+  int64_t request_id = -1;     // FaultCommand.request_id; -1 for a scenario fault
+  int32_t scenario_index = -1; // index in the scenario's faults; -1 for a commanded fault
+};
+
+inline constexpr int kMaxGraphEdges = 128;
+inline constexpr int kGraphNameLength = 32;
+using GraphName = std::array<char, kGraphNameLength>;
+
+/// Switcher -> plant and monitor (topic kGraphStateTopic): the graph in force
+/// from step_from on. Vehicles never read it: each learns its own NeighbourSet.
+struct GraphState {
+  int32_t seq = 0;             // 0, 1, 2, ... in switching order
+  int32_t graph_index = 0;     // index in the scenario's topology.graphs
+  GraphName name{};            // NUL-terminated
+  int64_t step_from = 0;
+  double t_switch = 0.0;       // simulated time of step_from
+  int32_t directed = 1;
+  int32_t edge_count = 0;
+  std::array<int32_t, kMaxGraphEdges> edge_from{};  // edge k: edge_to[k] receives from edge_from[k]
+  std::array<int32_t, kMaxGraphEdges> edge_to{};
+};
+
+/// Switcher -> vehicle i (topic NeighbourSetTopic(i)): its in-neighbours in graph seq.
+struct NeighbourSet {
+  int32_t vehicle = 0;
+  int32_t seq = 0;
+  int64_t step_from = 0;
+  double t_switch = 0.0;
+  int32_t pinned = 0;          // 1: receives the leader
+  int32_t count = 0;           // follower in-neighbours (leader excluded)
+  std::array<int32_t, kMaxVehicles> in_neighbours{};
+};
+
+/// Operator (graph_switch) -> switcher (topic kGraphSwitchCommandTopic).
+struct GraphSwitchCommand {
+  int64_t request_id = 0;
+  GraphName graph{};           // a name of the scenario's topology.graphs, NUL-terminated
+  int32_t apply_now = 1;       // 1: as soon as possible; 0: at t_apply
+  double t_apply = 0.0;
+};
+
+/// Switcher -> everyone (topic kGraphSwitchAckTopic): the answer to one GraphSwitchCommand.
+struct GraphSwitchAck {
+  int64_t request_id = 0;
+  int32_t accepted = 0;
+  double t_apply = 0.0;        // accepted: when it acts
+  int32_t seq = 0;             // accepted: GraphState.seq of the new graph
   std::array<char, 160> reason{};  // rejected: why, NUL-terminated
 };
 

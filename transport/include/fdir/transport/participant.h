@@ -68,6 +68,7 @@ class Reader {
 enum class MessageType {
   kMeasurement, kVehicleState, kCommand, kPlantTruth, kTelemetry,
   kParticipantStatus, kRunStatus, kFdirStatus, kFaultCommand, kFaultAck,
+  kFaultApplied, kGraphState, kNeighbourSet, kGraphSwitchCommand, kGraphSwitchAck,
 };
 template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
 template <MessageType V> struct MessageTypeConstant { static constexpr MessageType value = V; };
@@ -81,6 +82,11 @@ template <> struct MessageTypeOf<RunStatus> : MessageTypeConstant<MessageType::k
 template <> struct MessageTypeOf<FdirStatus> : MessageTypeConstant<MessageType::kFdirStatus> {};
 template <> struct MessageTypeOf<FaultCommand> : MessageTypeConstant<MessageType::kFaultCommand> {};
 template <> struct MessageTypeOf<FaultAck> : MessageTypeConstant<MessageType::kFaultAck> {};
+template <> struct MessageTypeOf<FaultApplied> : MessageTypeConstant<MessageType::kFaultApplied> {};
+template <> struct MessageTypeOf<GraphState> : MessageTypeConstant<MessageType::kGraphState> {};
+template <> struct MessageTypeOf<NeighbourSet> : MessageTypeConstant<MessageType::kNeighbourSet> {};
+template <> struct MessageTypeOf<GraphSwitchCommand> : MessageTypeConstant<MessageType::kGraphSwitchCommand> {};
+template <> struct MessageTypeOf<GraphSwitchAck> : MessageTypeConstant<MessageType::kGraphSwitchAck> {};
 
 class Participant {
  public:

@@ -13,9 +13,14 @@ inline constexpr const char* kParticipantStatusTopic = "fdir_participant_status"
 inline constexpr const char* kRunStatusTopic = "fdir_run_status";
 inline constexpr const char* kFaultCommandTopic = "fdir_fault_command";
 inline constexpr const char* kFaultAckTopic = "fdir_fault_ack";
+inline constexpr const char* kFaultAppliedTopic = "fdir_fault_applied";
+inline constexpr const char* kGraphStateTopic = "fdir_graph_state";
+inline constexpr const char* kGraphSwitchCommandTopic = "fdir_graph_switch_command";
+inline constexpr const char* kGraphSwitchAckTopic = "fdir_graph_switch_ack";
 
 inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + std::to_string(vehicle); }
 inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }
+inline std::string NeighbourSetTopic(int vehicle) { return "fdir_neighbours_" + std::to_string(vehicle); }
 inline std::string FdirStatusTopic(int vehicle) { return "fdir_fdir_status_" + std::to_string(vehicle); }
 
 }  // namespace fdir::transport
