@@ -19,6 +19,9 @@ using namespace std::chrono_literals;
 using runtime::CopyTo;
 using runtime::Seconds;
 
+// ParticipantStatus.vehicle of the graph_switcher process (graph_switcher/ owns the name).
+constexpr int32_t kGraphSwitcherParticipantId = -2;
+
 }  // namespace
 
 PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant* participant)
@@ -31,6 +34,10 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   participant_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
   fault_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
   fault_ack_writer_ = participant_->CreateWriter<transport::FaultAck>(transport::kFaultAckTopic);
+  fault_applied_writer_ = participant_->CreateWriter<transport::FaultApplied>(transport::kFaultAppliedTopic);
+  if (scenario_.topology.Switching())  // a graph_switcher runs
+    graph_reader_ = participant_->CreateReader<transport::GraphState>(transport::kGraphStateTopic);
+  faults_applied_.assign(plant_.vehicles().size(), 0);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
 }
@@ -71,7 +78,12 @@ bool PlantNode::WaitForTeam() {
                    status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1 &&
                    command_reader_->MatchedWriters() >= static_cast<int>(vehicles);
     for (const auto& w : measurement_writers_) matched = matched && w->MatchedReaders() >= 1;
+    // Oracle FDIs read the fault log: a record must not go out before they listen (volatile QoS).
+    if (scenario_.fdi.mode == scenario::FdiMode::kOracle)
+      matched = matched && fault_applied_writer_->MatchedReaders() >= static_cast<int>(scenario_.FollowerIds().size());
     bool all_ready = ready_.count(transport::kMonitorId) > 0;
+    // The switcher publishes the whole schedule before it says ready.
+    if (graph_reader_) all_ready = all_ready && ready_.count(kGraphSwitcherParticipantId) > 0 && graph_reader_->MatchedWriters() >= 1;
     for (const auto& v : plant_.vehicles()) all_ready = all_ready && ready_.count(v.id) > 0;
     if (matched && all_ready) return true;
     const auto now = Clock::now();
@@ -80,6 +92,7 @@ bool PlantNode::WaitForTeam() {
       for (const auto& v : plant_.vehicles())
         if (!ready_.count(v.id)) missing += " vehicle " + std::to_string(v.id);
       if (!ready_.count(transport::kMonitorId)) missing += " team_monitor";
+      if (graph_reader_ && !ready_.count(kGraphSwitcherParticipantId)) missing += " graph_switcher";
       spdlog::error("start-up timeout after {} s: not ready:{}{}", scenario_.timing.start_timeout,
                     missing.empty() ? " (none)" : missing, matched ? "" : " (and not every topic is matched)");
       return false;
@@ -94,8 +107,45 @@ bool PlantNode::WaitForTeam() {
   return false;
 }
 
+int32_t PlantNode::GraphSeqNow() {
+  if (!graph_reader_) return 0;
+  transport::GraphState g;
+  while (graph_reader_->Take(&g)) graph_switches_.emplace_back(g.step_from, g.seq);
+  int32_t seq = 0;
+  long from = -1;
+  for (const auto& [step_from, s] : graph_switches_)
+    if (step_from <= plant_.step() && (step_from > from || (step_from == from && s > seq))) {
+      from = step_from;
+      seq = s;
+    }
+  return seq;
+}
+
+void PlantNode::PublishAppliedFaults(const std::vector<AppliedFault>& applied) {
+  for (const AppliedFault& a : applied) {
+    spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", a.t, a.fault.vehicle, a.fault.actuator,
+                 scenario::FaultTypeName(a.fault.type));
+    transport::FaultApplied record;
+    record.step = a.step;
+    record.t = a.t;
+    record.vehicle = a.fault.vehicle;
+    record.actuator = a.fault.actuator;
+    record.type = a.fault.type == scenario::FaultType::kLoe      ? transport::kFaultLoe
+                  : a.fault.type == scenario::FaultType::kOutage ? transport::kFaultOutage
+                  : a.fault.type == scenario::FaultType::kStuck  ? transport::kFaultStuck
+                                                                 : transport::kFaultClear;
+    record.effectiveness = a.fault.effectiveness;
+    record.stuck_value = a.stuck_value;
+    record.request_id = a.origin.request_id;
+    record.scenario_index = a.origin.scenario_index;
+    fault_applied_writer_->Write(record);
+    ++faults_applied_[static_cast<size_t>(plant_.index_of(a.fault.vehicle))];
+  }
+}
+
 void PlantNode::PublishMeasurements() {
   const uint64_t mask = lost_mask();
+  const int32_t graph_seq = GraphSeqNow();
   for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost) continue;
@@ -106,6 +156,8 @@ void PlantNode::PublishMeasurements() {
     m.n = static_cast<int32_t>(v.x.size());
     CopyTo(plant_.Measure(v.id), &m.x);
     m.lost_mask = mask;
+    m.faults_applied = faults_applied_[i];
+    m.graph_seq = graph_seq;
     measurement_writers_[i]->Write(m);
   }
 }
@@ -212,7 +264,7 @@ void PlantNode::HandleFaultCommands() {
     ack.accepted = problem.empty() ? 1 : 0;
     ack.t_apply = fault.t;
     if (problem.empty()) {
-      plant_.ScheduleFault(fault);
+      plant_.ScheduleFault(fault, FaultOrigin{command.request_id, -1});
       spdlog::info("fault command {} accepted: vehicle {} actuator {} {} from t = {:.3f} s", command.request_id, fault.vehicle,
                    fault.actuator, scenario::FaultTypeName(fault.type), fault.t);
     } else {
@@ -258,9 +310,7 @@ int PlantNode::Run() {
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
   auto begin_step = [&] {
     HandleFaultCommands();
-    for (const auto& applied : plant_.ApplyDueFaults())
-      spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", applied.t, applied.fault.vehicle,
-                   applied.fault.actuator, scenario::FaultTypeName(applied.fault.type));
+    PublishAppliedFaults(plant_.ApplyDueFaults());
     answered_.clear();
     PublishMeasurements();
   };

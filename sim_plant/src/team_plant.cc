@@ -31,10 +31,11 @@ TeamPlant::TeamPlant(const scenario::Scenario& scenario)
     discrete_.push_back({d.Ad, d.Bd.leftCols(model.m())});
     disturbance_input_.push_back(d.Bd.rightCols(model.Bw.cols()));
   }
-  for (const auto& f : scenario.faults) {
+  for (size_t i = 0; i < scenario.faults.size(); ++i) {
+    const scenario::Fault& f = scenario.faults[i];
     const std::string problem = FaultProblem(f, *this);
     if (!problem.empty()) throw std::invalid_argument("scenario fault rejected: " + problem);
-    ScheduleFault(f);
+    ScheduleFault(f, FaultOrigin{-1, static_cast<int>(i)});
   }
 }
 
@@ -52,18 +53,19 @@ const VehicleTruth& TeamPlant::vehicle(int id) const {
 
 VehicleTruth& TeamPlant::mutable_vehicle(int id) { return const_cast<VehicleTruth&>(vehicle(id)); }
 
-void TeamPlant::ScheduleFault(const scenario::Fault& fault) {
+void TeamPlant::ScheduleFault(const scenario::Fault& fault, FaultOrigin origin) {
   const auto at = std::upper_bound(pending_faults_.begin(), pending_faults_.end(), fault.t,
-                                   [](double t, const scenario::Fault& f) { return t < f.t; });
-  pending_faults_.insert(at, fault);
+                                   [](double t, const PendingFault& p) { return t < p.fault.t; });
+  pending_faults_.insert(at, PendingFault{fault, origin});
 }
 
 std::vector<AppliedFault> TeamPlant::ApplyDueFaults() {
   std::vector<AppliedFault> applied;
   // A fault at t acts from the first step t_k >= t; the tolerance absorbs t = k*dt round-off.
   const double now = time() + 1e-9 * dt_;
-  while (!pending_faults_.empty() && pending_faults_.front().t <= now) {
-    const scenario::Fault f = pending_faults_.front();
+  while (!pending_faults_.empty() && pending_faults_.front().fault.t <= now) {
+    const PendingFault due = pending_faults_.front();
+    const scenario::Fault& f = due.fault;
     pending_faults_.erase(pending_faults_.begin());
     VehicleTruth& v = mutable_vehicle(f.vehicle);
     const int k = f.actuator - 1;
@@ -73,7 +75,7 @@ std::vector<AppliedFault> TeamPlant::ApplyDueFaults() {
       case scenario::FaultType::kStuck: v.actuators.SetStuck(k, f.value, v.u_applied(k)); break;
       case scenario::FaultType::kClear: v.actuators.Clear(k); break;
     }
-    applied.push_back({f, step_, time()});
+    applied.push_back({f, due.origin, step_, time(), v.actuators.channel(k).stuck_value});
   }
   return applied;
 }

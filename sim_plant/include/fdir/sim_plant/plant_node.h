@@ -40,6 +40,10 @@ class PlantNode {
   /// Validates every FaultCommand received, schedules the accepted ones and answers each with a FaultAck.
   void HandleFaultCommands();
   uint64_t lost_mask() const;
+  /// Logs and publishes the faults applied at this step (the oracle FDIs and the monitor read them).
+  void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
+  /// Takes the GraphStates received so far; the graph seq in force at the current step.
+  int32_t GraphSeqNow();
 
   const scenario::Scenario& scenario_;
   transport::Participant* participant_;
@@ -53,11 +57,17 @@ class PlantNode {
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;
   std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_reader_;
   std::unique_ptr<transport::Writer<transport::FaultAck>> fault_ack_writer_;
+  std::unique_ptr<transport::Writer<transport::FaultApplied>> fault_applied_writer_;
+  std::unique_ptr<transport::Reader<transport::GraphState>> graph_reader_;  // only with topology.graphs
 
   // Per step: who has answered, when each vehicle last answered (wall).
   std::set<int> answered_;
   std::vector<std::chrono::steady_clock::time_point> last_answer_;  // per vehicle index
   std::vector<long> last_command_step_;                                // per vehicle index
+  std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
+  // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
+  // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
+  std::vector<std::pair<long, int32_t>> graph_switches_;
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;

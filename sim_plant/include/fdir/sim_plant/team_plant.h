@@ -27,11 +27,19 @@ struct VehicleTruth {
   Eigen::VectorXd current;      // q, ocean-current disturbance w held over the step
 };
 
+/// Where a fault came from: the scenario's list or an operator's FaultCommand.
+struct FaultOrigin {
+  long request_id = -1;    // FaultCommand.request_id; -1 for a scenario fault
+  int scenario_index = -1; // index in scenario.faults; -1 for a commanded fault
+};
+
 /// One fault as the plant applied it (the ground-truth fault log).
 struct AppliedFault {
   scenario::Fault fault;
-  long step = 0;   // first step it acted on
-  double t = 0.0;  // t_step
+  FaultOrigin origin;
+  long step = 0;             // first step it acted on
+  double t = 0.0;            // t_step
+  double stuck_value = 0.0;  // stuck: the value the channel froze at (given, or held)
 };
 
 class TeamPlant {
@@ -48,7 +56,7 @@ class TeamPlant {
   int index_of(int id) const;
 
   /// Schedules a fault to act from the first step with t_k >= fault.t.
-  void ScheduleFault(const scenario::Fault& fault);
+  void ScheduleFault(const scenario::Fault& fault, FaultOrigin origin = {});
   /// Applies the faults due at the current step and returns them (in schedule order).
   std::vector<AppliedFault> ApplyDueFaults();
 
@@ -76,7 +84,11 @@ class TeamPlant {
   std::vector<Eigen::MatrixXd> disturbance_input_;  // per vehicle, Bd of the current input Bw (n x q)
   scenario::Disturbance disturbance_;
   std::vector<std::mt19937_64> noise_rng_, current_rng_;  // per vehicle
-  std::vector<scenario::Fault> pending_faults_;  // sorted by t, stable
+  struct PendingFault {
+    scenario::Fault fault;
+    FaultOrigin origin;
+  };
+  std::vector<PendingFault> pending_faults_;  // sorted by t, stable
 };
 
 }  // namespace fdir::sim_plant
