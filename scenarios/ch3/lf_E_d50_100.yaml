@@ -1,0 +1,38 @@
+# Thesis Leader-follower (Table 3.1), row "E; Δ1=50, Δ2=100": written by launch_scripts/ch3_suite.py --write
+# from scenarios/ch3_leader_follower.yaml (see that file for the model, topology and weights).
+name: ch3-lf-E-d50-100
+timing:
+  control_period: 0.05
+  duration: 1000.0
+  mode: lockstep
+models:
+  sentry_diving:
+    A: [[-0.51, 0.56, 0, 0.001], [0.22, -0.35, 0, -0.01], [1, 0, 0, 1], [0, 1, 0, 0]]
+    B: [[0.143, 0.118], [-0.126, 0.156], [0, 0], [0, 0]]
+    C: [[0, 0, 1, 0]]
+vehicles:
+  - {id: 0, role: leader, model: sentry_diving, x0: [3, 0, 500, 2]}
+  - {id: 1, model: sentry_diving, x0: [2, 0, 450, -1]}
+  - {id: 2, model: sentry_diving, x0: [1, 0, 480, -3]}
+  - {id: 3, model: sentry_diving, x0: [3, 0, 550, 1]}
+  - {id: 4, model: sentry_diving, x0: [4, 0, 600, 4]}
+  - {id: 5, model: sentry_diving, x0: [2, 0, 510, -1]}
+  - {id: 6, model: sentry_diving, x0: [2.5, 0, 500, -5]}
+leader:
+  reference:
+    points: [[0, 500], [100, 500], [300, 550], [600, 550], [800, 500], [1000, 500]]
+topology:
+  directed: false
+  edges: [[0, 3], [0, 6], [1, 3], [1, 4], [1, 6], [2, 3], [2, 6], [3, 4], [3, 5]]
+design:
+  method: ch3_cost
+  Q: 100
+  R: identity
+faults:
+  - {t: 200, vehicle: 4, actuator: 2, type: outage, delay: 50}
+  - {t: 500, vehicle: 3, actuator: 2, type: loe, effectiveness: 0.5, delay: 100}
+# --- fdi (reproduce_ch3 replaces from here on for estimator runs) ---
+fdi:
+  mode: oracle
+  delay: 0
+  severity_error: 0.0

@@ -1,0 +1,75 @@
+"""The vehicles' own FDI, end to end (issue 4): an outage injected through the
+fault_inject CLI into a running team is detected, isolated and classified by
+the faulty vehicle's estimator FDI from its own noisy measurements and
+commands, the vehicle re-designs its gain on line and the team reaches
+consensus again; no other vehicle raises an alarm. A healthy 1000 s mission
+at the default sensor noise gives no alarm at all."""
+import json
+import os
+import subprocess
+import sys
+import time
+
+import harness
+
+# fdi::DefaultNoiseStd(): heave 0.005 m/s, pitch rate 0.0005 rad/s, depth 0.01 m, pitch 0.001 rad.
+NOISE = "disturbance:\n  measurement_noise_std: [0.005, 0.0005, 0.01, 0.001]\n  seed: 5\n"
+T_FAULT = 200.0
+
+
+def noisy_scenario(tmp, duration, name):
+    text = harness.scenario_text(duration=duration) + NOISE
+    return harness.write_scenario(tmp, text, name)
+
+
+def fdir_events(out):
+    """FDIR status lines the agents logged (detections, isolations)."""
+    events = []
+    logs = os.path.join(out, "logs")
+    for name in sorted(os.listdir(logs)):
+        if name.startswith("auv_agent"):
+            events += [line for line in open(os.path.join(logs, name)) if ": FDI " in line]
+    return events
+
+
+def test(domain, tmp):
+    healthy_path = noisy_scenario(tmp, "1000.0", "healthy.yaml")
+    rc, healthy, log = harness.run(healthy_path, tmp + "/healthy", domain)
+    harness.check(rc == 0, "healthy run exited %d:\n%s" % (rc, log))
+    alarms = fdir_events(tmp + "/healthy")
+    harness.check(not healthy["reconfigurations"] and not alarms,
+                  "false alarms in a healthy noisy mission: %s %s" % (healthy["reconfigurations"], alarms[:5]))
+
+    path = noisy_scenario(tmp, "600.0", "outage.yaml")
+    out = tmp + "/outage"
+    proc = subprocess.Popen([sys.executable, harness.RUN_SCENARIO, path, "--out", out, "--domain", str(domain)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = out + "/logs/team_monitor.log"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (os.path.exists(log) and "recording" in open(log).read()):
+        time.sleep(0.05)
+    inject = subprocess.run([os.path.join(os.environ["FDIR_BIN_DIR"], "fault_inject"), "--domain", str(domain),
+                             "--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)],
+                            capture_output=True, text=True, timeout=60)
+    harness.check(inject.returncode == 0, "fault_inject: exit %d %s%s" % (inject.returncode, inject.stdout, inject.stderr))
+    output, _ = proc.communicate(timeout=600)
+    harness.check(proc.returncode == 0, "run exited %d:\n%s" % (proc.returncode, output))
+    summary = json.load(open(out + "/summary.json"))
+
+    recs = summary["reconfigurations"]
+    harness.check(recs and all(r["vehicle"] == 1 for r in recs), "reconfigurations: %s" % recs)
+    first = recs[0]
+    harness.check(first["fdi_mode"] == "estimator" and first.get("status", "certified") == "certified",
+                  "first reconfiguration: %s" % first)
+    detected = [e for e in fdir_events(out) if "detected actuator 2" in e]
+    harness.check(detected, "no detection of actuator 2 in the agent log")
+    delay = first["t_reconfigured"] - T_FAULT
+    harness.check(0 <= delay <= 10.0, "reconfigured %.2f s after the fault (bound 10 s)" % delay)
+    harness.check(summary["final_output_error"] < 1.0,
+                  "no consensus after recovery: depth error %.3f m" % summary["final_output_error"])
+    print("healthy 1000 s: no alarm; outage at %.0f s: reconfigured after %.2f s, final depth error %.3f m"
+          % (T_FAULT, delay, summary["final_output_error"]))
+
+
+if __name__ == "__main__":
+    harness.main(test)
