@@ -1,5 +1,5 @@
 // scenario_check FILE: validates a scenario and prints what a launcher needs
-// (name, vehicle ids, leader, mode) as one JSON line; exit 2 with the error
+// (name, vehicle ids, leader, mode, the named graphs of a switching topology) as one JSON line; exit 2 with the error
 // naming the field otherwise.
 #include <iostream>
 
@@ -17,7 +17,11 @@ int main(int argc, char** argv) {
     std::cout << "], \"leader\": " << (s.LeaderId() ? std::to_string(*s.LeaderId()) : "null") << ", \"mode\": \""
               << fdir::scenario::TimeModeName(s.timing.mode) << "\", \"duration\": " << s.timing.duration
               << ", \"warp\": " << s.timing.warp << ", \"start_timeout\": " << s.timing.start_timeout
-              << ", \"lost_timeout\": " << s.timing.lost_timeout << "}\n";
+              << ", \"lost_timeout\": " << s.timing.lost_timeout << ", \"graphs\": [";
+    // Graph names are [A-Za-z0-9_.-] (checked by the loader): no JSON escaping needed.
+    const auto names = s.GraphNames();
+    for (size_t i = 0; i < names.size(); ++i) std::cout << (i ? ", " : "") << '"' << names[i] << '"';
+    std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << "}\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "invalid scenario: " << e.what() << "\n";

@@ -25,6 +25,40 @@ std::string FaultTypeName(FaultType type) {
 
 long Timing::Steps() const { return std::lround(duration / control_period); }
 
+long Timing::StepAt(double t) const {
+  // Tolerance: t = 100 with a 0.05 s period is step 2000, not 2001 after rounding error.
+  return std::max(0L, static_cast<long>(std::ceil(t / control_period - 1e-9)));
+}
+
+std::optional<int> Topology::GraphIndex(const std::string& name) const {
+  for (size_t i = 0; i < graphs.size(); ++i)
+    if (graphs[i].name == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+
+int Topology::GraphIndexAt(double t) const {
+  if (schedule.empty()) return 0;
+  double local = t;
+  if (period && t >= *period) local = std::fmod(t, *period);
+  int graph = schedule.front().graph;
+  for (const auto& entry : schedule)
+    if (entry.t <= local) graph = entry.graph;
+  return graph;
+}
+
+std::vector<GraphSwitch> Topology::Switches(double duration) const {
+  std::vector<GraphSwitch> out;
+  if (schedule.empty()) return out;
+  for (double base = 0.0;; base += *period) {
+    for (const auto& entry : schedule) {
+      const double t = base + entry.t;
+      if (t >= duration && !out.empty()) return out;
+      if (out.empty() || out.back().graph != entry.graph) out.push_back({t, entry.graph});
+    }
+    if (!period) return out;
+  }
+}
+
 Eigen::VectorXd Reference::Evaluate(double time) const {
   if (time <= t.front()) return y.front();
   if (time >= t.back()) return y.back();

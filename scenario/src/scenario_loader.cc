@@ -2,6 +2,7 @@
 // with the field path (e.g. "vehicles[2].x0") and the offending value, so a
 // typo or a wrong dimension is caught before any process of a run starts.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -252,33 +253,159 @@ void ParseLeader(const YAML::Node& node, Scenario* s) {
   s->reference = ref;
 }
 
-void ParseTopology(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "topology", {"directed", "edges"}, {"edges"});
-  if (node["directed"]) s->topology.directed = ReadBool(node["directed"], "topology.directed");
-  const YAML::Node edges = node["edges"];
-  if (!edges.IsSequence()) throw ScenarioError("topology.edges", "expected a list of [from, to] pairs");
+// A list of [from, to] pairs between existing vehicles; no self-loops, no
+// duplicates, and (directed) nothing into the leader.
+EdgeList ParseEdges(const YAML::Node& edges, const std::string& field, const Scenario& s) {
+  if (!edges.IsSequence()) throw ScenarioError(field, "expected a list of [from, to] pairs");
+  EdgeList out;
   std::set<std::pair<int, int>> seen;
-  const auto leader = s->LeaderId();
+  const auto leader = s.LeaderId();
+  const bool directed = s.topology.directed;
   for (size_t i = 0; i < edges.size(); ++i) {
-    const std::string field = "topology.edges[" + std::to_string(i) + "]";
-    if (!edges[i].IsSequence() || edges[i].size() != 2) throw ScenarioError(field, "expected [from, to], got '" + Show(edges[i]) + "'");
-    const int from = ReadInt(edges[i][0], field + "[0]");
-    const int to = ReadInt(edges[i][1], field + "[1]");
+    const std::string item = field + "[" + std::to_string(i) + "]";
+    if (!edges[i].IsSequence() || edges[i].size() != 2) throw ScenarioError(item, "expected [from, to], got '" + Show(edges[i]) + "'");
+    const int from = ReadInt(edges[i][0], item + "[0]");
+    const int to = ReadInt(edges[i][1], item + "[1]");
     for (int id : {from, to})
-      if (!s->HasVehicle(id)) throw ScenarioError(field, "names vehicle " + std::to_string(id) + ", which is not in vehicles");
-    if (from == to) throw ScenarioError(field, "a self-loop [" + std::to_string(from) + ", " + std::to_string(to) + "] is not allowed");
-    if (s->topology.directed && leader && to == *leader)
-      throw ScenarioError(field, "the leader (vehicle " + std::to_string(*leader) + ") listens to no one: an edge into it is an error");
-    std::pair<int, int> key = s->topology.directed ? std::make_pair(from, to) : std::make_pair(std::min(from, to), std::max(from, to));
-    if (!seen.insert(key).second) throw ScenarioError(field, "duplicate edge [" + std::to_string(from) + ", " + std::to_string(to) + "]");
-    s->topology.edges.emplace_back(from, to);
+      if (!s.HasVehicle(id)) throw ScenarioError(item, "names vehicle " + std::to_string(id) + ", which is not in vehicles");
+    if (from == to) throw ScenarioError(item, "a self-loop [" + std::to_string(from) + ", " + std::to_string(to) + "] is not allowed");
+    if (directed && leader && to == *leader)
+      throw ScenarioError(item, "the leader (vehicle " + std::to_string(*leader) + ") listens to no one: an edge into it is an error");
+    std::pair<int, int> key = directed ? std::make_pair(from, to) : std::make_pair(std::min(from, to), std::max(from, to));
+    if (!seen.insert(key).second) throw ScenarioError(item, "duplicate edge [" + std::to_string(from) + ", " + std::to_string(to) + "]");
+    out.emplace_back(from, to);
   }
-  const std::string problem = TopologyProblem(s->topology, s->VehicleIds(), leader);
-  if (!problem.empty()) throw ScenarioError("topology", problem);
+  return out;
+}
+
+// Graphs go on the wire (GraphState): a short name and at most kMaxGraphEdges edges.
+constexpr size_t kMaxGraphNameLength = 31;
+constexpr size_t kMaxGraphEdges = 128;
+constexpr size_t kMaxSwitches = 10000;
+
+void ParseGraphs(const YAML::Node& node, Scenario* s) {
+  if (!node.IsMap() || node.size() == 0) throw ScenarioError("topology.graphs", "expected a mapping of named graphs");
+  for (const auto& item : node) {
+    NamedGraph g;
+    g.name = item.first.as<std::string>();
+    const std::string field = "topology.graphs." + g.name;
+    if (g.name.empty() || g.name.size() > kMaxGraphNameLength ||
+        g.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") != std::string::npos)
+      throw ScenarioError(field, "a graph name is 1.." + std::to_string(kMaxGraphNameLength) +
+                                     " characters of letters, digits, '_', '.', '-'");
+    CheckKeys(item.second, field, {"edges", "unchecked"}, {"edges"});
+    g.edges = ParseEdges(item.second["edges"], field + ".edges", *s);
+    if (g.edges.size() > kMaxGraphEdges)
+      throw ScenarioError(field + ".edges", "at most " + std::to_string(kMaxGraphEdges) + " edges per graph, got " +
+                                                std::to_string(g.edges.size()));
+    if (item.second["unchecked"]) g.unchecked = ReadBool(item.second["unchecked"], field + ".unchecked");
+    if (!g.unchecked) {
+      const std::string problem = TopologyProblem(g.edges, s->topology.directed, s->VehicleIds(), s->LeaderId());
+      if (!problem.empty()) throw ScenarioError(field + ".edges", problem);
+    }
+    s->topology.graphs.push_back(g);
+  }
+}
+
+void ParseSchedule(const YAML::Node& node, Scenario* s) {
+  Topology& topo = s->topology;
+  const double h = s->timing.control_period;
+  if (!node.IsSequence() || node.size() == 0)
+    throw ScenarioError("topology.schedule", "expected a non-empty list of [t, graph] entries");
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string field = "topology.schedule[" + std::to_string(i) + "]";
+    if (!node[i].IsSequence() || node[i].size() != 2) throw ScenarioError(field, "expected [t, graph], got '" + Show(node[i]) + "'");
+    GraphSwitch entry;
+    entry.t = ReadNumber(node[i][0], field + "[0]");
+    const std::string name = ReadString(node[i][1], field + "[1]");
+    const auto index = topo.GraphIndex(name);
+    if (!index) {
+      std::string known;
+      for (const auto& g : topo.graphs) known += (known.empty() ? "" : ", ") + g.name;
+      throw ScenarioError(field + "[1]", "unknown graph '" + name + "' (topology.graphs has: " + known + ")");
+    }
+    if (topo.graphs[static_cast<size_t>(*index)].unchecked)
+      throw ScenarioError(field + "[1]", "graph '" + name + "' is unchecked (no spanning-tree check) and cannot be scheduled");
+    entry.graph = *index;
+    if (i == 0 && entry.t != 0.0) throw ScenarioError(field + "[0]", "the schedule starts at t = 0, got " + node[i][0].Scalar());
+    if (i > 0 && entry.t - topo.schedule.back().t < h - 1e-9)
+      throw ScenarioError(field + "[0]", "times must increase by at least one control period (" + std::to_string(h) +
+                                             " s): " + node[i][0].Scalar() + " follows " + std::to_string(topo.schedule.back().t));
+    topo.schedule.push_back(entry);
+  }
+}
+
+void ParseTopology(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "topology", {"directed", "edges", "graphs", "schedule", "period"}, {});
+  Topology& topo = s->topology;
+  if (node["directed"]) topo.directed = ReadBool(node["directed"], "topology.directed");
+  if (node["edges"] && node["graphs"])
+    throw ScenarioError("topology.graphs", "topology takes either edges (one graph) or graphs (switching), not both");
+  if (!node["edges"] && !node["graphs"]) throw ScenarioError("topology.edges", "required field is missing (or give graphs and a schedule)");
+  if (node["edges"]) {
+    for (const char* key : {"schedule", "period"})
+      if (node[key]) throw ScenarioError(std::string("topology.") + key, std::string("only a switching topology (topology.graphs) takes a ") + key);
+    topo.edges = ParseEdges(node["edges"], "topology.edges", *s);
+    const std::string problem = TopologyProblem(topo, s->VehicleIds(), s->LeaderId());
+    if (!problem.empty()) throw ScenarioError("topology", problem);
+    return;
+  }
+  if (!node["schedule"]) throw ScenarioError("topology.schedule", "required with topology.graphs: a list of [t, graph]");
+  ParseGraphs(node["graphs"], s);
+  ParseSchedule(node["schedule"], s);
+  if (node["period"]) {
+    topo.period = ReadNumber(node["period"], "topology.period");
+    if (*topo.period - topo.schedule.back().t < s->timing.control_period - 1e-9)
+      throw ScenarioError("topology.period", "must exceed the last schedule time " + std::to_string(topo.schedule.back().t) +
+                                                 " by at least one control period, got " + node["period"].Scalar());
+  }
+  const size_t switches = topo.Switches(s->timing.duration).size();
+  if (switches > kMaxSwitches)
+    throw ScenarioError(node["period"] ? "topology.period" : "topology.schedule",
+                        std::to_string(switches) + " graph switches within timing.duration; at most " + std::to_string(kMaxSwitches));
+  // Code that knows one graph sees the graph in force at t = 0.
+  topo.edges = topo.graphs[static_cast<size_t>(topo.schedule.front().graph)].edges;
+}
+
+void ParseCh5(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "design.ch5", {"k2", "M", "F", "epsilon1", "epsilon2", "Q2", "design_file"}, {"F"});
+  const Model& model = s->models.at(s->vehicles.front().model);
+  Ch5Design d;
+  if (node["k2"]) {
+    const std::string k2 = ReadString(node["k2"], "design.ch5.k2");
+    if (k2 == "quad") d.k2 = Ch5Design::K2::kQuadratic;
+    else if (k2 == "hull") d.k2 = Ch5Design::K2::kConvexHull;
+    else throw ScenarioError("design.ch5.k2", "'" + k2 + "' is not a K_2 design (expected quad or hull)");
+  }
+  if (node["M"]) {
+    d.M = ReadInt(node["M"], "design.ch5.M");
+    if (d.M < 1 || d.M > 8) throw ScenarioError("design.ch5.M", "must be in 1..8, got " + std::to_string(d.M));
+  }
+  d.F = ReadMatrix(node["F"], "design.ch5.F");
+  if (d.F.cols() != model.n())
+    throw ScenarioError("design.ch5.F", "must have n = " + std::to_string(model.n()) + " columns, got " + std::to_string(d.F.cols()));
+  if (d.F.rows() > model.m())
+    throw ScenarioError("design.ch5.F", "has " + std::to_string(d.F.rows()) + " rows; at most m = " + std::to_string(model.m()) +
+                                            " integrated outputs keep the augmented agent stabilisable (ch5.md §1.3)");
+  if (Eigen::FullPivLU<Eigen::MatrixXd>(d.F).rank() < d.F.rows()) throw ScenarioError("design.ch5.F", "must have full row rank");
+  for (const char* key : {"epsilon1", "epsilon2"}) {
+    if (!node[key]) continue;
+    const std::string field = std::string("design.ch5.") + key;
+    const double value = ReadNumber(node[key], field);
+    if (value <= 0) throw ScenarioError(field, "must be > 0, got " + node[key].Scalar());
+    (std::string(key) == "epsilon1" ? d.epsilon1 : d.epsilon2) = value;
+  }
+  const int p = static_cast<int>(d.F.rows());
+  d.Q2 = node["Q2"] ? ReadWeight(node["Q2"], "design.ch5.Q2", p, false) : Eigen::MatrixXd::Identity(p, p);
+  if (node["design_file"]) {
+    d.design_file = ReadString(node["design_file"], "design.ch5.design_file");
+    if (d.design_file.empty()) throw ScenarioError("design.ch5.design_file", "must not be empty");
+  }
+  s->design.ch5 = d;
 }
 
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch5"}, {});
   if (node["reconfiguration"]) {
     const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
     if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
@@ -289,11 +416,18 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   static const std::set<std::string> kKnown = {"ch3_cost", "ch4_hinf", "ch5_switched", "ch6_output_regulation"};
   if (!kKnown.count(s->design.method))
     throw ScenarioError("design.method", "'" + s->design.method + "' is not a design method (expected ch3_cost, ch4_hinf, ch5_switched or ch6_output_regulation)");
-  if (s->design.method != "ch3_cost")
-    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost)");
+  if (s->design.method != "ch3_cost" && s->design.method != "ch5_switched")
+    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost, ch5_switched)");
   const Model& model = s->models.at(s->vehicles.front().model);
   s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", model.n(), false) : Eigen::MatrixXd::Identity(model.n(), model.n());
   s->design.R = node["R"] ? ReadWeight(node["R"], "design.R", model.m(), true) : Eigen::MatrixXd::Identity(model.m(), model.m());
+  if (s->design.method == "ch5_switched") {
+    if (!s->LeaderId()) throw ScenarioError("design.method", "ch5_switched is a leader-follower design: a vehicle needs role leader");
+    if (!node["ch5"]) throw ScenarioError("design.ch5", "required with method ch5_switched (at least F)");
+    ParseCh5(node["ch5"], s);
+  } else if (node["ch5"]) {
+    throw ScenarioError("design.ch5", "only method ch5_switched takes ch5 design data");
+  }
 }
 
 void ParseFaults(const YAML::Node& node, Scenario* s) {
@@ -427,6 +561,10 @@ Scenario LoadScenario(const std::string& path) {
   text << in.rdbuf();
   Scenario s = ParseScenario(text.str(), path);
   s.source = path;
+  if (s.design.ch5 && !s.design.ch5->design_file.empty()) {
+    const std::filesystem::path file(s.design.ch5->design_file);
+    if (file.is_relative()) s.design.ch5->design_file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+  }
   return s;
 }
 

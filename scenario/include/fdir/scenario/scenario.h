@@ -17,6 +17,8 @@
 
 #include <Eigen/Dense>
 
+#include "supervisor_free/graph.h"
+
 namespace fdir::scenario {
 
 /// Thrown for any invalid scenario; what() reads "<file>: <field>: <problem>".
@@ -43,6 +45,8 @@ struct Timing {
   double lost_timeout = 5.0;    // lockstep: wall seconds without a command before a vehicle is lost
   double start_timeout = 60.0;  // wall seconds for every process to discover the others
   long Steps() const;           // number of control steps in the mission
+  /// First control step at or after time t (the step a change at t acts from).
+  long StepAt(double t) const;
 };
 
 /// x' = A x + B u + Bw w, y = C x.
@@ -74,9 +78,53 @@ struct Reference {
   Eigen::VectorXd Evaluate(double time) const;
 };
 
+/// One of the named graphs of a switching topology (topology.graphs).
+struct NamedGraph {
+  std::string name;                         // at most 31 characters: [A-Za-z0-9_.-]
+  std::vector<std::pair<int, int>> edges;   // [from, to]: `to` receives the state of `from`
+  // unchecked: true skips the load-time spanning-tree check; such a graph may
+  // not be scheduled, and the graph_switcher refuses an operator switch to it
+  // when it has no spanning tree (a drill of the operator path).
+  bool unchecked = false;
+};
+
+/// topology.schedule entry (or one expanded by the period): from time t, graph `graph`.
+struct GraphSwitch {
+  double t = 0.0;
+  int graph = 0;  // index in Topology::graphs
+};
+
+/// One graph (`edges`), or several named graphs with a switching schedule
+/// (`graphs` + `schedule`, optionally repeating every `period` s). With graphs,
+/// `edges` holds the graph in force at t = 0 so that single-graph code keeps working.
 struct Topology {
   bool directed = false;
   std::vector<std::pair<int, int>> edges;  // [from, to]: `to` receives the state of `from`
+  std::vector<NamedGraph> graphs;          // file order; empty for a single-graph scenario
+  std::vector<GraphSwitch> schedule;       // t strictly increasing, schedule[0].t == 0
+  std::optional<double> period;            // > schedule.back().t
+
+  bool Switching() const { return !graphs.empty(); }
+  /// Index in `graphs` of `name`, none when there is no such graph.
+  std::optional<int> GraphIndex(const std::string& name) const;
+  /// Index of the graph in force at time t (schedule, repeated by the period); 0 without graphs.
+  int GraphIndexAt(double t) const;
+  /// Every switch with t < duration, t = 0 first, in time order (the period
+  /// expanded; an entry naming the graph already in force is dropped). Empty
+  /// for a single-graph scenario.
+  std::vector<GraphSwitch> Switches(double duration) const;
+};
+
+/// Chapter 5 design data (design.ch5, method ch5_switched; ch5.md §1.3, §2).
+struct Ch5Design {
+  enum class K2 { kQuadratic, kConvexHull };  // quad: Lemma 5.3; hull: Lemma 5.4 / Algorithm 5.1
+  K2 k2 = K2::kQuadratic;
+  int M = 2;                 // hull: number of Lyapunov matrices P^l, >= 1
+  Eigen::MatrixXd F;         // p x n, full row rank, 1 <= p <= m: integrated outputs
+  double epsilon1 = 0.01;    // weight of the integral states in Q^f (reconfiguration), > 0
+  double epsilon2 = 0.01;    // weight of the integral states in Q^a (switching design), > 0
+  Eigen::MatrixXd Q2;        // p x p SPD
+  std::string design_file;   // "" or a path (relative ones resolved against the scenario file)
 };
 
 enum class ReconfigurationMode { kLocal, kThesis };
@@ -88,6 +136,7 @@ struct Design {
   // Mode an agent tries first when it re-designs after a fault (ch3.md §5.3):
   // local (the working variant, default) or thesis (the literal LMI); the other is the fallback.
   ReconfigurationMode reconfiguration = ReconfigurationMode::kLocal;
+  std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"
 };
 
 enum class FaultType { kLoe, kOutage, kStuck, kClear };
@@ -141,6 +190,14 @@ struct Scenario {
   const Model& ModelOf(int vehicle_id) const;
   std::vector<int> VehicleIds() const;
   std::vector<int> FollowerIds() const;  // every vehicle but the leader
+
+  // Graphs (defined in graph_checks.cc). A single-graph scenario has no names,
+  // and GraphAt returns its only graph.
+  std::vector<std::string> GraphNames() const;  // topology.graphs in file order
+  /// @throws std::out_of_range for an unknown name.
+  supervisor_free::Graph GraphNamed(const std::string& name) const;
+  supervisor_free::Graph GraphAt(double t) const;  // the graph in force at t by the schedule
+  std::vector<GraphSwitch> Switches(double duration) const { return topology.Switches(duration); }
 };
 
 /// Parses and validates YAML text. `origin` prefixes error messages (a file name).
