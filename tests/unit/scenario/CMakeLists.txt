@@ -2,3 +2,9 @@ add_executable(scenario_test scenario_test.cc switching_topology_test.cc)
 target_link_libraries(scenario_test PRIVATE fdir_scenario GTest::gtest_main)
 target_compile_definitions(scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(scenario_test)
+
+# The graph_switcher's pure part (schedule, seqs, switch validation): it reads scenarios only.
+add_executable(graph_schedule_test graph_schedule_test.cc)
+target_link_libraries(graph_schedule_test PRIVATE fdir_graph_schedule GTest::gtest_main)
+target_compile_definitions(graph_schedule_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(graph_schedule_test)

@@ -1,42 +1,20 @@
 // Scenario validation: every bad input gives one error naming the field.
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "fdir/scenario/scenario.h"
+#include "scenario_text.h"
 
 namespace fdir::scenario {
 namespace {
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ExpectError;
 
 const std::string kDefault = std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml";
 
 // The default scenario with one substring replaced.
-std::string Edited(const std::string& from, const std::string& to) {
-  std::string text = ReadFile(kDefault);
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the scenario";
-  return text.replace(at, from.size(), to);
-}
-
-// Expects ParseScenario to fail with an error naming `field` and containing `words`.
-void ExpectError(const std::string& text, const std::string& field, const std::string& words) {
-  try {
-    ParseScenario(text, "test.yaml");
-    FAIL() << "accepted a scenario that should fail on " << field;
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.field(), "test.yaml: " + field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
-}
+std::string Edited(const std::string& from, const std::string& to) { return testing::EditedFile(kDefault, from, to); }
 
 TEST(Scenario, DefaultScenarioLoads) {
   const Scenario s = LoadScenario(kDefault);

@@ -3,48 +3,23 @@
 // Scenario graph API.
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
+#include "scenario_text.h"
 
 namespace fdir::scenario {
 namespace {
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ExpectError;
+using testing::ReadFile;
 
 const std::string kCh5 = std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml";
 
-std::string Edited(const std::string& from, const std::string& to) {
-  std::string text = ReadFile(kCh5);
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the scenario";
-  return at == std::string::npos ? text : text.replace(at, from.size(), to);
-}
-
-void ExpectError(const std::string& text, const std::string& field, const std::string& words) {
-  try {
-    ParseScenario(text, "test.yaml");
-    FAIL() << "accepted a scenario that should fail on " << field;
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.field(), "test.yaml: " + field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
-}
-
-const std::string kGraphs =
-    "  graphs:\n"
-    "    G1: {edges: [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [6, 1], [0, 4]]}\n"
-    "    G2: {edges: [[0, 2], [2, 1], [1, 3], [2, 3], [3, 5], [5, 4], [4, 6], [6, 5]]}\n"
-    "    G3: {edges: [[0, 1], [0, 6], [1, 2], [2, 1], [6, 5], [5, 4], [4, 3], [3, 2]]}\n";
+std::string Edited(const std::string& from, const std::string& to) { return testing::EditedFile(kCh5, from, to); }
 
 TEST(SwitchingTopology, CaseStudyLoads) {
   const Scenario s = LoadScenario(kCh5);

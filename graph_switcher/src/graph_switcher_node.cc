@@ -1,0 +1,188 @@
+#include "fdir/graph_switcher/graph_switcher_node.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include <spdlog/spdlog.h>
+
+#include "fdir/runtime/conversions.h"
+#include "fdir/runtime/shutdown.h"
+#include "fdir/transport/topics.h"
+
+namespace fdir::graph_switcher {
+namespace {
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+void SetReason(transport::GraphSwitchAck* ack, const std::string& reason) {
+  std::strncpy(ack->reason.data(), reason.c_str(), ack->reason.size() - 1);
+}
+}  // namespace
+
+GraphSwitcherNode::GraphSwitcherNode(const scenario::Scenario& scenario, transport::Participant* participant)
+    : scenario_(scenario), participant_(participant) {
+  graph_writer_ = participant_->CreateWriter<transport::GraphState>(transport::kGraphStateTopic);
+  for (int id : scenario_.FollowerIds())
+    neighbour_writers_.push_back(participant_->CreateWriter<transport::NeighbourSet>(transport::NeighbourSetTopic(id)));
+  ack_writer_ = participant_->CreateWriter<transport::GraphSwitchAck>(transport::kGraphSwitchAckTopic);
+  status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  command_reader_ = participant_->CreateReader<transport::GraphSwitchCommand>(transport::kGraphSwitchCommandTopic);
+}
+
+bool GraphSwitcherNode::Matched() const {
+  // GraphState goes to the plant and the monitor; volatile topics reach only matched readers.
+  if (graph_writer_->MatchedReaders() < 2 || status_writer_->MatchedReaders() < 1 || run_reader_->MatchedWriters() < 1) return false;
+  return std::all_of(neighbour_writers_.begin(), neighbour_writers_.end(), [](const auto& w) { return w->MatchedReaders() >= 1; });
+}
+
+void GraphSwitcherNode::Publish(const PlannedSwitch& change) {
+  graph_writer_->Write(MakeGraphState(scenario_, change));
+  const auto sets = MakeNeighbourSets(scenario_, change);
+  for (size_t i = 0; i < sets.size(); ++i) neighbour_writers_[i]->Write(sets[i]);
+  published_.push_back(change);
+}
+
+bool GraphSwitcherNode::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+  bool ok = graph_writer_->WaitForAcknowledgments(timeout);
+  for (auto& w : neighbour_writers_) ok = w->WaitForAcknowledgments(timeout) && ok;
+  return ok;
+}
+
+bool GraphSwitcherNode::DrainRunStatus() {
+  transport::RunStatus run;
+  while (run_reader_->Take(&run)) {
+    if (run.state == transport::kRunning) running_ = true;
+    if (run.state == transport::kFinished || run.state == transport::kAborted) ended_ = true;
+    if (run.step >= run_.step || ended_) {
+      run_ = run;
+      run_seen_ = Clock::now();
+    }
+  }
+  return ended_;
+}
+
+double GraphSwitcherNode::Now() const {
+  double t = run_.t;
+  // Realtime: the plant ticks at the wall clock, so extrapolate from its last report.
+  if (running_ && !ended_ && scenario_.timing.mode == scenario::TimeMode::kRealtime)
+    t += std::chrono::duration<double>(Clock::now() - run_seen_).count() * scenario_.timing.warp;
+  return std::min(t, scenario_.timing.duration);
+}
+
+transport::GraphSwitchAck GraphSwitcherNode::Answer(const transport::GraphSwitchCommand& command) {
+  transport::GraphSwitchAck ack;
+  ack.request_id = command.request_id;
+  const auto name = NameOf(command.graph);
+  if (!name) {
+    SetReason(&ack, "malformed graph name: not NUL-terminated within " + std::to_string(transport::kGraphNameLength) + " characters");
+    return ack;
+  }
+  if (name->empty()) {
+    SetReason(&ack, "empty graph name");
+    return ack;
+  }
+  if (ended_) {
+    SetReason(&ack, "the run has ended");
+    return ack;
+  }
+  const double now = Now();
+  const double t_apply = command.apply_now ? now : command.t_apply;
+  const std::string problem = SwitchProblem(scenario_, *name, t_apply, now);
+  if (!problem.empty()) {
+    SetReason(&ack, problem);
+    return ack;
+  }
+  const double h = scenario_.timing.control_period;
+  const long current = std::max(static_cast<long>(run_.step), scenario_.timing.StepAt(now) - 1);
+  PlannedSwitch change;
+  change.seq = next_seq_;
+  change.graph = *scenario_.topology.GraphIndex(*name);
+  change.step_from = OperatorStepFrom(scenario_.timing, current, t_apply);
+  change.t_switch = static_cast<double>(change.step_from) * h;
+  if (change.step_from > scenario_.timing.Steps()) {
+    SetReason(&ack, "too late: the earliest step it could act from (t = " + std::to_string(change.t_switch) +
+                        " s) is after the end of the mission");
+    return ack;
+  }
+  ++next_seq_;
+  Publish(change);
+  spdlog::info("graph_switcher: operator switch to graph {} (seq {}) from step {} (t = {:.3f} s)", *name, change.seq,
+               change.step_from, change.t_switch);
+  ack.accepted = 1;
+  ack.t_apply = change.t_switch;
+  ack.seq = change.seq;
+  return ack;
+}
+
+void GraphSwitcherNode::HandleCommands() {
+  transport::GraphSwitchCommand command;
+  while (command_reader_->Take(&command)) {
+    const auto ack = Answer(command);
+    if (!ack.accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", command.request_id, ack.reason.data());
+    ack_writer_->Write(ack);
+  }
+}
+
+int GraphSwitcherNode::Run() {
+  const auto schedule = ScheduledSwitches(scenario_);
+  spdlog::info("graph_switcher: {} graphs, {} scheduled switches over {} s, waiting for the team",
+               scenario_.topology.graphs.size(), schedule.size(), scenario_.timing.duration);
+  const auto deadline = Clock::now() + runtime::Seconds(scenario_.timing.start_timeout);
+  // 1. Every reader of what we publish is matched (the plant, the monitor, each follower).
+  while (!Matched()) {
+    if (runtime::ShutdownRequested()) return 1;
+    if (DrainRunStatus() || running_) {
+      spdlog::error("graph_switcher: the run started (or ended) before the switcher was matched with the team");
+      return 1;
+    }
+    if (Clock::now() > deadline) {
+      spdlog::error("graph_switcher: start-up timeout after {} s: GraphState readers {} (want 2: plant, monitor), "
+                    "followers' NeighbourSet readers {}/{}", scenario_.timing.start_timeout, graph_writer_->MatchedReaders(),
+                    std::count_if(neighbour_writers_.begin(), neighbour_writers_.end(), [](const auto& w) { return w->MatchedReaders() >= 1; }),
+                    neighbour_writers_.size());
+      return 1;
+    }
+    participant_->WaitForData(20ms);
+  }
+  // 2. The whole schedule, delivered before the plant may start.
+  for (const auto& change : schedule) {
+    Publish(change);
+    spdlog::info("graph_switcher: scheduled graph {} (seq {}) from step {} (t = {:.3f} s)",
+                 scenario_.topology.graphs[static_cast<size_t>(change.graph)].name, change.seq, change.step_from, change.t_switch);
+  }
+  next_seq_ = static_cast<int32_t>(schedule.size());
+  if (!WaitForAcknowledgments(10s)) {
+    spdlog::error("graph_switcher: the schedule was not acknowledged by every reader within 10 s");
+    return 1;
+  }
+  // 3. Ready until the plant starts; then serve operator commands until the end.
+  auto next_announce = Clock::now();
+  while (!running_ && !ended_) {
+    if (runtime::ShutdownRequested()) return 1;
+    DrainRunStatus();
+    HandleCommands();
+    if (Clock::now() >= next_announce) {
+      transport::ParticipantStatus status;
+      status.vehicle = kGraphSwitcherId;
+      status.state = transport::kReady;
+      status_writer_->Write(status);
+      next_announce = Clock::now() + 100ms;
+    }
+    participant_->WaitForData(20ms);
+  }
+  if (running_) spdlog::info("graph_switcher: the run started");
+  while (!DrainRunStatus() && !runtime::ShutdownRequested()) {
+    HandleCommands();
+    participant_->WaitForData(50ms);
+  }
+  HandleCommands();
+  ack_writer_->WaitForAcknowledgments(2s);
+  WaitForAcknowledgments(2s);
+  spdlog::info("graph_switcher: run {} at t = {:.3f} s; {} graph states published ({} scheduled)",
+               run_.state == transport::kFinished ? "finished" : run_.state == transport::kAborted ? "aborted" : "stopped", run_.t,
+               published_.size(), schedule.size());
+  return 0;
+}
+
+}  // namespace fdir::graph_switcher
