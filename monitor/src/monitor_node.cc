@@ -23,6 +23,8 @@ MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Particip
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   fault_command_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
   fault_ack_reader_ = participant_->CreateReader<transport::FaultAck>(transport::kFaultAckTopic);
+  if (scenario.topology.Switching())
+    graph_reader_ = participant_->CreateReader<transport::GraphState>(transport::kGraphStateTopic);
   for (int id : scenario.FollowerIds())
     fdir_readers_.push_back(participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(id)));
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
@@ -40,6 +42,8 @@ void MonitorNode::Drain() {
   while (fault_command_reader_->Take(&command)) record_.Add(command);
   transport::FaultAck ack;
   while (fault_ack_reader_->Take(&ack)) record_.Add(ack);
+  transport::GraphState graph;
+  while (graph_reader_ && graph_reader_->Take(&graph)) record_.Add(graph);
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
     if (run.state == transport::kRunning) running_ = true;
@@ -57,6 +61,7 @@ int MonitorNode::Run() {
     Drain();
     const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
                        run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1 &&
+                       (!graph_reader_ || graph_reader_->MatchedWriters() >= 1) &&
                        std::all_of(fdir_readers_.begin(), fdir_readers_.end(), [](const auto& r) { return r->MatchedWriters() >= 1; });
     if (ready && Clock::now() >= next_announce) {
       transport::ParticipantStatus status;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -86,6 +87,14 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
                          {"certificate", r.certificate}};
     j["reconfigurations"].push_back(rj);
   }
+  // Graph changes in the order they act (t = 0 included); seqs below the schedule's count are scheduled.
+  j["graph_switches"] = nlohmann::json::array();
+  const size_t scheduled = s.Switches(s.timing.duration).size();
+  for (const auto& g : record.GraphSwitches()) {
+    const std::string name(g.name.data(), strnlen(g.name.data(), g.name.size()));
+    j["graph_switches"].push_back({{"seq", g.seq}, {"graph", name}, {"t", g.t_switch}, {"step", g.step_from},
+                                   {"source", static_cast<size_t>(g.seq) < scheduled ? "schedule" : "graph_switch"}});
+  }
   j["lost_vehicles"] = nlohmann::json::array();
   for (int id : s.VehicleIds())
     if (lost & (uint64_t{1} << id)) j["lost_vehicles"].push_back(id);
@@ -155,8 +164,13 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
   }
   std::ostringstream script;
   script << "set terminal pngcairo size 1200,700 font 'sans,11'\n"
-         << "set key outside right\nset grid\nset xlabel 'time [s]'\n"
-         << "set output '" << out_dir << "/outputs.png'\n"
+         << "set key outside right\nset grid\nset xlabel 'time [s]'\n";
+  // Graph switching instants: one vertical line each, on both plots.
+  for (const auto& g : record.GraphSwitches())
+    if (g.t_switch > 0)
+      script << "set arrow from " << g.t_switch << ", graph 0 to " << g.t_switch
+             << ", graph 1 nohead dt 3 lw 1 lc rgb 'gray40' back\n";
+  script << "set output '" << out_dir << "/outputs.png'\n"
          << "set title '" << s.name << ": output y_1 = C_1 x of every vehicle" << (leader ? " against the leader" : "") << "'\n"
          << "set ylabel 'y_1 (depth [m] for the Sentry model)'\n"
          << "plot " << outputs_plot.str() << "\n" << outputs_data.str()

@@ -1,5 +1,6 @@
 #include "fdir/monitor/run_record.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "supervisor_free/team_cost.h"
@@ -41,6 +42,13 @@ std::vector<std::pair<transport::FaultCommand, double>> RunRecord::AcceptedFault
     if (ack.accepted && command != fault_commands_.end()) accepted.emplace_back(command->second, ack.t_apply);
   }
   return accepted;
+}
+
+std::vector<transport::GraphState> RunRecord::GraphSwitches() const {
+  std::vector<transport::GraphState> out;
+  for (const auto& [seq, g] : graph_states_) out.push_back(g);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.step_from < b.step_from; });
+  return out;
 }
 
 bool RunRecord::Complete(long last_step, uint64_t lost_mask) const {

@@ -33,6 +33,7 @@ class MonitorNode {
   std::vector<std::unique_ptr<transport::Reader<transport::FdirStatus>>> fdir_readers_;  // one per follower
   std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_command_reader_;
   std::unique_ptr<transport::Reader<transport::FaultAck>> fault_ack_reader_;
+  std::unique_ptr<transport::Reader<transport::GraphState>> graph_reader_;  // switching topologies only
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::optional<transport::RunStatus> final_status_;
   bool running_ = false;

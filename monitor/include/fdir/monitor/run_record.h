@@ -31,6 +31,10 @@ class RunRecord {
   /// Fault commands and the plant's answers (faults injected over the topic).
   void Add(const transport::FaultCommand& command) { fault_commands_[command.request_id] = command; }
   void Add(const transport::FaultAck& ack) { fault_acks_.push_back(ack); }
+  /// Graphs in force (graph_switcher): the schedule before the run, operator switches during it.
+  void Add(const transport::GraphState& graph) { graph_states_[graph.seq] = graph; }
+  /// Every graph change heard, in the order they act: by step_from, ties by seq (graph_schedule.h).
+  std::vector<transport::GraphState> GraphSwitches() const;
   /// The accepted fault commands with the time the plant applies them, in acknowledgement order.
   std::vector<std::pair<transport::FaultCommand, double>> AcceptedFaultCommands() const;
   /// True when every step 0..last of every vehicle has its truth, and its
@@ -50,6 +54,7 @@ class RunRecord {
   std::vector<transport::FdirStatus> fdir_reports_;  // in arrival order
   std::map<int64_t, transport::FaultCommand> fault_commands_;  // by request id
   std::vector<transport::FaultAck> fault_acks_;
+  std::map<int32_t, transport::GraphState> graph_states_;  // by seq
   long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
 };
 
