@@ -1,0 +1,54 @@
+"""The chapter-3 leader-follower scenario on a switching topology, for the
+graph-switching integration tests: three undirected connected graphs (each
+with a spanning tree rooted at the leader) that switch every 100 s, and an
+'unchecked' graph without one that only an operator can name (and is refused)."""
+import os
+import subprocess
+import sys
+import time
+
+import harness
+
+GRAPHS = """topology:
+  directed: false
+  graphs:
+    G1: {edges: [[0, 3], [0, 6], [1, 3], [1, 4], [1, 6], [2, 3], [2, 6], [3, 4], [3, 5]]}
+    G2: {edges: [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [6, 1]]}
+    G3: {edges: [[0, 2], [0, 5], [2, 1], [2, 4], [5, 3], [5, 6], [1, 6]]}
+    cut: {edges: [[0, 1], [1, 2], [3, 4], [4, 5], [5, 6]], unchecked: true}
+  schedule: [[0, G1], [100, G2], [200, G3]]
+  period: 300
+"""
+CH3_TOPOLOGY = """topology:
+  directed: false
+  edges: [[0, 3], [0, 6], [1, 3], [1, 4], [1, 6], [2, 3], [2, 6], [3, 4], [3, 5]]
+"""
+# Switches over a 1000 s mission: every 100 s, G1 G2 G3 G1 ...
+EXPECTED = [(100.0 * k, "G%d" % (k % 3 + 1)) for k in range(10)]
+
+
+def text(schedule=None, **replacements):
+    base = harness.scenario_text(**replacements)
+    harness.check(CH3_TOPOLOGY in base, "test bug: the ch3 topology block changed")
+    graphs = GRAPHS
+    if schedule is not None:
+        graphs = graphs.replace("  schedule: [[0, G1], [100, G2], [200, G3]]\n  period: 300\n", "  schedule: %s\n" % schedule)
+    return base.replace(CH3_TOPOLOGY, graphs).replace("name: ch3-leader-follower", "name: ch3-switching")
+
+
+def graph_switch(domain, args):
+    """Runs the graph_switch CLI against the team of `domain`; returns the CompletedProcess."""
+    cmd = [os.path.join(os.environ["FDIR_BIN_DIR"], "graph_switch"), "--domain", str(domain)] + args
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+
+
+def start_run(scenario_path, out, domain):
+    """Starts run_scenario in the background and returns once the monitor records (the team runs)."""
+    proc = subprocess.Popen([sys.executable, harness.RUN_SCENARIO, scenario_path, "--out", out, "--domain", str(domain)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = out + "/logs/team_monitor.log"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (os.path.exists(log) and "recording" in open(log).read()) \
+            and proc.poll() is None:
+        time.sleep(0.05)
+    return proc
