@@ -1,0 +1,56 @@
+// The in-neighbours of one vehicle under a switching topology, as the
+// graph_switcher tells it (NeighbourSet on NeighbourSetTopic(i)): the thesis'
+// N_i(t) and g_i0(t) (ch5.md §1.2), never the global graph.
+//
+// A vehicle acts on step k with the set whose seq the plant stamped on that
+// step's Measurement (graph_seq). Sets arrive ahead of time (the schedule before
+// the run, operator switches at least 0.5 s ahead) and possibly out of order.
+// The set in force at step k is the one with the largest step_from <= k, ties
+// to the higher seq (graph_switcher/graph_schedule.h): its key (step_from, seq)
+// never decreases, so once a set is in force every set with a smaller key is
+// dropped, and one with a smaller key that arrives later is ignored.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "fdir/transport/messages.h"
+
+namespace fdir::agent {
+
+/// One vehicle's view of graph seq.
+struct NeighbourSet {
+  int seq = 0;
+  long step_from = 0;
+  double t_switch = 0.0;
+  bool pinned = false;             // receives the leader's state (g_i0 = 1)
+  std::vector<int> in_neighbours;  // followers it receives from, as sent (ascending), leader excluded
+};
+
+class NeighbourSetTracker {
+ public:
+  explicit NeighbourSetTracker(int vehicle) : vehicle_(vehicle) {}
+
+  /// Stores a set. Ignored (false) when it is for another vehicle, malformed
+  /// (count outside 0..kMaxVehicles), or older than the set in force.
+  bool Add(const transport::NeighbourSet& message);
+
+  bool Has(int seq) const { return sets_.count(seq) > 0; }
+
+  /// The set `seq`, which becomes the set in force: every set with a smaller
+  /// (step_from, seq) key is dropped. Null when it has not arrived (or was dropped).
+  const NeighbourSet* For(int seq);
+
+  /// The set in force (the last one For returned), if any.
+  const NeighbourSet* InForce() const;
+  size_t size() const { return sets_.size(); }
+
+ private:
+  int vehicle_;
+  std::map<int, NeighbourSet> sets_;  // by seq
+  std::optional<int> in_force_;       // seq
+};
+
+}  // namespace fdir::agent
