@@ -20,6 +20,29 @@ using runtime::CopyTo;
 using runtime::Seconds;
 using runtime::ToVector;
 
+// The sensor noise the FDI sets its thresholds from: the plant's where it has
+// some, never below the default Sentry sensor suite (for a 4-state model) or a
+// small floor, so that a noiseless simulation does not make it hair-triggered.
+Eigen::VectorXd SensorNoiseStd(const scenario::Scenario& scenario, int n) {
+  Eigen::VectorXd floor = n == static_cast<int>(fdi::DefaultNoiseStd().size()) ? fdi::DefaultNoiseStd()
+                                                                                : Eigen::VectorXd::Constant(n, 1e-3);
+  const Eigen::VectorXd& plant = scenario.disturbance.measurement_noise_std;
+  if (plant.size() == n) floor = floor.cwiseMax(plant);
+  return floor;
+}
+
+int32_t ChannelStateId(fdi::ChannelState state) {
+  switch (state) {
+    case fdi::ChannelState::kHealthy: return transport::kChannelHealthy;
+    case fdi::ChannelState::kLoe: return transport::kChannelLoe;
+    case fdi::ChannelState::kOutage: return transport::kChannelOutage;
+    case fdi::ChannelState::kStuck: return transport::kChannelStuck;
+    case fdi::ChannelState::kSuspected:
+    case fdi::ChannelState::kAmbiguous: return transport::kChannelAmbiguous;
+  }
+  return transport::kChannelAmbiguous;
+}
+
 }  // namespace
 
 NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicle_id) {
@@ -35,6 +58,14 @@ NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicl
   const supervisor_free::LocalRows rows = supervisor_free::LocalRowsOf(graph, vehicle_id);
   view.pinned = rows.pinning > 0;
   view.in_neighbours = rows.neighbours;
+  if (scenario.topology.Switching()) {
+    // Any follower may become an in-neighbour: listen to all, use those of the set in force.
+    for (int other : scenario.FollowerIds())
+      if (other != vehicle_id) view.sources.push_back(other);
+    if (view.leader) view.sources.insert(view.sources.begin(), *view.leader);
+    view.listeners = static_cast<int>(scenario.FollowerIds().size()) - 1;
+    return view;
+  }
   view.sources = view.in_neighbours;
   if (view.leader) view.sources.insert(view.sources.begin(), *view.leader);
   for (int other : scenario.FollowerIds()) {
@@ -50,6 +81,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       id_(vehicle_id),
       participant_(participant),
       view_(NeighbourhoodOf(scenario, vehicle_id)),
+      switching_(scenario.topology.Switching()),
       n_(scenario.ModelOf(vehicle_id).n()),
       m_(scenario.ModelOf(vehicle_id).m()) {
   const bool is_leader = view_.leader && *view_.leader == id_;
@@ -66,10 +98,17 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   }
   last_command_ = Eigen::VectorXd::Zero(m_);
   if (designer_ && scenario.fdi.mode == scenario::FdiMode::kOracle) {
+    // The oracle reads the plant's fault log, so faults injected with fault_inject reach it too.
     oracle_.emplace(scenario.fdi.delay, scenario.fdi.severity_error);
-    for (const auto& f : scenario.faults)
-      if (f.vehicle == id_) own_faults_.push_back(f);
-    std::stable_sort(own_faults_.begin(), own_faults_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+    fault_log_reader_ = participant_->CreateReader<transport::FaultApplied>(transport::kFaultAppliedTopic);
+  }
+  if (designer_ && scenario.fdi.mode == scenario::FdiMode::kEstimator) {
+    const scenario::Model& model = scenario.ModelOf(id_);
+    estimator_.emplace(model.A, model.B, model.Bw, scenario.timing.control_period, SensorNoiseStd(scenario, n_));
+  }
+  if (switching_ && designer_) {
+    neighbour_sets_.emplace(id_);
+    neighbour_set_reader_ = participant_->CreateReader<transport::NeighbourSet>(transport::NeighbourSetTopic(id_));
   }
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
@@ -119,24 +158,47 @@ supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const transport::M
   return result;
 }
 
-void AgentNode::PublishFdir(const transport::Measurement& m, const fdi::FaultReport& report,
-                            const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode) {
-  const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
+transport::FdirStatus AgentNode::FdirStatusBase(const transport::Measurement& m, int32_t event, int32_t fdi_mode) const {
   transport::FdirStatus s;
   s.vehicle = id_;
   s.step = m.step;
   s.t = m.t;
-  s.event = certified ? transport::kFdirReconfigured : transport::kFdirUncertified;
-  s.fdi_mode = fdi_mode == "oracle" ? transport::kFdiOracle : transport::kFdiEstimator;
+  s.event = event;
+  s.fdi_mode = fdi_mode;
   s.m = m_;
-  s.effectiveness.fill(0.0);
   for (int k = 0; k < m_; ++k) {
     s.fault_type[static_cast<size_t>(k)] = transport::kChannelHealthy;
     s.effectiveness[static_cast<size_t>(k)] = 1.0;
     s.confidence[static_cast<size_t>(k)] = 1.0;
   }
-  for (const auto& f : report.faults) {
+  s.t_reconfigured = std::nan("");
+  s.n = n_;
+  // The gain in force and its Lyapunov matrix (a neighbour's later design uses them, ch3.md §7).
+  const Eigen::MatrixXd& P = designer_->lyapunov();
+  const Eigen::MatrixXd& K = designer_->gains().K;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) s.P[static_cast<size_t>(i * n_ + j)] = P(i, j);
+  for (int i = 0; i < m_; ++i)
+    for (int j = 0; j < n_; ++j) s.K[static_cast<size_t>(i * n_ + j)] = K(i, j);
+  s.certificate = designer_->certificate();
+  s.design_mode = transport::kDesignHealthy;
+  return s;
+}
+
+void AgentNode::WriteFdir(const transport::FdirStatus& status) {
+  fdir_writer_->Write(status);
+  ++fdir_reports_published_;
+}
+
+void AgentNode::PublishFdir(const transport::Measurement& m, const fdi::FaultReport& report,
+                            const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode) {
+  const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
+  transport::FdirStatus s = FdirStatusBase(m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
+                                           fdi_mode == "oracle" ? transport::kFdiOracle : transport::kFdiEstimator);
+  for (size_t i = 0; i < report.faults.size(); ++i) {
+    const auto& f = report.faults[i];
     const auto k = static_cast<size_t>(f.actuator - 1);
+    if (i < report.confidence.size()) s.confidence[k] = report.confidence[i];
     switch (f.type) {
       case supervisor_free::FaultType::kLoe:
         s.fault_type[k] = transport::kChannelLoe;
@@ -158,21 +220,42 @@ void AgentNode::PublishFdir(const transport::Measurement& m, const fdi::FaultRep
   s.t_detected = report.t_reported;
   s.t_reconfigured = certified ? report.t_reported : std::nan("");
   s.solve_ms = result.solve_ms;
-  s.n = n_;
-  // The gain in force (the new one, or the kept one when uncertified) and its Lyapunov matrix.
-  const Eigen::MatrixXd& P = designer_->lyapunov();
-  const Eigen::MatrixXd& K = designer_->gains().K;
-  for (int i = 0; i < n_; ++i)
-    for (int j = 0; j < n_; ++j) s.P[static_cast<size_t>(i * n_ + j)] = P(i, j);
-  for (int i = 0; i < m_; ++i)
-    for (int j = 0; j < n_; ++j) s.K[static_cast<size_t>(i * n_ + j)] = K(i, j);
-  s.certificate = designer_->certificate();
-  s.design_mode = !certified ? transport::kDesignHealthy
-                  : result.mode_used == supervisor_free::ReconfigurationMode::kThesis ? transport::kDesignThesis
+  if (certified)
+    s.design_mode = result.mode_used == supervisor_free::ReconfigurationMode::kThesis ? transport::kDesignThesis
                                                                                       : transport::kDesignLocal;
   s.certified = certified ? 1 : 0;
-  fdir_writer_->Write(s);
-  ++fdir_reports_published_;
+  WriteFdir(s);
+}
+
+void AgentNode::PublishFdiEvent(const transport::Measurement& m, const fdi::FdiEvent& event) {
+  const int32_t kind = event.kind == fdi::FdiEvent::Kind::kDetected ? transport::kFdirDetected
+                       : event.kind == fdi::FdiEvent::Kind::kCleared ? transport::kFdirCleared
+                                                                     : transport::kFdirIsolated;
+  transport::FdirStatus s = FdirStatusBase(m, kind, transport::kFdiEstimator);
+  const auto& channels = estimator_->status();
+  for (int k = 0; k < m_ && k < static_cast<int>(channels.size()); ++k) {
+    const fdi::ChannelStatus& c = channels[static_cast<size_t>(k)];
+    const auto i = static_cast<size_t>(k);
+    s.fault_type[i] = ChannelStateId(c.state);
+    s.confidence[i] = c.confidence;
+    s.effectiveness[i] = c.state == fdi::ChannelState::kLoe ? c.effectiveness
+                         : c.state == fdi::ChannelState::kHealthy ? 1.0 : 0.0;
+    s.bound[i] = c.bound;
+    s.stuck_value[i] = c.stuck_value;
+  }
+  s.t_fault = event.status.t_fault_start;
+  s.t_detected = event.status.t_detected;
+  s.certified = 1;  // the gain in force is still the certified one
+  WriteFdir(s);
+  spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
+               event.actuator, event.t, fdi::ToString(event.status.state), event.status.confidence);
+}
+
+void AgentNode::RunEstimator(const transport::Measurement& m) {
+  estimator_->Observe(m.t, ToVector(m.x, n_), sent_command_);
+  for (const fdi::FdiEvent& event : estimator_->TakeEvents())
+    if (event.kind != fdi::FdiEvent::Kind::kClassified) PublishFdiEvent(m, event);
+  if (const auto report = estimator_->Update()) Reconfigure(m, *report, "estimator");
 }
 
 void AgentNode::DrainFdir() {
@@ -202,6 +285,8 @@ void AgentNode::ApplyNeighbourFdir() {
   for (auto& [source, box] : fdir_inbox_) {
     for (const transport::FdirStatus& s : box) {
       ++fdir_applied_[source];
+      // Detection and isolation reports are news, not a new loop: only a certified gain changes it.
+      if (s.event != transport::kFdirReconfigured) continue;
       // The neighbour's actuators as it estimates them, and the gain it now applies.
       Eigen::MatrixXd B_eff = B;
       for (int k = 0; k < m_; ++k) B_eff.col(k) *= s.effectiveness[static_cast<size_t>(k)];
@@ -215,24 +300,57 @@ void AgentNode::ApplyNeighbourFdir() {
   }
 }
 
+void AgentNode::DrainFaultLog() {
+  transport::FaultApplied record;
+  while (fault_log_reader_->Take(&record))
+    if (record.vehicle == id_) fault_log_.push_back(record);
+}
+
+bool AgentNode::FaultLogComplete(const transport::Measurement& m) const {
+  return fault_log_taken_ + static_cast<int32_t>(fault_log_.size()) >= m.faults_applied;
+}
+
 void AgentNode::RunOracle(const transport::Measurement& m) {
-  // The oracle learns each fault when the plant applies it (the first step at or
-  // after its time); a stuck fault without a value freezes at this agent's last command.
-  while (oracle_fed_ < own_faults_.size() && own_faults_[oracle_fed_].t <= m.t + 1e-9 * scenario_.timing.control_period) {
-    const scenario::Fault& f = own_faults_[oracle_fed_++];
+  // The records the plant published up to this step (Measurement.faults_applied
+  // counts them), in the order it applied them.
+  while (!fault_log_.empty() && fault_log_taken_ < m.faults_applied) {
+    const transport::FaultApplied record = fault_log_.front();
+    fault_log_.pop_front();
+    ++fault_log_taken_;
     fdi::TrueFault truth;
-    truth.t = m.t;
-    truth.actuator = f.actuator;
-    truth.type = f.type == scenario::FaultType::kLoe      ? fdi::TrueFault::Type::kLoe
-                 : f.type == scenario::FaultType::kOutage ? fdi::TrueFault::Type::kOutage
-                 : f.type == scenario::FaultType::kStuck  ? fdi::TrueFault::Type::kStuck
+    truth.t = record.t;
+    truth.actuator = record.actuator;
+    truth.type = record.type == transport::kFaultLoe      ? fdi::TrueFault::Type::kLoe
+                 : record.type == transport::kFaultOutage ? fdi::TrueFault::Type::kOutage
+                 : record.type == transport::kFaultStuck  ? fdi::TrueFault::Type::kStuck
                                                           : fdi::TrueFault::Type::kClear;
-    truth.effectiveness = f.effectiveness;
-    truth.stuck_value = f.value.value_or(last_command_(f.actuator - 1));
-    truth.delay = f.delay;
+    truth.effectiveness = record.effectiveness;
+    truth.stuck_value = record.stuck_value;
+    // A scenario fault may carry its own report delay (faults[].delay, scenarios E and F).
+    if (record.scenario_index >= 0 && record.scenario_index < static_cast<int32_t>(scenario_.faults.size()))
+      truth.delay = scenario_.faults[static_cast<size_t>(record.scenario_index)].delay;
     oracle_->OnTrueFault(truth);
   }
   if (const auto report = oracle_->Update(m.t)) Reconfigure(m, *report, "oracle");
+}
+
+void AgentNode::DrainNeighbourSets() {
+  transport::NeighbourSet set;
+  while (neighbour_set_reader_->Take(&set)) neighbour_sets_->Add(set);
+}
+
+bool AgentNode::UseNeighbourSet(int32_t seq) {
+  if (seq == graph_seq_ && neighbour_sets_->InForce()) return true;
+  const NeighbourSet* set = neighbour_sets_->For(seq);
+  if (!set) return false;
+  view_.in_neighbours = set->in_neighbours;
+  view_.pinned = set->pinned;
+  graph_seq_ = seq;
+  std::string list;
+  for (int j : set->in_neighbours) list += " " + std::to_string(j);
+  spdlog::info("vehicle {}: graph {} in force from t = {:.3f} s: in-neighbours{}{}", id_, seq, set->t_switch,
+               list.empty() ? " none" : list, set->pinned ? ", pinned" : "");
+  return true;
 }
 
 bool AgentNode::Ready() const {
@@ -244,6 +362,8 @@ bool AgentNode::Ready() const {
   if (fdir_writer_ && fdir_writer_->MatchedReaders() < view_.listeners + 1) return false;
   for (const auto& [source, reader] : fdir_readers_)
     if (reader->MatchedWriters() < 1) return false;
+  if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
+  if (neighbour_set_reader_ && neighbour_set_reader_->MatchedWriters() < 1) return false;
   return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
          status_writer_->MatchedReaders() >= 1;
 }
@@ -336,6 +456,13 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       if (const auto* s = state_of(j)) neighbours.push_back(ToVector(s->x, n_));
     out = follower_->Compute(x, x_leader, neighbours, u0);
   }
+  if (estimator_) {
+    // A small bounded dither on suspected channels tells LOE from stuck sooner (fdi/estimator_fdi.h).
+    const Eigen::VectorXd probe = estimator_->ProbingSignal(m.t);
+    out.u += probe;
+    out.u_feedback += probe;
+    sent_command_ = out.u;
+  }
   last_command_ = out.u;
   transport::Command c;
   c.vehicle = id_;
@@ -394,8 +521,15 @@ int AgentNode::Run() {
         waiting_since_ = Clock::now();
       }
       if (designer_) DrainFdir();
-      if (!NeighboursComplete(current.step) || (designer_ && !FdirComplete(current.step))) {
+      if (fault_log_reader_) DrainFaultLog();
+      if (neighbour_set_reader_) DrainNeighbourSets();
+      const bool graph_known = !neighbour_set_reader_ || UseNeighbourSet(current.graph_seq);
+      if (!graph_known || !NeighboursComplete(current.step) || (designer_ && !FdirComplete(current.step)) ||
+          (fault_log_reader_ && !FaultLogComplete(current))) {
         if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
+        if (!graph_known)
+          spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
+                       current.step, graph_seq_);
         if (lockstep) {
           for (int source : view_.sources)
             if (!dropped_.count(source) && !inbox_[source].count(current.step)) {
@@ -409,6 +543,7 @@ int AgentNode::Run() {
       const auto compute_start = Clock::now();
       if (designer_) ApplyNeighbourFdir();
       if (oracle_) RunOracle(current);
+      if (estimator_) RunEstimator(current);
       ComputeAndPublish(current);
       compute_time_ += Clock::now() - compute_start;
       ++steps_computed_;

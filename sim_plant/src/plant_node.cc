@@ -315,6 +315,7 @@ int PlantNode::Run() {
     PublishMeasurements();
   };
   auto publish_start = Clock::now();
+  auto next_status = publish_start + 100ms;
   begin_step();
   for (long k = 0; k <= steps_total_; ++k) {
     const auto wait_start = Clock::now();
@@ -334,6 +335,11 @@ int PlantNode::Run() {
     // is only for the monitor, so it stays off the team's critical path.
     if (k < steps_total_) begin_step();
     PublishTruth(truth);
+    // The clock for operators' tools (graph_switch schedules a switch a little ahead of it).
+    if (publish_start >= next_status) {
+      PublishRunStatus(transport::kRunning);
+      next_status = publish_start + 100ms;
+    }
   }
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
   truth_writer_->WaitForAcknowledgments(10s);

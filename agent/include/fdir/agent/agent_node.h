@@ -20,15 +20,20 @@
 #include <set>
 #include <vector>
 
+#include "fdi/estimator_fdi.h"
 #include "fdi/oracle_fdi.h"
 #include "fdir/agent/consensus_controller.h"
 #include "fdir/agent/gain_designer.h"
+#include "fdir/agent/neighbour_set_tracker.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::agent {
 
 /// What the agent knows of the graph: whom it listens to and who listens to it.
+/// Under a switching topology (topology.graphs) it subscribes to every other
+/// vehicle, since any may become an in-neighbour, and takes its current
+/// in-neighbours and pinning from the graph_switcher's NeighbourSet each step.
 struct NeighbourhoodView {
   int self = 0;
   std::optional<int> leader;        // LF only
@@ -68,23 +73,44 @@ class AgentNode {
   void ComputeAndPublish(const transport::Measurement& m);
   void PublishState(const transport::Measurement& m, const std::optional<Eigen::VectorXd>& u0);
   void RunOracle(const transport::Measurement& m);
+  /// The vehicle's own FDI on this step's measurement and the command it sent last step:
+  /// detection and isolation are published as FDIR status, a classification reconfigures.
+  void RunEstimator(const transport::Measurement& m);
+  void PublishFdiEvent(const transport::Measurement& m, const fdi::FdiEvent& event);
+  void DrainFaultLog();
+  bool FaultLogComplete(const transport::Measurement& m) const;  // the oracle has every record up to step k
+  void DrainNeighbourSets();
+  /// Switching topology: makes the set of graph `seq` the one in force (false: not arrived yet).
+  bool UseNeighbourSet(int32_t seq);
   void DrainFdir();
   bool FdirComplete(long step) const;  // every FDIR report announced by the step-k states has arrived
   void ApplyNeighbourFdir();
   void PublishFdir(const transport::Measurement& m, const fdi::FaultReport& report,
                    const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode);
+  /// The fields every FdirStatus of this agent carries: who, when, and the gain in force.
+  transport::FdirStatus FdirStatusBase(const transport::Measurement& m, int32_t event, int32_t fdi_mode) const;
+  void WriteFdir(const transport::FdirStatus& status);
 
   const scenario::Scenario& scenario_;
   const int id_;
   transport::Participant* participant_;
   NeighbourhoodView view_;
+  const bool switching_;  // topology.graphs: in-neighbours come from NeighbourSet messages
+  std::optional<NeighbourSetTracker> neighbour_sets_;
+  std::unique_ptr<transport::Reader<transport::NeighbourSet>> neighbour_set_reader_;
+  int32_t graph_seq_ = 0;  // the set in force
   int n_, m_;
   std::optional<LeaderController> leader_;
   std::optional<FollowerController> follower_;
   std::optional<GainDesigner> designer_;
+  // Oracle mode only: the plant's ground-truth fault log (FaultApplied) for this vehicle.
   std::optional<fdi::OracleFdi> oracle_;
-  size_t oracle_fed_ = 0;  // scenario faults of this vehicle handed to the oracle so far
-  std::vector<scenario::Fault> own_faults_;
+  std::unique_ptr<transport::Reader<transport::FaultApplied>> fault_log_reader_;
+  std::deque<transport::FaultApplied> fault_log_;  // received for this vehicle, not yet handed to the oracle
+  int32_t fault_log_taken_ = 0;                   // records handed to the oracle so far
+  // Estimator mode only: the vehicle's own FDI, fed with what the agent actually sent.
+  std::optional<fdi::EstimatorFdi> estimator_;
+  Eigen::VectorXd sent_command_;  // m, last command sent (probing dither included); empty before the first
   Eigen::VectorXd last_command_;
   std::vector<ReconfigurationEvent> reconfigurations_;
   std::map<int, std::vector<transport::FdirStatus>> fdir_inbox_;  // per in-neighbour, not yet applied
