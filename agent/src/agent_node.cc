@@ -117,8 +117,10 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   if (view_.listeners > 0) state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
   if (designer_) {
     fdir_writer_ = participant_->CreateWriter<transport::FdirStatus>(transport::FdirStatusTopic(id_));
-    for (int j : view_.in_neighbours)
-      fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
+    // Every follower it may hear (under switching: all), for their later designs (ch3.md §7).
+    for (int j : view_.sources)
+      if (j != view_.leader)
+        fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
   }
   command_writer_ = participant_->CreateWriter<transport::Command>(transport::kCommandTopic);
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
