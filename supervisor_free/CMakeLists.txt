@@ -19,6 +19,11 @@ add_library(fdir_supervisor_free STATIC
   src/stuck_compensation.cc
   src/reconfiguration_lmi.cc
   src/reconfiguration.cc
+  src/switching.cc
+  src/quadratic_switching.cc
+  src/convex_hull.cc
+  src/local_redesign.cc
+  src/switching_bounds.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

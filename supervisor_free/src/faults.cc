@@ -18,6 +18,10 @@ const char* ToString(FaultType type) {
 }
 
 ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults) {
+  return AnalyseFaults(m, faults, 2.0);
+}
+
+ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults, double xi_factor) {
   if (m < 1) throw DesignError("AnalyseFaults: m must be >= 1");
   ChannelSets ch;
   ch.m = m;
@@ -41,10 +45,14 @@ ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults) {
           throw DesignError(tag + ": effectiveness estimate " + std::to_string(f.effectiveness) +
                             " <= 0 (report an outage instead)");
         if (!(f.bound >= 0.0)) throw DesignError(tag + ": negative uncertainty bound xi_M");
-        if (f.effectiveness - 2.0 * f.bound < 0.0)
+        if (xi_factor == 2.0 && f.effectiveness - 2.0 * f.bound < 0.0)
           throw DesignError(tag + ": Gamma_hat - 2 xi_M = " +
                             std::to_string(f.effectiveness - 2.0 * f.bound) +
                             " < 0, F_tilde would be indefinite (uncertainty too large for Thm 3.2)");
+        else if (xi_factor != 2.0 && !(f.effectiveness - xi_factor * f.bound > 0.0))
+          throw DesignError(tag + ": Gamma_hat - " + std::to_string(xi_factor) + " xi_M = " +
+                            std::to_string(f.effectiveness - xi_factor * f.bound) +
+                            " <= 0 (the uncertainty admits zero effectiveness)");
         ch.gamma_hat(k) = f.effectiveness;
         ch.xi_bound(k) = f.bound;
         ch.loe(k) = 1.0;

@@ -332,9 +332,11 @@ SdpSolution SdpProblem::Solve(const SdpOptions& options) const {
       p->blocknum = b;
       p->blocksize = blk.size;
       p->constraintnum = i;
-      // Dense handling pays off once a block is more than about a quarter full.
-      const double full = blk.linear ? blk.size : 0.5 * blk.size * (blk.size + 1.0);
-      p->issparse = (blk.linear || nz.size() <= 0.25 * full) ? 1 : 0;
+      // CSDP's own rule (easy_sdp): a block is handled dense once it has more than 15 entries and
+      // more than a quarter of its *size* (not of its size^2): op_o's sparse-sparse path costs
+      // nnz_i nnz_j per constraint pair, the dense path O(s^3) per constraint; DIAG always sparse.
+      const double nnz = static_cast<double>(nz.size());
+      p->issparse = (blk.linear || !(nnz > 0.25 * blk.size && nnz > 15)) ? 1 : 0;
       if (tail)
         tail->next = p;
       else

@@ -45,6 +45,10 @@ struct ChannelSets {
 /// usable channel left.
 ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults);
 
+/// Same with the LOE admissibility Gamma_hat - xi_factor xi_M > 0 instead of the chapter-3
+/// Gamma_hat - 2 xi_M >= 0 (chapter 5, procedure R1: xi_factor = 1, R^f needs Gamma_hat - xi_M > 0).
+ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults, double xi_factor);
+
 /// B_eff = B diag(gamma_hat), n x m: what the actuators produce per commanded unit (zero columns on
 /// outage/stuck channels). This is the B_j^eff of the certificates.
 Eigen::MatrixXd EffectiveInputMatrix(const Eigen::Ref<const Eigen::MatrixXd>& B, const ChannelSets& ch);

@@ -9,16 +9,27 @@
 //   reconfiguration_lmi.h LMI (a) local/Kronecker/ARE forms, LMI (b) (FLAW-3)
 //   stuck_compensation.h  Theorem 3.3 B-1/B-2, stuck steady-state error
 //   reconfiguration.h     per-mode design, certification, ReconfigureAgent (on-line entry point)
+// Chapter 5 (ch5.md, switching directed topologies):
+//   switching.h           set of graphs, lambda_bar, augmented model A^a, B^a, virtual loop
+//   quadratic_switching.h H1 (K_1^h), Q1 (Lemma 5.3, common quadratic Lyapunov function)
+//   convex_hull.h         C1 (Algorithm 5.1, convex-hull Lyapunov function), V_c
+//   local_redesign.h      R1 (on-line local redesign from the FDI report)
+//   switching_bounds.h    cost bounds of ch5.md §4
 #pragma once
 
 #include "supervisor_free/certification.h"
 #include "supervisor_free/consensus_gain.h"
+#include "supervisor_free/convex_hull.h"
 #include "supervisor_free/design_error.h"
 #include "supervisor_free/faults.h"
 #include "supervisor_free/graph.h"
 #include "supervisor_free/healthy_design.h"
+#include "supervisor_free/local_redesign.h"
+#include "supervisor_free/quadratic_switching.h"
 #include "supervisor_free/reconfiguration.h"
 #include "supervisor_free/reconfiguration_lmi.h"
 #include "supervisor_free/riccati.h"
 #include "supervisor_free/sdp.h"
 #include "supervisor_free/stuck_compensation.h"
+#include "supervisor_free/switching.h"
+#include "supervisor_free/switching_bounds.h"
