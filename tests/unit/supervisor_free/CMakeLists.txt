@@ -9,7 +9,16 @@ add_executable(supervisor_free_tests
   sdp_test.cc
   healthy_design_test.cc
   reconfiguration_test.cc
+  case_study_ch5.h
+  switching_test.cc
 )
 find_package(Threads REQUIRED)
 target_link_libraries(supervisor_free_tests PRIVATE fdir_supervisor_free GTest::gtest_main Threads::Threads)
 gtest_discover_tests(supervisor_free_tests DISCOVERY_TIMEOUT 60)
+
+# design_store (chapter-5 design files): separate binary, it links the I/O library.
+if(TARGET fdir_design_store)
+  add_executable(design_store_tests design_store_test.cc)
+  target_link_libraries(design_store_tests PRIVATE fdir_design_store GTest::gtest_main)
+  gtest_discover_tests(design_store_tests DISCOVERY_TIMEOUT 60)
+endif()
