@@ -24,7 +24,6 @@ enable_testing()
 # Libraries first (math free of I/O and DDS), then the processes over them.
 add_subdirectory(supervisor_free)
 add_subdirectory(design_store)
-add_subdirectory(design_store)
 add_subdirectory(fdi)
 add_subdirectory(idl)
 add_subdirectory(transport)
