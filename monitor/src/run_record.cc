@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "supervisor_free/team_cost.h"
 
@@ -74,9 +75,61 @@ long RunRecord::steps_recorded() const {
   return count;
 }
 
+namespace {
+
+// Chapter 5 (agents share virtual states): the real consensus error is not known to any agent,
+// so the monitor evaluates it from the plant's truth and the graph in force at each step:
+//   e_i = sum_{j in N_i(t)} (x_i - x_j) + g_i0(t) (x_i - x_0).
+class TrueConsensusError {
+ public:
+  explicit TrueConsensusError(const RunRecord& record) : record_(record) {
+    for (const transport::GraphState& g : record.GraphSwitches()) {
+      std::map<int, std::vector<int>> in;
+      for (int k = 0; k < g.edge_count && k < transport::kMaxGraphEdges; ++k) {
+        in[g.edge_to[static_cast<size_t>(k)]].push_back(g.edge_from[static_cast<size_t>(k)]);
+        if (!g.directed) in[g.edge_from[static_cast<size_t>(k)]].push_back(g.edge_to[static_cast<size_t>(k)]);
+      }
+      graphs_.push_back({g.step_from, g.seq, std::move(in)});
+    }
+  }
+  bool available() const { return !graphs_.empty(); }
+
+  Eigen::VectorXd At(int id, long step) const {
+    const Graph* in_force = nullptr;
+    for (const Graph& g : graphs_)
+      if (g.step_from <= step && (!in_force || g.step_from > in_force->step_from ||
+                                  (g.step_from == in_force->step_from && g.seq > in_force->seq)))
+        in_force = &g;
+    const int n = record_.scenario().ModelOf(id).n();
+    auto x = [&](int v) {
+      return Eigen::Map<const Eigen::VectorXd>(record_.steps(v)[static_cast<size_t>(step)].truth.x.data(), n);
+    };
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    if (!in_force) return e;
+    const auto it = in_force->in.find(id);
+    if (it != in_force->in.end())
+      for (int j : it->second) e += x(id) - x(j);
+    return e;
+  }
+
+ private:
+  struct Graph {
+    long step_from;
+    int seq;
+    std::map<int, std::vector<int>> in;  // receiver -> senders (the leader included: pinning)
+  };
+  const RunRecord& record_;
+  std::vector<Graph> graphs_;
+};
+
+}  // namespace
+
 TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
   const auto& s = record.scenario();
   TeamFigures figures;
+  // Chapter 5: J = 1/2 int e' Q e dt of the real consensus error (thesis 5.3), from the truth.
+  const TrueConsensusError true_error(record);
+  const bool from_truth = s.design.ch5.has_value() && true_error.available();
   const double dt = s.timing.control_period;
   const long last = record.steps_recorded() - 1;
   const auto leader = s.LeaderId();
@@ -87,6 +140,10 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
     std::vector<double> stage;
     for (long k = 0; k <= last; ++k) {
       const auto& r = steps[static_cast<size_t>(k)];
+      if (from_truth) {
+        stage.push_back(supervisor_free::StageCost(true_error.At(id, k), Eigen::VectorXd::Zero(m), s.design.Q, s.design.R));
+        continue;
+      }
       if (!r.has_telemetry) break;
       const Eigen::Map<const Eigen::VectorXd> e(r.telemetry.e.data(), n);
       const Eigen::Map<const Eigen::VectorXd> u(r.telemetry.u_feedback.data(), m);
@@ -95,7 +152,9 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
     figures.J_per_vehicle[id] = supervisor_free::TrapezoidIntegral(stage, dt);
     figures.J += figures.J_per_vehicle[id];
     if (lost_mask & (uint64_t{1} << id)) continue;
-    if (last >= 0 && steps[static_cast<size_t>(last)].has_telemetry) {
+    if (from_truth && last >= 0) {
+      figures.final_consensus_error = std::max(figures.final_consensus_error, true_error.At(id, last).norm());
+    } else if (last >= 0 && steps[static_cast<size_t>(last)].has_telemetry) {
       const Eigen::Map<const Eigen::VectorXd> e(steps[static_cast<size_t>(last)].telemetry.e.data(), n);
       figures.final_consensus_error = std::max(figures.final_consensus_error, e.norm());
     }

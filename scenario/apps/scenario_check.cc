@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     // Graph names are [A-Za-z0-9_.-] (checked by the loader): no JSON escaping needed.
     const auto names = s.GraphNames();
     for (size_t i = 0; i < names.size(); ++i) std::cout << (i ? ", " : "") << '"' << names[i] << '"';
-    std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << "}\n";
+    std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << ", \"method\": \""
+              << s.design.method << "\"}\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "invalid scenario: " << e.what() << "\n";

@@ -1,5 +1,8 @@
 #include "fdir/design_tool/design_report.h"
 
+#include "design_store/scenario_inputs.h"
+#include "supervisor_free/switching_bounds.h"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -234,6 +237,83 @@ std::string HumanSummary(const json& j) {
   return o.str();
 }
 
+namespace {
+
+// fdir_design --ch5-offline: compute (or keep an up-to-date) chapter-5 switching design and store it.
+int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std::ostream& out, std::ostream& err) {
+  design_store::Ch5DesignInputs inputs;
+  try {
+    inputs = design_store::Ch5InputsOf(s);
+  } catch (const std::exception& e) {
+    err << "fdir_design: --ch5-offline: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  const std::string path = request.out_path.empty() ? design_store::Ch5DesignPath(s) : request.out_path;
+  design_store::StoredCh5Design design;
+  bool kept = false;
+  if (request.if_stale) {
+    try {
+      design = design_store::Load(path, inputs);
+      kept = true;
+    } catch (const design_store::DesignStoreError&) {
+      // missing or stale: compute it below
+    }
+  }
+  try {
+    if (!kept) {
+      design = design_store::ComputeCh5Design(inputs);
+      design_store::Save(path, design);
+    }
+  } catch (const std::exception& e) {
+    err << "fdir_design: chapter-5 design failed: " << e.what() << "\n";
+    return kExitDesignError;
+  }
+  nlohmann::json j = {{"file", path},
+                      {"method", design.method},
+                      {"M", design.M},
+                      {"certified", design.certificate.certified},
+                      {"lyapunov_max_eig", design.certificate.lyapunov_max_eig},
+                      {"closed_loop_max_real", design.certificate.closed_loop_max_real},
+                      {"bmi_residual", design.bmi_residual},
+                      {"bound", design.bound},
+                      {"lambda_bar", design.lambda_bar},
+                      {"iterations", design.iterations},
+                      {"solve_ms", design.solve_ms},
+                      {"input_hash", design.input_hash},
+                      {"recomputed", !kept}};
+  if (request.u0_max) {
+    // A-priori bound of the virtual layer's cost over the mission (ch5.md §4), from t_0.
+    const sf::AugmentedModel model = sf::BuildAugmentedModel(inputs.A, inputs.B, inputs.F);
+    const sf::SwitchingTopology topology = sf::BuildSwitchingTopology(inputs.graphs, inputs.graph_names);
+    const double horizon = s.timing.duration;
+    if (design.method == "hull") {
+      sf::ConvexHullDesign hull;
+      hull.M = design.M;
+      hull.P = design.P;
+      hull.Qa = design.Qa;
+      const sf::HullCostBound b = sf::ConvexHullCostBound(model, topology, hull, inputs.x0, *request.u0_max, horizon);
+      j["bound_J1"] = {{"V", b.V}, {"delta_bound", b.delta_bound}, {"J1", b.J1}, {"G", b.G}};
+    } else {
+      sf::QuadraticSwitchingDesign quad;
+      quad.Pa = design.Pa;
+      quad.Qa = design.Qa;
+      const sf::QuadraticCostBound b = sf::QuadraticSwitchingCostBound(model, topology, quad, inputs.x0, *request.u0_max, horizon);
+      j["bound_J1"] = {{"V", b.V}, {"delta_bound", b.delta_bound}, {"J1", b.J1}, {"G", b.G}};
+    }
+    j["u0_max"] = *request.u0_max;
+  }
+  if (request.json) {
+    out << j.dump() << "\n";
+  } else {
+    out << "chapter-5 design (" << design.method << (design.method == "hull" ? ", M = " + std::to_string(design.M) : "")
+        << ") in " << design.solve_ms << " ms, " << (design.certificate.certified ? "certified" : "NOT certified")
+        << " for every graph; bound " << design.bound << "; stored in " << path << " (hash " << design.input_hash << ")\n";
+  }
+  return design.certificate.certified ? kExitOk : kExitUncertified;
+}
+
+}  // namespace
+
 int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   DesignRequest request;
   try {
@@ -253,6 +333,7 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     err << "fdir_design: invalid scenario: " << e.what() << "\n";
     return kExitUsage;
   }
+  if (request.ch5_offline) return RunCh5Offline(request, s, out, err);
   if (!request.mode_given)
     request.mode = s.design.reconfiguration == scenario::ReconfigurationMode::kThesis
                        ? supervisor_free::ReconfigurationMode::kThesis

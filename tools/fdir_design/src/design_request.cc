@@ -152,6 +152,22 @@ DesignRequest ParseDesignArgs(const std::vector<std::string>& args) {
     } else if (arg == "--json") {
       no_value();
       r.json = true;
+    } else if (arg == "--ch5-offline") {
+      no_value();
+      r.ch5_offline = true;
+    } else if (arg == "--if-stale") {
+      no_value();
+      r.if_stale = true;
+    } else if (arg == "--u0-max") {
+      const std::string v = value("sup |u_0| of the leader (rad)");
+      try {
+        r.u0_max = std::stod(v);
+      } catch (const std::exception&) {
+        throw RequestError("--u0-max", "not a number: '" + v + "'");
+      }
+      if (!std::isfinite(*r.u0_max) || *r.u0_max < 0) throw RequestError("--u0-max", "must be finite and >= 0, got " + v);
+    } else if (arg == "--out") {
+      r.out_path = value("a file for the chapter-5 design");
     } else if (arg == "--vehicle") {
       const std::string v = value("a vehicle id");
       if (r.vehicle) throw RequestError("--vehicle", "given twice (" + std::to_string(*r.vehicle) + " and " + v + ")");
@@ -227,6 +243,13 @@ std::string Usage() {
          "          ignored without --fault)\n"
          "  --json  one JSON object: P, K, feedforward, stuck_compensation, stuck_residual,\n"
          "          certificate, mode, status, solve_ms (and more)\n"
+         "\n"
+         "fdir_design SCENARIO.yaml --ch5-offline [--out FILE] [--if-stale] [--json]\n"
+         "  chapter 5 (design.method ch5_switched): the off-line K_2 for every graph of the scenario\n"
+         "  (design.ch5.k2: quad = Lemma 5.3, hull = Algorithm 5.1 with M matrices), certified, stored\n"
+         "  with a hash of its inputs in FILE (default: the scenario's design file); agents load it and\n"
+         "  refuse a stale one. --if-stale: keep a file that is up to date. --u0-max U: also the\n"
+         "  a-priori bound J1 of the virtual layer (ch5.md §4) over the mission for sup |u_0| <= U.\n"
          "Exit status: 0 certified, 1 design error, 2 bad arguments or scenario, 3 uncertified.\n";
 }
 

@@ -1,6 +1,7 @@
 // The command line of fdir_design: what to design, parsed and checked before any solver runs.
 //
 //   fdir_design SCENARIO.yaml [--vehicle ID] [--fault SPEC]... [--mode thesis|local] [--json]
+//   fdir_design SCENARIO.yaml --ch5-offline [--out FILE] [--if-stale] [--json]
 //
 // SPEC is a comma-separated list of key=value (one actuator fault, ch3.md §5-§7):
 //   actuator       channel k, 1-based (thesis numbering), in 1..m            (required)
@@ -51,6 +52,11 @@ struct DesignRequest {
   bool mode_given = false;  ///< false: the scenario's design.reconfiguration decides (as in the agents)
   bool json = false;
   bool help = false;
+  // Chapter 5: compute the off-line switching design (Q1 or C1) and store it (design_store).
+  bool ch5_offline = false;
+  std::string out_path;  ///< "" = the scenario's design file (design_store::Ch5DesignPath)
+  bool if_stale = false; ///< only when the file is missing or stale
+  std::optional<double> u0_max;  ///< with --ch5-offline: also print the a-priori J1 bound for sup |u_0| <= u0_max
 };
 
 /// One SPEC (see above) -> fault. Checks everything that does not need the scenario (syntax, keys,
