@@ -1,0 +1,91 @@
+"""Helpers shared by reproduce_ch3 and reproduce_ch5: binaries, runs, summaries, number format, plots."""
+import csv
+import math
+import os
+import subprocess
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def find_bin(explicit):
+    for d in [explicit, os.environ.get("FDIR_BIN_DIR"), os.path.join(REPO, "build", "bin")]:
+        if d and os.path.isfile(os.path.join(d, "sim_plant")):
+            return d
+    return None
+
+
+def run(cmd, log_path):
+    """Runs cmd with its output in log_path; returns the exit status."""
+    with open(log_path, "w") as log:
+        return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+
+
+def load_json(path):
+    import json
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def load_summary(directory):
+    return load_json(os.path.join(directory, "summary.json"))
+
+
+def fmt(x):
+    """Numbers as the thesis prints them: 3 significant digits, exponent for large values."""
+    if x is None:
+        return "–"
+    if isinstance(x, str):
+        return x
+    if not math.isfinite(x):
+        return "inf" if x > 0 else "nan"
+    return f"{x:.3g}" if abs(x) < 1e4 else f"{x:.3e}".replace("e+0", "e+").replace("e+", "e")
+
+
+def columns(run_dir, names, every=20):
+    """trajectory.csv -> ({id: {name: [values]}}, times), one sample per `every` steps per vehicle."""
+    data, times = {}, {}
+    with open(os.path.join(run_dir, "trajectory.csv")) as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        idx = {name: header.index(name) for name in names}
+        t_col, id_col = header.index("t"), header.index("id")
+        count = {}
+        for rec in reader:
+            vid = int(rec[id_col])
+            k = count[vid] = count.get(vid, -1) + 1
+            if k % every:
+                continue
+            times.setdefault(vid, []).append(float(rec[t_col]))
+            series = data.setdefault(vid, {name: [] for name in names})
+            for name in names:
+                series[name].append(float(rec[idx[name]]))
+    return data, (times[min(times)] if times else [])
+
+
+def write_dat(path, times, data, name):
+    ids = sorted(data)
+    with open(path, "w") as f:
+        f.write("# t " + " ".join(f"{name}_{i}" for i in ids) + "\n")
+        for k, t in enumerate(times):
+            f.write(f"{t} " + " ".join(repr(data[i][name][k]) if k < len(data[i][name]) else "nan" for i in ids) + "\n")
+    return ids
+
+
+def gnuplot(script):
+    subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=False,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def panel(dat, ids, title, ylabel, yrange=None, marks=()):
+    """gnuplot lines of one multiplot panel: one curve per vehicle, vertical lines at `marks`."""
+    lines = [f"set title '{title}'", f"set ylabel '{ylabel}'", "unset arrow"]
+    lines.append(f"set yrange [{yrange[0]}:{yrange[1]}]" if yrange else "set yrange [*:*]")
+    for t in marks:
+        lines.append(f"set arrow from {t}, graph 0 to {t}, graph 1 nohead dt 3 lc rgb '#888888'")
+    parts = [f"'{dat}' using 1:{k + 2} with lines title '{'leader' if vid == 0 else f'vehicle {vid}'}'"
+             for k, vid in enumerate(ids)]
+    lines.append("plot " + ", ".join(parts))
+    return lines

@@ -1,0 +1,50 @@
+# Thesis Table 5.1, row "C; Δ = 80", K_2 by Algorithm 5.1 (M = 2):
+# written by launch_scripts/ch5_suite.py --write from scenarios/ch5_switching.yaml.
+name: ch5-C-d80
+timing:
+  control_period: 0.05
+  duration: 1000.0
+  mode: lockstep
+models:
+  sentry_diving_ch5:
+    A: [[-0.61, 0.68, 0, 0.001], [0.27, -0.43, 0, -0.01], [1.00, 0, 0, 1.00], [0, 1.00, 0, 0]]
+    B: [[0.205, 0.17], [-0.18, 0.22], [0, 0], [0, 0]]
+    C: [[0, 0, 1, 0]]
+    Bw: [[0.0402], [0.0311], [0], [0]]
+vehicles:
+  - {id: 0, role: leader, model: sentry_diving_ch5, x0: [0, 0, 0, 0]}
+  - {id: 1, model: sentry_diving_ch5, x0: [0, 0, 8, 0.05]}
+  - {id: 2, model: sentry_diving_ch5, x0: [0, 0, -6, -0.05]}
+  - {id: 3, model: sentry_diving_ch5, x0: [0, 0, 12, 0]}
+  - {id: 4, model: sentry_diving_ch5, x0: [0, 0, -10, 0.02]}
+  - {id: 5, model: sentry_diving_ch5, x0: [0, 0, 4, -0.02]}
+  - {id: 6, model: sentry_diving_ch5, x0: [0, 0, -3, 0]}
+leader:
+  reference:
+    points: [[0, 0], [5, 0.3407], [10, 1.3397], [15, 2.9289], [20, 5], [25, 7.4118], [30, 10], [35, 12.5882],
+             [40, 15], [45, 17.0711], [50, 18.6603], [55, 19.6593], [60, 20],
+             [250, 20], [255, 20.5111], [260, 22.0096], [265, 24.3934], [270, 27.5], [275, 31.1177], [280, 35],
+             [285, 38.8823], [290, 42.5], [295, 45.6066], [300, 47.9904], [305, 49.4889], [310, 50],
+             [600, 50], [605, 49.7444], [610, 48.9952], [615, 47.8033], [620, 46.25], [625, 44.4411], [630, 42.5],
+             [635, 40.5589], [640, 38.75], [645, 37.1967], [650, 36.0048], [655, 35.2556], [660, 35], [1000, 35]]
+topology:
+  directed: true
+  graphs:
+    G1: {edges: [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [6, 1], [0, 4]]}
+    G2: {edges: [[0, 2], [2, 1], [1, 3], [2, 3], [3, 5], [5, 4], [4, 6], [6, 5]]}
+    G3: {edges: [[0, 1], [0, 6], [1, 2], [2, 1], [6, 5], [5, 4], [4, 3], [3, 2]]}
+  schedule: [[0, G1], [100, G3], [200, G2], [300, G3]]
+  period: 400
+design:
+  method: ch5_switched
+  Q: identity
+  R: identity
+  ch5: {design_file: ch5.hull.design.json, k2: hull, M: 2, F: [[0, 0, 1, 0]], epsilon1: 0.01, epsilon2: 0.01, Q2: identity}
+disturbance: {current_intensity: 4.0e-4, seed: 12345}
+faults:
+  - {t: 400, vehicle: 6, actuator: 2, type: stuck, value: 1.0}
+  - {t: 400, vehicle: 3, actuator: 1, type: outage}
+fdi:
+  mode: oracle
+  delay: 80
+  severity_error: 0.0
