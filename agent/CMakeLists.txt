@@ -5,7 +5,7 @@ target_include_directories(fdir_agent PUBLIC include $<TARGET_PROPERTY:fdir_tran
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free fdir_fdi)
 
 add_library(fdir_agent_node STATIC src/agent_node.cc)
-target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)
+target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime fdir_design_store)
 
 add_executable(auv_agent src/main.cc)
 target_link_libraries(auv_agent PRIVATE fdir_agent_node)

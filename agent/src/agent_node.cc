@@ -4,7 +4,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "design_store/scenario_inputs.h"
 #include "fdir/agent/gain_designer.h"
+#include "supervisor_free/quadratic_switching.h"
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/scenario/graph_checks.h"
@@ -83,11 +85,13 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       view_(NeighbourhoodOf(scenario, vehicle_id)),
       switching_(scenario.topology.Switching()),
       n_(scenario.ModelOf(vehicle_id).n()),
-      m_(scenario.ModelOf(vehicle_id).m()) {
-  const bool is_leader = view_.leader && *view_.leader == id_;
-  if (is_leader) {
+      m_(scenario.ModelOf(vehicle_id).m()),
+      is_leader_(view_.leader && *view_.leader == vehicle_id) {
+  if (is_leader_) {
     leader_.emplace(DesignLeaderGain(scenario), scenario.ModelOf(id_).C, *scenario.reference);
     spdlog::info("vehicle {} (leader): tracking gain designed, {} listeners", id_, view_.listeners);
+  } else if (scenario.design.ch5) {
+    SetUpSwitchedControl();
   } else {
     designer_.emplace(scenario, id_);
     follower_.emplace(designer_->gains());
@@ -97,16 +101,16 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
                  view_.in_neighbours.size(), view_.listeners);
   }
   last_command_ = Eigen::VectorXd::Zero(m_);
-  if (designer_ && scenario.fdi.mode == scenario::FdiMode::kOracle) {
+  if (!is_leader_ && scenario.fdi.mode == scenario::FdiMode::kOracle) {
     // The oracle reads the plant's fault log, so faults injected with fault_inject reach it too.
     oracle_.emplace(scenario.fdi.delay, scenario.fdi.severity_error);
     fault_log_reader_ = participant_->CreateReader<transport::FaultApplied>(transport::kFaultAppliedTopic);
   }
-  if (designer_ && scenario.fdi.mode == scenario::FdiMode::kEstimator) {
+  if (!is_leader_ && scenario.fdi.mode == scenario::FdiMode::kEstimator) {
     const scenario::Model& model = scenario.ModelOf(id_);
     estimator_.emplace(model.A, model.B, model.Bw, scenario.timing.control_period, SensorNoiseStd(scenario, n_));
   }
-  if (switching_ && designer_) {
+  if (switching_ && !is_leader_) {
     neighbour_sets_.emplace(id_);
     neighbour_set_reader_ = participant_->CreateReader<transport::NeighbourSet>(transport::NeighbourSetTopic(id_));
   }
@@ -115,7 +119,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   for (int source : view_.sources)
     state_readers_[source] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(source));
   if (view_.listeners > 0) state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
-  if (designer_) {
+  if (!is_leader_) {
     fdir_writer_ = participant_->CreateWriter<transport::FdirStatus>(transport::FdirStatusTopic(id_));
     // Every follower it may hear (under switching: all), for their later designs (ch3.md §7).
     for (int j : view_.sources)
@@ -127,13 +131,47 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
+void AgentNode::SetUpSwitchedControl() {
+  const scenario::Model& model = scenario_.ModelOf(id_);
+  const std::string path = design_store::Ch5DesignPath(scenario_);
+  const design_store::StoredCh5Design stored = design_store::Load(path, design_store::Ch5InputsOf(scenario_));
+  if (!stored.certificate.certified)
+    throw std::runtime_error("the chapter-5 design in " + path + " is not certified for every graph; refusing it");
+  const auto it = std::find(stored.follower_ids.begin(), stored.follower_ids.end(), id_);
+  if (it == stored.follower_ids.end()) throw std::runtime_error(path + " has no gain for vehicle " + std::to_string(id_));
+  const Eigen::MatrixXd& K2 = stored.K2[static_cast<size_t>(it - stored.follower_ids.begin())];
+  lambda_bar_ = stored.lambda_bar;
+  const auto h1 = supervisor_free::DesignHealthyLocalGain(model.A, model.B, scenario_.design.Q, lambda_bar_);
+  healthy_local_gain_ = h1.K;
+  switched_.emplace(model.A, model.B, scenario_.design.ch5->F, K2, h1.K, scenario_.timing.control_period,
+                    scenario_.VehicleById(id_).x0);
+  certificate_ = h1.closed_loop_eigenvalues.real().maxCoeff();
+  spdlog::info("vehicle {}: chapter-5 {} design loaded from {} (hash {}), K_1^h by H1 (lambda_bar {:.4f}, max Re eig {:.4f})",
+               id_, stored.method, path, stored.input_hash, lambda_bar_, certificate_);
+}
+
+supervisor_free::ReconfigurationResult AgentNode::ReconfigureSwitched(const fdi::FaultReport& report) {
+  supervisor_free::LocalRedesignOptions options;
+  options.epsilon1 = scenario_.design.ch5->epsilon1;
+  options.Q2 = scenario_.design.ch5->Q2;
+  const auto design = switched_->ReconfigureFromReport(report.faults, scenario_.design.Q, lambda_bar_, options);
+  supervisor_free::ReconfigurationResult result;
+  result.status = design.status;
+  result.solve_ms = design.solve_us / 1000.0;
+  result.certificate.margin = design.worst_max_real;
+  result.mode_used = supervisor_free::ReconfigurationMode::kLocal;
+  result.message = design.reason;
+  if (design.certified()) certificate_ = design.worst_max_real;
+  return result;
+}
+
 supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report,
                                                               const std::string& fdi_mode) {
-  if (!designer_) throw std::logic_error("the leader does not reconfigure");
+  if (is_leader_) throw std::logic_error("the leader does not reconfigure");
   const auto preferred = scenario_.design.reconfiguration == scenario::ReconfigurationMode::kThesis
                              ? supervisor_free::ReconfigurationMode::kThesis
                              : supervisor_free::ReconfigurationMode::kLocal;
-  auto result = designer_->Reconfigure(report.faults, preferred);
+  auto result = switched_ ? ReconfigureSwitched(report) : designer_->Reconfigure(report.faults, preferred);
   ReconfigurationEvent event;
   event.t_fault = report.t_fault;
   event.t_detected = report.t_reported;
@@ -141,8 +179,10 @@ supervisor_free::ReconfigurationResult AgentNode::Reconfigure(const transport::M
   event.fdi_mode = fdi_mode;
   event.certificate = result.certificate.margin;
   if (result.status == supervisor_free::DesignStatus::kCertified) {
-    follower_->SetGains(designer_->gains());
-    certificate_ = designer_->certificate();
+    if (designer_) {
+      follower_->SetGains(designer_->gains());
+      certificate_ = designer_->certificate();
+    }
     event.t_reconfigured = report.t_reported;  // applied to the command of this very step
     event.design_mode = supervisor_free::ToString(result.mode_used);
     event.status = "certified";
@@ -174,15 +214,27 @@ transport::FdirStatus AgentNode::FdirStatusBase(const transport::Measurement& m,
     s.confidence[static_cast<size_t>(k)] = 1.0;
   }
   s.t_reconfigured = std::nan("");
-  s.n = n_;
   // The gain in force and its Lyapunov matrix (a neighbour's later design uses them, ch3.md §7).
-  const Eigen::MatrixXd& P = designer_->lyapunov();
-  const Eigen::MatrixXd& K = designer_->gains().K;
-  for (int i = 0; i < n_; ++i)
-    for (int j = 0; j < n_; ++j) s.P[static_cast<size_t>(i * n_ + j)] = P(i, j);
-  for (int i = 0; i < m_; ++i)
-    for (int j = 0; j < n_; ++j) s.K[static_cast<size_t>(i * n_ + j)] = K(i, j);
-  s.certificate = designer_->certificate();
+  // Chapter 5: the local layer's K_1 on all m columns and P (augmented, n + p, once reconfigured).
+  Eigen::MatrixXd P, K;
+  if (designer_) {
+    P = designer_->lyapunov();
+    K = designer_->gains().K;
+  } else if (switched_->design()) {
+    const supervisor_free::LocalRedesign& d = *switched_->design();
+    P = d.P;
+    K = Eigen::MatrixXd::Zero(m_, d.K.cols());
+    for (size_t r = 0; r < d.working.size(); ++r) K.row(d.working[r]) = d.K.row(static_cast<Eigen::Index>(r));
+  } else {
+    P = Eigen::MatrixXd::Zero(n_, n_);
+    K = healthy_local_gain_;
+  }
+  s.n = static_cast<int32_t>(P.rows());
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    for (Eigen::Index j = 0; j < P.cols(); ++j) s.P[static_cast<size_t>(i * P.rows() + j)] = P(i, j);
+  for (Eigen::Index i = 0; i < K.rows(); ++i)
+    for (Eigen::Index j = 0; j < K.cols(); ++j) s.K[static_cast<size_t>(i * K.cols() + j)] = K(i, j);
+  s.certificate = certificate_;
   s.design_mode = transport::kDesignHealthy;
   return s;
 }
@@ -264,7 +316,7 @@ void AgentNode::DrainFdir() {
   transport::FdirStatus s;
   for (auto& [source, reader] : fdir_readers_)
     while (reader->Take(&s))
-      if (s.vehicle == source && s.n == n_ && s.m == m_) fdir_inbox_[source].push_back(s);
+      if (s.vehicle == source && s.n > 0 && s.n <= transport::kMaxStates && s.m == m_) fdir_inbox_[source].push_back(s);
 }
 
 bool AgentNode::FdirComplete(long step) const {
@@ -288,7 +340,8 @@ void AgentNode::ApplyNeighbourFdir() {
     for (const transport::FdirStatus& s : box) {
       ++fdir_applied_[source];
       // Detection and isolation reports are news, not a new loop: only a certified gain changes it.
-      if (s.event != transport::kFdirReconfigured) continue;
+      // Chapter-5 redesigns are purely local (R1): nothing for a neighbour to apply.
+      if (s.event != transport::kFdirReconfigured || !designer_ || s.n != n_) continue;
       // The neighbour's actuators as it estimates them, and the gain it now applies.
       Eigen::MatrixXd B_eff = B;
       for (int k = 0; k < m_; ++k) B_eff.col(k) *= s.effectiveness[static_cast<size_t>(k)];
@@ -419,7 +472,12 @@ void AgentNode::PublishState(const transport::Measurement& m, const std::optiona
   s.step = m.step;
   s.t = m.t;
   s.n = n_;
-  s.x = m.x;
+  // Chapter 5: a follower shares its virtual state xbar_i, never its real one (ch5.md §1.3).
+  if (switched_) {
+    CopyTo(switched_->virtual_state(), &s.x);
+  } else {
+    s.x = m.x;
+  }
   if (u0) {
     s.m = m_;
     CopyTo(*u0, &s.u0);
@@ -456,7 +514,15 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
     std::vector<Eigen::VectorXd> neighbours;
     for (int j : view_.in_neighbours)
       if (const auto* s = state_of(j)) neighbours.push_back(ToVector(s->x, n_));
-    out = follower_->Compute(x, x_leader, neighbours, u0);
+    if (switched_) {
+      // Telemetry carries the virtual consensus error; the monitor evaluates the real one from the truth.
+      const SwitchedStep step = switched_->Step(x, neighbours, x_leader);
+      out.e = step.e_virtual;
+      out.u = step.u;
+      out.u_feedback = step.u;
+    } else {
+      out = follower_->Compute(x, x_leader, neighbours, u0);
+    }
   }
   if (estimator_) {
     // A small bounded dither on suspected channels tells LOE from stuck sooner (fdi/estimator_fdi.h).
@@ -522,11 +588,11 @@ int AgentNode::Run() {
         state_published_step_ = current.step;
         waiting_since_ = Clock::now();
       }
-      if (designer_) DrainFdir();
+      if (!is_leader_) DrainFdir();
       if (fault_log_reader_) DrainFaultLog();
       if (neighbour_set_reader_) DrainNeighbourSets();
       const bool graph_known = !neighbour_set_reader_ || UseNeighbourSet(current.graph_seq);
-      if (!graph_known || !NeighboursComplete(current.step) || (designer_ && !FdirComplete(current.step)) ||
+      if (!graph_known || !NeighboursComplete(current.step) || (!is_leader_ && !FdirComplete(current.step)) ||
           (fault_log_reader_ && !FaultLogComplete(current))) {
         if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
         if (!graph_known)
@@ -543,7 +609,7 @@ int AgentNode::Run() {
       }
       neighbour_wait_ += Clock::now() - *waiting_since_;
       const auto compute_start = Clock::now();
-      if (designer_) ApplyNeighbourFdir();
+      if (!is_leader_) ApplyNeighbourFdir();
       if (oracle_) RunOracle(current);
       if (estimator_) RunEstimator(current);
       ComputeAndPublish(current);

@@ -25,6 +25,7 @@
 #include "fdir/agent/consensus_controller.h"
 #include "fdir/agent/gain_designer.h"
 #include "fdir/agent/neighbour_set_tracker.h"
+#include "fdir/agent/switched_controller.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
 
@@ -89,6 +90,10 @@ class AgentNode {
                    const supervisor_free::ReconfigurationResult& result, const std::string& fdi_mode);
   /// The fields every FdirStatus of this agent carries: who, when, and the gain in force.
   transport::FdirStatus FdirStatusBase(const transport::Measurement& m, int32_t event, int32_t fdi_mode) const;
+  /// Chapter 5: loads this follower's K_2i from the stored off-line design (refusing a stale
+  /// file), designs K_1^h (H1) and starts the virtual system at the vehicle's initial state.
+  void SetUpSwitchedControl();
+  supervisor_free::ReconfigurationResult ReconfigureSwitched(const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
 
   const scenario::Scenario& scenario_;
@@ -102,7 +107,12 @@ class AgentNode {
   int n_, m_;
   std::optional<LeaderController> leader_;
   std::optional<FollowerController> follower_;
-  std::optional<GainDesigner> designer_;
+  std::optional<GainDesigner> designer_;        // chapter 3 (design.method ch3_cost)
+  // Chapter 5 (ch5_switched): the virtual-system law with the off-line K_2i of the stored design.
+  std::optional<SwitchedController> switched_;
+  double lambda_bar_ = 1.0;
+  Eigen::MatrixXd healthy_local_gain_;  // K_1^h
+  const bool is_leader_;
   // Oracle mode only: the plant's ground-truth fault log (FaultApplied) for this vehicle.
   std::optional<fdi::OracleFdi> oracle_;
   std::unique_ptr<transport::Reader<transport::FaultApplied>> fault_log_reader_;
