@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "fdi/fault_report.h"
 #include "supervisor_free/faults.h"
 
 namespace fdi {
@@ -23,13 +24,6 @@ struct TrueFault {
   double effectiveness = 1.0;  // kLoe
   double stuck_value = 0.0;    // kStuck: the frozen command
   std::optional<double> delay; // this fault's report delay, when it differs from the oracle's Δ
-};
-
-/// What the FDI tells the agent: the faults in force as estimated, after a new detection.
-struct FaultReport {
-  double t_fault = 0.0;     // when the newest reported fault began
-  double t_reported = 0.0;  // when the FDI reported it
-  std::vector<fdir::supervisor_free::ActuatorFault> faults;  // every channel's estimated fault now in force
 };
 
 class OracleFdi {

@@ -1,0 +1,218 @@
+// The estimator FDI: detects, isolates and identifies an agent's own actuator faults from its own
+// measurements and the commands it sent, with no access to the plant's ground truth.
+//
+// Plant model (exact zero-order hold of the nominal continuous model, computed here):
+//   x_{k+1} = Ad x_k + Bd u_applied_k + Bwd w_k,    y_k = x_k + v_k,  v_k ~ N(0, diag(noise_std^2)),
+//   w random-walk ocean current (w_{k+1} = w_k + sqrt(intensity dt) N(0, 1)).
+// Fault models of thesis section 2.4, per channel k (1-based):
+//   LOE u_applied^k = gamma u^k (0 < gamma < 1), outage u_applied^k = 0, stuck u_applied^k = u_bar.
+//
+// Method (all windows are output-error least squares, fdi/output_error_regression.h):
+// * The current. For the Sentry models Bw lies in range(B), so the current acts as an input bias
+//   along the fixed direction g = Bd^+ Bwd. Every window carries a constant input bias beta (m,
+//   the current at the window's start and any trim bias) plus g w(t), w a piecewise-linear
+//   function (knots every current_knot s, w = 0 at the window's start) with the random-walk prior
+//   w_{i+1} - w_i ~ N(0, current_intensity current_knot): the least-squares estimate is the MAP
+//   estimate of a random-walk current, so a drifting current is not mistaken for a fault, and a
+//   fault (an abrupt change, on one channel's direction e_k != g) is not absorbed by the current.
+//   A component of Bw outside range(B) gets its own constant parameters and the same random walk.
+// * Detection. Every step, over the last `detection_window` seconds, the applied input is fitted as
+//   nominal_k(u^k) + beta_k + [t >= t_end - detection_post] c_k, where nominal_k is channel k's
+//   model in force (u healthy, Gamma_hat u LOE, 0 outage, u_bar stuck). Channel k is detected
+//   ("suspected") when |c_k| / sigma(c_k) > detection_threshold. sigma comes from the stated
+//   measurement noise, so the threshold is a false-alarm rate: the default 6.5 sigma keeps the
+//   healthy rate far below 1 per 1000 s (measured: bench/fdi_bench, 0 in 10 h per noise level).
+// * Episode. On a detection the change time tau is estimated (least-squares change point over the
+//   last `change_search` seconds), and one growing regression starts `pre_window` seconds before
+//   tau: before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
+//   (+ beta_k) with a_k, c_k free on every channel. Each step:
+//   - isolation: channel k changed <=> Wald statistic of (a_k, c_k) against its nominal > isolation_threshold;
+//   - classification of an isolated channel, by (a, c) and their covariance:
+//       lost (|a| + class_z sigma_a <= lost_max): outage if c ~ 0, stuck at u_bar = c otherwise;
+//       LOE 0 < a < 1, c ~ 0 (Gamma_hat = a given c = 0); healthy a ~ 1, c ~ 0 (a fault cleared,
+//       or a false detection). "~" means within class_z standard deviations; stuck needs
+//       |u_bar| > stuck_min too; LOE and healthy need sigma_a <= excitation_sigma_max.
+//   - LOE bound: xi_M = xi_inflation * xi_z * sigma(Gamma_hat) + xi_floor; when that exceeds
+//     Gamma_hat / 2 it is clipped to Gamma_hat / 2 (the designer needs Gamma_hat - 2 xi_M >= 0)
+//     and the confidence is scaled by the clipped fraction.
+//   The episode ends `refine_window` seconds after tau; until then estimates are refined and a new
+//   report is issued when they moved by more than half their bound (or the stuck value by stuck_min).
+//
+// LOW EXCITATION (the decision). A constant command cannot tell LOE from stuck: a and c are then
+// collinear. The FDI never guesses: an isolated channel stays `kAmbiguous` until sigma(a) <=
+// excitation_sigma_max (the excitation measure of the window), and is only then classified. An
+// outage with u ~ 0 is invisible and harmless; it is detected when the command moves. To shorten
+// the ambiguous phase the agent MAY add ProbingSignal(t) to its command: a deterministic zero-mean
+// square wave of probe_amplitude (default 0.02 rad), non-zero only on channels that are suspected
+// or ambiguous, and only for probe_max_time seconds after their detection. The agent must pass the
+// command it actually sent (dither included) as u_commanded_prev. Without probing the FDI still
+// classifies, from the closed loop's own reaction to the fault.
+//
+// Confidence of a classification: 2 Phi(z) - 1 where z is the smallest standardised margin of the
+// decision (e.g. for LOE min(a / sigma_a, (1 - a) / sigma_a)), scaled down when xi_M was clipped.
+//
+// Deterministic: no clock, no random numbers; the same inputs give bit-identical outputs.
+// Bad input (wrong dimension, non-finite value, time not increasing) throws std::invalid_argument
+// naming the argument; nothing is changed by a rejected call.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fdi/fault_report.h"
+#include "fdi/output_error_regression.h"
+
+namespace fdi {
+
+/// Default Sentry-like sensor noise (1 sigma, per sample) for x = [w heave (m/s), q pitch rate
+/// (rad/s), z depth (m), theta pitch (rad)]: DVL heave velocity 0.005 m/s, fibre-optic gyro pitch
+/// rate 0.0005 rad/s (0.03 deg/s), Paroscientific-class depth 0.01 m (1e-5 of a 1000 m range),
+/// INS pitch 0.001 rad (0.06 deg). HighNoiseStd() is 3x these.
+Eigen::VectorXd DefaultNoiseStd();
+Eigen::VectorXd HighNoiseStd();
+
+struct EstimatorFdiConfig {
+  double detection_window = 5.0;      ///< s, sliding window of the detector
+  double detection_post = 1.0;        ///< s, recent part of it tested for an input change
+  double detection_threshold = 6.5;   ///< |c| / sigma(c) that raises a detection
+  double change_search = 3.0;         ///< s before the detection scanned for the change time tau
+  double pre_window = 4.0;            ///< s of data before tau in the episode regression
+  double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
+  double excitation_sigma_max = 0.05; ///< sigma(a) below which LOE and healthy can be told apart
+  double lost_max = 0.25;             ///< outage / stuck when |a| + class_z sigma(a) <= this (gamma < 0.25 counts as lost)
+  double class_z = 3.0;               ///< z of the class decisions
+  double stuck_min = 0.02;            ///< rad: a frozen value |u_bar| below this is reported as outage
+  double xi_z = 3.0;                  ///< LOE bound xi_M = xi_inflation xi_z sigma + xi_floor
+  double xi_inflation = 1.5;          ///< margin for the unmodelled (closed-loop correlation, current drift)
+  double xi_floor = 0.02;
+  double refine_window = 30.0;        ///< s after tau: the episode closes, estimates freeze
+  double current_intensity = 4e-4;    ///< (units of w)^2 / s per Bw column: the random-walk prior (ch5 scenario value)
+  double current_knot = 1.0;          ///< s between the knots of the piecewise-linear current estimate
+  double probe_amplitude = 0.02;      ///< rad, ProbingSignal amplitude
+  double probe_period = 2.0;          ///< s, square-wave period on channel 1 (channel k: k * period / 2 + period / 2)
+  double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
+};
+
+enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
+const char* ToString(ChannelState state);
+
+struct ChannelStatus {
+  ChannelState state = ChannelState::kHealthy;
+  double confidence = 1.0;     ///< in [0, 1], of `state`
+  double t_detected = -1.0;    ///< s, newest detection on this channel (-1: never)
+  double t_isolated = -1.0;    ///< s, when the newest episode isolated it (-1: not isolated)
+  double t_fault_start = -1.0; ///< s, estimated start of the change (tau)
+  double effectiveness = 1.0;  ///< Gamma_hat (kLoe), a estimate otherwise while in an episode
+  double bound = 0.0;          ///< xi_M (kLoe)
+  double stuck_value = 0.0;    ///< u_bar estimate (kStuck)
+};
+
+struct FdiEvent {
+  enum class Kind { kDetected, kIsolated, kClassified, kCleared } kind;
+  int actuator;   ///< 1-based
+  double t;       ///< when it happened (the Observe time)
+  ChannelStatus status;
+};
+const char* ToString(FdiEvent::Kind kind);
+
+class EstimatorFdi {
+ public:
+  /// @param A n x n, @param B n x m, @param Bw n x q (q = 0: no current input), @param dt > 0 control
+  /// period, @param noise_std n, > 0, the sensors' specified standard deviations.
+  /// @throws std::invalid_argument naming the bad argument.
+  EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Bw, double dt,
+               const Eigen::VectorXd& noise_std, const EstimatorFdiConfig& config = {});
+
+  /// One control step: the measurement x_measured_k (n) at t_k and the command the agent sent for
+  /// [t_{k-1}, t_k) (m; ignored on the first call, pass an empty vector). t_k must increase by ~dt.
+  void Observe(double t_k, const Eigen::VectorXd& x_measured_k, const Eigen::VectorXd& u_commanded_prev);
+
+  /// A report when the estimated set of faults in force changed since the last report, else nothing.
+  std::optional<FaultReport> Update();
+
+  /// Events since the last call (detected, isolated, classified, cleared), in time order.
+  std::vector<FdiEvent> TakeEvents();
+
+  /// Dither (m) to add to the command at time t: non-zero only on suspected / ambiguous channels.
+  Eigen::VectorXd ProbingSignal(double t) const;
+
+  const std::vector<ChannelStatus>& status() const { return status_; }
+  /// The faults in force now (classified channels), by actuator.
+  FaultReport CurrentEstimate() const;
+  /// Observe calls accepted so far.
+  int steps() const { return first_ + static_cast<int>(t_.size()); }
+
+ private:
+  struct Nominal {  // a channel's model in force: u_applied = gain u + offset
+    double gain = 1.0, offset = 0.0;
+  };
+  struct Episode {
+    int tau = 0;                 // sample index (absolute) of the first affected command
+    int start = 0;               // sample index of y0
+    int added = 0;               // absolute index of the last sample added
+    int knots = 0;
+    std::vector<Nominal> pre;    // nominal models before tau
+    OutputErrorRegression regression;
+  };
+  enum class Model { kDetector, kEpisode };
+  int Index(int absolute) const { return absolute - first_; }
+  int Last() const { return steps() - 1; }
+  struct Window {  // a regression's layout: samples from `start`, input change at `tau`, `knots` current knots
+    Model model;
+    int start, tau, knots;
+  };
+  int Params(const Window& w) const { return (w.model == Model::kDetector ? 2 : 3) * m_ + q_ + w.knots * qw_; }
+  int KnotsFor(int samples) const { return samples / knot_len_ + 2; }
+  /// Applied input of step j (command u) as known + P theta_in under window w.
+  void InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
+                  Eigen::VectorXd& known, Eigen::MatrixXd& P) const;
+  /// Regression over samples [w.start, end] (absolute).
+  OutputErrorRegression Build(const Window& w, int end, const std::vector<Nominal>& pre) const;
+  void AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const;
+  void PrecomputeDetector();
+  void Detect(double t);
+  int EstimateChangeTime() const;
+  void StartEpisode(double t, const std::vector<bool>& detected);
+  void StepEpisode(double t);
+  void CloseEpisode(double t);
+  void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call);
+  void Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck);
+  void Emit(FdiEvent::Kind kind, int k, double t);
+  void CheckReport();
+
+  Eigen::MatrixXd Ad_, Bd_;  // Bd: [Bd, Bwd outside range(Bd)]
+  int n_, m_, q_;            // q_: current columns outside range(Bd)
+  int qw_;                   // current columns (Bw), each estimated as a piecewise-linear random walk
+  Eigen::MatrixXd G_;        // (m + q_) x qw_: the current in the regression's input space
+  int knot_len_;
+  // The detector's regressors do not depend on the data: sensitivities and covariance rows once.
+  std::vector<Eigen::MatrixXd> det_S_;  // det_len + 1 of n x (n + p)
+  Eigen::MatrixXd det_c_rows_;          // m x (n + p): rows of N^-1 giving c
+  Eigen::VectorXd det_c_sigma_;         // m
+  double dt_;
+  Eigen::VectorXd noise_std_;
+  EstimatorFdiConfig config_;
+  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_;
+
+  // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
+  std::deque<double> t_;
+  std::deque<Eigen::VectorXd> y_, u_;
+  int first_ = 0;  // absolute index of t_[0] (old samples are dropped)
+
+  std::vector<Nominal> nominal_;                  // per channel, the model the detector assumes
+  std::vector<ChannelStatus> status_;
+  std::vector<std::optional<fdir::supervisor_free::ActuatorFault>> in_force_;  // classified, per channel
+  std::vector<double> in_force_confidence_;
+  std::vector<double> probe_until_;
+  std::optional<Episode> episode_;
+  std::vector<bool> isolated_;                    // in the open episode
+  std::vector<FdiEvent> events_;
+  FaultReport reported_;                          // what the last report said
+  std::optional<FaultReport> pending_report_;
+};
+
+}  // namespace fdi

@@ -1,0 +1,20 @@
+// What an FDI tells its agent: the estimated faults in force after a change.
+#pragma once
+
+#include <vector>
+
+#include "supervisor_free/faults.h"
+
+namespace fdi {
+
+/// The faults in force as estimated, sent when that set changed (new fault, re-estimate, clear).
+struct FaultReport {
+  double t_fault = 0.0;     // when the newest reported change began (estimated by an estimator FDI)
+  double t_reported = 0.0;  // when the FDI reported it
+  std::vector<fdir::supervisor_free::ActuatorFault> faults;  // every channel's estimated fault now in force
+  /// Per fault (same order as `faults`), in [0, 1]: how sure the FDI is of that entry. Empty from
+  /// the oracle (which is always right).
+  std::vector<double> confidence;
+};
+
+}  // namespace fdi

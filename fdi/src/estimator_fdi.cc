@@ -1,0 +1,459 @@
+#include "fdi/estimator_fdi.h"
+#include "fdi/zero_order_hold.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+
+namespace fdi {
+
+using fdir::supervisor_free::ActuatorFault;
+using fdir::supervisor_free::FaultType;
+
+namespace {
+
+double TwoSidedConfidence(double z) { return std::clamp(std::erf(std::max(0.0, z) / std::sqrt(2.0)), 0.0, 1.0); }
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("EstimatorFdi: " + what);
+}
+
+std::string Size(const char* name, Eigen::Index got, Eigen::Index want) {
+  return std::string(name) + " has size " + std::to_string(got) + ", expected " + std::to_string(want);
+}
+
+}  // namespace
+
+Eigen::VectorXd DefaultNoiseStd() { return (Eigen::VectorXd(4) << 0.005, 0.0005, 0.01, 0.001).finished(); }
+Eigen::VectorXd HighNoiseStd() { return 3.0 * DefaultNoiseStd(); }
+
+const char* ToString(ChannelState state) {
+  switch (state) {
+    case ChannelState::kHealthy: return "healthy";
+    case ChannelState::kSuspected: return "suspected";
+    case ChannelState::kAmbiguous: return "ambiguous";
+    case ChannelState::kLoe: return "loe";
+    case ChannelState::kOutage: return "outage";
+    case ChannelState::kStuck: return "stuck";
+  }
+  return "?";
+}
+
+const char* ToString(FdiEvent::Kind kind) {
+  switch (kind) {
+    case FdiEvent::Kind::kDetected: return "detected";
+    case FdiEvent::Kind::kIsolated: return "isolated";
+    case FdiEvent::Kind::kClassified: return "classified";
+    case FdiEvent::Kind::kCleared: return "cleared";
+  }
+  return "?";
+}
+
+EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Bw, double dt,
+                           const Eigen::VectorXd& noise_std, const EstimatorFdiConfig& config)
+    : n_(static_cast<int>(A.rows())), m_(static_cast<int>(B.cols())), q_(0), qw_(static_cast<int>(Bw.cols())), dt_(dt), noise_std_(noise_std), config_(config) {
+  Require(A.rows() == A.cols() && A.rows() > 0, "A must be square, n x n with n > 0");
+  Require(B.rows() == A.rows() && B.cols() > 0, "B must be n x m with m > 0");
+  Require(Bw.size() == 0 || Bw.rows() == A.rows(), "Bw must be n x q (or empty)");
+  Require(A.allFinite() && B.allFinite() && Bw.allFinite(), "A, B, Bw must be finite");
+  Require(std::isfinite(dt) && dt > 0, "dt must be finite and > 0");
+  Require(noise_std.size() == A.rows(), Size("noise_std", noise_std.size(), A.rows()));
+  Require(noise_std.allFinite() && noise_std.minCoeff() > 0, "noise_std must be finite and > 0");
+  const auto& c = config;
+  Require(c.detection_window > c.detection_post && c.detection_post > 0, "config: need detection_window > detection_post > 0");
+  Require(c.detection_threshold > 0 && c.isolation_threshold > 0 && c.class_z > 0, "config: thresholds must be > 0");
+  Require(c.change_search > 0 && c.pre_window > 0 && c.refine_window > c.change_search, "config: need change_search, pre_window > 0 and refine_window > change_search");
+  Require(c.excitation_sigma_max > 0 && c.stuck_min >= 0 && c.xi_z > 0 && c.xi_inflation >= 1 && c.xi_floor >= 0, "config: bad classification constants");
+  Require(c.current_intensity > 0 && c.current_knot > 0, "config: current_intensity and current_knot must be > 0");
+  Require(c.probe_amplitude >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
+
+  // Exact ZOH of [B Bw] (commands and the current held over a period).
+  const int q = static_cast<int>(Bw.cols());
+  Eigen::MatrixXd inputs(n_, m_ + q);
+  inputs << B, Bw;
+  const ZeroOrderHold zoh = DiscretizeZeroOrderHold(A, inputs, dt);
+  Ad_ = zoh.Ad;
+  const Eigen::MatrixXd Bd = zoh.Bd.leftCols(m_);
+  Require(Eigen::FullPivLU<Eigen::MatrixXd>(Bd).rank() == m_, "B must have full column rank (every channel observable)");
+  Bd_ = Bd;
+  G_ = Eigen::MatrixXd::Zero(m_, q);
+  if (q) {
+    // The current's part inside range(Bd) is an input bias along G; only the rest needs its own columns.
+    const Eigen::MatrixXd Bwd = zoh.Bd.rightCols(q);
+    G_ = Bd.completeOrthogonalDecomposition().solve(Bwd);
+    const Eigen::MatrixXd outside = Bwd - Bd * G_;
+    if (outside.norm() > 1e-6 * Bwd.norm()) {
+      q_ = q;
+      Bd_.conservativeResize(n_, m_ + q);
+      Bd_.rightCols(q) = outside;
+      G_.conservativeResize(m_ + q, q);
+      G_.bottomRows(q).setIdentity();
+    }
+  }
+  auto steps = [&](double s) { return std::max(1, static_cast<int>(std::lround(s / dt))); };
+  det_len_ = steps(c.detection_window);
+  det_post_ = steps(c.detection_post);
+  search_len_ = steps(c.change_search);
+  pre_len_ = steps(c.pre_window);
+  refine_len_ = steps(c.refine_window);
+  buffer_len_ = std::max(det_len_, search_len_ + pre_len_) + 2;
+  knot_len_ = steps(c.current_knot);
+  nominal_.assign(m_, Nominal{});
+  status_.assign(m_, ChannelStatus{});
+  in_force_.assign(m_, std::nullopt);
+  in_force_confidence_.assign(m_, 0.0);
+  probe_until_.assign(m_, -1.0);
+  isolated_.assign(m_, false);
+  PrecomputeDetector();
+}
+
+void EstimatorFdi::PrecomputeDetector() {
+  const Window w{Model::kDetector, 0, det_len_ - det_post_, KnotsFor(det_len_)};
+  const int p = Params(w);
+  OutputErrorRegression r(Ad_, Bd_, noise_std_, p);
+  r.Start(Eigen::VectorXd::Zero(n_));
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n_, n_ + p);
+  S.leftCols(n_).setIdentity();
+  det_S_ = {S};
+  Eigen::VectorXd known;
+  Eigen::MatrixXd P;
+  const std::vector<Nominal> healthy(m_);
+  for (int j = 0; j < det_len_; ++j) {
+    InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
+    S = Ad_ * S;
+    S.rightCols(p) += Bd_ * P;
+    det_S_.push_back(S);
+  }
+  // Normal matrix: the same regression on zero data (only its covariance is used).
+  OutputErrorRegression zero = r;
+  const int w0 = n_ + 2 * m_ + q_;
+  const double var = config_.current_intensity * knot_len_ * dt_;
+  for (int knot = 0; knot < w.knots; ++knot)
+    for (int i = 0; i < qw_; ++i) zero.AddPrior(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
+  for (int j = 0; j < det_len_; ++j) {
+    InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
+    zero.Add(known, P, Eigen::VectorXd::Zero(n_));
+  }
+  const auto s = zero.Solve();
+  Require(s.ok, "the detector's regression is singular (is every channel observable within detection_window?)");
+  det_c_rows_ = s.covariance.middleRows(n_ + m_, m_);
+  det_c_sigma_ = s.covariance.diagonal().segment(n_ + m_, m_).cwiseSqrt();
+}
+
+void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, const Eigen::VectorXd& u_commanded_prev) {
+  Require(std::isfinite(t_k), "Observe: t_k must be finite");
+  Require(t_.empty() || t_k > t_.back(), "Observe: t_k must increase");
+  Require(x_measured_k.size() == n_, "Observe: " + Size("x_measured_k", x_measured_k.size(), n_));
+  Require(x_measured_k.allFinite(), "Observe: x_measured_k must be finite");
+  if (!t_.empty()) {
+    Require(u_commanded_prev.size() == m_, "Observe: " + Size("u_commanded_prev", u_commanded_prev.size(), m_));
+    Require(u_commanded_prev.allFinite(), "Observe: u_commanded_prev must be finite");
+    u_.back() = u_commanded_prev;
+  }
+  t_.push_back(t_k);
+  y_.push_back(x_measured_k);
+  u_.push_back(Eigen::VectorXd::Zero(m_));
+  const int keep = episode_ ? std::max(buffer_len_, Last() - episode_->start + 2) : buffer_len_;
+  while (static_cast<int>(t_.size()) > keep) {
+    t_.pop_front();
+    y_.pop_front();
+    u_.pop_front();
+    ++first_;
+  }
+  if (episode_) {
+    StepEpisode(t_k);
+  } else {
+    Detect(t_k);
+  }
+  CheckReport();
+}
+
+void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
+                              Eigen::VectorXd& known, Eigen::MatrixXd& P) const {
+  const bool post = j >= w.tau;
+  known = Eigen::VectorXd::Zero(m_ + q_);
+  P = Eigen::MatrixXd::Zero(m_ + q_, Params(w));
+  P.topLeftCorner(m_, m_).setIdentity();  // beta: constant input bias
+  const int after = (w.model == Model::kDetector ? 2 : 3) * m_;
+  if (q_) P.block(m_, after, q_, q_).setIdentity();  // constant current outside range(Bd)
+  // The current's random walk: w(t_j) interpolated between its knots (w = 0 at the window's start).
+  const int rel = j - w.start, knot = rel / knot_len_;
+  const double f = static_cast<double>(rel - knot * knot_len_) / knot_len_;
+  const int w0 = after + q_;
+  for (int i = 0; i < qw_; ++i) {
+    if (knot >= 1 && knot <= w.knots) P.col(w0 + (knot - 1) * qw_ + i) += (1.0 - f) * G_.col(i);
+    if (knot + 1 <= w.knots) P.col(w0 + knot * qw_ + i) += f * G_.col(i);
+  }
+  for (int k = 0; k < m_; ++k) {
+    const Nominal& nom = pre[k];
+    if (w.model == Model::kDetector) {
+      known(k) = nom.gain * u(k) + nom.offset;
+      if (post) P(k, m_ + k) = 1.0;  // c_k: a step in the applied input
+    } else if (!post) {
+      known(k) = nom.gain * u(k) + nom.offset;
+    } else {
+      P(k, m_ + k) = u(k);           // a_k
+      P(k, 2 * m_ + k) = 1.0;        // c_k
+    }
+  }
+}
+
+void EstimatorFdi::AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const {
+  Eigen::VectorXd known;
+  Eigen::MatrixXd P;
+  InputModel(w, j, u_[Index(j)], pre, known, P);
+  r.Add(known, P, y_[Index(j + 1)]);
+}
+
+OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::vector<Nominal>& pre) const {
+  OutputErrorRegression r(Ad_, Bd_, noise_std_, Params(w));
+  r.Start(y_[Index(w.start)]);
+  // Random-walk prior of the current's knots: w_1 - 0, w_{i+1} - w_i ~ N(0, intensity knot).
+  const int w0 = n_ + (w.model == Model::kDetector ? 2 : 3) * m_ + q_;
+  const double var = config_.current_intensity * knot_len_ * dt_;
+  for (int knot = 0; knot < w.knots; ++knot)
+    for (int i = 0; i < qw_; ++i) r.AddPrior(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
+  for (int j = w.start; j < end; ++j) AddStep(r, w, j, pre);
+  return r;
+}
+
+void EstimatorFdi::Detect(double t) {
+  const int last = Last();
+  if (last - first_ < det_len_) return;
+  // theta = N^-1 sum S_j' W (y_j - xk_j), xk the nominal-input prediction from y at the window's start.
+  const int start = last - det_len_;
+  const Eigen::VectorXd w = noise_std_.array().square().inverse().matrix();
+  Eigen::VectorXd xk = y_[Index(start)];
+  Eigen::VectorXd rhs = det_S_[0].transpose() * (w.asDiagonal() * (y_[Index(start)] - xk));
+  Eigen::VectorXd known(m_ + q_);
+  known.setZero();
+  for (int j = 0; j < det_len_; ++j) {
+    const Eigen::VectorXd& u = u_[Index(start + j)];
+    for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
+    xk = Ad_ * xk + Bd_ * known;
+    rhs.noalias() += det_S_[j + 1].transpose() * (w.asDiagonal() * (y_[Index(start + j + 1)] - xk));
+  }
+  const Eigen::VectorXd c = det_c_rows_ * rhs;
+  std::vector<bool> detected(m_, false);
+  bool any = false;
+  for (int k = 0; k < m_; ++k)
+    if (std::fabs(c(k) / det_c_sigma_(k)) > config_.detection_threshold) detected[k] = any = true;
+  if (any) StartEpisode(t, detected);
+}
+
+int EstimatorFdi::EstimateChangeTime() const {
+  // Least-squares change point: the tau whose episode model fits the recent data best.
+  const int last = Last();
+  const int start = std::max(first_, last - search_len_ - knot_len_);
+  int best = last - det_post_;
+  double best_rss = INFINITY;
+  for (int tau = std::max(start + 1, last - search_len_); tau < last; ++tau) {
+    const auto s = Build({Model::kEpisode, start, tau, KnotsFor(last - start)}, last, nominal_).Solve();
+    if (s.ok && s.rss < best_rss) {
+      best_rss = s.rss;
+      best = tau;
+    }
+  }
+  return best;
+}
+
+void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
+  for (int k = 0; k < m_; ++k) {
+    if (!detected[k]) continue;
+    status_[k].state = ChannelState::kSuspected;
+    status_[k].confidence = 0.5;
+    status_[k].t_detected = t;
+    status_[k].t_isolated = -1.0;
+    probe_until_[k] = t + config_.probe_max_time;
+    Emit(FdiEvent::Kind::kDetected, k, t);
+  }
+  const int tau = EstimateChangeTime();
+  const int start = std::max(first_, tau - pre_len_);
+  const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
+  episode_ = Episode{tau, start, Last(), w.knots, nominal_, Build(w, Last(), nominal_)};
+  isolated_.assign(m_, false);
+  for (int k = 0; k < m_; ++k)
+    if (detected[k]) status_[k].t_fault_start = t_[Index(tau)];
+  StepEpisode(t);
+}
+
+void EstimatorFdi::StepEpisode(double t) {
+  Episode& e = *episode_;
+  while (e.added < Last()) AddStep(e.regression, {Model::kEpisode, e.start, e.tau, e.knots}, e.added++, e.pre);
+  const int post = Last() - e.tau;
+  const bool final_call = post >= refine_len_;
+  const auto s = e.regression.Solve();
+  if (s.ok && post >= 2) {
+    for (int k = 0; k < m_; ++k) {
+      const int ia = n_ + m_ + k, ic = n_ + 2 * m_ + k;
+      const double a = s.theta(ia), c = s.theta(ic);
+      Eigen::Matrix2d cov;
+      cov << s.covariance(ia, ia), s.covariance(ia, ic), s.covariance(ic, ia), s.covariance(ic, ic);
+      const Eigen::Vector2d change(a - e.pre[k].gain, c - e.pre[k].offset);
+      const double wald = change.dot(cov.ldlt().solve(change));
+      if (!isolated_[k] && wald > config_.isolation_threshold) {
+        isolated_[k] = true;
+        if (status_[k].state != ChannelState::kSuspected) {  // isolated without having been detected
+          status_[k].t_detected = t;
+          probe_until_[k] = t + config_.probe_max_time;
+          Emit(FdiEvent::Kind::kDetected, k, t);
+        }
+        status_[k].t_fault_start = t_[Index(e.tau)];
+        status_[k].t_isolated = t;
+        status_[k].state = ChannelState::kAmbiguous;
+        status_[k].confidence = TwoSidedConfidence(std::sqrt(wald) - std::sqrt(config_.isolation_threshold) + 2.0);
+        Emit(FdiEvent::Kind::kIsolated, k, t);
+      }
+      if (isolated_[k]) Classify(k, t, a, c, cov, final_call);
+    }
+  }
+  // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
+  const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
+  if (final_call || (none_isolated && post >= 2 * search_len_)) CloseEpisode(t);
+}
+
+void EstimatorFdi::CloseEpisode(double t) {
+  for (int k = 0; k < m_; ++k) {
+    ChannelStatus& st = status_[k];
+    if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) {
+      // Still undecided (no excitation in refine_window): keep the model in force.
+      const auto& f = in_force_[k];
+      st.state = !f ? ChannelState::kHealthy
+                    : f->type == FaultType::kLoe ? ChannelState::kLoe
+                    : f->type == FaultType::kOutage ? ChannelState::kOutage : ChannelState::kStuck;
+      st.confidence = f ? in_force_confidence_[k] : 0.5;
+      Emit(FdiEvent::Kind::kCleared, k, t);
+    }
+    const auto& f = in_force_[k];
+    nominal_[k] = !f ? Nominal{}
+                     : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
+                     : f->type == FaultType::kOutage ? Nominal{0.0, 0.0} : Nominal{0.0, f->stuck_value};
+  }
+  episode_.reset();
+  isolated_.assign(m_, false);
+}
+
+void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call) {
+  const auto& cf = config_;
+  const double sa = std::sqrt(cov(0, 0)), sc = std::sqrt(cov(1, 1));
+  // Conditional estimates: c given a = 0 (stuck / outage), a given c = 0 (LOE, healthy).
+  const double c0 = c - cov(1, 0) / cov(0, 0) * a, sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
+  const double a0 = a - cov(0, 1) / cov(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
+  const double z = cf.class_z;
+  const double c_small = std::max(z * sc, cf.stuck_min);
+  const bool excited = sa <= cf.excitation_sigma_max;
+  if (std::fabs(a) + z * sa <= cf.lost_max) {  // the actuator produces (almost) nothing proportional to its command
+    const double lost = (1.0 - std::fabs(a)) / sa;
+    if (std::fabs(c0) > std::max(z * sc0, cf.stuck_min)) {
+      Decide(k, t, ChannelState::kStuck, TwoSidedConfidence(std::min(lost, std::fabs(c0) / sc0)), 0.0, 0.0, c0);
+    } else {
+      Decide(k, t, ChannelState::kOutage, TwoSidedConfidence(lost), 0.0, 0.0, 0.0);
+    }
+  } else if (excited && a0 >= 1.0 - z * sa0 && std::fabs(c) <= c_small) {
+    Decide(k, t, ChannelState::kHealthy, TwoSidedConfidence(a0 / sa0 - z), 1.0, 0.0, 0.0);
+  } else if (excited && (std::fabs(c) <= c_small || final_call)) {
+    if (std::fabs(c) > c_small && std::fabs(c0) / sc0 > a0 / sa0) {  // offset dominates: stuck, a best guess
+      Decide(k, t, ChannelState::kStuck, 0.5 * TwoSidedConfidence(std::fabs(c0) / sc0 - z), 0.0, 0.0, c0);
+      return;
+    }
+    const double gamma = std::clamp(a0, 1e-3, 1.0);
+    const double xi = cf.xi_inflation * cf.xi_z * sa0 + cf.xi_floor;
+    const double bound = std::min(xi, 0.5 * gamma);
+    double conf = TwoSidedConfidence(std::min(a0, 1.0 - a0) / sa0) * (bound / xi);
+    if (std::fabs(c) > c_small) conf *= 0.5;
+    Decide(k, t, ChannelState::kLoe, conf, gamma, bound, 0.0);
+  } else if (status_[k].state == ChannelState::kSuspected) {
+    status_[k].state = ChannelState::kAmbiguous;  // isolated, class not decidable yet (low excitation)
+  }
+}
+
+void EstimatorFdi::Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck) {
+  ChannelStatus& st = status_[k];
+  const bool first = st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous;
+  st.state = state;
+  st.confidence = confidence;
+  st.effectiveness = gamma;
+  st.bound = bound;
+  st.stuck_value = stuck;
+  std::optional<ActuatorFault> f;
+  if (state != ChannelState::kHealthy) {
+    f = ActuatorFault{};
+    f->actuator = k + 1;
+    f->type = state == ChannelState::kLoe ? FaultType::kLoe : state == ChannelState::kOutage ? FaultType::kOutage : FaultType::kStuck;
+    if (state == ChannelState::kLoe) {
+      f->effectiveness = gamma;
+      f->bound = bound;
+    }
+    if (state == ChannelState::kStuck) f->stuck_value = stuck;
+  }
+  const bool was_faulty = in_force_[k].has_value();
+  in_force_[k] = f;
+  in_force_confidence_[k] = confidence;
+  if (first) Emit(f || !was_faulty ? FdiEvent::Kind::kClassified : FdiEvent::Kind::kCleared, k, t);
+}
+
+void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_back({kind, k + 1, t, status_[k]}); }
+
+FaultReport EstimatorFdi::CurrentEstimate() const {
+  FaultReport r;
+  r.t_reported = t_.empty() ? 0.0 : t_.back();
+  for (int k = 0; k < m_; ++k) {
+    if (!in_force_[k]) continue;
+    r.faults.push_back(*in_force_[k]);
+    r.confidence.push_back(in_force_confidence_[k]);
+    r.t_fault = std::max(r.t_fault, status_[k].t_fault_start);
+  }
+  return r;
+}
+
+void EstimatorFdi::CheckReport() {
+  const FaultReport now = CurrentEstimate();
+  auto find = [](const FaultReport& r, int actuator) -> const ActuatorFault* {
+    for (const auto& f : r.faults)
+      if (f.actuator == actuator) return &f;
+    return nullptr;
+  };
+  bool changed = false;
+  for (int k = 1; k <= m_ && !changed; ++k) {
+    const ActuatorFault *a = find(reported_, k), *b = find(now, k);
+    if (!a != !b) {
+      changed = true;
+    } else if (a) {
+      changed = a->type != b->type ||
+                (b->type == FaultType::kLoe &&
+                 (std::fabs(a->effectiveness - b->effectiveness) > 0.5 * a->bound || b->bound < 0.5 * a->bound)) ||
+                (b->type == FaultType::kStuck && std::fabs(a->stuck_value - b->stuck_value) > config_.stuck_min);
+    }
+  }
+  if (!changed) return;
+  pending_report_ = now;
+  if (episode_) pending_report_->t_fault = t_[Index(episode_->tau)];
+  reported_ = now;
+}
+
+std::optional<FaultReport> EstimatorFdi::Update() {
+  auto r = pending_report_;
+  pending_report_.reset();
+  return r;
+}
+
+std::vector<FdiEvent> EstimatorFdi::TakeEvents() {
+  std::vector<FdiEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+Eigen::VectorXd EstimatorFdi::ProbingSignal(double t) const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(m_);
+  for (int k = 0; k < m_; ++k) {
+    const auto s = status_[k].state;
+    if ((s != ChannelState::kSuspected && s != ChannelState::kAmbiguous) || t > probe_until_[k]) continue;
+    const double period = config_.probe_period * (1.0 + 0.5 * k);  // distinct periods: channels separable
+    const double phase = std::fmod(t - status_[k].t_detected, period);
+    d(k) = phase < 0.5 * period ? config_.probe_amplitude : -config_.probe_amplitude;
+  }
+  return d;
+}
+
+}  // namespace fdi

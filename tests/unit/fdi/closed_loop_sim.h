@@ -1,0 +1,89 @@
+// A single-vehicle closed-loop simulation for the estimator FDI (tests and bench/fdi_bench):
+// the exact ZOH plant of sim_plant, a discrete LQR tracking the ch3 depth trapezoid (so the
+// commands are excited as in the team runs), white measurement noise, a random-walk ocean current
+// through Bw, faults injected at given times, the FDI fed exactly what an agent has (its noisy
+// measurement and the command it sent), the FDI's probing dither added to the command, and (as an
+// agent would) the LQR redesigned on every report so that the loop stays bounded.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fdi/estimator_fdi.h"
+
+namespace fdi::sim {
+
+struct VehicleModel {
+  Eigen::MatrixXd A, B, Bw;
+};
+/// Thesis section 3.3.1 (a22 = -0.35 as in scenarios/ch3_leader_follower.yaml); Bw of chapter 5 (ch3 gives none).
+VehicleModel Ch3Model();
+/// Chapter 5: A, B and Bw = [0.0402, 0.0311, 0, 0]^T.
+VehicleModel Ch5Model();
+
+struct InjectedFault {
+  enum class Type { kLoe, kOutage, kStuck, kClear };
+  double t = 0.0;
+  int actuator = 1;  // 1-based
+  Type type = Type::kLoe;
+  double effectiveness = 1.0;         // kLoe
+  std::optional<double> stuck_value;  // kStuck; none: frozen at the value held when the fault began
+};
+
+struct SimConfig {
+  VehicleModel model = Ch3Model();
+  double dt = 0.05;
+  double t_start = 100.0;   // mission time of the first step (the trapezoid ramps 100 -> 300 s)
+  double duration = 60.0;   // s
+  Eigen::VectorXd noise_std = DefaultNoiseStd();
+  double current_intensity = 4e-4;  // (m/s)^2 / s (scenarios/ch5_switching.yaml), w_{k+1} = w_k + sqrt(intensity dt) N(0, 1)
+  Eigen::VectorXd x0;       // empty: [0, 0, z_ref(t_start), 0] plus a seed-dependent perturbation
+  std::uint64_t seed = 1;
+  std::vector<InjectedFault> faults;  // time order
+  bool probing = true;      // add EstimatorFdi::ProbingSignal to the command
+  double state_weight = 1.0;  // LQR Q = state_weight I, R = I
+  bool reconfigure = true;    // on every FDI report, redesign the LQR for B diag(Gamma_hat) (0 on lost channels)
+};
+
+struct TimedReport {
+  double t;
+  FaultReport report;
+};
+
+struct SimRecord {
+  std::vector<TimedReport> reports;
+  std::vector<FdiEvent> events;
+  std::vector<double> visible_at;   // per injected fault: first time |applied - commanded| >= 0.05 rad on its actuator (NaN: never)
+  std::vector<double> held_values;  // per injected fault: the command held when it began (the stuck value if none given)
+  double max_abs_command = 0.0;
+  double mean_abs_command = 0.0;
+  double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
+  int steps = 0;
+};
+
+/// Depth reference of ch3.md section 9: 500 m, ramp to 550 m over 100-300 s, back to 500 m over 600-800 s.
+double DepthReference(double t);
+
+SimRecord RunClosedLoop(const SimConfig& config, const EstimatorFdiConfig& fdi_config = {});
+
+/// What happened to one injected fault (from the events and reports after it began).
+struct FaultOutcome {
+  std::optional<double> detection_delay;  // s, first "detected" event on its actuator
+  std::optional<double> visible_delay;    // s, the same counted from when the fault became visible (visible_at)
+  std::optional<double> isolation_delay;  // s, first "isolated" event on its actuator
+  std::optional<double> report_delay;     // s, first report that lists its actuator with the right type
+  bool wrong_channel = false;             // another actuator isolated after it began
+  std::optional<fdir::supervisor_free::ActuatorFault> final_estimate;  // its actuator in the last report
+  bool classified_right = false;          // final estimate has the right type
+  double severity_error = 0.0;            // |gamma - Gamma_hat| (LOE) or |u_bar - u_hat| (stuck)
+  double bound = 0.0;                     // xi_M (LOE)
+};
+FaultOutcome Evaluate(const SimRecord& record, const SimConfig& config, int fault_index);
+
+/// Detections in a run (every "detected" event).
+int CountDetections(const SimRecord& record);
+
+}  // namespace fdi::sim

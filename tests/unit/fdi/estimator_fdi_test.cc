@@ -1,0 +1,271 @@
+// The estimator FDI in closed loop (closed_loop_sim.h): every fault type on every actuator is
+// detected, isolated and classified with a bound that covers the truth; no alarm on healthy
+// missions; concurrent, subsequent and cleared faults; determinism; argument checks.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "closed_loop_sim.h"
+#include "fdi/estimator_fdi.h"
+#include "fdi/output_error_regression.h"
+#include "fdi/zero_order_hold.h"
+
+namespace fdi {
+namespace {
+
+using fdir::supervisor_free::FaultType;
+using sim::InjectedFault;
+
+InjectedFault Fault(double t, int actuator, InjectedFault::Type type, double effectiveness = 1.0,
+                    std::optional<double> stuck = std::nullopt) {
+  InjectedFault f;
+  f.t = t;
+  f.actuator = actuator;
+  f.type = type;
+  f.effectiveness = effectiveness;
+  f.stuck_value = stuck;
+  return f;
+}
+
+// What every report must satisfy for the designer (supervisor_free/faults.h).
+void ExpectReportsValid(const sim::SimRecord& r) {
+  for (const auto& tr : r.reports) {
+    ASSERT_EQ(tr.report.confidence.size(), tr.report.faults.size());
+    for (std::size_t i = 0; i < tr.report.faults.size(); ++i) {
+      const auto& f = tr.report.faults[i];
+      EXPECT_GE(tr.report.confidence[i], 0.0);
+      EXPECT_LE(tr.report.confidence[i], 1.0);
+      if (f.type == FaultType::kLoe) {
+        EXPECT_GT(f.effectiveness, 0.0);
+        EXPECT_LE(f.effectiveness, 1.0);
+        EXPECT_GE(f.effectiveness - 2 * f.bound, 0.0);
+      }
+    }
+  }
+}
+
+struct Case {
+  const char* name;
+  InjectedFault::Type type;
+  double effectiveness;
+  std::optional<double> stuck;
+};
+
+class EveryFault : public ::testing::TestWithParam<std::tuple<Case, int>> {};
+
+TEST_P(EveryFault, DetectedIsolatedAndClassified) {
+  const auto& [c, actuator] = GetParam();
+  sim::SimConfig config;
+  config.seed = 10 + actuator;
+  // A stuck-at-the-held-value fault is invisible until the command moves: inject it before the ramp ends.
+  const bool held = c.type == InjectedFault::Type::kStuck && !c.stuck;
+  if (held) config.t_start = 270.0;
+  if (c.type == InjectedFault::Type::kLoe) config.t_start = 80.0;  // at the ramp's start: an LOE shows in proportion to |u|
+  config.faults = {Fault(config.t_start + 20.0, actuator, c.type, c.effectiveness, c.stuck)};
+  const auto record = sim::RunClosedLoop(config);
+  ExpectReportsValid(record);
+  const auto o = sim::Evaluate(record, config, 0);
+  ASSERT_TRUE(o.detection_delay) << c.name;
+  ASSERT_TRUE(o.isolation_delay) << c.name;
+  EXPECT_FALSE(o.wrong_channel);
+  if (c.type != InjectedFault::Type::kLoe && !held) {
+    EXPECT_LE(*o.detection_delay, 2.0);
+    EXPECT_LE(*o.isolation_delay, 5.0);
+  }
+  ASSERT_TRUE(o.report_delay) << c.name;
+  EXPECT_TRUE(o.classified_right);
+  if (c.type == InjectedFault::Type::kLoe) EXPECT_LE(o.severity_error, o.bound);
+  // The held value is estimated from data where the frozen and the commanded value part slowly: looser.
+  if (c.type == InjectedFault::Type::kStuck) EXPECT_LE(o.severity_error, held ? 0.2 : 0.05);
+  EXPECT_EQ(sim::CountDetections(record), 1);  // one detection, no spurious second one
+}
+
+const Case kCases[] = {
+    {"loe50", InjectedFault::Type::kLoe, 0.5, std::nullopt},
+    {"loe30", InjectedFault::Type::kLoe, 0.3, std::nullopt},
+    {"outage", InjectedFault::Type::kOutage, 1.0, std::nullopt},
+    {"stuck_given", InjectedFault::Type::kStuck, 1.0, 0.3},
+    {"stuck_held", InjectedFault::Type::kStuck, 1.0, std::nullopt},
+};
+INSTANTIATE_TEST_SUITE_P(Faults, EveryFault, ::testing::Combine(::testing::ValuesIn(kCases), ::testing::Values(1, 2)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param).name) + "_actuator" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
+
+TEST(EstimatorFdi, NoAlarmOnHealthyMissions) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    sim::SimConfig config;
+    config.t_start = 0.0;
+    config.duration = 1000.0;
+    config.seed = seed;
+    config.x0 = (Eigen::VectorXd(4) << 3, 0, 500, 2).finished();  // the leader's x0 of ch3.md section 9
+    const auto record = sim::RunClosedLoop(config);
+    EXPECT_EQ(sim::CountDetections(record), 0) << "seed " << seed;
+    EXPECT_TRUE(record.reports.empty());
+  }
+}
+
+TEST(EstimatorFdi, ConcurrentFaultsOnBothChannels) {
+  sim::SimConfig config;
+  config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage), Fault(120.0, 1, InjectedFault::Type::kLoe, 0.5)};
+  const auto record = sim::RunClosedLoop(config);
+  ExpectReportsValid(record);
+  ASSERT_FALSE(record.reports.empty());
+  const auto& last = record.reports.back().report;
+  ASSERT_EQ(last.faults.size(), 2u);
+  EXPECT_EQ(last.faults[0].actuator, 1);
+  EXPECT_EQ(last.faults[0].type, FaultType::kLoe);
+  EXPECT_LE(std::fabs(last.faults[0].effectiveness - 0.5), last.faults[0].bound);
+  EXPECT_EQ(last.faults[1].actuator, 2);
+  EXPECT_EQ(last.faults[1].type, FaultType::kOutage);
+}
+
+TEST(EstimatorFdi, SubsequentFaultAndClear) {
+  sim::SimConfig config;
+  config.duration = 150.0;
+  config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage), Fault(170.0, 1, InjectedFault::Type::kLoe, 0.5),
+                   Fault(210.0, 1, InjectedFault::Type::kClear)};
+  const auto record = sim::RunClosedLoop(config);
+  ExpectReportsValid(record);
+  const auto outage = sim::Evaluate(record, config, 0);
+  EXPECT_TRUE(outage.classified_right);
+  const auto loe = sim::Evaluate(record, config, 1);
+  ASSERT_TRUE(loe.final_estimate);
+  EXPECT_TRUE(loe.classified_right);
+  EXPECT_LE(loe.severity_error, loe.bound);
+  const auto clear = sim::Evaluate(record, config, 2);
+  EXPECT_TRUE(clear.classified_right) << "the repaired actuator leaves the report";
+  ASSERT_FALSE(record.reports.empty());
+  const auto& last = record.reports.back().report;
+  ASSERT_EQ(last.faults.size(), 1u);  // only the outage is still in force
+  EXPECT_EQ(last.faults[0].actuator, 2);
+  EXPECT_EQ(last.faults[0].type, FaultType::kOutage);
+}
+
+TEST(EstimatorFdi, EventsComeBeforeTheReport) {
+  sim::SimConfig config;
+  config.faults = {Fault(120.0, 1, InjectedFault::Type::kOutage)};
+  const auto record = sim::RunClosedLoop(config);
+  ASSERT_GE(record.events.size(), 3u);
+  EXPECT_EQ(record.events[0].kind, FdiEvent::Kind::kDetected);
+  EXPECT_EQ(record.events[1].kind, FdiEvent::Kind::kIsolated);
+  EXPECT_EQ(record.events[2].kind, FdiEvent::Kind::kClassified);
+  EXPECT_EQ(record.events[2].status.state, ChannelState::kOutage);
+  ASSERT_FALSE(record.reports.empty());
+  EXPECT_GE(record.reports[0].t, record.events[2].t);
+  EXPECT_LE(record.events[0].status.t_fault_start, record.events[0].t);
+  EXPECT_NEAR(record.reports[0].report.t_fault, 120.0, 1.5);  // the estimated start of the fault
+}
+
+TEST(EstimatorFdi, DeterministicBitForBit) {
+  sim::SimConfig config;
+  config.noise_std = HighNoiseStd();
+  config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage)};
+  const auto a = sim::RunClosedLoop(config), b = sim::RunClosedLoop(config);
+  ASSERT_EQ(a.reports.size(), b.reports.size());
+  ASSERT_FALSE(a.reports.empty());
+  for (std::size_t i = 0; i < a.reports.size(); ++i) {
+    EXPECT_EQ(a.reports[i].t, b.reports[i].t);
+    ASSERT_EQ(a.reports[i].report.faults.size(), b.reports[i].report.faults.size());
+    for (std::size_t j = 0; j < a.reports[i].report.faults.size(); ++j) {
+      EXPECT_EQ(a.reports[i].report.faults[j].effectiveness, b.reports[i].report.faults[j].effectiveness);
+      EXPECT_EQ(a.reports[i].report.faults[j].bound, b.reports[i].report.faults[j].bound);
+      EXPECT_EQ(a.reports[i].report.confidence[j], b.reports[i].report.confidence[j]);
+    }
+  }
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].t, b.events[i].t);
+    EXPECT_EQ(a.events[i].status.confidence, b.events[i].status.confidence);
+  }
+}
+
+TEST(EstimatorFdi, ProbingOnlyOnSuspectedChannelsAndBounded) {
+  // Open loop, channel 2 dead from t = 5 s: the dither appears on channel 2 only, bounded, and stops.
+  const auto m = sim::Ch3Model();
+  const auto zoh = DiscretizeZeroOrderHold(m.A, m.B, 0.05);
+  EstimatorFdiConfig cfg;
+  EstimatorFdi fdi(m.A, m.B, Eigen::MatrixXd(4, 0), 0.05, DefaultNoiseStd(), cfg);
+  EXPECT_EQ(fdi.ProbingSignal(0.0).norm(), 0.0);  // nothing suspected
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished(), u_prev(0);
+  bool probed = false;
+  for (int k = 0; k < 1200; ++k) {
+    const double t = 0.05 * k;
+    fdi.Observe(t, x, u_prev);  // exact measurements: the thresholds still hold
+    const Eigen::VectorXd d = fdi.ProbingSignal(t);
+    EXPECT_EQ(d(0), 0.0);
+    EXPECT_LE(std::fabs(d(1)), cfg.probe_amplitude);
+    probed = probed || d(1) != 0.0;
+    const Eigen::Vector2d u = Eigen::Vector2d(0.2 * std::sin(0.3 * t), 0.2 * std::cos(0.2 * t)) + d;
+    const Eigen::Vector2d applied(u(0), t >= 5.0 ? 0.0 : u(1));
+    x = zoh.Ad * x + zoh.Bd * applied;
+    u_prev = u;
+  }
+  EXPECT_TRUE(probed);
+  EXPECT_EQ(fdi.status()[1].state, ChannelState::kOutage);
+  EXPECT_EQ(fdi.ProbingSignal(60.0).norm(), 0.0);  // classified: no more dither
+}
+
+TEST(EstimatorFdi, RejectsBadArgumentsNamingThem) {
+  const auto m = sim::Ch3Model();
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  EXPECT_NE(message([&] { EstimatorFdi(m.A, m.B.topRows(3), m.Bw, 0.05, DefaultNoiseStd()); }).find("B"), std::string::npos);
+  EXPECT_NE(message([&] { EstimatorFdi(m.A, m.B, m.Bw, 0.0, DefaultNoiseStd()); }).find("dt"), std::string::npos);
+  EXPECT_NE(message([&] { EstimatorFdi(m.A, m.B, m.Bw, 0.05, Eigen::VectorXd::Zero(4)); }).find("noise_std"), std::string::npos);
+  EstimatorFdi fdi(m.A, m.B, m.Bw, 0.05, DefaultNoiseStd());
+  const Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished();
+  EXPECT_NE(message([&] { fdi.Observe(0.0, Eigen::VectorXd::Zero(3), {}); }).find("x_measured_k"), std::string::npos);
+  fdi.Observe(0.0, x, {});
+  EXPECT_NE(message([&] { fdi.Observe(0.05, x, Eigen::VectorXd::Zero(3)); }).find("u_commanded_prev"), std::string::npos);
+  Eigen::VectorXd nan = x;
+  nan(1) = NAN;
+  EXPECT_NE(message([&] { fdi.Observe(0.05, nan, Eigen::VectorXd::Zero(2)); }).find("x_measured_k"), std::string::npos);
+  EXPECT_NE(message([&] { fdi.Observe(0.0, x, Eigen::VectorXd::Zero(2)); }).find("t_k"), std::string::npos);
+  EXPECT_EQ(fdi.steps(), 1);  // rejected calls change nothing
+  fdi.Observe(0.05, x, Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(fdi.steps(), 2);
+}
+
+TEST(ZeroOrderHold, MatchesTheDoubleIntegratorClosedForm) {
+  const Eigen::MatrixXd A = (Eigen::MatrixXd(2, 2) << 0, 1, 0, 0).finished();
+  const Eigen::MatrixXd B = (Eigen::MatrixXd(2, 1) << 0, 1).finished();
+  const auto zoh = DiscretizeZeroOrderHold(A, B, 0.1);
+  EXPECT_NEAR(zoh.Ad(0, 1), 0.1, 1e-15);
+  EXPECT_NEAR(zoh.Bd(0, 0), 0.005, 1e-15);  // dt^2 / 2
+  EXPECT_NEAR(zoh.Bd(1, 0), 0.1, 1e-15);
+  EXPECT_THROW(DiscretizeZeroOrderHold(A, B, 0.0), std::invalid_argument);
+}
+
+TEST(OutputErrorRegression, RecoversAKnownInputModelExactly) {
+  const auto m = sim::Ch3Model();
+  const auto zoh = DiscretizeZeroOrderHold(m.A, m.B, 0.05);
+  // u_applied = [0.4 u1 + 0.1; u2 - 0.05]: theta_in = [a1, c1, c2].
+  OutputErrorRegression r(zoh.Ad, zoh.Bd, DefaultNoiseStd(), 3);
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0.1, -0.01, 500, 0.02).finished();
+  r.Start(x);
+  for (int j = 0; j < 200; ++j) {
+    const Eigen::Vector2d u(std::sin(0.1 * j), std::cos(0.07 * j));
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(2, 3);
+    P << u(0), 1, 0, 0, 0, 1;
+    x = zoh.Ad * x + zoh.Bd * Eigen::Vector2d(0.4 * u(0) + 0.1, u(1) - 0.05);
+    r.Add(Eigen::Vector2d(0, u(1)), P, x);
+  }
+  const auto s = r.Solve();
+  ASSERT_TRUE(s.ok);
+  EXPECT_NEAR(s.theta.head(4).norm(), 0.0, 1e-6);  // x0 was measured exactly
+  EXPECT_NEAR(s.theta(4), 0.4, 1e-6);
+  EXPECT_NEAR(s.theta(5), 0.1, 1e-6);
+  EXPECT_NEAR(s.theta(6), -0.05, 1e-6);
+}
+
+}  // namespace
+}  // namespace fdi
