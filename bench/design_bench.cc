@@ -1,8 +1,11 @@
 // Time of each design step of supervisor_free on the ch3.md case study (a22 = -0.35, Q = R = I,
 // LF topology of Fig. 3.1), median over many runs. Target: every on-line reconfiguration < 5 ms.
 //
-//   design_bench [runs]      (default 200)
+//   design_bench [runs] [--no-ch5]   (default 200)
+// Chapter 5 section (ch5.md §5 case study, switching graphs G1/G2/G3): Q1, C1 for M = 1, 2, 3 (one
+// run each; the Python prototype took 150-900 s per C1 run, the target is >= 10x faster), R1 (median).
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -53,10 +56,85 @@ Figure Time(int runs, const std::function<void()>& f) {
   return {t[t.size() / 2], t[std::min(t.size() - 1, t.size() * 9 / 10)], t.back()};
 }
 
+void Row(const std::string& name, const Figure& f) {
+  std::printf("%-54s %9.3f %9.3f %9.3f\n", name.c_str(), f.median_ms, f.p90_ms, f.max_ms);
+}
+
+// Chapter 5: ch5.md §5 case study.
+int RunChapter5(int runs) {
+  MatrixXd A(4, 4), B(4, 2), F(1, 4);
+  A << -0.61, 0.68, 0, 0.001, 0.27, -0.43, 0, -0.01, 1.00, 0, 0, 1.00, 0, 1.00, 0, 0;
+  B << 0.205, 0.17, -0.18, 0.22, 0, 0, 0, 0;
+  F << 0, 0, 1, 0;
+  auto directed = [](std::vector<sf::Edge> e) {
+    sf::Graph g;
+    g.leader = 0;
+    g.undirected = false;
+    g.edges = std::move(e);
+    return g;
+  };
+  const std::vector<sf::Graph> graphs = {
+      directed({{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 1}, {0, 4}}),
+      directed({{0, 2}, {2, 1}, {1, 3}, {2, 3}, {3, 5}, {5, 4}, {4, 6}, {6, 5}}),
+      directed({{0, 1}, {0, 6}, {1, 2}, {2, 1}, {6, 5}, {5, 4}, {4, 3}, {3, 2}})};
+  const MatrixXd Q = MatrixXd::Identity(4, 4);
+  const sf::AugmentedModel model = sf::BuildAugmentedModel(A, B, F);
+  const sf::SwitchingTopology topo = sf::BuildSwitchingTopology(graphs);
+  Eigen::VectorXd x(24);
+  x.setZero();
+  const double z[6] = {8, -6, 12, -10, 4, -3}, th[6] = {0.05, -0.05, 0, 0.02, -0.02, 0};
+  for (int i = 0; i < 6; ++i) x(4 * i + 2) = z[i], x(4 * i + 3) = th[i];
+  const Eigen::VectorXd x0 = sf::InitialVirtualError(topo, 0, 1, x, Eigen::VectorXd::Zero(4));
+
+  std::printf("\nchapter 5 (ch5.md §5 case study: directed switching graphs G1/G2/G3, F = [0 0 1 0])\n");
+  std::printf("%-54s %9s %9s %9s\n", "step", "median", "p90", "max");
+  const auto row = Row;
+  sf::QuadraticSwitchingDesign quad;
+  row("H1 healthy K_1^h (CARE)", Time(runs, [&] { sf::DesignHealthyLocalGain(A, B, Q, topo.lambda_bar); }));
+  row("Q1 Lemma 5.3 (SDP 5.28 + CARE + certificate)",
+      Time(std::max(1, runs / 10), [&] { quad = sf::DesignQuadraticSwitching(model, topo, Q); }));
+  const double vq = sf::QuadraticLyapunovValue(quad.Pa, x0);
+  std::printf("    -> lambda_bar %.4f, c = [%.3f %.3f %.3f %.3f %.3f %.3f], V_q(x0) = %.1f, certified %d\n",
+              topo.lambda_bar, quad.c(0), quad.c(1), quad.c(2), quad.c(3), quad.c(4), quad.c(5), vq,
+              quad.certificate.certified);
+  bool ok = quad.certificate.certified;
+  for (int M = 1; M <= 3; ++M) {
+    sf::ConvexHullOptions opt;
+    opt.M = M;
+    const sf::ConvexHullDesign d = sf::DesignConvexHull(model, topo, quad, x0, opt);
+    std::printf("%-54s %9.1f   (one run, wall; CPU %.1f ms)\n", ("C1 Algorithm 5.1, M = " + std::to_string(M)).c_str(),
+                d.solve_ms, d.cpu_ms);
+    std::printf("    -> %d SDPs, %d steps, bound %.1f (start %.1f, 2 V_q %.1f), V_c(x0) %.1f, BMI residual %.3g, "
+                "certified %d, %s; speed-up vs prototype (150-900 s), wall %.0fx-%.0fx, CPU %.0fx-%.0fx\n",
+                d.iterations, d.accepted_steps, d.bound, d.start_bound, 2 * vq, d.vc_x0, d.bmi_residual,
+                d.certificate.certified, d.stop_reason.c_str(), 150e3 / d.solve_ms, 900e3 / d.solve_ms, 150e3 / d.cpu_ms,
+                900e3 / d.cpu_ms);
+    ok &= d.certificate.certified;
+  }
+  using FT = sf::FaultType;
+  const std::vector<std::pair<std::string, std::vector<sf::ActuatorFault>>> faults = {
+      {"outage actuator 2", {{2, FT::kOutage, 1, 0, 0}}},
+      {"LOE (0.38, 0.58), xi_M = 0.1 (4 corners)", {{1, FT::kLoe, 0.38, 0.1, 0}, {2, FT::kLoe, 0.58, 0.1, 0}}},
+      {"stuck actuator 2", {{2, FT::kStuck, 1, 0, 0.95}}}};
+  double worst = 0.0;
+  for (const auto& [name, f] : faults) {
+    const Figure fig = Time(runs * 5, [&] { sf::RedesignFaultyAgent(model, Q, topo.lambda_bar, f); });
+    worst = std::max(worst, fig.median_ms);
+    row("R1 " + name, fig);
+    const auto r = sf::RedesignFaultyAgent(model, Q, topo.lambda_bar, f);
+    std::printf("    -> %s, slowest mode %.4f\n", r.certified() ? "certified" : r.reason.c_str(), r.worst_max_real);
+    ok &= r.certified();
+  }
+  std::printf("worst median R1: %.4f ms (target well under 1 ms): %s\n", worst, worst < 1.0 ? "met" : "NOT met");
+  return ok && worst < 1.0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 200;
+  const int runs = argc > 1 && std::isdigit(static_cast<unsigned char>(argv[1][0])) ? std::max(1, std::atoi(argv[1])) : 200;
+  bool ch5 = true;
+  for (int a = 1; a < argc; ++a) ch5 &= std::string(argv[a]) != "--no-ch5";
   const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   const sf::Graph g = CaseGraph();
   const sf::Graph ll = sf::WithoutLeader(g);
@@ -93,9 +171,7 @@ int main(int argc, char** argv) {
 
   std::printf("supervisor_free design bench: case study, Q = R = I, %d runs, times in ms\n\n", runs);
   std::printf("%-54s %9s %9s %9s\n", "step", "median", "p90", "max");
-  auto row = [](const std::string& name, const Figure& f) {
-    std::printf("%-54s %9.3f %9.3f %9.3f\n", name.c_str(), f.median_ms, f.p90_ms, f.max_ms);
-  };
+  const auto row = Row;
   row("healthy LF (Thm 3.1 SDP + certificate)", Time(std::max(1, runs / 4), [&] { sf::DesignHealthy(A, B, Q, R, g); }));
   row("healthy LL (Thm 3.1 SDP + certificate)", Time(std::max(1, runs / 4), [&] { sf::DesignHealthy(A, B, Q, R, ll); }));
 
@@ -119,5 +195,6 @@ int main(int argc, char** argv) {
   }
   std::printf("\nworst median of an on-line ReconfigureAgent call: %.3f ms (target < 5 ms): %s\n", worst_online,
               worst_online < 5.0 ? "met" : "NOT met");
-  return worst_online < 5.0 ? 0 : 1;
+  const int ch5_rc = ch5 ? RunChapter5(runs) : 0;
+  return worst_online < 5.0 && ch5_rc == 0 ? 0 : 1;
 }

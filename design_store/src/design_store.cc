@@ -32,13 +32,13 @@ std::string Num(double v) {
 std::string MatrixText(const MatrixXd& X) {
   std::string s = std::to_string(X.rows()) + " " + std::to_string(X.cols());
   for (Eigen::Index i = 0; i < X.rows(); ++i)
-    for (Eigen::Index j = 0; j < X.cols(); ++j) s += " " + Num(X(i, j));
+    for (Eigen::Index j = 0; j < X.cols(); ++j) s.append(" ").append(Num(X(i, j)));
   return s;
 }
 
 std::string ListText(const std::vector<double>& v) {
   std::string s = std::to_string(v.size());
-  for (double x : v) s += " " + Num(x);
+  for (double x : v) s.append(" ").append(Num(x));
   return s;
 }
 
@@ -114,7 +114,12 @@ std::string CanonicalInputText(const Ch5DesignInputs& in) {
     std::set<std::pair<int, int>> edges;
     for (const sf::Edge& e : g.edges)
       edges.insert(g.undirected ? std::pair{std::min(e.from, e.to), std::max(e.from, e.to)} : std::pair{e.from, e.to});
-    os << "graph=" << (in.graph_names.empty() ? "G" + std::to_string(k + 1) : in.graph_names.at(k))
+    os << "graph=";
+    if (in.graph_names.empty())
+      os << "G" << k + 1;
+    else
+      os << in.graph_names.at(k);
+    os
        << " leader=" << (g.leader ? std::to_string(*g.leader) : "none") << (g.undirected ? " undirected" : " directed");
     for (const auto& [from, to] : edges) os << " " << from << ">" << to;
     std::set<int> vehicles(g.vehicles.begin(), g.vehicles.end());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -168,6 +169,7 @@ ConvexHullDesign DesignConvexHull(const AugmentedModel& model, const SwitchingTo
                                   const QuadraticSwitchingDesign& start, const Eigen::Ref<const VectorXd>& x0_,
                                   const ConvexHullOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const char* where = "DesignConvexHull";
   Layout L;
   L.N = topology.num_followers();
@@ -418,6 +420,7 @@ ConvexHullDesign DesignConvexHull(const AugmentedModel& model, const SwitchingTo
   out.theta_x0 = hv.theta;
   out.certificate = CertifyConvexHull(model, topology, start.Qa, cur.K, cur.P, cur.lam, gamma);
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  out.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return out;
 }
 

@@ -68,7 +68,8 @@ struct ConvexHullDesign {
   SwitchingCertificate certificate;     ///< per graph: max_l BMI residual, closed-loop max Re eig
   std::vector<double> bound_history;    ///< bound after every accepted step (first = start)
   std::string stop_reason;
-  double solve_ms = 0.0;
+  double solve_ms = 0.0;                ///< wall clock
+  double cpu_ms = 0.0;                  ///< process CPU time (std::clock) of the design
 };
 
 /// Procedure C1. @param start the Q1 design (K_2, P^a, Q^a, gain cap), @param x0 ebar^a(t_0), N n_a.

@@ -173,7 +173,6 @@ TEST_F(Ch5, ConvexHullC1M1AndM2) {
     EXPECT_EQ(static_cast<int>(d.P.size()), M);
     const HullCostBound hb = ConvexHullCostBound(*model_, *topo_, d, *x0_, 0.028, 1000.0);
     EXPECT_NEAR(hb.V, d.vc_x0, 1e-9 * hb.V);
-    RecordProperty("M" + std::to_string(M) + "_bound", std::to_string(d.bound));
     std::printf("C1 M=%d: bound %.1f (start %.1f, 2 V_q = %.1f), residual %.3g, %d SDPs, %.0f ms, %s\n", M, d.bound,
                 d.start_bound, 2 * vq, d.bmi_residual, d.iterations, d.solve_ms, d.stop_reason.c_str());
   }
