@@ -3,6 +3,7 @@ add_library(fdir_agent STATIC src/consensus_controller.cc src/gain_designer.cc s
 # The message structs only (plain C++, no DDS): the tracker is fed transport::NeighbourSet.
 target_include_directories(fdir_agent PUBLIC include $<TARGET_PROPERTY:fdir_transport,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free fdir_fdi)
+target_sources(fdir_agent PRIVATE src/switched_controller.cc)
 
 add_library(fdir_agent_node STATIC src/agent_node.cc)
 target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)
