@@ -1,7 +1,14 @@
 """Table 3.1 rows B through the real runtime (issue 4): launch_scripts/reproduce_ch3
 runs scenario A and the three B rows (LOE of vehicle 5, oracle FDI reporting
 after Δ = 250, 400, 500 s with a 10 % severity error) and writes the table; J
-grows with Δ as in the thesis, and every row is above J_A."""
+grows with Δ as in the thesis, and every row is above J_A.
+
+With Q = 100 I the team is at rest between the ramps (300-600 s): e = 0 there,
+so a gain replaced at 450 s (Δ = 250) or at 600 s (Δ = 400) costs exactly the
+same, J(250) = J(400) to the last digit. The LOE costs only while the
+reference moves, so J grows strictly from A to Δ = 250 (the 200-300 s ramp with
+the healthy gain on weakened actuators) and from Δ = 400 to Δ = 500 (the report
+at 700 s leaves the 600-700 s ramp to the healthy gain)."""
 import json
 import os
 import subprocess
@@ -25,7 +32,7 @@ def test(domain, tmp):
             recs = s["reconfigurations"]
             harness.check(len(recs) == 1 and recs[0]["vehicle"] == 5 and recs[0]["fdi_mode"] == "oracle",
                           "%s reconfigurations: %s" % (stem, recs))
-    harness.check(j["lf_A"] < j["lf_B_d250"] < j["lf_B_d400"] < j["lf_B_d500"], "J does not grow with Δ: %s" % j)
+    harness.check(j["lf_A"] < j["lf_B_d250"] <= j["lf_B_d400"] < j["lf_B_d500"], "J does not grow with Δ: %s" % j)
     table = open(os.path.join(out, "ch3_tables.md")).read()
     harness.check("| B; Δ=400 |" in table and "thesis J/J_A" in table, "table missing rows:\n%s" % table)
     print("J/J_A: " + ", ".join("%s %.4f" % (k, v / j["lf_A"]) for k, v in j.items()))
