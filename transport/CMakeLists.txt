@@ -10,7 +10,6 @@ add_library(fdir_transport STATIC
   src/fast_qos.cc
   src/fast_participant.cc
   src/cyclone_config.cc
-  src/cyclone_convert.cc
   src/cyclone_domain.cc
   src/cyclone_participant.cc)
 target_include_directories(fdir_transport

@@ -1,7 +1,10 @@
 // Plain struct <-> Cyclone DDS generated C type (fdir_idl_cyclone):
 // CycloneTypeOf<Plain> names the C struct and its topic descriptor,
-// ToCyclone/FromCyclone copy the fields. Internal to the Cyclone backend.
+// ToCyclone/FromCyclone convert (a byte copy: the layouts are one). Internal to the Cyclone backend.
 #pragma once
+
+#include <cstring>
+#include <type_traits>
 
 #include "fdir/transport/messages.h"
 #include "fdir_idl_cyclone/fdir_msgs.h"
@@ -31,36 +34,26 @@ FDIR_CYCLONE_TYPE(GraphSwitchCommand)
 FDIR_CYCLONE_TYPE(GraphSwitchAck)
 #undef FDIR_CYCLONE_TYPE
 
-void ToCyclone(const Measurement& in, fdir_msgs_Measurement* out);
-void ToCyclone(const VehicleState& in, fdir_msgs_VehicleState* out);
-void ToCyclone(const Command& in, fdir_msgs_Command* out);
-void ToCyclone(const PlantTruth& in, fdir_msgs_PlantTruth* out);
-void ToCyclone(const Telemetry& in, fdir_msgs_Telemetry* out);
-void ToCyclone(const ParticipantStatus& in, fdir_msgs_ParticipantStatus* out);
-void ToCyclone(const RunStatus& in, fdir_msgs_RunStatus* out);
-void ToCyclone(const FdirStatus& in, fdir_msgs_FdirStatus* out);
-void ToCyclone(const FaultCommand& in, fdir_msgs_FaultCommand* out);
-void ToCyclone(const FaultAck& in, fdir_msgs_FaultAck* out);
-void ToCyclone(const FaultApplied& in, fdir_msgs_FaultApplied* out);
-void ToCyclone(const GraphState& in, fdir_msgs_GraphState* out);
-void ToCyclone(const NeighbourSet& in, fdir_msgs_NeighbourSet* out);
-void ToCyclone(const GraphSwitchCommand& in, fdir_msgs_GraphSwitchCommand* out);
-void ToCyclone(const GraphSwitchAck& in, fdir_msgs_GraphSwitchAck* out);
+// messages.h and idl/fdir_msgs.idl list the same fields, in the same order, with the same widths
+// (fixed arrays, no strings or sequences), so idlc's C struct and the plain struct have one and the
+// same layout and copying the bytes is the conversion. A field added on one side only changes the
+// size and fails the static_assert; the transport round-trip tests compare every field bit for bit.
+template <typename Plain>
+constexpr bool kSameLayout = sizeof(typename CycloneTypeOf<Plain>::Type) == sizeof(Plain) &&
+                             alignof(typename CycloneTypeOf<Plain>::Type) == alignof(Plain) &&
+                             std::is_trivially_copyable_v<typename CycloneTypeOf<Plain>::Type> &&
+                             std::is_trivially_copyable_v<Plain>;
 
-void FromCyclone(const fdir_msgs_Measurement& in, Measurement* out);
-void FromCyclone(const fdir_msgs_VehicleState& in, VehicleState* out);
-void FromCyclone(const fdir_msgs_Command& in, Command* out);
-void FromCyclone(const fdir_msgs_PlantTruth& in, PlantTruth* out);
-void FromCyclone(const fdir_msgs_Telemetry& in, Telemetry* out);
-void FromCyclone(const fdir_msgs_ParticipantStatus& in, ParticipantStatus* out);
-void FromCyclone(const fdir_msgs_RunStatus& in, RunStatus* out);
-void FromCyclone(const fdir_msgs_FdirStatus& in, FdirStatus* out);
-void FromCyclone(const fdir_msgs_FaultCommand& in, FaultCommand* out);
-void FromCyclone(const fdir_msgs_FaultAck& in, FaultAck* out);
-void FromCyclone(const fdir_msgs_FaultApplied& in, FaultApplied* out);
-void FromCyclone(const fdir_msgs_GraphState& in, GraphState* out);
-void FromCyclone(const fdir_msgs_NeighbourSet& in, NeighbourSet* out);
-void FromCyclone(const fdir_msgs_GraphSwitchCommand& in, GraphSwitchCommand* out);
-void FromCyclone(const fdir_msgs_GraphSwitchAck& in, GraphSwitchAck* out);
+template <typename Plain>
+void ToCyclone(const Plain& in, typename CycloneTypeOf<Plain>::Type* out) {
+  static_assert(kSameLayout<Plain>, "a type in messages.h and idl/fdir_msgs.idl differ");
+  std::memcpy(static_cast<void*>(out), &in, sizeof in);
+}
+
+template <typename Plain>
+void FromCyclone(const typename CycloneTypeOf<Plain>::Type& in, Plain* out) {
+  static_assert(kSameLayout<Plain>, "a type in messages.h and idl/fdir_msgs.idl differ");
+  std::memcpy(static_cast<void*>(out), &in, sizeof *out);
+}
 
 }  // namespace fdir::transport::internal
