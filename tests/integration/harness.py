@@ -59,6 +59,18 @@ def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
     return proc.returncode, summary, proc.stdout + proc.stderr
 
 
+def start_run(scenario_path, out_dir, domain):
+    """Starts run_scenario in the background; returns once the monitor records (the team runs)."""
+    proc = subprocess.Popen([sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = os.path.join(out_dir, "logs", "team_monitor.log")
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None and \
+            not (os.path.exists(log) and "recording" in open(log).read()):
+        time.sleep(0.05)
+    return proc
+
+
 def processes_of_domain(domain):
     """PIDs of project processes started with --domain <domain> (none may survive a test)."""
     out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout

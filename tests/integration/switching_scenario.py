@@ -4,8 +4,6 @@ with a spanning tree rooted at the leader) that switch every 100 s, and an
 'unchecked' graph without one that only an operator can name (and is refused)."""
 import os
 import subprocess
-import sys
-import time
 
 import harness
 
@@ -42,13 +40,4 @@ def graph_switch(domain, args):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
 
 
-def start_run(scenario_path, out, domain):
-    """Starts run_scenario in the background and returns once the monitor records (the team runs)."""
-    proc = subprocess.Popen([sys.executable, harness.RUN_SCENARIO, scenario_path, "--out", out, "--domain", str(domain)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log = out + "/logs/team_monitor.log"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (os.path.exists(log) and "recording" in open(log).read()) \
-            and proc.poll() is None:
-        time.sleep(0.05)
-    return proc
+start_run = harness.start_run

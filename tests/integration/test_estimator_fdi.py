@@ -7,8 +7,6 @@ at the default sensor noise gives no alarm at all."""
 import json
 import os
 import subprocess
-import sys
-import time
 
 import harness
 
@@ -42,12 +40,7 @@ def test(domain, tmp):
 
     path = noisy_scenario(tmp, "600.0", "outage.yaml")
     out = tmp + "/outage"
-    proc = subprocess.Popen([sys.executable, harness.RUN_SCENARIO, path, "--out", out, "--domain", str(domain)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log = out + "/logs/team_monitor.log"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (os.path.exists(log) and "recording" in open(log).read()):
-        time.sleep(0.05)
+    proc = harness.start_run(path, out, domain)
     inject = subprocess.run([os.path.join(os.environ["FDIR_BIN_DIR"], "fault_inject"), "--domain", str(domain),
                              "--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)],
                             capture_output=True, text=True, timeout=60)

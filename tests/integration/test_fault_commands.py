@@ -6,8 +6,6 @@ exactly the figures of an undisturbed run. An accepted command acts from the
 requested time and is listed in summary.json."""
 import os
 import subprocess
-import sys
-import time
 
 import harness
 
@@ -25,16 +23,6 @@ def fault_inject(domain, args):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
 
 
-def start_run(scenario, out, domain):
-    proc = subprocess.Popen([sys.executable, harness.RUN_SCENARIO, scenario, "--out", out, "--domain", str(domain)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log = out + "/logs/team_monitor.log"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (os.path.exists(log) and "recording" in open(log).read()):
-        time.sleep(0.05)
-    return proc
-
-
 def finish(proc, out):
     output, _ = proc.communicate(timeout=600)
     harness.check(proc.returncode == 0, "run_scenario exited %d:\n%s" % (proc.returncode, output))
@@ -48,7 +36,7 @@ def test(domain, tmp):
     rc, clean, log = harness.run(path, tmp + "/clean", domain)
     harness.check(rc == 0, "clean run exited %d:\n%s" % (rc, log))
 
-    proc = start_run(path, tmp + "/bad", domain)
+    proc = harness.start_run(path, tmp + "/bad", domain)
     for args, reason in BAD:
         r = fault_inject(domain, args)
         harness.check(r.returncode == 1, "%s: exit %d, expected 1 (rejected):\n%s%s" % (args, r.returncode, r.stdout, r.stderr))
@@ -58,7 +46,7 @@ def test(domain, tmp):
                   "rejected commands changed the run:\n%s\n%s" % (harness.figures(bad), harness.figures(clean)))
     harness.check(all(f["source"] == "scenario" for f in bad["faults"]), "a rejected fault is listed: %s" % bad["faults"])
 
-    proc = start_run(path, tmp + "/good", domain)
+    proc = harness.start_run(path, tmp + "/good", domain)
     r = fault_inject(domain, ["--vehicle", "2", "--actuator", "2", "--type", "outage", "--at", "1400"])
     harness.check(r.returncode == 0 and "accepted" in r.stdout, "outage command: exit %d %s%s" % (r.returncode, r.stdout, r.stderr))
     good = finish(proc, tmp + "/good")
