@@ -67,6 +67,7 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   Require(c.excitation_sigma_max > 0 && c.stuck_min >= 0 && c.xi_z > 0 && c.xi_inflation >= 1 && c.xi_floor >= 0, "config: bad classification constants");
   Require(c.current_intensity > 0 && c.current_knot > 0, "config: current_intensity and current_knot must be > 0");
   Require(c.probe_amplitude >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
+  Require(c.gain_window >= 0 && c.isolation_time > 0, "config: need gain_window >= 0 and isolation_time > 0");
 
   // Exact ZOH of [B Bw] (commands and the current held over a period).
   const int q = static_cast<int>(Bw.cols());
@@ -97,7 +98,9 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   search_len_ = steps(c.change_search);
   pre_len_ = steps(c.pre_window);
   refine_len_ = steps(c.refine_window);
-  buffer_len_ = std::max(det_len_, search_len_ + pre_len_) + 2;
+  gain_len_ = c.gain_window > 0 ? steps(c.gain_window) : 0;
+  isolation_len_ = steps(c.isolation_time);
+  buffer_len_ = std::max({det_len_, gain_len_, search_len_ + pre_len_ + steps(c.current_knot)}) + 2;
   knot_len_ = steps(c.current_knot);
   nominal_.assign(m_, Nominal{});
   status_.assign(m_, ChannelStatus{});
@@ -106,6 +109,86 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   probe_until_.assign(m_, -1.0);
   isolated_.assign(m_, false);
   PrecomputeDetector();
+  if (gain_len_ > 0) PrecomputeGainDetector();
+}
+
+void EstimatorFdi::PrecomputeGainDetector() {
+  // theta = [dx0, beta, d, const current, knots]; all but d (F) have data-independent regressors.
+  const Window w{Model::kGain, 0, 0, KnotsFor(gain_len_)};
+  const int p = Params(w), np = n_ + p;
+  const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
+  std::vector<int> F;
+  for (int i = 0; i < np; ++i)
+    if (i < n_ + m_ || i >= n_ + 2 * m_) F.push_back(i);
+  const int pf = static_cast<int>(F.size());
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n_, np);
+  S.leftCols(n_).setIdentity();
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(pf, pf);
+  auto keep = [&](const Eigen::MatrixXd& full) {
+    Eigen::MatrixXd SF(n_, pf);
+    for (int i = 0; i < pf; ++i) SF.col(i) = full.col(F[i]);
+    N.noalias() += SF.transpose() * W.asDiagonal() * SF;
+    gain_SF_.push_back(SF);
+  };
+  keep(S);
+  Eigen::VectorXd known;
+  Eigen::MatrixXd P;
+  const std::vector<Nominal> healthy(m_);
+  for (int j = 0; j < gain_len_; ++j) {
+    InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
+    S = Ad_ * S;
+    S.rightCols(p) += Bd_ * P;
+    keep(S);
+  }
+  // The current's random-walk prior (F index of theta index i: i - m for i >= n + 2m).
+  const int w0 = n_ + 2 * m_ + q_ - m_;
+  const double var = config_.current_intensity * knot_len_ * dt_;
+  for (int knot = 0; knot < w.knots; ++knot)
+    for (int i = 0; i < qw_; ++i) {
+      const int a = w0 + knot * qw_ + i, b = knot ? w0 + (knot - 1) * qw_ + i : -1;
+      N(a, a) += 1.0 / var;
+      if (b >= 0) N(b, b) += 1.0 / var, N(a, b) -= 1.0 / var, N(b, a) -= 1.0 / var;
+    }
+  const Eigen::VectorXd d = N.diagonal().cwiseSqrt().cwiseInverse();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * N * d.asDiagonal());
+  Require(ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-13, "the gain detector's regression is singular (gain_window too short?)");
+  gain_FF_inv_ = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(pf, pf)) * d.asDiagonal();
+}
+
+bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
+  const int last = Last();
+  if (gain_len_ <= 0 || last - first_ < gain_len_) return false;
+  const int start = last - gain_len_, pf = static_cast<int>(gain_FF_inv_.rows());
+  const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
+  Eigen::VectorXd xk = y_[Index(start)], known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
+  Eigen::MatrixXd sd = Eigen::MatrixXd::Zero(n_, m_), Wsd(n_, m_), tmp(n_, m_);
+  Eigen::VectorXd rF = Eigen::VectorXd::Zero(pf), rD = Eigen::VectorXd::Zero(m_);
+  Eigen::MatrixXd NFD = Eigen::MatrixXd::Zero(pf, m_), NDD = Eigen::MatrixXd::Zero(m_, m_);
+  for (int j = 0; j < gain_len_; ++j) {
+    const Eigen::VectorXd& u = u_[Index(start + j)];
+    for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
+    xk = Ad_ * xk + Bd_ * known;
+    tmp.noalias() = Ad_ * sd;
+    for (int k = 0; k < m_; ++k) sd.col(k) = tmp.col(k) + Bd_.col(k) * u(k);
+    We = W.cwiseProduct(y_[Index(start + j + 1)] - xk);
+    Wsd = W.asDiagonal() * sd;
+    const Eigen::MatrixXd& SF = gain_SF_[j + 1];
+    rF.noalias() += SF.transpose() * We;
+    rD.noalias() += sd.transpose() * We;
+    NFD.noalias() += SF.transpose() * Wsd;
+    NDD.noalias() += sd.transpose() * Wsd;
+  }
+  // Schur complement on d: cov(d) = (N_DD - N_DF N_FF^-1 N_FD)^-1.
+  const Eigen::MatrixXd FinvNFD = gain_FF_inv_ * NFD;
+  const Eigen::MatrixXd M = NDD - NFD.transpose() * FinvNFD;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
+  const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(m_, m_));
+  const Eigen::VectorXd dhat = cov * (rD - FinvNFD.transpose() * rF);
+  bool any = false;
+  for (int k = 0; k < m_; ++k)
+    if (std::fabs(dhat(k)) > config_.detection_threshold * std::sqrt(cov(k, k))) detected[k] = any = true;
+  return any;
 }
 
 void EstimatorFdi::PrecomputeDetector() {
@@ -175,7 +258,7 @@ void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, 
   known = Eigen::VectorXd::Zero(m_ + q_);
   P = Eigen::MatrixXd::Zero(m_ + q_, Params(w));
   P.topLeftCorner(m_, m_).setIdentity();  // beta: constant input bias
-  const int after = (w.model == Model::kDetector ? 2 : 3) * m_;
+  const int after = (w.model == Model::kEpisode ? 3 : 2) * m_;
   if (q_) P.block(m_, after, q_, q_).setIdentity();  // constant current outside range(Bd)
   // The current's random walk: w(t_j) interpolated between its knots (w = 0 at the window's start).
   const int rel = j - w.start, knot = rel / knot_len_;
@@ -190,6 +273,9 @@ void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, 
     if (w.model == Model::kDetector) {
       known(k) = nom.gain * u(k) + nom.offset;
       if (post) P(k, m_ + k) = 1.0;  // c_k: a step in the applied input
+    } else if (w.model == Model::kGain) {
+      known(k) = nom.gain * u(k) + nom.offset;
+      P(k, m_ + k) = u(k);           // d_k: the gain differs from the model in force
     } else if (!post) {
       known(k) = nom.gain * u(k) + nom.offset;
     } else {
@@ -210,7 +296,7 @@ OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::v
   OutputErrorRegression r(Ad_, Bd_, noise_std_, Params(w));
   r.Start(y_[Index(w.start)]);
   // Random-walk prior of the current's knots: w_1 - 0, w_{i+1} - w_i ~ N(0, intensity knot).
-  const int w0 = n_ + (w.model == Model::kDetector ? 2 : 3) * m_ + q_;
+  const int w0 = n_ + (w.model == Model::kEpisode ? 3 : 2) * m_ + q_;
   const double var = config_.current_intensity * knot_len_ * dt_;
   for (int knot = 0; knot < w.knots; ++knot)
     for (int i = 0; i < qw_; ++i) r.AddPrior(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
@@ -239,6 +325,9 @@ void EstimatorFdi::Detect(double t) {
   bool any = false;
   for (int k = 0; k < m_; ++k)
     if (std::fabs(c(k) / det_c_sigma_(k)) > config_.detection_threshold) detected[k] = any = true;
+  // The gain detector: a change proportional to the command (an LOE, or the clear of one, at a
+  // command that moves but never steps) is fitted as d_k u_k over the last gain_window seconds.
+  if (!any) any = GainDetect(detected);
   if (any) StartEpisode(t, detected);
 }
 
@@ -248,13 +337,20 @@ int EstimatorFdi::EstimateChangeTime() const {
   const int start = std::max(first_, last - search_len_ - knot_len_);
   int best = last - det_post_;
   double best_rss = INFINITY;
-  for (int tau = std::max(start + 1, last - search_len_); tau < last; ++tau) {
+  auto consider = [&](int tau) {
     const auto s = Build({Model::kEpisode, start, tau, KnotsFor(last - start)}, last, nominal_).Solve();
     if (s.ok && s.rss < best_rss) {
       best_rss = s.rss;
       best = tau;
     }
-  }
+  };
+  // Coarse grid (every knot) over the whole search, then every sample around the best: a slow
+  // onset (stuck at the held value, an LOE at a small command) is detected late, its tau is far back.
+  const int lo = std::max(start + 1, last - search_len_), step = std::max(1, knot_len_ / 2);
+  for (int tau = last - 1; tau >= lo; tau -= step) consider(tau);
+  const int coarse = best;
+  for (int tau = std::max(lo, coarse - step + 1); tau < std::min(last, coarse + step); ++tau)
+    if (tau != coarse) consider(tau);
   return best;
 }
 
@@ -310,7 +406,7 @@ void EstimatorFdi::StepEpisode(double t) {
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
-  if (final_call || (none_isolated && post >= 2 * search_len_)) CloseEpisode(t);
+  if (final_call || (none_isolated && post >= isolation_len_)) CloseEpisode(t);
 }
 
 void EstimatorFdi::CloseEpisode(double t) {

@@ -22,8 +22,16 @@
 //   ("suspected") when |c_k| / sigma(c_k) > detection_threshold. sigma comes from the stated
 //   measurement noise, so the threshold is a false-alarm rate: the default 6.5 sigma keeps the
 //   healthy rate far below 1 per 1000 s (measured: bench/fdi_bench, 0 in 10 h per noise level).
+//   A second, gain detector fits nominal_k(u^k) + beta_k + d_k u^k over the last `gain_window`
+//   seconds (same threshold on |d_k| / sigma(d_k)): a change proportional to the command (an LOE at
+//   a command that moves but never steps, the clear of an LOE or of an outage) is not a step and
+//   would escape the step detector. Its data-independent regressors are precomputed (Schur
+//   complement on d), so it costs O(gain_window / dt) per step.
 // * Episode. On a detection the change time tau is estimated (least-squares change point over the
-//   last `change_search` seconds), and one growing regression starts `pre_window` seconds before
+//   last `change_search` seconds, coarse grid every half knot then every sample around the best:
+//   a slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
+//   seconds after it began, and a tau clipped to the last few seconds would model faulty data as
+//   healthy and bias or misplace the isolation), and one growing regression starts `pre_window` seconds before
 //   tau: before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
 //   (+ beta_k) with a_k, c_k free on every channel. Each step:
 //   - isolation: channel k changed <=> Wald statistic of (a_k, c_k) against its nominal > isolation_threshold;
@@ -79,7 +87,7 @@ struct EstimatorFdiConfig {
   double detection_window = 5.0;      ///< s, sliding window of the detector
   double detection_post = 1.0;        ///< s, recent part of it tested for an input change
   double detection_threshold = 6.5;   ///< |c| / sigma(c) that raises a detection
-  double change_search = 3.0;         ///< s before the detection scanned for the change time tau
+  double change_search = 15.0;        ///< s before the detection scanned for the change time tau (coarse-to-fine)
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
   double excitation_sigma_max = 0.05; ///< sigma(a) below which LOE and healthy can be told apart
@@ -95,6 +103,8 @@ struct EstimatorFdiConfig {
   double probe_amplitude = 0.02;      ///< rad, ProbingSignal amplitude
   double probe_period = 2.0;          ///< s, square-wave period on channel 1 (channel k: k * period / 2 + period / 2)
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
+  double gain_window = 10.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
+  double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
 };
 
 enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
@@ -158,14 +168,14 @@ class EstimatorFdi {
     std::vector<Nominal> pre;    // nominal models before tau
     OutputErrorRegression regression;
   };
-  enum class Model { kDetector, kEpisode };
+  enum class Model { kDetector, kEpisode, kGain };
   int Index(int absolute) const { return absolute - first_; }
   int Last() const { return steps() - 1; }
   struct Window {  // a regression's layout: samples from `start`, input change at `tau`, `knots` current knots
     Model model;
     int start, tau, knots;
   };
-  int Params(const Window& w) const { return (w.model == Model::kDetector ? 2 : 3) * m_ + q_ + w.knots * qw_; }
+  int Params(const Window& w) const { return (w.model == Model::kEpisode ? 3 : 2) * m_ + q_ + w.knots * qw_; }
   int KnotsFor(int samples) const { return samples / knot_len_ + 2; }
   /// Applied input of step j (command u) as known + P theta_in under window w.
   void InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
@@ -174,6 +184,8 @@ class EstimatorFdi {
   OutputErrorRegression Build(const Window& w, int end, const std::vector<Nominal>& pre) const;
   void AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const;
   void PrecomputeDetector();
+  void PrecomputeGainDetector();
+  bool GainDetect(std::vector<bool>& detected) const;
   void Detect(double t);
   int EstimateChangeTime() const;
   void StartEpisode(double t, const std::vector<bool>& detected);
@@ -193,10 +205,13 @@ class EstimatorFdi {
   std::vector<Eigen::MatrixXd> det_S_;  // det_len + 1 of n x (n + p)
   Eigen::MatrixXd det_c_rows_;          // m x (n + p): rows of N^-1 giving c
   Eigen::VectorXd det_c_sigma_;         // m
+  // The gain detector's data-independent part (everything but d): sensitivities, inverse normal matrix.
+  std::vector<Eigen::MatrixXd> gain_SF_;  // gain_len + 1 of n x pf
+  Eigen::MatrixXd gain_FF_inv_;           // pf x pf
   double dt_;
   Eigen::VectorXd noise_std_;
   EstimatorFdiConfig config_;
-  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_;
+  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_;
 
   // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
   std::deque<double> t_;
