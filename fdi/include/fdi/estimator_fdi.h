@@ -103,7 +103,7 @@ struct EstimatorFdiConfig {
   double probe_amplitude = 0.02;      ///< rad, ProbingSignal amplitude
   double probe_period = 2.0;          ///< s, square-wave period on channel 1 (channel k: k * period / 2 + period / 2)
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
-  double gain_window = 10.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
+  double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
   double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
 };
 
