@@ -44,6 +44,13 @@ def fmt(x):
     return f"{x:.3g}" if abs(x) < 1e4 else f"{x:.3e}".replace("e+0", "e+").replace("e+", "e")
 
 
+def fmt_ratio(x):
+    """A cost ratio J/J_A: four significant digits (the thesis prints 1.028), exponent when huge."""
+    if x is None or isinstance(x, str) or not math.isfinite(x) or abs(x) >= 1e4:
+        return fmt(x)
+    return f"{x:.4g}"
+
+
 def columns(run_dir, names, every=20):
     """trajectory.csv -> ({id: {name: [values]}}, times), one sample per `every` steps per vehicle."""
     data, times = {}, {}
