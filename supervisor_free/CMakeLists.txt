@@ -9,6 +9,7 @@ find_library(CSDP_LIBRARY sdp REQUIRED)
 
 add_library(fdir_supervisor_free STATIC
   src/linalg.cc
+  src/zero_order_hold.cc
   src/graph.cc
   src/riccati.cc
   src/certification.cc

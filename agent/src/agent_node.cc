@@ -100,7 +100,6 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
                  id_, designer_->healthy_method(), designer_->healthy().solve_ms, certificate_, view_.pinned,
                  view_.in_neighbours.size(), view_.listeners);
   }
-  last_command_ = Eigen::VectorXd::Zero(m_);
   if (!is_leader_ && scenario.fdi.mode == scenario::FdiMode::kOracle) {
     // The oracle reads the plant's fault log, so faults injected with fault_inject reach it too.
     oracle_.emplace(scenario.fdi.delay, scenario.fdi.severity_error);
@@ -531,7 +530,6 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
     out.u_feedback += probe;
     sent_command_ = out.u;
   }
-  last_command_ = out.u;
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;

@@ -6,9 +6,9 @@
 #include <string>
 #include <utility>
 
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "supervisor_free/design_error.h"
+#include "supervisor_free/zero_order_hold.h"
 
 namespace fdir::agent {
 
@@ -65,14 +65,10 @@ SwitchedController::SwitchedController(const MatrixXd& A, const MatrixXd& B, con
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("SwitchedController::SwitchedController: dt must be finite and > 0");
   Require(x0, model_.n, where, "x0");
-  // Exact ZOH of the virtual system: exp([[A, B], [0, 0]] dt) = [[Ad, Bd], [0, I]].
-  const int n = model_.n, m = model_.m;
-  MatrixXd augmented = MatrixXd::Zero(n + m, n + m);
-  augmented.topLeftCorner(n, n) = model_.A * dt;
-  augmented.topRightCorner(n, m) = model_.B * dt;
-  const MatrixXd phi = augmented.exp();
-  Ad_ = phi.topLeftCorner(n, n);
-  Bd_ = phi.topRightCorner(n, m);
+  // Exact ZOH of the virtual system, the same discretisation the plant integrates with.
+  const supervisor_free::ZeroOrderHold zoh = supervisor_free::DiscretizeZeroOrderHold(model_.A, model_.B, dt);
+  Ad_ = zoh.Ad;
+  Bd_ = zoh.Bd;
   xbar_ = x0;
   ebar_integral_ = VectorXd::Zero(model_.p);
   eta2_ = VectorXd::Zero(model_.p);

@@ -1,20 +1,12 @@
 #include "fdir/sim_plant/discretization.h"
 
-#include <stdexcept>
-
-#include <unsupported/Eigen/MatrixFunctions>
+#include "supervisor_free/zero_order_hold.h"
 
 namespace fdir::sim_plant {
 
 DiscreteModel DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double dt) {
-  if (A.rows() != A.cols() || B.rows() != A.rows()) throw std::invalid_argument("DiscretizeZeroOrderHold: A must be n x n and B n x m");
-  if (!(dt > 0)) throw std::invalid_argument("DiscretizeZeroOrderHold: dt must be > 0");
-  const Eigen::Index n = A.rows(), m = B.cols();
-  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
-  augmented.topLeftCorner(n, n) = A * dt;
-  augmented.topRightCorner(n, m) = B * dt;
-  const Eigen::MatrixXd phi = augmented.exp();
-  return {phi.topLeftCorner(n, n), phi.topRightCorner(n, m)};
+  const supervisor_free::ZeroOrderHold zoh = supervisor_free::DiscretizeZeroOrderHold(A, B, dt);
+  return {zoh.Ad, zoh.Bd};
 }
 
 }  // namespace fdir::sim_plant

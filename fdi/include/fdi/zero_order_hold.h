@@ -1,19 +1,11 @@
-// Exact zero-order-hold discretisation, as the plant integrates (sim_plant does the same; fdi keeps
-// its own so that it does not depend on the plant).
+// The exact zero-order hold the FDI predicts with: the plant's own (supervisor_free), not a copy.
 #pragma once
 
-#include <Eigen/Dense>
+#include "supervisor_free/zero_order_hold.h"
 
 namespace fdi {
 
-struct ZeroOrderHold {
-  Eigen::MatrixXd Ad;  // n x n, e^{A dt}
-  Eigen::MatrixXd Bd;  // n x m, int_0^dt e^{A s} ds B
-};
-
-/// x_{k+1} = Ad x_k + Bd u_k for u held over [t_k, t_k + dt): one matrix exponential of
-/// [[A B], [0 0]] dt. @param A n x n, @param B n x m (m may be 0), @param dt > 0.
-/// @throws std::invalid_argument on bad dimensions or dt.
-ZeroOrderHold DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double dt);
+using fdir::supervisor_free::DiscretizeZeroOrderHold;
+using fdir::supervisor_free::ZeroOrderHold;
 
 }  // namespace fdi

@@ -121,7 +121,6 @@ class AgentNode {
   // Estimator mode only: the vehicle's own FDI, fed with what the agent actually sent.
   std::optional<fdi::EstimatorFdi> estimator_;
   Eigen::VectorXd sent_command_;  // m, last command sent (probing dither included); empty before the first
-  Eigen::VectorXd last_command_;
   std::vector<ReconfigurationEvent> reconfigurations_;
   std::map<int, std::vector<transport::FdirStatus>> fdir_inbox_;  // per in-neighbour, not yet applied
   std::map<int, size_t> fdir_applied_;

@@ -1,11 +1,11 @@
-#include "fdi/zero_order_hold.h"
+#include "supervisor_free/zero_order_hold.h"
 
 #include <cmath>
 #include <stdexcept>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-namespace fdi {
+namespace fdir::supervisor_free {
 
 ZeroOrderHold DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double dt) {
   if (A.rows() != A.cols() || B.rows() != A.rows())
@@ -19,4 +19,4 @@ ZeroOrderHold DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::Mat
   return {phi.topLeftCorner(n, n), phi.topRightCorner(n, m)};
 }
 
-}  // namespace fdi
+}  // namespace fdir::supervisor_free
