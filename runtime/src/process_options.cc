@@ -7,7 +7,7 @@
 namespace fdir::runtime {
 namespace {
 
-const std::set<std::string> kCommonFlags = {"scenario", "dds", "domain", "mode", "warp",
+const std::set<std::string> kCommonFlags = {"scenario", "dds", "domain", "mode", "warp", "max-warp",
                                             "dds-interface", "dds-peer", "log-level"};
 
 double ParseDouble(const std::string& flag, const std::string& value) {
@@ -77,6 +77,9 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
     } else if (flag == "warp") {
       options.warp = ParseDouble(flag, value);
       if (*options.warp <= 0) throw UsageError("--warp: must be > 0, got " + value);
+    } else if (flag == "max-warp") {
+      options.max_warp = ParseDouble(flag, value);
+      if (!(*options.max_warp > 0)) throw UsageError("--max-warp: must be > 0, got " + value);
     } else if (flag == "dds-interface") {
       options.participant.network.interface_address = value;
     } else if (flag == "dds-peer") {
@@ -100,6 +103,7 @@ scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options) {
   scenario::Scenario s = scenario::LoadScenario(options.scenario_path);
   if (options.mode) s.timing.mode = *options.mode;
   if (options.warp) s.timing.warp = *options.warp;
+  if (options.max_warp) s.timing.max_warp = *options.max_warp;
   return s;
 }
 
@@ -115,6 +119,7 @@ std::string CommonUsage() {
          "  --domain N             DDS domain id, 0..232 (default 0)\n"
          "  --mode lockstep|realtime   overrides timing.mode\n"
          "  --warp W               realtime: simulated seconds per wall second (overrides timing.warp)\n"
+         "  --max-warp W           lockstep: at most W simulated seconds per wall second (overrides timing.max_warp)\n"
          "  --dds-interface ADDR   interface address for DDS (default 127.0.0.1: loopback only)\n"
          "  --dds-peer ADDR        unicast discovery peer, repeatable (default 127.0.0.1)\n"
          "  --log-level LEVEL      trace|debug|info|warn|error|off (default info)\n";

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < s.vehicles.size(); ++i) std::cout << (i ? ", " : "") << s.vehicles[i].id;
     std::cout << "], \"leader\": " << (s.LeaderId() ? std::to_string(*s.LeaderId()) : "null") << ", \"mode\": \""
               << fdir::scenario::TimeModeName(s.timing.mode) << "\", \"duration\": " << s.timing.duration
-              << ", \"warp\": " << s.timing.warp << ", \"start_timeout\": " << s.timing.start_timeout
+              << ", \"warp\": " << s.timing.warp << ", \"max_warp\": " << s.timing.max_warp << ", \"start_timeout\": " << s.timing.start_timeout
               << ", \"lost_timeout\": " << s.timing.lost_timeout << ", \"graphs\": [";
     // Graph names are [A-Za-z0-9_.-] (checked by the loader): no JSON escaping needed.
     const auto names = s.GraphNames();

@@ -131,7 +131,7 @@ Eigen::MatrixXd ReadWeight(const YAML::Node& node, const std::string& field, int
 }
 
 void ParseTiming(const YAML::Node& node, Timing* timing) {
-  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "lost_timeout", "start_timeout"},
+  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "max_warp", "lost_timeout", "start_timeout"},
             {"control_period", "duration"});
   timing->control_period = ReadNumber(node["control_period"], "timing.control_period");
   if (timing->control_period <= 0) throw ScenarioError("timing.control_period", "must be > 0");
@@ -143,6 +143,11 @@ void ParseTiming(const YAML::Node& node, Timing* timing) {
   if (node["warp"]) {
     timing->warp = ReadNumber(node["warp"], "timing.warp");
     if (timing->warp <= 0) throw ScenarioError("timing.warp", "must be > 0, got " + node["warp"].Scalar());
+  }
+  if (node["max_warp"]) {
+    timing->max_warp = ReadNumber(node["max_warp"], "timing.max_warp");
+    if (!(timing->max_warp > 0))
+      throw ScenarioError("timing.max_warp", "must be > 0, got " + node["max_warp"].Scalar());
   }
   if (node["lost_timeout"]) {
     timing->lost_timeout = ReadNumber(node["lost_timeout"], "timing.lost_timeout");

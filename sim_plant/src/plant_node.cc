@@ -305,6 +305,9 @@ int PlantNode::Run() {
   PublishRunStatus(transport::kRunning);
   const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
   const double wall_period = plant_.control_period() / scenario_.timing.warp;
+  // lockstep with timing.max_warp: step k+1 starts no earlier than (k+1) dt / max_warp.
+  const double min_wall_period =
+      lockstep && scenario_.timing.max_warp > 0 ? plant_.control_period() / scenario_.timing.max_warp : 0.0;
   bool completed = true;
   // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
@@ -325,6 +328,11 @@ int PlantNode::Run() {
     if (!ok) {
       completed = false;
       break;
+    }
+    if (min_wall_period > 0) {
+      const auto pace = run_start_ + Seconds(min_wall_period * static_cast<double>(k + 1));
+      while (!runtime::ShutdownRequested() && Clock::now() < pace)
+        std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(pace - Clock::now(), 100ms));
     }
     const auto integrate_start = Clock::now();
     const auto truth = plant_.Advance();

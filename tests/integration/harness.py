@@ -59,9 +59,15 @@ def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
     return proc.returncode, summary, proc.stdout + proc.stderr
 
 
-def start_run(scenario_path, out_dir, domain):
-    """Starts run_scenario in the background; returns once the monitor records (the team runs)."""
-    proc = subprocess.Popen([sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain)],
+def start_run(scenario_path, out_dir, domain, max_warp):
+    """Starts run_scenario in the background; returns once the monitor records (the team runs).
+
+    A lockstep run goes as fast as the machine allows, so a test that sends
+    operator commands to it caps its pace (--max-warp, same numbers): the run
+    must still be going when the commands arrive, however fast or loaded the
+    machine is."""
+    proc = subprocess.Popen([sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain),
+                             "--max-warp", str(max_warp)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = os.path.join(out_dir, "logs", "team_monitor.log")
     deadline = time.monotonic() + 120
@@ -69,6 +75,23 @@ def start_run(scenario_path, out_dir, domain):
             not (os.path.exists(log) and "recording" in open(log).read()):
         time.sleep(0.05)
     return proc
+
+
+def tool(domain, name, args, timeout=60):
+    """Runs the operator CLI build/bin/<name> (fault_inject, graph_switch) against `domain`."""
+    cmd = [os.path.join(os.environ["FDIR_BIN_DIR"], name), "--domain", str(domain)] + list(args)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def tools_at_once(domain, name, arg_lists, timeout=60):
+    """Runs one CLI per argument list, all at the same time; CompletedProcess-like results in order."""
+    procs = [subprocess.Popen([os.path.join(os.environ["FDIR_BIN_DIR"], name), "--domain", str(domain)] + list(args),
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for args in arg_lists]
+    results = []
+    for args, proc in zip(arg_lists, procs):
+        out, err = proc.communicate(timeout=timeout)
+        results.append(subprocess.CompletedProcess(args, proc.returncode, out, err))
+    return results
 
 
 def processes_of_domain(domain):

@@ -2,9 +2,6 @@
 graph-switching integration tests: three undirected connected graphs (each
 with a spanning tree rooted at the leader) that switch every 100 s, and an
 'unchecked' graph without one that only an operator can name (and is refused)."""
-import os
-import subprocess
-
 import harness
 
 GRAPHS = """topology:
@@ -33,11 +30,3 @@ def text(schedule=None, **replacements):
         graphs = graphs.replace("  schedule: [[0, G1], [100, G2], [200, G3]]\n  period: 300\n", "  schedule: %s\n" % schedule)
     return base.replace(CH3_TOPOLOGY, graphs).replace("name: ch3-leader-follower", "name: ch3-switching")
 
-
-def graph_switch(domain, args):
-    """Runs the graph_switch CLI against the team of `domain`; returns the CompletedProcess."""
-    cmd = [os.path.join(os.environ["FDIR_BIN_DIR"], "graph_switch"), "--domain", str(domain)] + args
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
-
-
-start_run = harness.start_run

@@ -6,7 +6,6 @@ consensus again; no other vehicle raises an alarm. A healthy 1000 s mission
 at the default sensor noise gives no alarm at all."""
 import json
 import os
-import subprocess
 
 import harness
 
@@ -40,10 +39,9 @@ def test(domain, tmp):
 
     path = noisy_scenario(tmp, "600.0", "outage.yaml")
     out = tmp + "/outage"
-    proc = harness.start_run(path, out, domain)
-    inject = subprocess.run([os.path.join(os.environ["FDIR_BIN_DIR"], "fault_inject"), "--domain", str(domain),
-                             "--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)],
-                            capture_output=True, text=True, timeout=60)
+    # 600 s of mission in 50 s of wall time: the command reaches the team before the fault time.
+    proc = harness.start_run(path, out, domain, max_warp=12)
+    inject = harness.tool(domain, "fault_inject", ["--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)])
     harness.check(inject.returncode == 0, "fault_inject: exit %d %s%s" % (inject.returncode, inject.stdout, inject.stderr))
     output, _ = proc.communicate(timeout=600)
     harness.check(proc.returncode == 0, "run exited %d:\n%s" % (proc.returncode, output))

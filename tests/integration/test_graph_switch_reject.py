@@ -18,15 +18,14 @@ BAD = [
 
 
 def test(domain, tmp):
-    # A long mission so that the commands arrive while the lockstep is running.
-    path = harness.write_scenario(tmp, switching_scenario.text(schedule="[[0, G1], [500, G2]]", duration="1500.0"))
+    path = harness.write_scenario(tmp, switching_scenario.text(schedule="[[0, G1], [500, G2]]", duration="1000.0"))
     rc, clean, log = harness.run(path, tmp + "/clean", domain)
     harness.check(rc == 0, "clean run exited %d:\n%s" % (rc, log))
 
     out = tmp + "/bad"
-    proc = switching_scenario.start_run(path, out, domain)
-    for args, reason in BAD:
-        r = switching_scenario.graph_switch(domain, args)
+    # 1000 s of mission in 40 s of wall time: the commands reach a run that is still going.
+    proc = harness.start_run(path, out, domain, max_warp=25)
+    for (args, reason), r in zip(BAD, harness.tools_at_once(domain, "graph_switch", [a for a, _ in BAD])):
         harness.check(r.returncode == 1, "%s: exit %d, expected 1 (rejected):\n%s%s" % (args, r.returncode, r.stdout, r.stderr))
         harness.check("rejected" in r.stdout and reason in r.stdout, "%s: reason not given: %r" % (args, r.stdout))
     running = proc.poll() is None
@@ -41,9 +40,9 @@ def test(domain, tmp):
                   "graph switches: %s vs %s" % (bad["graph_switches"], clean["graph_switches"]))
 
     # Usage errors and no switcher at all.
-    r = switching_scenario.graph_switch(domain, ["--graph", "x" * 40])
+    r = harness.tool(domain, "graph_switch", ["--graph", "x" * 40])
     harness.check(r.returncode == 2, "a 40-character name: exit %d %s%s" % (r.returncode, r.stdout, r.stderr))
-    r = switching_scenario.graph_switch(domain, ["--timeout", "2", "--graph", "G1"])
+    r = harness.tool(domain, "graph_switch", ["--timeout", "2", "--graph", "G1"])
     harness.check(r.returncode == 3, "no switcher running: exit %d %s%s" % (r.returncode, r.stdout, r.stderr))
     print("%d bad switch commands rejected with their reasons, run unchanged (J = %r)" % (len(BAD), clean["J"]))
 

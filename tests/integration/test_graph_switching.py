@@ -14,10 +14,11 @@ import switching_scenario
 def test(domain, tmp):
     path = harness.write_scenario(tmp, switching_scenario.text())
     out = tmp + "/out"
-    proc = switching_scenario.start_run(path, out, domain)
+    # 1000 s of mission in 40 s of wall time: the command reaches the switcher well before 950 s.
+    proc = harness.start_run(path, out, domain, max_warp=25)
     # An operator switch well ahead of the run's clock: it acts at exactly 950 s, and the
     # schedule keeps its own times (nothing is scheduled after 900 s, so G2 stays to the end).
-    r = switching_scenario.graph_switch(domain, ["--graph", "G2", "--at", "950"])
+    r = harness.tool(domain, "graph_switch", ["--graph", "G2", "--at", "950"])
     output, _ = proc.communicate(timeout=800)
     harness.check(r.returncode == 0 and "accepted" in r.stdout and "seq 10" in r.stdout,
                   "graph_switch --graph G2 --at 950: exit %d %s%s" % (r.returncode, r.stdout, r.stderr))

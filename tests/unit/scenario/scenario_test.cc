@@ -100,6 +100,9 @@ TEST(Scenario, BadWeightsAndModes) {
   ExpectError(Edited("Q: 100", "Q: [[1, 0], [0, 1]]"), "design.Q", "4 x 4");
   ExpectError(Edited("Q: 100", "Q: -1"), "design.Q", "> 0");
   ExpectError(Edited("mode: lockstep", "mode: fast"), "timing.mode", "lockstep or realtime");
+  ExpectError(Edited("mode: lockstep", "mode: lockstep\n  max_warp: 0"), "timing.max_warp", "> 0");
+  ExpectError(Edited("mode: lockstep", "mode: lockstep\n  max_warp: .nan"), "timing.max_warp", "finite");
+  EXPECT_EQ(LoadScenario(kDefault).timing.max_warp, 0.0);  // unlimited by default
   ExpectError(Edited("method: ch3_cost", "method: ch9"), "design.method", "not a design method");
 }
 

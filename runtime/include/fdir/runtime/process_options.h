@@ -23,6 +23,7 @@ struct ProcessOptions {
   transport::ParticipantOptions participant;     // --dds, --domain, --dds-interface, --dds-peer
   std::optional<scenario::TimeMode> mode;         // --mode overrides timing.mode
   std::optional<double> warp;                     // --warp overrides timing.warp
+  std::optional<double> max_warp;                 // --max-warp overrides timing.max_warp
   std::string log_level = "info";                 // --log-level trace|debug|info|warn|error
   std::map<std::string, std::string> extra;       // process-specific flags (--vehicle, --out, ...)
 };

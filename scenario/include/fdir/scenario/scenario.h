@@ -42,6 +42,10 @@ struct Timing {
   double duration = 0.0;        // s, > 0, a whole number of periods (rounded to nearest)
   TimeMode mode = TimeMode::kLockstep;
   double warp = 1.0;            // realtime: simulated seconds per wall second
+  // lockstep: at most this many simulated seconds per wall second (0: as fast as the
+  // team answers). Only the pace changes, never the numbers: for watching a run, and
+  // for tests whose operator commands must reach a run that is still going.
+  double max_warp = 0.0;
   double lost_timeout = 5.0;    // lockstep: wall seconds without a command before a vehicle is lost
   double start_timeout = 60.0;  // wall seconds for every process to discover the others
   long Steps() const;           // number of control steps in the mission

@@ -4,7 +4,8 @@
 // vehicle's Measurement(k), collect Command(k), publish PlantTruth(k), advance.
 //   lockstep: step k+1 starts only when every live vehicle's Command(k) has
 //             arrived; a vehicle silent for timing.lost_timeout wall seconds is
-//             declared lost (zero command from then on) and the run goes on.
+//             declared lost (zero command from then on) and the run goes on;
+//             with timing.max_warp, step k+1 also waits for wall time (k+1) dt / max_warp.
 //   realtime: step k+1 starts at wall time (k+1) dt / warp; a vehicle whose
 //             Command(k) is late keeps its previous command (zero-order hold)
 //             and the miss is counted.
