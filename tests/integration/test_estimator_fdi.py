@@ -39,8 +39,8 @@ def test(domain, tmp):
 
     path = noisy_scenario(tmp, "600.0", "outage.yaml")
     out = tmp + "/outage"
-    # 600 s of mission in 50 s of wall time: the command reaches the team before the fault time.
-    proc = harness.start_run(path, out, domain, max_warp=12)
+    # 600 s of mission in 30 s of wall time: the command reaches the team before the fault time.
+    proc = harness.start_run(path, out, domain, max_warp=20)
     inject = harness.tool(domain, "fault_inject", ["--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)])
     harness.check(inject.returncode == 0, "fault_inject: exit %d %s%s" % (inject.returncode, inject.stdout, inject.stderr))
     output, _ = proc.communicate(timeout=600)

@@ -16,8 +16,8 @@ BAD = [
     (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "0.0"], "in the past"),
 ]
 T_OUTAGE = 500.0
-# 600 s of mission in 50 s of wall time: the commands reach a run that is still going.
-MAX_WARP = 12
+# 600 s of mission in 30 s of wall time: the commands reach a run that is still going.
+MAX_WARP = 20
 
 
 def test(domain, tmp):
@@ -49,7 +49,7 @@ def test(domain, tmp):
     harness.check(clean_traj == run_traj and len(run_traj[2]) > 0, "the run differs from the clean run before %.0f s" % T_OUTAGE)
     harness.check(run["J"] != clean["J"], "the accepted outage did not change the run")
     print("5 bad commands rejected with their reasons; samples before %.0f s identical to the clean run "
-          "(%d per vehicle); outage at %.0f s accepted, J %.6g -> %.6g"
+          "(%d per vehicle); outage at %.0f s accepted, J %.10g -> %.10g"
           % (T_OUTAGE, len(run_traj[2]), T_OUTAGE, clean["J"], run["J"]))
 
 

@@ -23,8 +23,8 @@ def test(domain, tmp):
     harness.check(rc == 0, "clean run exited %d:\n%s" % (rc, log))
 
     out = tmp + "/bad"
-    # 1000 s of mission in 40 s of wall time: the commands reach a run that is still going.
-    proc = harness.start_run(path, out, domain, max_warp=25)
+    # 1000 s of mission in 33 s of wall time: the commands reach a run that is still going.
+    proc = harness.start_run(path, out, domain, max_warp=30)
     for (args, reason), r in zip(BAD, harness.tools_at_once(domain, "graph_switch", [a for a, _ in BAD])):
         harness.check(r.returncode == 1, "%s: exit %d, expected 1 (rejected):\n%s%s" % (args, r.returncode, r.stdout, r.stderr))
         harness.check("rejected" in r.stdout and reason in r.stdout, "%s: reason not given: %r" % (args, r.stdout))
