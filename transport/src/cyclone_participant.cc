@@ -14,6 +14,7 @@
 
 #include <dds/dds.h>
 
+#include "backend_participant.h"
 #include "backends.h"
 #include "cyclone_config.h"
 #include "cyclone_convert.h"
@@ -113,30 +114,10 @@ class CycloneCore {
 
 void OnDataAvailable(dds_entity_t /*reader*/, void* wake) { static_cast<WakeSignal*>(wake)->Notify(); }
 
-class CycloneParticipant final : public Participant {
+class CycloneParticipant final : public BackendParticipant<CycloneParticipant, CycloneCore, Backend::kCyclone> {
  public:
-  explicit CycloneParticipant(const ParticipantOptions& options)
-      : core_(std::make_shared<CycloneCore>(options.domain_id, options.network)) {}
+  using BackendParticipant::BackendParticipant;
 
-  Backend backend() const override { return Backend::kCyclone; }
-  bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
-  void Wake() override { core_->wake().Notify(); }
-
- protected:
-  std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type,
-                                                   const std::string& topic) override {
-    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedWriter> {
-      return std::make_unique<TypedWriter<typename decltype(plain)::type>>(core_, topic);
-    });
-  }
-  std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type,
-                                                   const std::string& topic) override {
-    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedReader> {
-      return std::make_unique<TypedReader<typename decltype(plain)::type>>(core_, topic);
-    });
-  }
-
- private:
   template <typename Plain>
   using CycloneType = typename CycloneTypeOf<Plain>::Type;
 
@@ -213,8 +194,6 @@ class CycloneParticipant final : public Participant {
     std::shared_ptr<CycloneCore> core_;
     dds_entity_t reader_ = 0;
   };
-
-  std::shared_ptr<CycloneCore> core_;
 };
 
 }  // namespace

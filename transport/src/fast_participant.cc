@@ -25,6 +25,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "backend_participant.h"
 #include "backends.h"
 #include "fast_convert.h"
 #include "fast_qos.h"
@@ -123,30 +124,10 @@ eprosima::fastrtps::Duration_t ToFastDuration(std::chrono::milliseconds timeout)
                                         static_cast<uint32_t>(ms % 1000) * 1'000'000u);
 }
 
-class FastParticipant final : public Participant {
+class FastParticipant final : public BackendParticipant<FastParticipant, FastCore, Backend::kFastDds> {
  public:
-  explicit FastParticipant(const ParticipantOptions& options)
-      : core_(std::make_shared<FastCore>(options.domain_id, options.network)) {}
+  using BackendParticipant::BackendParticipant;
 
-  Backend backend() const override { return Backend::kFastDds; }
-  bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
-  void Wake() override { core_->wake().Notify(); }
-
- protected:
-  std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type,
-                                                   const std::string& topic) override {
-    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedWriter> {
-      return std::make_unique<TypedWriter<typename decltype(plain)::type>>(core_, topic);
-    });
-  }
-  std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type,
-                                                   const std::string& topic) override {
-    return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedReader> {
-      return std::make_unique<TypedReader<typename decltype(plain)::type>>(core_, topic);
-    });
-  }
-
- private:
   template <typename Plain>
   using FastType = typename FastTypeOf<Plain>::PubSubType::type;
 
@@ -227,8 +208,6 @@ class FastParticipant final : public Participant {
     WakeListener listener_;
     dds::DataReader* reader_ = nullptr;
   };
-
-  std::shared_ptr<FastCore> core_;
 };
 
 }  // namespace
