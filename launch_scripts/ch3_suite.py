@@ -138,20 +138,30 @@ def estimator_variant(text, disturbance):
     return head + "fdi:\n  mode: estimator\n" + disturbance
 
 
-def write_all():
-    os.makedirs(SUITE_DIR, exist_ok=True)
+def write_files(suite_dir, files):
+    """Writes (path, text) pairs into suite_dir (shared with ch5_suite)."""
+    os.makedirs(suite_dir, exist_ok=True)
     written = 0
-    for arch, title, base, rows in architectures():
-        for row in rows:
-            with open(scenario_path(row[1]), "w") as f:
-                f.write(scenario_text(arch, title, base, row))
-            written += 1
-    print(f"wrote {written} scenarios into {os.path.relpath(SUITE_DIR, REPO)}")
+    for path, text in files:
+        with open(path, "w") as f:
+            f.write(text)
+        written += 1
+    print(f"wrote {written} scenarios into {os.path.relpath(suite_dir, REPO)}")
+
+
+def main(argv, write_all, doc):
+    """`SUITE.py --write` writes the suite; anything else prints the module's help."""
+    if argv == ["--write"]:
+        write_all()
+    else:
+        print(doc)
+        sys.exit(2)
+
+
+def write_all():
+    write_files(SUITE_DIR, ((scenario_path(row[1]), scenario_text(arch, title, base, row))
+                            for arch, title, base, rows in architectures() for row in rows))
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] == ["--write"]:
-        write_all()
-    else:
-        print(__doc__)
-        sys.exit(2)
+    main(sys.argv[1:], write_all, __doc__)

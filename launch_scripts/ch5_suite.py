@@ -78,17 +78,9 @@ def scenario_text(row, k2):
 
 
 def write_all():
-    os.makedirs(SUITE_DIR, exist_ok=True)
-    for row in rows():
-        for k2 in ("hull", "quad"):
-            with open(scenario_path(row[1], k2), "w") as f:
-                f.write(scenario_text(row, k2))
-    print(f"wrote {2 * len(rows())} scenarios into {os.path.relpath(SUITE_DIR, REPO)}")
+    ch3_suite.write_files(SUITE_DIR, ((scenario_path(row[1], k2), scenario_text(row, k2))
+                                      for row in rows() for k2 in ("hull", "quad")))
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] == ["--write"]:
-        write_all()
-    else:
-        print(__doc__)
-        sys.exit(2)
+    ch3_suite.main(sys.argv[1:], write_all, __doc__)
