@@ -1,0 +1,61 @@
+// One operator request over DDS, as the command-line tools (fault_inject,
+// graph_switch) make it: find the server, write the request, wait for the
+// reply that carries the same request_id (other operators' replies are skipped).
+//
+// Request and reply topics are volatile: a request reaches only the readers
+// matched when it is written. So the request goes out only once the server is
+// matched, and, within a short grace, a second reader too (the team_monitor),
+// so that the request is on record in the run's results.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <thread>
+
+#include <unistd.h>
+
+#include "fdir/transport/participant.h"
+
+namespace fdir::runtime {
+
+enum class RequestOutcome { kAnswered, kNoServer, kNoAnswer };
+
+struct RequestTiming {
+  std::chrono::duration<double> find{10.0};          // for the server to be matched
+  std::chrono::duration<double> monitor_grace{2.0};  // then for a second reader (the monitor)
+  std::chrono::duration<double> answer{3.0};         // then for the reply
+};
+
+/// Unique enough across operators on one host: process id and clock.
+inline int64_t NewRequestId() {
+  return (static_cast<int64_t>(getpid()) << 32) ^ std::chrono::steady_clock::now().time_since_epoch().count();
+}
+
+/// Sends `request` (its request_id already set) and fills `reply` with the answer.
+template <class Request, class Reply>
+RequestOutcome SendRequest(transport::Participant& participant, const std::string& request_topic,
+                           const std::string& reply_topic, const Request& request, const RequestTiming& timing,
+                           Reply* reply) {
+  using Clock = std::chrono::steady_clock;
+  auto after = [](std::chrono::duration<double> d) { return Clock::now() + std::chrono::duration_cast<Clock::duration>(d); };
+  auto writer = participant.CreateWriter<Request>(request_topic);
+  auto reader = participant.CreateReader<Reply>(reply_topic);
+  const auto found_by = after(timing.find);
+  while (writer->MatchedReaders() < 1 || reader->MatchedWriters() < 1) {
+    if (Clock::now() > found_by) return RequestOutcome::kNoServer;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto grace = after(timing.monitor_grace);
+  while (writer->MatchedReaders() < 2 && Clock::now() < grace) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  writer->Write(request);
+  const auto deadline = after(timing.answer);
+  while (Clock::now() < deadline) {
+    participant.WaitForData(std::chrono::milliseconds(100));
+    while (reader->Take(reply))
+      if (reply->request_id == request.request_id) return RequestOutcome::kAnswered;
+  }
+  return RequestOutcome::kNoAnswer;
+}
+
+}  // namespace fdir::runtime
