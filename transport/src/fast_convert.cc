@@ -23,325 +23,234 @@ static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::NeighbourSe
                              decltype(NeighbourSet::in_neighbours)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::GraphSwitchCommand().graph())>, GraphName>);
 
+// Each message's fields, listed once for both directions: visit(plain field,
+// generated field). The generated accessors return a reference on a mutable
+// object and a value or const reference on a const one, so one list serves
+// ToFast (assigning into the generated type) and FromFast (out of it).
+template <class P, class M>
+concept SameMessage = std::is_same_v<std::remove_const_t<P>, M>;
+
+template <class P, class F, class V>
+  requires SameMessage<P, Measurement>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.n, fast.n());
+  visit(plain.x, fast.x());
+  visit(plain.lost_mask, fast.lost_mask());
+  visit(plain.faults_applied, fast.faults_applied());
+  visit(plain.graph_seq, fast.graph_seq());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, VehicleState>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.n, fast.n());
+  visit(plain.x, fast.x());
+  visit(plain.m, fast.m());
+  visit(plain.u0, fast.u0());
+  visit(plain.fdir_reports, fast.fdir_reports());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, Command>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.m, fast.m());
+  visit(plain.u, fast.u());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, PlantTruth>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.n, fast.n());
+  visit(plain.x, fast.x());
+  visit(plain.m, fast.m());
+  visit(plain.u_commanded, fast.u_commanded());
+  visit(plain.u_applied, fast.u_applied());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, Telemetry>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.n, fast.n());
+  visit(plain.e, fast.e());
+  visit(plain.m, fast.m());
+  visit(plain.u, fast.u());
+  visit(plain.u_feedback, fast.u_feedback());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, ParticipantStatus>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.state, fast.state());
+  visit(plain.certificate, fast.certificate());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, RunStatus>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.state, fast.state());
+  visit(plain.step, fast.step());
+  visit(plain.steps_total, fast.steps_total());
+  visit(plain.t, fast.t());
+  visit(plain.lost_mask, fast.lost_mask());
+  visit(plain.deadline_misses, fast.deadline_misses());
+  visit(plain.wall_seconds, fast.wall_seconds());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, FdirStatus>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.event, fast.event());
+  visit(plain.fdi_mode, fast.fdi_mode());
+  visit(plain.m, fast.m());
+  visit(plain.fault_type, fast.fault_type());
+  visit(plain.effectiveness, fast.effectiveness());
+  visit(plain.bound, fast.bound());
+  visit(plain.stuck_value, fast.stuck_value());
+  visit(plain.confidence, fast.confidence());
+  visit(plain.t_fault, fast.t_fault());
+  visit(plain.t_detected, fast.t_detected());
+  visit(plain.t_reconfigured, fast.t_reconfigured());
+  visit(plain.solve_ms, fast.solve_ms());
+  visit(plain.n, fast.n());
+  visit(plain.P, fast.P());
+  visit(plain.K, fast.K());
+  visit(plain.certificate, fast.certificate());
+  visit(plain.design_mode, fast.design_mode());
+  visit(plain.certified, fast.certified());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, FaultCommand>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.request_id, fast.request_id());
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.actuator, fast.actuator());
+  visit(plain.type, fast.type());
+  visit(plain.effectiveness, fast.effectiveness());
+  visit(plain.has_value, fast.has_value());
+  visit(plain.value, fast.value());
+  visit(plain.apply_now, fast.apply_now());
+  visit(plain.t_apply, fast.t_apply());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, FaultAck>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.request_id, fast.request_id());
+  visit(plain.accepted, fast.accepted());
+  visit(plain.t_apply, fast.t_apply());
+  visit(plain.reason, fast.reason());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, FaultApplied>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.step, fast.step());
+  visit(plain.t, fast.t());
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.actuator, fast.actuator());
+  visit(plain.type, fast.type());
+  visit(plain.effectiveness, fast.effectiveness());
+  visit(plain.stuck_value, fast.stuck_value());
+  visit(plain.request_id, fast.request_id());
+  visit(plain.scenario_index, fast.scenario_index());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, GraphState>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.seq, fast.seq());
+  visit(plain.graph_index, fast.graph_index());
+  visit(plain.name, fast.name());
+  visit(plain.step_from, fast.step_from());
+  visit(plain.t_switch, fast.t_switch());
+  visit(plain.directed, fast.directed());
+  visit(plain.edge_count, fast.edge_count());
+  visit(plain.edge_from, fast.edge_from());
+  visit(plain.edge_to, fast.edge_to());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, NeighbourSet>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.seq, fast.seq());
+  visit(plain.step_from, fast.step_from());
+  visit(plain.t_switch, fast.t_switch());
+  visit(plain.pinned, fast.pinned());
+  visit(plain.count, fast.count());
+  visit(plain.in_neighbours, fast.in_neighbours());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, GraphSwitchCommand>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.request_id, fast.request_id());
+  visit(plain.graph, fast.graph());
+  visit(plain.apply_now, fast.apply_now());
+  visit(plain.t_apply, fast.t_apply());
+}
+
+template <class P, class F, class V>
+  requires SameMessage<P, GraphSwitchAck>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.request_id, fast.request_id());
+  visit(plain.accepted, fast.accepted());
+  visit(plain.t_apply, fast.t_apply());
+  visit(plain.seq, fast.seq());
+  visit(plain.reason, fast.reason());
+}
+
+constexpr auto kIntoFast = [](const auto& plain, auto&& fast) { fast = plain; };
+constexpr auto kFromFast = [](auto& plain, const auto& fast) { plain = fast; };
+
 }  // namespace
 
-void ToFast(const Measurement& in, fdir_msgs::Measurement* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->t(in.t);
-  out->n(in.n);
-  out->x(in.x);
-  out->lost_mask(in.lost_mask);
-  out->faults_applied(in.faults_applied);
-  out->graph_seq(in.graph_seq);
+template <typename Plain>
+void ToFast(const Plain& in, FastType<Plain>* out) {
+  Fields(in, *out, kIntoFast);
+}
+template <typename Plain>
+void FromFast(const FastType<Plain>& in, Plain* out) {
+  Fields(*out, in, kFromFast);
 }
 
-void ToFast(const VehicleState& in, fdir_msgs::VehicleState* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->t(in.t);
-  out->n(in.n);
-  out->x(in.x);
-  out->m(in.m);
-  out->u0(in.u0);
-  out->fdir_reports(in.fdir_reports);
-}
-
-void ToFast(const Command& in, fdir_msgs::Command* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->m(in.m);
-  out->u(in.u);
-}
-
-void ToFast(const PlantTruth& in, fdir_msgs::PlantTruth* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->t(in.t);
-  out->n(in.n);
-  out->x(in.x);
-  out->m(in.m);
-  out->u_commanded(in.u_commanded);
-  out->u_applied(in.u_applied);
-}
-
-void ToFast(const Telemetry& in, fdir_msgs::Telemetry* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->t(in.t);
-  out->n(in.n);
-  out->e(in.e);
-  out->m(in.m);
-  out->u(in.u);
-  out->u_feedback(in.u_feedback);
-}
-
-void ToFast(const ParticipantStatus& in, fdir_msgs::ParticipantStatus* out) {
-  out->vehicle(in.vehicle);
-  out->state(in.state);
-  out->certificate(in.certificate);
-}
-
-void ToFast(const RunStatus& in, fdir_msgs::RunStatus* out) {
-  out->state(in.state);
-  out->step(in.step);
-  out->steps_total(in.steps_total);
-  out->t(in.t);
-  out->lost_mask(in.lost_mask);
-  out->deadline_misses(in.deadline_misses);
-  out->wall_seconds(in.wall_seconds);
-}
-
-void ToFast(const FdirStatus& in, fdir_msgs::FdirStatus* out) {
-  out->vehicle(in.vehicle);
-  out->step(in.step);
-  out->t(in.t);
-  out->event(in.event);
-  out->fdi_mode(in.fdi_mode);
-  out->m(in.m);
-  out->fault_type(in.fault_type);
-  out->effectiveness(in.effectiveness);
-  out->bound(in.bound);
-  out->stuck_value(in.stuck_value);
-  out->confidence(in.confidence);
-  out->t_fault(in.t_fault);
-  out->t_detected(in.t_detected);
-  out->t_reconfigured(in.t_reconfigured);
-  out->solve_ms(in.solve_ms);
-  out->n(in.n);
-  out->P(in.P);
-  out->K(in.K);
-  out->certificate(in.certificate);
-  out->design_mode(in.design_mode);
-  out->certified(in.certified);
-}
-
-void ToFast(const FaultCommand& in, fdir_msgs::FaultCommand* out) {
-  out->request_id(in.request_id);
-  out->vehicle(in.vehicle);
-  out->actuator(in.actuator);
-  out->type(in.type);
-  out->effectiveness(in.effectiveness);
-  out->has_value(in.has_value);
-  out->value(in.value);
-  out->apply_now(in.apply_now);
-  out->t_apply(in.t_apply);
-}
-
-void ToFast(const FaultAck& in, fdir_msgs::FaultAck* out) {
-  out->request_id(in.request_id);
-  out->accepted(in.accepted);
-  out->t_apply(in.t_apply);
-  out->reason(in.reason);
-}
-
-void ToFast(const FaultApplied& in, fdir_msgs::FaultApplied* out) {
-  out->step(in.step);
-  out->t(in.t);
-  out->vehicle(in.vehicle);
-  out->actuator(in.actuator);
-  out->type(in.type);
-  out->effectiveness(in.effectiveness);
-  out->stuck_value(in.stuck_value);
-  out->request_id(in.request_id);
-  out->scenario_index(in.scenario_index);
-}
-
-void ToFast(const GraphState& in, fdir_msgs::GraphState* out) {
-  out->seq(in.seq);
-  out->graph_index(in.graph_index);
-  out->name(in.name);
-  out->step_from(in.step_from);
-  out->t_switch(in.t_switch);
-  out->directed(in.directed);
-  out->edge_count(in.edge_count);
-  out->edge_from(in.edge_from);
-  out->edge_to(in.edge_to);
-}
-
-void ToFast(const NeighbourSet& in, fdir_msgs::NeighbourSet* out) {
-  out->vehicle(in.vehicle);
-  out->seq(in.seq);
-  out->step_from(in.step_from);
-  out->t_switch(in.t_switch);
-  out->pinned(in.pinned);
-  out->count(in.count);
-  out->in_neighbours(in.in_neighbours);
-}
-
-void ToFast(const GraphSwitchCommand& in, fdir_msgs::GraphSwitchCommand* out) {
-  out->request_id(in.request_id);
-  out->graph(in.graph);
-  out->apply_now(in.apply_now);
-  out->t_apply(in.t_apply);
-}
-
-void ToFast(const GraphSwitchAck& in, fdir_msgs::GraphSwitchAck* out) {
-  out->request_id(in.request_id);
-  out->accepted(in.accepted);
-  out->t_apply(in.t_apply);
-  out->seq(in.seq);
-  out->reason(in.reason);
-}
-
-void FromFast(const fdir_msgs::Measurement& in, Measurement* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->t = in.t();
-  out->n = in.n();
-  out->x = in.x();
-  out->lost_mask = in.lost_mask();
-  out->faults_applied = in.faults_applied();
-  out->graph_seq = in.graph_seq();
-}
-
-void FromFast(const fdir_msgs::VehicleState& in, VehicleState* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->t = in.t();
-  out->n = in.n();
-  out->x = in.x();
-  out->m = in.m();
-  out->u0 = in.u0();
-  out->fdir_reports = in.fdir_reports();
-}
-
-void FromFast(const fdir_msgs::Command& in, Command* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->m = in.m();
-  out->u = in.u();
-}
-
-void FromFast(const fdir_msgs::PlantTruth& in, PlantTruth* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->t = in.t();
-  out->n = in.n();
-  out->x = in.x();
-  out->m = in.m();
-  out->u_commanded = in.u_commanded();
-  out->u_applied = in.u_applied();
-}
-
-void FromFast(const fdir_msgs::Telemetry& in, Telemetry* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->t = in.t();
-  out->n = in.n();
-  out->e = in.e();
-  out->m = in.m();
-  out->u = in.u();
-  out->u_feedback = in.u_feedback();
-}
-
-void FromFast(const fdir_msgs::ParticipantStatus& in, ParticipantStatus* out) {
-  out->vehicle = in.vehicle();
-  out->state = in.state();
-  out->certificate = in.certificate();
-}
-
-void FromFast(const fdir_msgs::RunStatus& in, RunStatus* out) {
-  out->state = in.state();
-  out->step = in.step();
-  out->steps_total = in.steps_total();
-  out->t = in.t();
-  out->lost_mask = in.lost_mask();
-  out->deadline_misses = in.deadline_misses();
-  out->wall_seconds = in.wall_seconds();
-}
-
-void FromFast(const fdir_msgs::FdirStatus& in, FdirStatus* out) {
-  out->vehicle = in.vehicle();
-  out->step = in.step();
-  out->t = in.t();
-  out->event = in.event();
-  out->fdi_mode = in.fdi_mode();
-  out->m = in.m();
-  out->fault_type = in.fault_type();
-  out->effectiveness = in.effectiveness();
-  out->bound = in.bound();
-  out->stuck_value = in.stuck_value();
-  out->confidence = in.confidence();
-  out->t_fault = in.t_fault();
-  out->t_detected = in.t_detected();
-  out->t_reconfigured = in.t_reconfigured();
-  out->solve_ms = in.solve_ms();
-  out->n = in.n();
-  out->P = in.P();
-  out->K = in.K();
-  out->certificate = in.certificate();
-  out->design_mode = in.design_mode();
-  out->certified = in.certified();
-}
-
-void FromFast(const fdir_msgs::FaultCommand& in, FaultCommand* out) {
-  out->request_id = in.request_id();
-  out->vehicle = in.vehicle();
-  out->actuator = in.actuator();
-  out->type = in.type();
-  out->effectiveness = in.effectiveness();
-  out->has_value = in.has_value();
-  out->value = in.value();
-  out->apply_now = in.apply_now();
-  out->t_apply = in.t_apply();
-}
-
-void FromFast(const fdir_msgs::FaultAck& in, FaultAck* out) {
-  out->request_id = in.request_id();
-  out->accepted = in.accepted();
-  out->t_apply = in.t_apply();
-  out->reason = in.reason();
-}
-
-
-void FromFast(const fdir_msgs::FaultApplied& in, FaultApplied* out) {
-  out->step = in.step();
-  out->t = in.t();
-  out->vehicle = in.vehicle();
-  out->actuator = in.actuator();
-  out->type = in.type();
-  out->effectiveness = in.effectiveness();
-  out->stuck_value = in.stuck_value();
-  out->request_id = in.request_id();
-  out->scenario_index = in.scenario_index();
-}
-
-void FromFast(const fdir_msgs::GraphState& in, GraphState* out) {
-  out->seq = in.seq();
-  out->graph_index = in.graph_index();
-  out->name = in.name();
-  out->step_from = in.step_from();
-  out->t_switch = in.t_switch();
-  out->directed = in.directed();
-  out->edge_count = in.edge_count();
-  out->edge_from = in.edge_from();
-  out->edge_to = in.edge_to();
-}
-
-void FromFast(const fdir_msgs::NeighbourSet& in, NeighbourSet* out) {
-  out->vehicle = in.vehicle();
-  out->seq = in.seq();
-  out->step_from = in.step_from();
-  out->t_switch = in.t_switch();
-  out->pinned = in.pinned();
-  out->count = in.count();
-  out->in_neighbours = in.in_neighbours();
-}
-
-void FromFast(const fdir_msgs::GraphSwitchCommand& in, GraphSwitchCommand* out) {
-  out->request_id = in.request_id();
-  out->graph = in.graph();
-  out->apply_now = in.apply_now();
-  out->t_apply = in.t_apply();
-}
-
-void FromFast(const fdir_msgs::GraphSwitchAck& in, GraphSwitchAck* out) {
-  out->request_id = in.request_id();
-  out->accepted = in.accepted();
-  out->t_apply = in.t_apply();
-  out->seq = in.seq();
-  out->reason = in.reason();
-}
+#define FDIR_FAST_CONVERSIONS(Message)                                     \
+  template void ToFast<Message>(const Message&, FastType<Message>*); \
+  template void FromFast<Message>(const FastType<Message>&, Message*);
+FDIR_FAST_CONVERSIONS(Measurement)
+FDIR_FAST_CONVERSIONS(VehicleState)
+FDIR_FAST_CONVERSIONS(Command)
+FDIR_FAST_CONVERSIONS(PlantTruth)
+FDIR_FAST_CONVERSIONS(Telemetry)
+FDIR_FAST_CONVERSIONS(ParticipantStatus)
+FDIR_FAST_CONVERSIONS(RunStatus)
+FDIR_FAST_CONVERSIONS(FdirStatus)
+FDIR_FAST_CONVERSIONS(FaultCommand)
+FDIR_FAST_CONVERSIONS(FaultAck)
+FDIR_FAST_CONVERSIONS(FaultApplied)
+FDIR_FAST_CONVERSIONS(GraphState)
+FDIR_FAST_CONVERSIONS(NeighbourSet)
+FDIR_FAST_CONVERSIONS(GraphSwitchCommand)
+FDIR_FAST_CONVERSIONS(GraphSwitchAck)
+#undef FDIR_FAST_CONVERSIONS
 
 }  // namespace fdir::transport::internal

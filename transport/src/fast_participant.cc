@@ -129,9 +129,6 @@ class FastParticipant final : public BackendParticipant<FastParticipant, FastCor
   using BackendParticipant::BackendParticipant;
 
   template <typename Plain>
-  using FastType = typename FastTypeOf<Plain>::PubSubType::type;
-
-  template <typename Plain>
   class TypedWriter final : public ErasedWriter {
    public:
     TypedWriter(std::shared_ptr<FastCore> core, const std::string& topic) : core_(std::move(core)) {
