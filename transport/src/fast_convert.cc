@@ -219,7 +219,8 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.reason, fast.reason());
 }
 
-constexpr auto kIntoFast = [](const auto& plain, auto&& fast) { fast = plain; };
+// `auto& fast`: a generated accessor that returned a copy would not compile here, not write into a temporary.
+constexpr auto kIntoFast = [](const auto& plain, auto& fast) { fast = plain; };
 constexpr auto kFromFast = [](auto& plain, const auto& fast) { plain = fast; };
 
 }  // namespace
