@@ -45,9 +45,12 @@ def fmt(x):
 
 
 def fmt_ratio(x):
-    """A cost ratio J/J_A: four significant digits (the thesis prints 1.028), exponent when huge."""
+    """A cost ratio J/J_A: four significant digits (the thesis prints 1.028), exponent when huge;
+    a ratio within 5e-4 of 1 (but not 1) as 1 + 2.1e-08, so that its ordering stays visible."""
     if x is None or isinstance(x, str) or not math.isfinite(x) or abs(x) >= 1e4:
         return fmt(x)
+    if x != 1 and abs(x - 1) < 5e-4:
+        return f"1 {'+' if x > 1 else '−'} {abs(x - 1):.3g}"
     return f"{x:.4g}"
 
 
