@@ -5,7 +5,7 @@
 
 namespace fdir::sim_plant {
 
-std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant) {
+std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant, double mission_end) {
   std::ostringstream why;
   if (!plant.HasVehicle(fault.vehicle)) {
     why << "unknown vehicle " << fault.vehicle;
@@ -29,6 +29,10 @@ std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant) {
   // A fault must act from a step that has not been taken yet.
   if (fault.t < plant.time() - 1e-9 * plant.control_period()) {
     why << "time " << fault.t << " s is in the past (simulated time is " << plant.time() << " s)";
+    return why.str();
+  }
+  if (fault.t > mission_end) {
+    why << "time " << fault.t << " s is after the end of the mission (" << mission_end << " s)";
     return why.str();
   }
   return "";

@@ -241,7 +241,7 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
   return true;
 }
 
-void PlantNode::HandleFaultCommands() {
+void PlantNode::HandleFaultCommands(const std::string& closed) {
   transport::FaultCommand command;
   while (fault_reader_->Take(&command)) {
     scenario::Fault fault;
@@ -258,7 +258,7 @@ void PlantNode::HandleFaultCommands() {
       case transport::kFaultClear: fault.type = scenario::FaultType::kClear; break;
       default: problem = "unknown fault type " + std::to_string(command.type);
     }
-    if (problem.empty()) problem = FaultProblem(fault, plant_);
+    if (problem.empty()) problem = closed.empty() ? FaultProblem(fault, plant_, scenario_.timing.duration) : closed;
     transport::FaultAck ack;
     ack.request_id = command.request_id;
     ack.accepted = problem.empty() ? 1 : 0;
@@ -350,8 +350,11 @@ int PlantNode::Run() {
     }
   }
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
+  // A command that came too late still gets an answer, so its operator is not left waiting.
+  HandleFaultCommands(completed ? "the mission has ended" : "the mission was aborted");
   truth_writer_->WaitForAcknowledgments(10s);
   status_writer_->WaitForAcknowledgments(10s);
+  fault_ack_writer_->WaitForAcknowledgments(2s);
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());

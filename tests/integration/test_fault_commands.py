@@ -1,6 +1,7 @@
 """Faults over the topic: fault_inject publishes a fault command, the plant
 validates it and answers. Bad commands (unknown vehicle, actuator out of
-range, effectiveness outside (0, 1], non-finite value, time in the past) are
+range, effectiveness outside (0, 1], non-finite value, time in the past or
+after the end of the mission) are
 rejected with their reason and change nothing: in lockstep the run is exactly
 an undisturbed run until the one accepted command acts. An accepted command
 acts from the requested time and is listed in summary.json."""
@@ -14,6 +15,7 @@ BAD = [
     (["--vehicle", "2", "--actuator", "1", "--type", "loe", "--effectiveness", "1.5"], "outside (0, 1]"),
     (["--vehicle", "2", "--actuator", "1", "--type", "stuck", "--value", "nan"], "non-finite"),
     (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "0.0"], "in the past"),
+    (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "5000"], "after the end of the mission (600 s)"),
 ]
 T_OUTAGE = 500.0
 # 600 s of mission in 30 s of wall time: the commands reach a run that is still going.
@@ -48,9 +50,9 @@ def test(domain, tmp):
     clean_traj, run_traj = before(harness.read_trajectory(tmp + "/clean")), before(harness.read_trajectory(out))
     harness.check(clean_traj == run_traj and len(run_traj[2]) > 0, "the run differs from the clean run before %.0f s" % T_OUTAGE)
     harness.check(run["J"] != clean["J"], "the accepted outage did not change the run")
-    print("5 bad commands rejected with their reasons; samples before %.0f s identical to the clean run "
+    print("%d bad commands rejected with their reasons; samples before %.0f s identical to the clean run "
           "(%d per vehicle); outage at %.0f s accepted, J %.10g -> %.10g"
-          % (T_OUTAGE, len(run_traj[2]), T_OUTAGE, clean["J"], run["J"]))
+          % (len(BAD), T_OUTAGE, len(run_traj[2]), T_OUTAGE, clean["J"], run["J"]))
 
 
 if __name__ == "__main__":

@@ -97,6 +97,10 @@ TEST(FaultValidation, NamesEachProblem) {
   auto past = fault(1, 1, scenario::FaultType::kOutage);
   past.t = 0.05;
   EXPECT_NE(FaultProblem(past, plant).find("in the past"), std::string::npos);
+  auto late = fault(1, 1, scenario::FaultType::kOutage);
+  late.t = 1200;
+  EXPECT_EQ(FaultProblem(late, plant), "");  // no mission end given
+  EXPECT_EQ(FaultProblem(late, plant, 1000.0), "time 1200 s is after the end of the mission (1000 s)");
 }
 
 }  // namespace

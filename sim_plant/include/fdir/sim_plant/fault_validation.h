@@ -2,6 +2,7 @@
 // it comes from the scenario file or from a FaultCommand on the topic.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "fdir/scenario/scenario.h"
@@ -11,7 +12,8 @@ namespace fdir::sim_plant {
 
 /// "" when `fault` can be applied to `plant` at simulated time fault.t, else
 /// the reason (unknown vehicle, actuator out of range, effectiveness outside
-/// (0, 1], non-finite value, time in the past).
-std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant);
+/// (0, 1], non-finite value, time in the past, time after `mission_end`).
+std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant,
+                         double mission_end = std::numeric_limits<double>::infinity());
 
 }  // namespace fdir::sim_plant

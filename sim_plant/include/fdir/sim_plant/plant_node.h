@@ -14,6 +14,7 @@
 #include <chrono>
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "fdir/scenario/scenario.h"
@@ -38,8 +39,9 @@ class PlantNode {
   bool CollectLockstep();   // false when interrupted
   bool CollectRealtime(std::chrono::steady_clock::time_point tick_end);
   void PublishTruth(const std::vector<VehicleTruth>& truth);
-  /// Validates every FaultCommand received, schedules the accepted ones and answers each with a FaultAck.
-  void HandleFaultCommands();
+  /// Validates every FaultCommand received, schedules the accepted ones and answers each with a
+  /// FaultAck; with `closed` non-empty, rejects each with that reason (the mission is over).
+  void HandleFaultCommands(const std::string& closed = "");
   uint64_t lost_mask() const;
   /// Logs and publishes the faults applied at this step (the oracle FDIs and the monitor read them).
   void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
