@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fdir/monitor/team_verification.h"
+
 namespace fdir::monitor {
 namespace {
 
@@ -53,21 +55,21 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
   j["final_output_error"] = figures.final_output_error;
   j["deadline_misses"] = outcome.last_status.deadline_misses;
   j["faults"] = nlohmann::json::array();
-  for (const auto& f : s.faults) {
+  for (const auto& [f, source] : AllFaults(record)) {
     nlohmann::json fj = {{"t", f.t}, {"vehicle", f.vehicle}, {"actuator", f.actuator}, {"type", scenario::FaultTypeName(f.type)}};
     if (f.type == scenario::FaultType::kLoe) fj["effectiveness"] = f.effectiveness;
     if (f.value) fj["value"] = *f.value;
-    fj["source"] = "scenario";
+    fj["source"] = source;
     j["faults"].push_back(fj);
   }
-  static const char* kTypes[] = {"?", "loe", "outage", "stuck", "clear"};
-  for (const auto& [c, t_apply] : record.AcceptedFaultCommands()) {
-    nlohmann::json fj = {{"t", t_apply}, {"vehicle", c.vehicle}, {"actuator", c.actuator},
-                         {"type", kTypes[(c.type >= 1 && c.type <= 4) ? c.type : 0]}, {"source", "fault_inject"}};
-    if (c.type == transport::kFaultLoe) fj["effectiveness"] = c.effectiveness;
-    if (c.has_value) fj["value"] = c.value;
-    j["faults"].push_back(fj);
-  }
+  // ch3.md §8 step V on the true team: after every fault and every gain change.
+  const std::vector<TeamCheck> checks = VerifyTeam(record);
+  auto margin_after = [&](const transport::FdirStatus& r) -> nlohmann::json {
+    const double t = static_cast<double>(r.step) * s.timing.control_period;
+    for (auto it = checks.rbegin(); it != checks.rend(); ++it)
+      if (it->event == "gain" && it->vehicle == r.vehicle && it->t == t) return it->margin;
+    return nullptr;
+  };
   j["reconfigurations"] = nlohmann::json::array();
   auto reports = record.fdir_reports();
   std::stable_sort(reports.begin(), reports.end(), [](const auto& a, const auto& b) {
@@ -85,7 +87,14 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
                          {"status", r.certified ? "certified" : "uncertified"},
                          {"design_mode", kModes[std::clamp(r.design_mode, 0, 2)]},
                          {"certificate", r.certificate}};
+    if (!checks.empty()) rj["team_margin"] = margin_after(r);
     j["reconfigurations"].push_back(rj);
+  }
+  if (!checks.empty()) {
+    j["team_checks"] = nlohmann::json::array();
+    for (const TeamCheck& c : checks)
+      j["team_checks"].push_back({{"t", c.t}, {"event", c.event}, {"vehicle", c.vehicle}, {"margin", c.margin}, {"stable", c.stable}});
+    j["team_margin_final"] = checks.back().margin;
   }
   // Graph changes in the order they act (t = 0 included); seqs below the schedule's count are scheduled.
   j["graph_switches"] = nlohmann::json::array();
