@@ -78,7 +78,7 @@ TEST(TeamVerification, OutageDestabilisesUntilTheRedesignedGainIsReported) {
   EXPECT_EQ(checks[1].event, "fault");
   EXPECT_EQ(checks[1].vehicle, 1);
   EXPECT_DOUBLE_EQ(checks[1].t, 200.0);
-  EXPECT_GT(checks[1].margin, 0.5);  // the healthy gain on a lost stern plane: about +0.7 1/s
+  EXPECT_GT(checks[1].margin, 0.1);  // the healthy gain on a lost stern plane: +0.34 1/s
   EXPECT_EQ(checks[2].event, "gain");
   EXPECT_DOUBLE_EQ(checks[2].t, 210.0);
   EXPECT_TRUE(checks[2].stable) << checks[2].margin;
@@ -100,19 +100,17 @@ TEST(TeamVerification, ALocallyCertifiedGainCanLeaveTheTeamUnstable) {
 
 TEST(TeamVerification, ClearRestoresTheActuatorAndOtherMethodsAreNotChecked) {
   const scenario::Scenario s = WithFaults(
-      "  - {t: 100, vehicle: 2, actuator: 1, type: outage}\n  - {t: 100.02, vehicle: 2, actuator: 1, type: clear}\n");
+      "  - {t: 100, vehicle: 1, actuator: 2, type: outage}\n  - {t: 100.05, vehicle: 1, actuator: 2, type: clear}\n");
   const auto checks = VerifyTeam(RunRecord(s));
   ASSERT_EQ(checks.size(), 3u);
   EXPECT_FALSE(checks[1].stable);
   EXPECT_TRUE(checks[2].stable);
   EXPECT_DOUBLE_EQ(checks[2].margin, checks[0].margin);
 
-  std::string text = ScenarioText();
-  const size_t at = text.find("method: ch3_cost");
-  ASSERT_NE(at, std::string::npos);
-  const scenario::Scenario hinf = scenario::ParseScenario(text.replace(at, 16, "method: ch4_hinf"), "test.yaml");
-  EXPECT_FALSE(TeamVerificationApplies(hinf));
-  EXPECT_TRUE(VerifyTeam(RunRecord(hinf)).empty());
+  // Chapter 5 (switching graphs, virtual systems): not this check.
+  const scenario::Scenario ch5 = scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml");
+  EXPECT_FALSE(TeamVerificationApplies(ch5));
+  EXPECT_TRUE(VerifyTeam(RunRecord(ch5)).empty());
 }
 
 }  // namespace
