@@ -21,7 +21,7 @@ SwitchingTopology BuildSwitchingTopology(const std::vector<Graph>& graphs,
                       std::to_string(graphs.size()) + " graphs");
   SwitchingTopology t;
   for (size_t k = 0; k < graphs.size(); ++k)
-    t.names.push_back(names.empty() ? "G" + std::to_string(k + 1) : names[k]);
+    t.names.push_back(names.empty() ? std::string("G").append(std::to_string(k + 1)) : names[k]);  // (GCC 12 -Wrestrict false positive on "G" + string&&)
   std::set<int> ids;
   for (size_t k = 0; k < graphs.size(); ++k) {
     if (!graphs[k].leader)

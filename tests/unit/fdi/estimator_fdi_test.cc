@@ -75,9 +75,13 @@ TEST_P(EveryFault, DetectedIsolatedAndClassified) {
   }
   ASSERT_TRUE(o.report_delay) << c.name;
   EXPECT_TRUE(o.classified_right);
-  if (c.type == InjectedFault::Type::kLoe) EXPECT_LE(o.severity_error, o.bound);
+  if (c.type == InjectedFault::Type::kLoe) {
+    EXPECT_LE(o.severity_error, o.bound);
+  }
   // The held value is estimated from data where the frozen and the commanded value part slowly: looser.
-  if (c.type == InjectedFault::Type::kStuck) EXPECT_LE(o.severity_error, held ? 0.2 : 0.05);
+  if (c.type == InjectedFault::Type::kStuck) {
+    EXPECT_LE(o.severity_error, held ? 0.2 : 0.05);
+  }
   EXPECT_EQ(sim::CountDetections(record), 1);  // one detection, no spurious second one
 }
 
