@@ -401,7 +401,7 @@ bool AgentNode::UseNeighbourSet(int32_t seq) {
   view_.pinned = set->pinned;
   graph_seq_ = seq;
   std::string list;
-  for (int j : set->in_neighbours) list += " " + std::to_string(j);
+  for (int j : set->in_neighbours) list.append(" ").append(std::to_string(j));
   spdlog::info("vehicle {}: graph {} in force from t = {:.3f} s: in-neighbours{}{}", id_, seq, set->t_switch,
                list.empty() ? " none" : list, set->pinned ? ", pinned" : "");
   return true;
