@@ -115,40 +115,28 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
 void EstimatorFdi::PrecomputeGainDetector() {
   // theta = [dx0, beta, d, const current, knots]; all but d (F) have data-independent regressors.
   const Window w{Model::kGain, 0, 0, KnotsFor(gain_len_)};
-  const int p = Params(w), np = n_ + p;
+  const int np = n_ + Params(w);
   const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
   std::vector<int> F;
   for (int i = 0; i < np; ++i)
     if (i < n_ + m_ || i >= n_ + 2 * m_) F.push_back(i);
   const int pf = static_cast<int>(F.size());
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n_, np);
-  S.leftCols(n_).setIdentity();
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(pf, pf);
-  auto keep = [&](const Eigen::MatrixXd& full) {
+  for (const Eigen::MatrixXd& S : Sensitivities(w, gain_len_)) {
     Eigen::MatrixXd SF(n_, pf);
-    for (int i = 0; i < pf; ++i) SF.col(i) = full.col(F[i]);
+    for (int i = 0; i < pf; ++i) SF.col(i) = S.col(F[i]);
     N.noalias() += SF.transpose() * W.asDiagonal() * SF;
     gain_SF_.push_back(SF);
-  };
-  keep(S);
-  Eigen::VectorXd known;
-  Eigen::MatrixXd P;
-  const std::vector<Nominal> healthy(m_);
-  for (int j = 0; j < gain_len_; ++j) {
-    InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
-    S = Ad_ * S;
-    S.rightCols(p) += Bd_ * P;
-    keep(S);
   }
-  // The current's random-walk prior (F index of theta index i: i - m for i >= n + 2m).
-  const int w0 = n_ + 2 * m_ + q_ - m_;
-  const double var = config_.current_intensity * knot_len_ * dt_;
-  for (int knot = 0; knot < w.knots; ++knot)
-    for (int i = 0; i < qw_; ++i) {
-      const int a = w0 + knot * qw_ + i, b = knot ? w0 + (knot - 1) * qw_ + i : -1;
-      N(a, a) += 1.0 / var;
-      if (b >= 0) N(b, b) += 1.0 / var, N(a, b) -= 1.0 / var, N(b, a) -= 1.0 / var;
+  // The current's random-walk prior on the F columns (F index of theta index i: i - m for i >= n + 2m).
+  ForEachKnotPrior(w, [&](int a, int b, double var) {
+    a -= m_;
+    N(a, a) += 1.0 / var;
+    if (b >= 0) {
+      b -= m_;
+      N(b, b) += 1.0 / var, N(a, b) -= 1.0 / var, N(b, a) -= 1.0 / var;
     }
+  });
   const Eigen::VectorXd d = N.diagonal().cwiseSqrt().cwiseInverse();
   Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * N * d.asDiagonal());
   Require(ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-13, "the gain detector's regression is singular (gain_window too short?)");
@@ -191,29 +179,34 @@ bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
   return any;
 }
 
-void EstimatorFdi::PrecomputeDetector() {
-  const Window w{Model::kDetector, 0, det_len_ - det_post_, KnotsFor(det_len_)};
+std::vector<Eigen::MatrixXd> EstimatorFdi::Sensitivities(const Window& w, int len) const {
   const int p = Params(w);
-  OutputErrorRegression r(Ad_, Bd_, noise_std_, p);
-  r.Start(Eigen::VectorXd::Zero(n_));
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n_, n_ + p);
   S.leftCols(n_).setIdentity();
-  det_S_ = {S};
+  std::vector<Eigen::MatrixXd> out = {S};
   Eigen::VectorXd known;
   Eigen::MatrixXd P;
   const std::vector<Nominal> healthy(m_);
-  for (int j = 0; j < det_len_; ++j) {
+  for (int j = 0; j < len; ++j) {
     InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
     S = Ad_ * S;
     S.rightCols(p) += Bd_ * P;
-    det_S_.push_back(S);
+    out.push_back(S);
   }
+  return out;
+}
+
+void EstimatorFdi::PrecomputeDetector() {
+  const Window w{Model::kDetector, 0, det_len_ - det_post_, KnotsFor(det_len_)};
+  const int p = Params(w);
+  det_S_ = Sensitivities(w, det_len_);
   // Normal matrix: the same regression on zero data (only its covariance is used).
-  OutputErrorRegression zero = r;
-  const int w0 = n_ + 2 * m_ + q_;
-  const double var = config_.current_intensity * knot_len_ * dt_;
-  for (int knot = 0; knot < w.knots; ++knot)
-    for (int i = 0; i < qw_; ++i) zero.AddPrior(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
+  OutputErrorRegression zero(Ad_, Bd_, noise_std_, p);
+  zero.Start(Eigen::VectorXd::Zero(n_));
+  ForEachKnotPrior(w, [&](int a, int b, double var) { zero.AddPrior(a, b, var); });
+  Eigen::VectorXd known;
+  Eigen::MatrixXd P;
+  const std::vector<Nominal> healthy(m_);
   for (int j = 0; j < det_len_; ++j) {
     InputModel(w, j, Eigen::VectorXd::Zero(m_), healthy, known, P);
     zero.Add(known, P, Eigen::VectorXd::Zero(n_));
@@ -258,7 +251,7 @@ void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, 
   known = Eigen::VectorXd::Zero(m_ + q_);
   P = Eigen::MatrixXd::Zero(m_ + q_, Params(w));
   P.topLeftCorner(m_, m_).setIdentity();  // beta: constant input bias
-  const int after = (w.model == Model::kEpisode ? 3 : 2) * m_;
+  const int after = m_ + InputBlock(w.model);
   if (q_) P.block(m_, after, q_, q_).setIdentity();  // constant current outside range(Bd)
   // The current's random walk: w(t_j) interpolated between its knots (w = 0 at the window's start).
   const int rel = j - w.start, knot = rel / knot_len_;
@@ -295,11 +288,7 @@ void EstimatorFdi::AddStep(OutputErrorRegression& r, const Window& w, int j, con
 OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::vector<Nominal>& pre) const {
   OutputErrorRegression r(Ad_, Bd_, noise_std_, Params(w));
   r.Start(y_[Index(w.start)]);
-  // Random-walk prior of the current's knots: w_1 - 0, w_{i+1} - w_i ~ N(0, intensity knot).
-  const int w0 = n_ + (w.model == Model::kEpisode ? 3 : 2) * m_ + q_;
-  const double var = config_.current_intensity * knot_len_ * dt_;
-  for (int knot = 0; knot < w.knots; ++knot)
-    for (int i = 0; i < qw_; ++i) r.AddPrior(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
+  ForEachKnotPrior(w, [&](int a, int b, double var) { r.AddPrior(a, b, var); });
   for (int j = w.start; j < end; ++j) AddStep(r, w, j, pre);
   return r;
 }

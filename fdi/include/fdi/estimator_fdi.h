@@ -175,7 +175,21 @@ class EstimatorFdi {
     Model model;
     int start, tau, knots;
   };
-  int Params(const Window& w) const { return (w.model == Model::kEpisode ? 3 : 2) * m_ + q_ + w.knots * qw_; }
+  // theta = [dx0 (n, outside Params), beta (m), input-change block (2m episode: a, c; m otherwise), constant current (q), knots]
+  int InputBlock(Model model) const { return (model == Model::kEpisode ? 2 : 1) * m_; }
+  int Params(const Window& w) const { return m_ + InputBlock(w.model) + q_ + w.knots * qw_; }
+  /// The current's random-walk prior on the knots (w_1 - 0, w_{i+1} - w_i ~ N(0, intensity knot)):
+  /// add(a, b, var) for theta indices a and b (b = -1 for the first knot).
+  template <typename AddPrior>
+  void ForEachKnotPrior(const Window& w, AddPrior&& add) const {
+    const int w0 = n_ + m_ + InputBlock(w.model) + q_;
+    const double var = config_.current_intensity * knot_len_ * dt_;
+    for (int knot = 0; knot < w.knots; ++knot)
+      for (int i = 0; i < qw_; ++i) add(w0 + knot * qw_ + i, knot ? w0 + (knot - 1) * qw_ + i : -1, var);
+  }
+  /// Sensitivities S_0..S_len (n x (n + p)) of the prediction to theta under window w with zero
+  /// commands: the data-independent regressors of the detectors.
+  std::vector<Eigen::MatrixXd> Sensitivities(const Window& w, int len) const;
   int KnotsFor(int samples) const { return samples / knot_len_ + 2; }
   /// Applied input of step j (command u) as known + P theta_in under window w.
   void InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
