@@ -244,20 +244,11 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
 void PlantNode::HandleFaultCommands(const std::string& closed) {
   transport::FaultCommand command;
   while (fault_reader_->Take(&command)) {
-    scenario::Fault fault;
-    fault.vehicle = command.vehicle;
-    fault.actuator = command.actuator;
-    fault.t = command.apply_now ? plant_.time() : command.t_apply;
-    fault.effectiveness = command.effectiveness;
-    if (command.has_value) fault.value = command.value;
+    const std::optional<scenario::Fault> requested = runtime::FaultOf(command, plant_.time());
     std::string problem;
-    switch (command.type) {
-      case transport::kFaultLoe: fault.type = scenario::FaultType::kLoe; break;
-      case transport::kFaultOutage: fault.type = scenario::FaultType::kOutage; break;
-      case transport::kFaultStuck: fault.type = scenario::FaultType::kStuck; break;
-      case transport::kFaultClear: fault.type = scenario::FaultType::kClear; break;
-      default: problem = "unknown fault type " + std::to_string(command.type);
-    }
+    if (!requested) problem = "unknown fault type " + std::to_string(command.type);
+    scenario::Fault fault = requested.value_or(scenario::Fault{});
+    if (!requested) fault.t = command.apply_now ? plant_.time() : command.t_apply;  // echoed in the rejection
     if (problem.empty()) problem = closed.empty() ? FaultProblem(fault, plant_, scenario_.timing.duration) : closed;
     transport::FaultAck ack;
     ack.request_id = command.request_id;
