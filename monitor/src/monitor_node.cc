@@ -6,7 +6,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "fdir/monitor/results_writer.h"
 #include "fdir/monitor/team_verification.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/transport/topics.h"
@@ -97,7 +96,8 @@ int MonitorNode::Run() {
   if (final_status_ && !record_.Complete(final_status_->step - 1, final_status_->lost_mask))
     spdlog::error("team_monitor: samples are missing after the end of the run (recorded {} complete steps)", record_.steps_recorded());
   // A locally certified gain can still leave the team unstable (ch3.md FLAW-4): say so.
-  for (const TeamCheck& c : VerifyTeam(record_))
+  outcome.team_checks = VerifyTeam(record_);
+  for (const TeamCheck& c : outcome.team_checks)
     if (!c.stable)
       spdlog::warn("team_monitor: from t = {:.2f} s (after {} of vehicle {}) the true team closed loop is not stable: "
                    "max Re eig {:+.4g}", c.t, c.event, c.vehicle, c.margin);

@@ -9,7 +9,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fdir/monitor/team_verification.h"
 
 namespace fdir::monitor {
 namespace {
@@ -62,12 +61,11 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     fj["source"] = source;
     j["faults"].push_back(fj);
   }
-  // ch3.md §8 step V on the true team: after every fault and every gain change.
-  const std::vector<TeamCheck> checks = VerifyTeam(record);
+  // ch3.md §8 step V on the true team: the margin right after each reported gain.
+  const std::vector<TeamCheck>& checks = outcome.team_checks;
   auto margin_after = [&](const transport::FdirStatus& r) -> nlohmann::json {
-    const double t = static_cast<double>(r.step) * s.timing.control_period;
     for (auto it = checks.rbegin(); it != checks.rend(); ++it)
-      if (it->event == "gain" && it->vehicle == r.vehicle && it->t == t) return it->margin;
+      if (it->event == "gain" && it->vehicle == r.vehicle && it->step == r.step) return it->margin;
     return nullptr;
   };
   j["reconfigurations"] = nlohmann::json::array();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "fdir/runtime/conversions.h"
 #include "fdir/scenario/graph_checks.h"
 #include "supervisor_free/certification.h"
 #include "supervisor_free/healthy_design.h"
@@ -16,19 +17,10 @@ std::vector<AppliedFault> AllFaults(const RunRecord& record) {
   std::vector<AppliedFault> out;
   for (const auto& f : record.scenario().faults) out.push_back({f, "scenario"});
   for (const auto& [c, t_apply] : record.AcceptedFaultCommands()) {
-    scenario::Fault f;
-    f.t = t_apply;
-    f.vehicle = c.vehicle;
-    f.actuator = c.actuator;
-    switch (c.type) {
-      case transport::kFaultLoe: f.type = scenario::FaultType::kLoe; break;
-      case transport::kFaultOutage: f.type = scenario::FaultType::kOutage; break;
-      case transport::kFaultStuck: f.type = scenario::FaultType::kStuck; break;
-      default: f.type = scenario::FaultType::kClear; break;
-    }
-    f.effectiveness = c.effectiveness;
-    if (c.has_value) f.value = c.value;
-    out.push_back({f, "fault_inject"});
+    std::optional<scenario::Fault> f = runtime::FaultOf(c, t_apply);
+    if (!f) continue;  // the plant accepts no unknown type
+    f->t = t_apply;    // the time the plant acknowledged
+    out.push_back({*f, "fault_inject"});
   }
   return out;
 }
@@ -62,11 +54,11 @@ std::vector<TeamCheck> VerifyTeam(const RunRecord& record) {
     gain[id] = healthy.K;
     gamma[id] = Eigen::VectorXd::Ones(m);
   }
-  auto check = [&](double t, const std::string& event, int vehicle) {
+  auto check = [&](long step, const std::string& event, int vehicle) {
     std::vector<sf::AgentLoop> loops;
     for (int id : ids) loops.push_back({B * gamma[id].asDiagonal(), gain[id]});
     const sf::Certificate c = sf::CertifyTeam(A, L, loops, lf);
-    return TeamCheck{t, event, vehicle, c.margin, c.certified};
+    return TeamCheck{step, static_cast<double>(step) * s.timing.control_period, event, vehicle, c.margin, c.certified};
   };
 
   // One timeline of steps: faults act from the step at or after their time, a
@@ -74,7 +66,6 @@ std::vector<TeamCheck> VerifyTeam(const RunRecord& record) {
   struct Event {
     long step;
     int order;  // 0 fault, 1 gain: a fault and a gain in one step give the state after both
-    double t;
     int vehicle;
     const scenario::Fault* fault;
     const transport::FdirStatus* report;
@@ -83,16 +74,16 @@ std::vector<TeamCheck> VerifyTeam(const RunRecord& record) {
   std::vector<Event> events;
   for (const auto& f : faults)
     if (gamma.count(f.fault.vehicle))
-      events.push_back({s.timing.StepAt(f.fault.t), 0, f.fault.t, f.fault.vehicle, &f.fault, nullptr});
+      events.push_back({s.timing.StepAt(f.fault.t), 0, f.fault.vehicle, &f.fault, nullptr});
   for (const auto& r : record.fdir_reports())
     if (gain.count(r.vehicle) && (r.event == transport::kFdirReconfigured || r.event == transport::kFdirCleared) &&
         r.m == m && r.n == n)
-      events.push_back({r.step, 1, r.t, r.vehicle, nullptr, &r});
+      events.push_back({r.step, 1, r.vehicle, nullptr, &r});
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
     return a.step != b.step ? a.step < b.step : a.order != b.order ? a.order < b.order : a.vehicle < b.vehicle;
   });
 
-  std::vector<TeamCheck> checks = {check(0.0, "healthy", -1)};
+  std::vector<TeamCheck> checks = {check(0, "healthy", -1)};
   for (const Event& e : events) {
     if (e.fault) {
       double& g = gamma[e.vehicle](e.fault->actuator - 1);
@@ -106,7 +97,7 @@ std::vector<TeamCheck> VerifyTeam(const RunRecord& record) {
       gain[e.vehicle] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           e.report->K.data(), m, n);
     }
-    checks.push_back(check(static_cast<double>(e.step) * s.timing.control_period, e.fault ? "fault" : "gain", e.vehicle));
+    checks.push_back(check(e.step, e.fault ? "fault" : "gain", e.vehicle));
   }
   return checks;
 }

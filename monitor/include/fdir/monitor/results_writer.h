@@ -3,8 +3,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fdir/monitor/run_record.h"
+#include "fdir/monitor/team_verification.h"
 #include "fdir/transport/messages.h"
 
 namespace fdir::monitor {
@@ -13,6 +15,7 @@ struct RunOutcome {
   std::string status;              // "finished" | "aborted"
   transport::RunStatus last_status;  // the plant's final RunStatus
   std::string backends;            // "plant=cyclone,monitor=cyclone,0=fast,..."
+  std::vector<TeamCheck> team_checks;  // VerifyTeam(record): empty where it does not apply
 };
 
 /// @throws std::runtime_error naming the file that could not be written.

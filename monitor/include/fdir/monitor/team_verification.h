@@ -19,7 +19,8 @@
 namespace fdir::monitor {
 
 struct TeamCheck {
-  double t = 0.0;          // simulated time from which this team acts
+  long step = 0;           // control step from which this team acts
+  double t = 0.0;          // its simulated time
   std::string event;       // "healthy" | "fault" | "gain"
   int vehicle = -1;        // whose fault or gain (-1 for "healthy")
   double margin = 0.0;     // max Re eig of the true team closed loop (LL: on the disagreement subspace)
