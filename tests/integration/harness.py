@@ -77,16 +77,20 @@ def start_run(scenario_path, out_dir, domain, max_warp):
     return proc
 
 
+def tool_command(domain, name, args):
+    """The command line of the operator CLI build/bin/<name> (fault_inject, graph_switch) against `domain`."""
+    return [os.path.join(os.environ["FDIR_BIN_DIR"], name), "--domain", str(domain)] + list(args)
+
+
 def tool(domain, name, args, timeout=60):
-    """Runs the operator CLI build/bin/<name> (fault_inject, graph_switch) against `domain`."""
-    cmd = [os.path.join(os.environ["FDIR_BIN_DIR"], name), "--domain", str(domain)] + list(args)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    """Runs one operator CLI; returns the CompletedProcess."""
+    return subprocess.run(tool_command(domain, name, args), capture_output=True, text=True, timeout=timeout)
 
 
 def tools_at_once(domain, name, arg_lists, timeout=60):
     """Runs one CLI per argument list, all at the same time; CompletedProcess-like results in order."""
-    procs = [subprocess.Popen([os.path.join(os.environ["FDIR_BIN_DIR"], name), "--domain", str(domain)] + list(args),
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for args in arg_lists]
+    procs = [subprocess.Popen(tool_command(domain, name, args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for args in arg_lists]
     results = []
     for args, proc in zip(arg_lists, procs):
         out, err = proc.communicate(timeout=timeout)
