@@ -1,4 +1,4 @@
-# supervisor_free: the math of the supervisor-free (distributed) reconfiguration of ch3.md.
+# supervisor_free: the math of the supervisor-free (distributed) reconfiguration (chapters 3, 5, 6).
 # Pure library: Eigen + CSDP (Debian libsdp-dev) + LAPACK/BLAS; no I/O, no DDS, no global state.
 # Users include "supervisor_free/<name>.h" (include root: supervisor_free/include).
 
@@ -25,6 +25,8 @@ add_library(fdir_supervisor_free STATIC
   src/convex_hull.cc
   src/local_redesign.cc
   src/switching_bounds.cc
+  src/output_regulation.cc
+  src/output_regulation_loop.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -15,6 +15,8 @@
 //   convex_hull.h         C1 (Algorithm 5.1, convex-hull Lyapunov function), V_c
 //   local_redesign.h      R1 (on-line local redesign from the FDI report)
 //   switching_bounds.h    cost bounds of ch5.md §4
+// Chapter 6 (docs/design/ch6.md, heterogeneous output regulation):
+//   output_regulation.h   regulator equations, P1, P2, certificate, bound (6.38), sampled controller
 #pragma once
 
 #include "supervisor_free/certification.h"
@@ -25,6 +27,7 @@
 #include "supervisor_free/graph.h"
 #include "supervisor_free/healthy_design.h"
 #include "supervisor_free/local_redesign.h"
+#include "supervisor_free/output_regulation.h"
 #include "supervisor_free/quadratic_switching.h"
 #include "supervisor_free/reconfiguration.h"
 #include "supervisor_free/reconfiguration_lmi.h"
