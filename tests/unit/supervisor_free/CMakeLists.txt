@@ -22,3 +22,8 @@ if(TARGET fdir_design_store)
   target_link_libraries(design_store_tests PRIVATE fdir_design_store GTest::gtest_main)
   gtest_discover_tests(design_store_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Chapter 6 (output regulation of a heterogeneous team): its own binary.
+add_executable(output_regulation_tests output_regulation_test.cc ch6_closed_loop_test.cc case_study_ch6.h)
+target_link_libraries(output_regulation_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+gtest_discover_tests(output_regulation_tests DISCOVERY_TIMEOUT 60)
