@@ -60,13 +60,13 @@ std::vector<std::string> Scenario::GraphNames() const {
 supervisor_free::Graph Scenario::GraphNamed(const std::string& name) const {
   const auto index = topology.GraphIndex(name);
   if (!index) throw std::out_of_range("no graph named '" + name + "' in topology.graphs");
-  return GraphOf(topology.graphs[static_cast<size_t>(*index)].edges, topology.directed, VehicleIds(), LeaderId());
+  return GraphOf(topology.graphs[static_cast<size_t>(*index)].edges, topology.directed, VehicleIds(), RootId());
 }
 
 supervisor_free::Graph Scenario::GraphAt(double t) const {
   if (!topology.Switching()) return GraphOf(*this);
   const auto& g = topology.graphs[static_cast<size_t>(topology.GraphIndexAt(t))];
-  return GraphOf(g.edges, topology.directed, VehicleIds(), LeaderId());
+  return GraphOf(g.edges, topology.directed, VehicleIds(), RootId());
 }
 
 }  // namespace fdir::scenario

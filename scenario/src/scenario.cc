@@ -74,6 +74,11 @@ std::optional<int> Scenario::LeaderId() const {
   return std::nullopt;
 }
 
+std::optional<int> Scenario::RootId() const {
+  if (exo) return exo->id;
+  return LeaderId();
+}
+
 const Vehicle& Scenario::VehicleById(int id) const {
   for (const auto& v : vehicles)
     if (v.id == id) return v;

@@ -196,7 +196,16 @@ void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
   }
 }
 
-void ParseVehicles(const YAML::Node& node, Scenario* s) {
+const char* const kCh6Method = "ch6_output_regulation";
+
+// design.method as written (before design is parsed): the vehicles' dimension check depends on it.
+std::string PeekMethod(const YAML::Node& root) {
+  const YAML::Node design = root["design"];
+  if (design && design.IsMap() && design["method"] && design["method"].IsScalar()) return design["method"].Scalar();
+  return "ch3_cost";
+}
+
+void ParseVehicles(const YAML::Node& node, Scenario* s, bool heterogeneous_allowed) {
   if (!node.IsSequence() || node.size() == 0) throw ScenarioError("vehicles", "expected a non-empty list of vehicles");
   std::set<int> ids;
   for (size_t i = 0; i < node.size(); ++i) {
@@ -225,13 +234,15 @@ void ParseVehicles(const YAML::Node& node, Scenario* s) {
   int leaders = 0;
   for (const auto& v : s->vehicles) leaders += v.role == Role::kLeader;
   if (leaders > 1) throw ScenarioError("vehicles", "at most one vehicle may have role leader, found " + std::to_string(leaders));
-  // The consensus designs assume identical agents (thesis Assumption 3.1).
+  // The consensus designs assume identical agents (thesis Assumption 3.1); chapter 6 does not.
+  if (heterogeneous_allowed) return;
   const Model& first = s->models.at(s->vehicles.front().model);
   for (const auto& v : s->vehicles) {
     const Model& m = s->models.at(v.model);
     if (m.n() != first.n() || m.m() != first.m())
       throw ScenarioError("vehicles", "vehicle " + std::to_string(v.id) + " uses model '" + v.model +
-                                          "' whose dimensions differ from model '" + first.name + "'");
+                                          "' whose dimensions differ from model '" + first.name +
+                                          "' (only design.method " + kCh6Method + " takes vehicles of different dimensions)");
   }
 }
 
@@ -264,7 +275,7 @@ EdgeList ParseEdges(const YAML::Node& edges, const std::string& field, const Sce
   if (!edges.IsSequence()) throw ScenarioError(field, "expected a list of [from, to] pairs");
   EdgeList out;
   std::set<std::pair<int, int>> seen;
-  const auto leader = s.LeaderId();
+  const auto leader = s.RootId();  // the leader vehicle or the exo node: it listens to no one
   const bool directed = s.topology.directed;
   for (size_t i = 0; i < edges.size(); ++i) {
     const std::string item = field + "[" + std::to_string(i) + "]";
@@ -272,10 +283,12 @@ EdgeList ParseEdges(const YAML::Node& edges, const std::string& field, const Sce
     const int from = ReadInt(edges[i][0], item + "[0]");
     const int to = ReadInt(edges[i][1], item + "[1]");
     for (int id : {from, to})
-      if (!s.HasVehicle(id)) throw ScenarioError(item, "names vehicle " + std::to_string(id) + ", which is not in vehicles");
+      if (!s.HasVehicle(id) && !(s.exo && id == s.exo->id))
+        throw ScenarioError(item, "names vehicle " + std::to_string(id) + ", which is not in vehicles");
     if (from == to) throw ScenarioError(item, "a self-loop [" + std::to_string(from) + ", " + std::to_string(to) + "] is not allowed");
-    if (directed && leader && to == *leader)
-      throw ScenarioError(item, "the leader (vehicle " + std::to_string(*leader) + ") listens to no one: an edge into it is an error");
+    if (leader && to == *leader && (directed || s.exo))
+      throw ScenarioError(item, std::string(s.exo ? "the exo node " : "the leader (vehicle ") + std::to_string(*leader) +
+                                    (s.exo ? "" : ")") + " listens to no one: an edge into it is an error");
     std::pair<int, int> key = directed ? std::make_pair(from, to) : std::make_pair(std::min(from, to), std::max(from, to));
     if (!seen.insert(key).second) throw ScenarioError(item, "duplicate edge [" + std::to_string(from) + ", " + std::to_string(to) + "]");
     out.emplace_back(from, to);
@@ -305,7 +318,7 @@ void ParseGraphs(const YAML::Node& node, Scenario* s) {
                                                 std::to_string(g.edges.size()));
     if (item.second["unchecked"]) g.unchecked = ReadBool(item.second["unchecked"], field + ".unchecked");
     if (!g.unchecked) {
-      const std::string problem = TopologyProblem(g.edges, s->topology.directed, s->VehicleIds(), s->LeaderId());
+      const std::string problem = TopologyProblem(g.edges, s->topology.directed, s->VehicleIds(), s->RootId());
       if (!problem.empty()) throw ScenarioError(field + ".edges", problem);
     }
     s->topology.graphs.push_back(g);
@@ -351,7 +364,7 @@ void ParseTopology(const YAML::Node& node, Scenario* s) {
     for (const char* key : {"schedule", "period"})
       if (node[key]) throw ScenarioError(std::string("topology.") + key, std::string("only a switching topology (topology.graphs) takes a ") + key);
     topo.edges = ParseEdges(node["edges"], "topology.edges", *s);
-    const std::string problem = TopologyProblem(topo, s->VehicleIds(), s->LeaderId());
+    const std::string problem = TopologyProblem(topo, s->VehicleIds(), s->RootId());
     if (!problem.empty()) throw ScenarioError("topology", problem);
     return;
   }
@@ -409,8 +422,109 @@ void ParseCh5(const YAML::Node& node, Scenario* s) {
   s->design.ch5 = d;
 }
 
+// Top-level exo (method ch6_output_regulation): S, R, w0 and the node id that pins vehicles.
+void ParseExo(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "exo", {"id", "S", "R", "w0"}, {"S", "R", "w0"});
+  Exo exo;
+  if (node["id"]) {
+    exo.id = ReadInt(node["id"], "exo.id");
+    if (exo.id < 0 || exo.id > 63) throw ScenarioError("exo.id", "must be in 0..63, got " + std::to_string(exo.id));
+  }
+  if (s->HasVehicle(exo.id))
+    throw ScenarioError("exo.id", "is " + std::to_string(exo.id) + ", the id of a vehicle: the exo node needs its own id");
+  exo.S = ReadMatrix(node["S"], "exo.S");
+  if (exo.S.rows() != exo.S.cols())
+    throw ScenarioError("exo.S", "must be square (r x r), got " + std::to_string(exo.S.rows()) + " x " + std::to_string(exo.S.cols()));
+  const int r = static_cast<int>(exo.S.rows());
+  if (r > 6) throw ScenarioError("exo.S", "at most 6 exo states are supported, got " + std::to_string(r));
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(exo.S, false);
+  for (Eigen::Index k = 0; k < r; ++k)
+    if (eig.eigenvalues()(k).real() < -1e-9)
+      throw ScenarioError("exo.S", "has an eigenvalue with negative real part (" + std::to_string(eig.eigenvalues()(k).real()) +
+                                       "): the thesis' Assumption 6.1 wants none");
+  exo.R = ReadMatrix(node["R"], "exo.R");
+  if (exo.R.cols() != r)
+    throw ScenarioError("exo.R", "must have r = " + std::to_string(r) + " columns (exo.S is " + std::to_string(r) + " x " +
+                                     std::to_string(r) + "), got " + std::to_string(exo.R.cols()));
+  for (const auto& v : s->vehicles) {
+    const Model& model = s->models.at(v.model);
+    if (model.p() != exo.R.rows())
+      throw ScenarioError("models." + model.name + ".C",
+                          "has " + std::to_string(model.p()) + " outputs, but v = R w has " + std::to_string(exo.R.rows()) +
+                              " (exo.R): every vehicle exchanges an output of the exo-system's dimension");
+  }
+  exo.w0 = ReadVector(node["w0"], "exo.w0");
+  if (exo.w0.size() != r)
+    throw ScenarioError("exo.w0", "expected r = " + std::to_string(r) + " numbers, got " + std::to_string(exo.w0.size()));
+  s->exo = exo;
+}
+
+// design.* of method ch6_output_regulation: Q is the m x m output weight, R the input weight of
+// each vehicle (identity or a number: s I_{p_i}; a matrix only when every vehicle has p inputs).
+void ParseCh6Design(const YAML::Node& node, Scenario* s) {
+  if (node["ch5"]) throw ScenarioError("design.ch5", "only method ch5_switched takes ch5 design data");
+  if (node["reconfiguration"])
+    throw ScenarioError("design.reconfiguration", std::string("method ") + kCh6Method + " has one reconfiguration (P1 + P2): drop this field");
+  if (!s->exo) throw ScenarioError("exo", std::string("required with method ") + kCh6Method + " (S, R, w0)");
+  const int m = static_cast<int>(s->exo->R.rows()), r = static_cast<int>(s->exo->S.rows());
+  s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", m, false) : Eigen::MatrixXd::Identity(m, m);
+  Ch6Design d;
+  std::set<int> inputs;
+  for (const auto& v : s->vehicles) inputs.insert(s->models.at(v.model).m());
+  if (node["R"] && !node["R"].IsScalar() && inputs.size() > 1)
+    throw ScenarioError("design.R", "the vehicles have different numbers of inputs: give identity or a number (R = s I_p per vehicle)");
+  for (const auto& v : s->vehicles) {
+    const int p = s->models.at(v.model).m();
+    d.R[v.id] = node["R"] ? ReadWeight(node["R"], "design.R", p, true) : Eigen::MatrixXd::Identity(p, p);
+  }
+  s->design.R = d.R.begin()->second;
+  if (node["ch6"]) {
+    const YAML::Node c = node["ch6"];
+    CheckKeys(c, "design.ch6", {"q", "eta1", "cost_scale", "kappa", "kappa_factor", "Bc2", "observer_lmi"}, {});
+    for (const char* key : {"q", "eta1"}) {
+      if (!c[key]) continue;
+      const std::string field = std::string("design.ch6.") + key;
+      const double value = ReadNumber(c[key], field);
+      if (!(value > 0)) throw ScenarioError(field, "must be > 0, got " + c[key].Scalar());
+      (std::string(key) == "q" ? d.q : d.eta1) = value;
+    }
+    if (c["cost_scale"]) {
+      d.cost_scale = ReadNumber(c["cost_scale"], "design.ch6.cost_scale");
+      if (!(d.cost_scale > 0 && d.cost_scale <= 1))
+        throw ScenarioError("design.ch6.cost_scale", "must be in (0, 1], got " + c["cost_scale"].Scalar());
+    }
+    if (c["kappa"] && !(c["kappa"].IsScalar() && c["kappa"].Scalar() == "auto")) {
+      d.kappa = ReadNumber(c["kappa"], "design.ch6.kappa");
+      if (!(*d.kappa > 0)) throw ScenarioError("design.ch6.kappa", "must be > 0 or auto, got " + c["kappa"].Scalar());
+    }
+    if (c["kappa_factor"]) {
+      if (d.kappa) throw ScenarioError("design.ch6.kappa_factor", "only used with kappa: auto");
+      d.kappa_factor = ReadNumber(c["kappa_factor"], "design.ch6.kappa_factor");
+      if (!(d.kappa_factor >= 1)) throw ScenarioError("design.ch6.kappa_factor", "must be >= 1, got " + c["kappa_factor"].Scalar());
+    }
+    if (c["Bc2"]) {
+      d.Bc2 = ReadMatrix(c["Bc2"], "design.ch6.Bc2");
+      if (d.Bc2.rows() != r || d.Bc2.cols() != m)
+        throw ScenarioError("design.ch6.Bc2", "must be r x m = " + std::to_string(r) + " x " + std::to_string(m) + ", got " +
+                                                  std::to_string(d.Bc2.rows()) + " x " + std::to_string(d.Bc2.cols()));
+      Eigen::MatrixXd K(r, r * m);
+      Eigen::MatrixXd blk = d.Bc2;
+      for (int k = 0; k < r; ++k, blk = s->exo->S * blk) K.middleCols(k * m, m) = blk;
+      if (Eigen::FullPivLU<Eigen::MatrixXd>(K).rank() < r)
+        throw ScenarioError("design.ch6.Bc2", "(exo.S, Bc2) is not controllable: the internal model cannot be driven by e_i");
+    }
+    if (c["observer_lmi"]) {
+      const std::string form = ReadString(c["observer_lmi"], "design.ch6.observer_lmi");
+      if (form == "thesis") d.thesis_observer_lmi = true;
+      else if (form != "corrected")
+        throw ScenarioError("design.ch6.observer_lmi", "'" + form + "' is not an observer LMI form (expected corrected or thesis)");
+    }
+  }
+  s->design.ch6 = d;
+}
+
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch5"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch5", "ch6"}, {});
   if (node["reconfiguration"]) {
     const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
     if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
@@ -421,8 +535,10 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   static const std::set<std::string> kKnown = {"ch3_cost", "ch4_hinf", "ch5_switched", "ch6_output_regulation"};
   if (!kKnown.count(s->design.method))
     throw ScenarioError("design.method", "'" + s->design.method + "' is not a design method (expected ch3_cost, ch4_hinf, ch5_switched or ch6_output_regulation)");
-  if (s->design.method != "ch3_cost" && s->design.method != "ch5_switched")
-    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost, ch5_switched)");
+  if (s->design.method != "ch3_cost" && s->design.method != "ch5_switched" && s->design.method != kCh6Method)
+    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost, ch5_switched, ch6_output_regulation)");
+  if (s->design.method == kCh6Method) return ParseCh6Design(node, s);
+  if (node["ch6"]) throw ScenarioError("design.ch6", std::string("only method ") + kCh6Method + " takes ch6 design data");
   const Model& model = s->models.at(s->vehicles.front().model);
   s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", model.n(), false) : Eigen::MatrixXd::Identity(model.n(), model.n());
   s->design.R = node["R"] ? ReadWeight(node["R"], "design.R", model.m(), true) : Eigen::MatrixXd::Identity(model.m(), model.m());
@@ -433,6 +549,19 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   } else if (node["ch5"]) {
     throw ScenarioError("design.ch5", "only method ch5_switched takes ch5 design data");
   }
+}
+
+// Chapter 6 has no leader vehicle: the exo-system is the reference and the graph's root.
+void ParseExoIfAny(const YAML::Node& root, Scenario* s, bool ch6) {
+  if (!ch6) {
+    if (root["exo"]) throw ScenarioError("exo", std::string("only method ") + kCh6Method + " takes an exo-system");
+    return;
+  }
+  if (s->LeaderId())
+    throw ScenarioError("vehicles", std::string("method ") + kCh6Method + " has no leader vehicle (vehicle " +
+                                        std::to_string(*s->LeaderId()) + " has role leader): the exo-system is the reference");
+  if (!root["exo"]) throw ScenarioError("exo", std::string("required with method ") + kCh6Method + " (S, R, w0)");
+  ParseExo(root["exo"], s);
 }
 
 void ParseFaults(const YAML::Node& node, Scenario* s) {
@@ -487,6 +616,9 @@ void ParseDisturbance(const YAML::Node& node, Scenario* s) {
     if (std_node.IsScalar()) {
       d.measurement_noise_std.setConstant(ReadNumber(std_node, "disturbance.measurement_noise_std"));
     } else {
+      for (const auto& v : s->vehicles)
+        if (s->models.at(v.model).n() != n)
+          throw ScenarioError("disturbance.measurement_noise_std", "the vehicles have different state dimensions: give one number");
       d.measurement_noise_std = ReadVector(std_node, "disturbance.measurement_noise_std");
       if (d.measurement_noise_std.size() != n)
         throw ScenarioError("disturbance.measurement_noise_std", "expected one number or " + std::to_string(n) +
@@ -534,7 +666,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     } catch (const YAML::Exception& e) {
       throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
     }
-    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance"},
+    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance", "exo"},
               {"name", "timing", "models", "vehicles", "topology"});
     Scenario s;
     s.name = ReadString(root["name"], "name");
@@ -542,7 +674,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
       throw ScenarioError("name", "must be a non-empty word without spaces or slashes, got '" + s.name + "'");
     ParseTiming(root["timing"], &s.timing);
     ParseModels(root["models"], &s.models);
-    ParseVehicles(root["vehicles"], &s);
+    const bool ch6 = PeekMethod(root) == kCh6Method;
+    ParseVehicles(root["vehicles"], &s, ch6);
+    ParseExoIfAny(root, &s, ch6);
     if (s.LeaderId() && !root["leader"]) throw ScenarioError("leader", "required when a vehicle has role leader");
     if (!s.LeaderId() && root["leader"]) throw ScenarioError("leader", "given, but no vehicle has role leader");
     if (root["leader"]) ParseLeader(root["leader"], &s);

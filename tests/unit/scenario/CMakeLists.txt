@@ -8,3 +8,9 @@ add_executable(graph_schedule_test graph_schedule_test.cc)
 target_link_libraries(graph_schedule_test PRIVATE fdir_graph_schedule GTest::gtest_main)
 target_compile_definitions(graph_schedule_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(graph_schedule_test)
+
+# Chapter-6 scenarios (exo-system, heterogeneous vehicles, design.ch6).
+add_executable(ch6_scenario_test ch6_scenario_test.cc)
+target_link_libraries(ch6_scenario_test PRIVATE fdir_scenario GTest::gtest_main)
+target_compile_definitions(ch6_scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch6_scenario_test)

@@ -20,8 +20,8 @@ supervisor_free::Graph GraphOf(const EdgeList& edges, bool directed, const std::
 inline supervisor_free::Graph GraphOf(const Topology& topology, const std::vector<int>& vehicle_ids, std::optional<int> leader) {
   return GraphOf(topology.edges, topology.directed, vehicle_ids, leader);
 }
-/// The single graph, or the one in force at t = 0 of a switching topology.
-inline supervisor_free::Graph GraphOf(const Scenario& s) { return GraphOf(s.topology, s.VehicleIds(), s.LeaderId()); }
+/// The single graph, or the one in force at t = 0 of a switching topology (root: leader or exo node).
+inline supervisor_free::Graph GraphOf(const Scenario& s) { return GraphOf(s.topology, s.VehicleIds(), s.RootId()); }
 
 /// Followers (ascending) that `graph` does not connect to the leader along
 /// directed edges; empty when it has a spanning tree rooted at the leader.

@@ -131,6 +131,28 @@ struct Ch5Design {
   std::string design_file;   // "" or a path (relative ones resolved against the scenario file)
 };
 
+/// Chapter 6 design data (design.ch6, method ch6_output_regulation; docs/design/ch6.md).
+struct Ch6Design {
+  double q = 0.01;             // q_i of P1's weight Q^a = blkdiag(C'QC, 0) + q I, > 0
+  double eta1 = 1.01;          // eta_1 of the observer LMI, > 0
+  double cost_scale = 1e-4;    // s in (0, 1]: eta_2 = s 2 ||C_c^1' R C_c^1||
+  std::optional<double> kappa; // > 0; none ("auto") = kappa_factor * the largest kappa_min over
+                               // the healthy team and the scenario's fault configurations
+  double kappa_factor = 2.0;   // >= 1, with kappa auto
+  Eigen::MatrixXd Bc2;         // r x m, (S, Bc2) controllable; empty = last row ones
+  bool thesis_observer_lmi = false;  // observer_lmi: thesis = the literal (6.30), corrected otherwise
+  std::map<int, Eigen::MatrixXd> R;  // per vehicle id: p_i x p_i input weight (from design.R)
+};
+
+/// The exo-system w' = S w, v = R w (top-level `exo`, method ch6_output_regulation). It is the
+/// root of the graph: an edge [id, i] pins vehicle i (it measures v); it listens to no one.
+struct Exo {
+  int id = 0;          // graph node id, not a vehicle id
+  Eigen::MatrixXd S;   // r x r, no eigenvalue with Re < 0
+  Eigen::MatrixXd R;   // m x r, m = the vehicles' output dimension
+  Eigen::VectorXd w0;  // r
+};
+
 enum class ReconfigurationMode { kLocal, kThesis };
 
 struct Design {
@@ -141,6 +163,7 @@ struct Design {
   // local (the working variant, default) or thesis (the literal LMI); the other is the fallback.
   ReconfigurationMode reconfiguration = ReconfigurationMode::kLocal;
   std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"
+  std::optional<Ch6Design> ch6;  // present iff method == "ch6_output_regulation" (Q is then m x m)
 };
 
 enum class FaultType { kLoe, kOutage, kStuck, kClear };
@@ -187,8 +210,11 @@ struct Scenario {
   std::vector<Fault> faults;
   Fdi fdi;
   Disturbance disturbance;
+  std::optional<Exo> exo;  // present iff design.method == "ch6_output_regulation"
 
   std::optional<int> LeaderId() const;
+  /// The root of the graph: the leader vehicle, or the exo node (ch6); none when leaderless.
+  std::optional<int> RootId() const;
   const Vehicle& VehicleById(int id) const;  // @throws std::out_of_range
   bool HasVehicle(int id) const;
   const Model& ModelOf(int vehicle_id) const;
