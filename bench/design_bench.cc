@@ -1,9 +1,13 @@
 // Time of each design step of supervisor_free on the ch3.md case study (a22 = -0.35, Q = R = I,
 // LF topology of Fig. 3.1), median over many runs. Target: every on-line reconfiguration < 5 ms.
 //
-//   design_bench [runs] [--no-ch5]   (default 200)
+//   design_bench [runs] [--no-ch5] [--no-ch6]   (default 200)
 // Chapter 5 section (ch5.md §5 case study, switching graphs G1/G2/G3): Q1, C1 for M = 1, 2, 3 (one
 // run each; the Python prototype took 150-900 s per C1 run, the target is >= 10x faster), R1 (median).
+// Chapter 6 section (scenarios/ch6, heterogeneous output regulation): the healthy team design and
+// the on-line re-design of each faulty vehicle of scenarios B-D (P1 + stuck command + regulator
+// equations + P2 SDP + neighbourhood certificate + sampled loop at the control period), median.
+// Target: each re-design < 5 ms.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -15,6 +19,8 @@
 
 #include <Eigen/Dense>
 
+#include "fdir/design_tool/ch6_design.h"
+#include "fdir/scenario/scenario.h"
 #include "supervisor_free/supervisor_free.h"
 
 namespace sf = fdir::supervisor_free;
@@ -129,12 +135,53 @@ int RunChapter5(int runs) {
   return ok && worst < 1.0 ? 0 : 1;
 }
 
+// Chapter 6: the case-study team of scenarios/ch6 (the scenario files are the data's one source).
+int RunChapter6(int runs) {
+  namespace dt = fdir::design_tool;
+  const std::string dir = FDIR_SCENARIO_DIR "/ch6/";
+  const dt::Ch6Problem p = dt::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + "ch6_A.yaml"));
+  const std::vector<std::vector<sf::ActuatorFault>> none(static_cast<size_t>(p.team.size()));
+  std::printf("\nchapter 6 (scenarios/ch6: two model sets, ramp exo-system heard by vehicle 1, kappa %.4g, h = %g s)\n",
+              p.options.kappa, p.control_period);
+  std::printf("%-54s %9s %9s %9s\n", "step", "median", "p90", "max");
+  sf::TeamRegulationDesign healthy;
+  Row("healthy team (mu SDP, 6 x (P1 + P2), team certificate)",
+      Time(std::max(1, runs / 10), [&] { healthy = sf::DesignTeamRegulation(p.team, none, p.weights, p.options); }));
+  bool ok = healthy.ok();
+  double worst = 0.0;
+  for (const char* file : {"ch6_B_d3.yaml", "ch6_C_d6.yaml", "ch6_D_d2.yaml"}) {
+    const dt::Ch6Problem f = dt::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + file));
+    for (int i = 0; i < f.team.size(); ++i) {
+      const auto& faults = f.scenario_faults[static_cast<size_t>(i)];
+      if (faults.empty()) continue;
+      sf::RegulationReconfiguration r;
+      const Figure fig = Time(runs, [&] {
+        r = sf::ReconfigureRegulationVehicle(p.team, healthy, i, faults, p.weights[static_cast<size_t>(i)], p.options,
+                                             p.control_period);
+      });
+      std::string what;
+      for (const auto& a : faults) what += std::string(what.empty() ? "" : "+") + sf::ToString(a.type) + std::to_string(a.actuator);
+      Row(std::string(file).substr(4, 1) + ": vehicle " + std::to_string(f.team.ids[static_cast<size_t>(i)]) + " " + what +
+              ", ReconfigureRegulationVehicle",
+          fig);
+      std::printf("    -> %s, local margin %.4f, sampled spectral radius %.6f, P2 SDP %.3f ms\n",
+                  r.ok() ? "certified" : r.reason.c_str(), r.certificate.margin, r.sampled.spectral_radius,
+                  r.design.observer_sdp.solve_ms);
+      ok &= r.ok();
+      worst = std::max(worst, fig.median_ms);
+    }
+  }
+  std::printf("worst median chapter-6 re-design: %.3f ms (target < 5 ms): %s\n", worst, worst < 5.0 ? "met" : "NOT met");
+  return ok && worst < 5.0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 && std::isdigit(static_cast<unsigned char>(argv[1][0])) ? std::max(1, std::atoi(argv[1])) : 200;
-  bool ch5 = true;
+  bool ch5 = true, ch6 = true;
   for (int a = 1; a < argc; ++a) ch5 &= std::string(argv[a]) != "--no-ch5";
+  for (int a = 1; a < argc; ++a) ch6 &= std::string(argv[a]) != "--no-ch6";
   const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   const sf::Graph g = CaseGraph();
   const sf::Graph ll = sf::WithoutLeader(g);
@@ -196,5 +243,6 @@ int main(int argc, char** argv) {
   std::printf("\nworst median of an on-line ReconfigureAgent call: %.3f ms (target < 5 ms): %s\n", worst_online,
               worst_online < 5.0 ? "met" : "NOT met");
   const int ch5_rc = ch5 ? RunChapter5(runs) : 0;
-  return worst_online < 5.0 && ch5_rc == 0 ? 0 : 1;
+  const int ch6_rc = ch6 ? RunChapter6(runs) : 0;
+  return worst_online < 5.0 && ch5_rc == 0 && ch6_rc == 0 ? 0 : 1;
 }

@@ -1,5 +1,7 @@
 #include "fdir/design_tool/design_report.h"
 
+#include "fdir/design_tool/ch6_design.h"
+
 #include "design_store/scenario_inputs.h"
 #include "supervisor_free/switching_bounds.h"
 
@@ -344,9 +346,15 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     err << "fdir_design: " << e.what() << "\n";
     return kExitUsage;
   }
+  // Chapter 6 (heterogeneous output regulation) has its own design and report (ch6_design.h).
+  const bool ch6 = s.design.ch6.has_value();
+  if (ch6 && request.mode_given) {
+    err << "fdir_design: --mode: method ch6_output_regulation has one re-design (P1 + P2); drop --mode\n";
+    return kExitUsage;
+  }
   DesignReport report;
   try {
-    report = RunDesign(request, s);
+    report = ch6 ? RunCh6Design(request, s) : RunDesign(request, s);
   } catch (const supervisor_free::DesignError& e) {
     err << "fdir_design: design failed: " << e.what() << "\n";
     return kExitDesignError;
@@ -357,7 +365,11 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   if (request.json) {
     out << report.json.dump() << "\n";
   } else {
-    out << HumanSummary(report.json);
+    out << (ch6 ? Ch6HumanSummary(report.json) : HumanSummary(report.json));
+  }
+  if (ch6 && report.exit_code != kExitOk) {
+    err << "fdir_design: " << report.json["status"].get<std::string>() << ": " << report.json["reason"].get<std::string>() << "\n";
+    return report.exit_code;
   }
   if (report.exit_code == kExitUncertified)
     err << "fdir_design: not certified"

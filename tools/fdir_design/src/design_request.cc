@@ -250,6 +250,10 @@ std::string Usage() {
          "  with a hash of its inputs in FILE (default: the scenario's design file); agents load it and\n"
          "  refuse a stale one. --if-stale: keep a file that is up to date. --u0-max U: also the\n"
          "  a-priori bound J1 of the virtual layer (ch5.md §4) over the mission for sup |u_0| <= U.\n"
+         "\n"
+         "design.method ch6_output_regulation: without --fault the healthy team design (P1, P2, mu, team\n"
+         "  certificate, sampled loop at timing.control_period); with --vehicle ID --fault SPEC... the\n"
+         "  vehicle's on-line re-design, certified with its neighbours (no --mode).\n"
          "Exit status: 0 certified, 1 design error, 2 bad arguments or scenario, 3 uncertified.\n";
 }
 
