@@ -402,7 +402,10 @@ ObserverScaleResult MinimumObserverScale(const RegulatedVehicle& vehicle, const 
   const SdpSolution sol = sdp.Solve(options.sdp);
   if (!sol.ok()) {
     out.status = RegulationStatus::kNoSolution;
-    out.reason = "MinimumObserverScale: " + sol.message;
+    // Off range(C') the LMI does not depend on kappa: infeasible there means infeasible for all kappa.
+    out.reason = "MinimumObserverScale: the observer LMI is infeasible for every kappa at eta_1 = " +
+                 std::to_string(eta1) + ", eta_2 = " + std::to_string(eta2) + " (" + sol.message +
+                 "): lower the cost scale s";
     return out;
   }
   out.kappa_min = sol.y(kv);

@@ -392,7 +392,7 @@ struct TeamRegulationDesign {
   PinningScaleResult mu;
   std::vector<VehicleRegulatorDesign> designs;
   std::vector<RegulationController> controllers;
-  RegulationCertificate certificate;   ///< whole team (P3 of the design note)
+  RegulationCertificate certificate;   ///< whole team (the central check of the network)
   std::vector<GershgorinRow> gershgorin;
   double solve_ms = 0.0;
   bool ok() const { return status == RegulationStatus::kOk; }

@@ -1,6 +1,6 @@
 // Case-study data of thesis section 6.3 (docs/design/ch6.md): two Sentry diving models, the ramp
 // exo-system, the directed graph of the printed Laplacian with the exo node pinned to vehicle 1,
-// and the weights / P2 parameters the design note chose (the thesis gives none).
+// and the weights / P2 parameters chosen in docs/design/ch6.md (the thesis gives none).
 #pragma once
 
 #include <vector>

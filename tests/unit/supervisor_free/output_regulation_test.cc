@@ -168,7 +168,7 @@ TEST(RegulatorEquations, StuckActuatorIsCompensatedThroughTheAugmentedExoState) 
   const FaultedInput in = AnalyseFaultedInput(team.vehicles[3], {Stuck(2, 5.0)});
   ASSERT_EQ(in.status, RegulationStatus::kOk) << in.reason;
   EXPECT_FALSE(in.exact);
-  EXPECT_NEAR(in.residual_norm, 0.9116, 1e-3);  // design note: 0.91 (vehicle 4) and 1.00 (vehicle 5)
+  EXPECT_NEAR(in.residual_norm, 0.9116, 1e-3);  // an independent prototype: 0.91 (vehicle 4) and 1.00 (vehicle 5)
   EXPECT_NEAR(AnalyseFaultedInput(team.vehicles[4], {Stuck(2, 5.0)}).residual_norm, 0.9971, 1e-3);
   // Least squares: the residual is orthogonal to range(B^r).
   EXPECT_LT(std::abs(in.Br.col(0).dot(in.residual)), 1e-12);
@@ -285,7 +285,7 @@ TEST(ObserverGain, KappaIsTwiceTheLargestMinimumOverScenariosAToD) {
   const auto team = Ch6Team();
   const auto k = ChooseObserverScale(team, {ScenarioB(), ScenarioC(), ScenarioD()}, Weights(), Ch6Options(1.0), 2.0);
   ASSERT_EQ(k.status, RegulationStatus::kOk) << k.reason;
-  // The design note's independent prototype chose kappa = 2 max kappa_i^min = 0.1156.
+  // An independent reference prototype chose kappa = 2 max kappa_i^min = 0.1156.
   EXPECT_NEAR(k.kappa, 0.1156, 2e-4);
   // Below kappa_min the LMI of the critical configuration is infeasible, above it is not.
   RegulationOptions lo = Ch6Options(0.9 * k.kappa_min), hi = Ch6Options(1.1 * k.kappa_min);
@@ -343,7 +343,7 @@ TEST(Certificate, TheoremGershgorinConditionNeverHolds) {
 }
 
 TEST(Certificate, UncertifiableReconfigurationKeepsTheCurrentGain) {
-  // q = R = 1 (s = 1e-6 to keep P2 feasible): scenario C's loop is unstable (design note: +0.089).
+  // q = R = 1 (s = 1e-6 to keep P2 feasible): scenario C's loop is unstable (independent prototype: +0.089).
   const auto team = Ch6Team();
   std::vector<RegulationWeights> w = Weights();
   for (auto& x : w) {
