@@ -2,7 +2,7 @@
 # the node and the process sit over it.
 add_library(fdir_graph_schedule STATIC src/graph_schedule.cc)
 target_include_directories(fdir_graph_schedule PUBLIC include)
-target_link_libraries(fdir_graph_schedule PUBLIC fdir_scenario fdir_transport)
+target_link_libraries(fdir_graph_schedule PUBLIC fdir_scenario fdir_messages)
 
 add_library(fdir_graph_switcher_node STATIC src/graph_switcher_node.cc)
 target_link_libraries(fdir_graph_switcher_node PUBLIC fdir_graph_schedule fdir_runtime PRIVATE spdlog::spdlog)

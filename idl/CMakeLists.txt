@@ -56,3 +56,11 @@ target_include_directories(fdir_idl_cyclone PUBLIC ${FDIR_IDL_GEN_DIR})
 target_link_libraries(fdir_idl_cyclone PUBLIC CycloneDDS::ddsc)
 set_target_properties(fdir_idl_cyclone PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(fdir_idl_cyclone PRIVATE -w)
+
+# --- The plain C++ mirror ---------------------------------------------------
+# fdir/transport/messages.h (the structs processes see) and topics.h (topic
+# names): header only, no DDS. Pure libraries (agent laws, monitor logic,
+# switcher schedule) depend on this, never on fdir_transport.
+add_library(fdir_messages INTERFACE)
+target_include_directories(fdir_messages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(fdir_messages INTERFACE cxx_std_20)

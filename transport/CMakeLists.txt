@@ -18,5 +18,5 @@ target_include_directories(fdir_transport
 target_compile_features(fdir_transport PUBLIC cxx_std_20)
 target_link_libraries(fdir_transport
   PRIVATE fdir_idl_fast fdir_idl_cyclone
-  PUBLIC Threads::Threads)
+  PUBLIC fdir_messages Threads::Threads)
 set_target_properties(fdir_transport PROPERTIES POSITION_INDEPENDENT_CODE ON)

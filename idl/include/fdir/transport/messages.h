@@ -88,6 +88,7 @@ struct ParticipantStatus {
   int32_t vehicle = 0;       // vehicle id, or kMonitorId for the monitor
   int32_t state = 0;         // ParticipantState
   double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
+  std::array<char, 160> reason{};  // kFailed: why the process could not start, NUL-terminated
 };
 inline constexpr int32_t kMonitorId = -1;
 enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3 };
