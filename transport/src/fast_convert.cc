@@ -17,6 +17,8 @@ static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FdirStatus(
                              decltype(FdirStatus::K)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::FaultAck().reason())>,
                              decltype(FaultAck::reason)>);
+static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::ParticipantStatus().reason())>,
+                             decltype(ParticipantStatus::reason)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::GraphState().edge_from())>,
                              decltype(GraphState::edge_from)>);
 static_assert(std::is_same_v<std::remove_cvref_t<decltype(fdir_msgs::NeighbourSet().in_neighbours())>,
@@ -97,6 +99,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.vehicle, fast.vehicle());
   visit(plain.state, fast.state());
   visit(plain.certificate, fast.certificate());
+  visit(plain.reason, fast.reason());
 }
 
 template <class P, class F, class V>

@@ -120,6 +120,7 @@ ParticipantStatus MakeParticipantStatus(int seed) {
   s.vehicle = Int32(seed, 0);
   s.state = Int32(seed, 1);
   s.certificate = Real(seed, 2);
+  s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
   return s;
 }
 
@@ -314,6 +315,7 @@ void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actu
   EXPECT_EQ(expected.vehicle, actual.vehicle);
   EXPECT_EQ(expected.state, actual.state);
   EXPECT_EQ(expected.certificate, actual.certificate);
+  EXPECT_EQ(expected.reason, actual.reason);
 }
 
 void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
