@@ -2,9 +2,11 @@
 
 #include <utility>
 
+#include "fdir/scenario/graph_in_force.h"
+
 namespace fdir::agent {
 namespace {
-std::pair<long, int> Key(const NeighbourSet& s) { return {s.step_from, s.seq}; }
+scenario::GraphChangeKey Key(const NeighbourSet& s) { return {s.step_from, s.seq}; }
 }  // namespace
 
 bool NeighbourSetTracker::Add(const transport::NeighbourSet& m) {

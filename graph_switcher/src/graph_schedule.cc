@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/graph_in_force.h"
 
 namespace fdir::graph_switcher {
 
@@ -22,11 +23,10 @@ std::vector<PlannedSwitch> ScheduledSwitches(const scenario::Scenario& s) {
 }
 
 std::optional<int32_t> InForce(const std::vector<PlannedSwitch>& switches, long step) {
-  const PlannedSwitch* best = nullptr;
-  for (const auto& p : switches)
-    if (p.step_from <= step && (!best || p.step_from > best->step_from || (p.step_from == best->step_from && p.seq > best->seq)))
-      best = &p;
-  if (!best) return std::nullopt;
+  const auto best = scenario::GraphInForce(switches.begin(), switches.end(), step, [](const PlannedSwitch& p) {
+    return scenario::GraphChangeKey{p.step_from, p.seq};
+  });
+  if (best == switches.end()) return std::nullopt;
   return best->seq;
 }
 
