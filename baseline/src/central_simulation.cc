@@ -27,10 +27,7 @@ fdi::TrueFault ToTrueFault(const sim_plant::AppliedFault& applied, const VectorX
   fdi::TrueFault truth;
   truth.t = applied.t;
   truth.actuator = f.actuator;
-  truth.type = f.type == scenario::FaultType::kLoe      ? fdi::TrueFault::Type::kLoe
-               : f.type == scenario::FaultType::kOutage ? fdi::TrueFault::Type::kOutage
-               : f.type == scenario::FaultType::kStuck  ? fdi::TrueFault::Type::kStuck
-                                                        : fdi::TrueFault::Type::kClear;
+  truth.type = f.type;
   truth.effectiveness = f.effectiveness;
   truth.stuck_value = f.value.value_or(last_command(f.actuator - 1));
   truth.delay = f.delay;
@@ -42,8 +39,8 @@ MatrixXd TrueInputMatrix(const MatrixXd& B, const sim_plant::Actuators& actuator
   MatrixXd out = B;
   for (int k = 0; k < actuators.size(); ++k) {
     const auto& c = actuators.channel(k);
-    using Kind = sim_plant::ActuatorCondition::Kind;
-    out.col(k) *= c.kind == Kind::kHealthy ? 1.0 : c.kind == Kind::kLoe ? c.effectiveness : 0.0;
+    using supervisor_free::FaultType;
+    out.col(k) *= c.kind == FaultType::kNone ? 1.0 : c.kind == FaultType::kLoe ? c.effectiveness : 0.0;
   }
   return out;
 }

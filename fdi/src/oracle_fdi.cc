@@ -33,20 +33,17 @@ std::optional<FaultReport> OracleFdi::Update(double t) {
                     in_force_.end());
     ActuatorFault estimate;
     estimate.actuator = f.actuator;
+    estimate.type = f.type;
     switch (f.type) {
-      case TrueFault::Type::kLoe:
-        estimate.type = FaultType::kLoe;
+      case FaultType::kLoe:
         estimate.effectiveness = std::min(1.0, f.effectiveness * (1.0 + severity_error_));
         estimate.bound = std::fabs(severity_error_) * estimate.effectiveness;
         break;
-      case TrueFault::Type::kOutage: estimate.type = FaultType::kOutage; break;
-      case TrueFault::Type::kStuck:
-        estimate.type = FaultType::kStuck;
-        estimate.stuck_value = f.stuck_value;
-        break;
-      case TrueFault::Type::kClear: break;
+      case FaultType::kStuck: estimate.stuck_value = f.stuck_value; break;
+      case FaultType::kOutage:
+      case FaultType::kNone: break;
     }
-    if (f.type != TrueFault::Type::kClear) in_force_.push_back(estimate);
+    if (f.type != FaultType::kNone) in_force_.push_back(estimate);
     if (!report) report = FaultReport{};
     report->t_fault = f.t;
     report->t_reported = t;

@@ -8,6 +8,7 @@
 
 #include "fdir/monitor/team_verification.h"
 #include "fdir/runtime/shutdown.h"
+#include "fdir/runtime/wire_codec.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::monitor {
@@ -38,7 +39,13 @@ void MonitorNode::Drain() {
   while (telemetry_reader_->Take(&telemetry)) record_.Add(telemetry);
   transport::FdirStatus fdir;
   for (auto& reader : fdir_readers_)
-    while (reader->Take(&fdir)) record_.Add(fdir);
+    while (reader->Take(&fdir)) {
+      try {
+        record_.Add(fdir);
+      } catch (const runtime::WireError& e) {
+        spdlog::warn("FDIR report dropped: {}", e.what());
+      }
+    }
   transport::FaultCommand command;
   while (fault_command_reader_->Take(&command)) record_.Add(command);
   transport::FaultAck ack;

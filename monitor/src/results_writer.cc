@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fdir/runtime/wire_codec.h"
+
 
 namespace fdir::monitor {
 namespace {
@@ -55,7 +57,7 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
   j["deadline_misses"] = outcome.last_status.deadline_misses;
   j["faults"] = nlohmann::json::array();
   for (const auto& [f, source] : AllFaults(record)) {
-    nlohmann::json fj = {{"t", f.t}, {"vehicle", f.vehicle}, {"actuator", f.actuator}, {"type", scenario::FaultTypeName(f.type)}};
+    nlohmann::json fj = {{"t", f.t}, {"vehicle", f.vehicle}, {"actuator", f.actuator}, {"type", supervisor_free::ToString(f.type)}};
     if (f.type == scenario::FaultType::kLoe) fj["effectiveness"] = f.effectiveness;
     if (f.value) fj["value"] = *f.value;
     fj["source"] = source;
@@ -75,15 +77,14 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
   });
   for (const auto& r : reports) {
     if (r.event != transport::kFdirReconfigured && r.event != transport::kFdirUncertified) continue;
-    static const char* kModes[] = {"healthy", "thesis", "local"};
     nlohmann::json rj = {{"vehicle", r.vehicle},
                          {"t_fault", r.t_fault},
                          {"t_detected", r.t_detected},
                          {"t_reconfigured", std::isfinite(r.t_reconfigured) ? nlohmann::json(r.t_reconfigured) : nlohmann::json()},
                          {"solve_ms", r.solve_ms},
-                         {"fdi_mode", r.fdi_mode == transport::kFdiOracle ? "oracle" : "estimator"},
+                         {"fdi_mode", runtime::FdiModeName(r.fdi_mode)},
                          {"status", r.certified ? "certified" : "uncertified"},
-                         {"design_mode", kModes[std::clamp(r.design_mode, 0, 2)]},
+                         {"design_mode", runtime::DesignModeName(r.design_mode)},
                          {"certificate", r.certificate}};
     if (!checks.empty()) rj["team_margin"] = margin_after(r);
     j["reconfigurations"].push_back(rj);

@@ -4,9 +4,19 @@
 #include <cmath>
 #include <map>
 
+#include "fdir/runtime/wire_codec.h"
+#include "fdir/scenario/graph_in_force.h"
 #include "supervisor_free/team_cost.h"
 
 namespace fdir::monitor {
+
+void RunRecord::Add(const transport::FdirStatus& fdir) {
+  runtime::FdiModeName(fdir.fdi_mode);
+  runtime::DesignModeName(fdir.design_mode);
+  if (fdir.event < transport::kFdirDetected || fdir.event > transport::kFdirCleared)
+    throw runtime::WireError("unknown FDIR event " + std::to_string(fdir.event) + " from vehicle " + std::to_string(fdir.vehicle));
+  fdir_reports_.push_back(fdir);
+}
 
 RunRecord::RunRecord(const scenario::Scenario& scenario) : scenario_(scenario) {
   const size_t steps = static_cast<size_t>(scenario.timing.Steps()) + 1;
@@ -95,11 +105,10 @@ class TrueConsensusError {
   bool available() const { return !graphs_.empty(); }
 
   Eigen::VectorXd At(int id, long step) const {
-    const Graph* in_force = nullptr;
-    for (const Graph& g : graphs_)
-      if (g.step_from <= step && (!in_force || g.step_from > in_force->step_from ||
-                                  (g.step_from == in_force->step_from && g.seq > in_force->seq)))
-        in_force = &g;
+    const auto found = scenario::GraphInForce(graphs_.begin(), graphs_.end(), step, [](const Graph& g) {
+      return scenario::GraphChangeKey{g.step_from, g.seq};
+    });
+    const Graph* in_force = found == graphs_.end() ? nullptr : &*found;
     const int n = record_.scenario().ModelOf(id).n();
     auto x = [&](int v) {
       return Eigen::Map<const Eigen::VectorXd>(record_.steps(v)[static_cast<size_t>(step)].truth.x.data(), n);

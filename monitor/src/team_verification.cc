@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <map>
 
-#include "fdir/runtime/conversions.h"
+#include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
 #include "supervisor_free/certification.h"
 #include "supervisor_free/healthy_design.h"
@@ -17,10 +17,9 @@ std::vector<AppliedFault> AllFaults(const RunRecord& record) {
   std::vector<AppliedFault> out;
   for (const auto& f : record.scenario().faults) out.push_back({f, "scenario"});
   for (const auto& [c, t_apply] : record.AcceptedFaultCommands()) {
-    std::optional<scenario::Fault> f = runtime::FaultOf(c, t_apply);
-    if (!f) continue;  // the plant accepts no unknown type
-    f->t = t_apply;    // the time the plant acknowledged
-    out.push_back({*f, "fault_inject"});
+    scenario::Fault f = runtime::FaultOf(c, t_apply);  // accepted: the plant knew its type
+    f.t = t_apply;                                      // the time the plant acknowledged
+    out.push_back({f, "fault_inject"});
   }
   return out;
 }
@@ -91,7 +90,7 @@ std::vector<TeamCheck> VerifyTeam(const RunRecord& record) {
         case scenario::FaultType::kLoe: g = e.fault->effectiveness; break;
         case scenario::FaultType::kOutage:
         case scenario::FaultType::kStuck: g = 0.0; break;  // a stuck channel no longer follows its command
-        case scenario::FaultType::kClear: g = 1.0; break;
+        case scenario::FaultType::kNone: g = 1.0; break;
       }
     } else {
       gain[e.vehicle] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(

@@ -13,16 +13,6 @@ TimeMode ParseTimeMode(const std::string& text, const std::string& field) {
   throw ScenarioError(field, "'" + text + "' is not a time mode (expected lockstep or realtime)");
 }
 
-std::string FaultTypeName(FaultType type) {
-  switch (type) {
-    case FaultType::kLoe: return "loe";
-    case FaultType::kOutage: return "outage";
-    case FaultType::kStuck: return "stuck";
-    case FaultType::kClear: return "clear";
-  }
-  return "?";
-}
-
 long Timing::Steps() const { return std::lround(duration / control_period); }
 
 long Timing::StepAt(double t) const {

@@ -452,10 +452,7 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
     if (f.actuator < 1 || f.actuator > m)
       throw ScenarioError(field + ".actuator", "must be in 1.." + std::to_string(m) + " (actuators are numbered from 1), got " + std::to_string(f.actuator));
     const std::string type = ReadString(node[i]["type"], field + ".type");
-    if (type == "loe") f.type = FaultType::kLoe;
-    else if (type == "outage") f.type = FaultType::kOutage;
-    else if (type == "stuck") f.type = FaultType::kStuck;
-    else if (type == "clear") f.type = FaultType::kClear;
+    if (const auto parsed = supervisor_free::FaultTypeFromString(type)) f.type = *parsed;
     else throw ScenarioError(field + ".type", "'" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
     if (node[i]["effectiveness"]) {
       if (f.type != FaultType::kLoe) throw ScenarioError(field + ".effectiveness", "only a loe fault takes an effectiveness");

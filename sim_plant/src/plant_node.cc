@@ -8,6 +8,8 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/shutdown.h"
+#include "fdir/runtime/wire_codec.h"
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/sim_plant/fault_validation.h"
 #include "fdir/transport/topics.h"
 
@@ -110,30 +112,22 @@ bool PlantNode::WaitForTeam() {
 int32_t PlantNode::GraphSeqNow() {
   if (!graph_reader_) return 0;
   transport::GraphState g;
-  while (graph_reader_->Take(&g)) graph_switches_.emplace_back(g.step_from, g.seq);
-  int32_t seq = 0;
-  long from = -1;
-  for (const auto& [step_from, s] : graph_switches_)
-    if (step_from <= plant_.step() && (step_from > from || (step_from == from && s > seq))) {
-      from = step_from;
-      seq = s;
-    }
-  return seq;
+  while (graph_reader_->Take(&g)) graph_switches_.push_back({g.step_from, g.seq});
+  const auto in_force = scenario::GraphInForce(graph_switches_.begin(), graph_switches_.end(), plant_.step(),
+                                               [](const scenario::GraphChangeKey& k) { return k; });
+  return in_force == graph_switches_.end() ? 0 : in_force->seq;
 }
 
 void PlantNode::PublishAppliedFaults(const std::vector<AppliedFault>& applied) {
   for (const AppliedFault& a : applied) {
     spdlog::info("fault applied at t = {:.3f} s: vehicle {} actuator {} {}", a.t, a.fault.vehicle, a.fault.actuator,
-                 scenario::FaultTypeName(a.fault.type));
+                 supervisor_free::ToString(a.fault.type));
     transport::FaultApplied record;
     record.step = a.step;
     record.t = a.t;
     record.vehicle = a.fault.vehicle;
     record.actuator = a.fault.actuator;
-    record.type = a.fault.type == scenario::FaultType::kLoe      ? transport::kFaultLoe
-                  : a.fault.type == scenario::FaultType::kOutage ? transport::kFaultOutage
-                  : a.fault.type == scenario::FaultType::kStuck  ? transport::kFaultStuck
-                                                                 : transport::kFaultClear;
+    record.type = runtime::FaultCommandCode(a.fault.type);
     record.effectiveness = a.fault.effectiveness;
     record.stuck_value = a.stuck_value;
     record.request_id = a.origin.request_id;
@@ -244,11 +238,14 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
 void PlantNode::HandleFaultCommands(const std::string& closed) {
   transport::FaultCommand command;
   while (fault_reader_->Take(&command)) {
-    const std::optional<scenario::Fault> requested = runtime::FaultOf(command, plant_.time());
     std::string problem;
-    if (!requested) problem = "unknown fault type " + std::to_string(command.type);
-    scenario::Fault fault = requested.value_or(scenario::Fault{});
-    if (!requested) fault.t = command.apply_now ? plant_.time() : command.t_apply;  // echoed in the rejection
+    scenario::Fault fault;
+    try {
+      fault = runtime::FaultOf(command, plant_.time());
+    } catch (const runtime::WireError& e) {
+      problem = e.what();
+      fault.t = command.apply_now ? plant_.time() : command.t_apply;  // echoed in the rejection
+    }
     if (problem.empty()) problem = closed.empty() ? FaultProblem(fault, plant_, scenario_.timing.duration) : closed;
     transport::FaultAck ack;
     ack.request_id = command.request_id;
@@ -257,7 +254,7 @@ void PlantNode::HandleFaultCommands(const std::string& closed) {
     if (problem.empty()) {
       plant_.ScheduleFault(fault, FaultOrigin{command.request_id, -1});
       spdlog::info("fault command {} accepted: vehicle {} actuator {} {} from t = {:.3f} s", command.request_id, fault.vehicle,
-                   fault.actuator, scenario::FaultTypeName(fault.type), fault.t);
+                   fault.actuator, supervisor_free::ToString(fault.type), fault.t);
     } else {
       spdlog::warn("fault command {} rejected: {}", command.request_id, problem);
       const size_t length = std::min(problem.size(), ack.reason.size() - 1);

@@ -73,7 +73,7 @@ std::vector<AppliedFault> TeamPlant::ApplyDueFaults() {
       case scenario::FaultType::kLoe: v.actuators.SetLossOfEffectiveness(k, f.effectiveness); break;
       case scenario::FaultType::kOutage: v.actuators.SetOutage(k); break;
       case scenario::FaultType::kStuck: v.actuators.SetStuck(k, f.value, v.u_applied(k)); break;
-      case scenario::FaultType::kClear: v.actuators.Clear(k); break;
+      case scenario::FaultType::kNone: v.actuators.Clear(k); break;
     }
     applied.push_back({f, due.origin, step_, time(), v.actuators.channel(k).stuck_value});
   }

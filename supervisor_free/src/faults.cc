@@ -10,11 +10,18 @@ namespace fdir::supervisor_free {
 
 const char* ToString(FaultType type) {
   switch (type) {
+    case FaultType::kNone: return "clear";
     case FaultType::kLoe: return "loe";
     case FaultType::kOutage: return "outage";
     case FaultType::kStuck: return "stuck";
   }
   return "unknown";
+}
+
+std::optional<FaultType> FaultTypeFromString(std::string_view text) {
+  for (FaultType t : {FaultType::kNone, FaultType::kLoe, FaultType::kOutage, FaultType::kStuck})
+    if (text == ToString(t)) return t;
+  return std::nullopt;
 }
 
 ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults) {
@@ -38,6 +45,8 @@ ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults, doubl
     if (seen[static_cast<size_t>(k)]) throw DesignError(tag + ": two faults on the same channel");
     seen[static_cast<size_t>(k)] = true;
     switch (f.type) {
+      case FaultType::kNone:
+        throw DesignError(tag + ": 'clear' is not a fault (leave the channel out)");
       case FaultType::kLoe:
         if (!std::isfinite(f.effectiveness) || !std::isfinite(f.bound))
           throw DesignError(tag + ": non-finite effectiveness or bound");

@@ -31,7 +31,7 @@ LocalRedesign RedesignFaultyAgent(const AugmentedModel& model, const Eigen::Ref<
   {
     std::vector<bool> lost(static_cast<size_t>(model.m), false);
     for (const ActuatorFault& f : faults)
-      if (f.type != FaultType::kLoe && f.actuator >= 1 && f.actuator <= model.m) lost[static_cast<size_t>(f.actuator - 1)] = true;
+      if ((f.type == FaultType::kOutage || f.type == FaultType::kStuck) && f.actuator >= 1 && f.actuator <= model.m) lost[static_cast<size_t>(f.actuator - 1)] = true;
     if (std::all_of(lost.begin(), lost.end(), [](bool b) { return b; }))
       return finish("every actuator is lost (outage/stuck): nothing to reconfigure with");
   }

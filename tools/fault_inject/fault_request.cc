@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fdir/runtime/process_options.h"
+#include "fdir/runtime/wire_codec.h"
 
 namespace fdir::tools {
 namespace {
@@ -25,11 +26,9 @@ transport::FaultCommand ParseFaultRequest(const std::map<std::string, std::strin
   c.vehicle = Integer(flags, "vehicle");
   c.actuator = Integer(flags, "actuator");
   const std::string& type = flags.at("type");
-  if (type == "loe") c.type = transport::kFaultLoe;
-  else if (type == "outage") c.type = transport::kFaultOutage;
-  else if (type == "stuck") c.type = transport::kFaultStuck;
-  else if (type == "clear") c.type = transport::kFaultClear;
-  else throw runtime::UsageError("--type: '" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  const auto parsed = supervisor_free::FaultTypeFromString(type);
+  if (!parsed) throw runtime::UsageError("--type: '" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  c.type = runtime::FaultCommandCode(*parsed);
   if (flags.count("effectiveness")) {
     if (c.type != transport::kFaultLoe) throw runtime::UsageError("--effectiveness: only a loe fault takes an effectiveness");
     c.effectiveness = Number(flags, "effectiveness");
@@ -49,9 +48,8 @@ transport::FaultCommand ParseFaultRequest(const std::map<std::string, std::strin
 }
 
 std::string DescribeFault(const transport::FaultCommand& c) {
-  static const char* kNames[] = {"?", "loe", "outage", "stuck", "clear"};
   std::string text = "vehicle " + std::to_string(c.vehicle) + " actuator " + std::to_string(c.actuator) + " " +
-                     kNames[(c.type >= 1 && c.type <= 4) ? c.type : 0];
+                     supervisor_free::ToString(runtime::FaultTypeOfCommandCode(c.type));
   if (c.type == transport::kFaultLoe) text += " effectiveness " + std::to_string(c.effectiveness);
   if (c.has_value) text += " value " + std::to_string(c.value);
   return text;

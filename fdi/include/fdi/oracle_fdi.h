@@ -20,7 +20,7 @@ namespace fdi {
 struct TrueFault {
   double t = 0.0;
   int actuator = 1;  // 1-based
-  enum class Type { kLoe, kOutage, kStuck, kClear } type = Type::kLoe;
+  fdir::supervisor_free::FaultType type = fdir::supervisor_free::FaultType::kLoe;  // kNone: the channel was cleared
   double effectiveness = 1.0;  // kLoe
   double stuck_value = 0.0;    // kStuck: the frozen command
   std::optional<double> delay; // this fault's report delay, when it differs from the oracle's Δ

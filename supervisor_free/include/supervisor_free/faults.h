@@ -8,16 +8,24 @@
 // different channels of the same agent are concurrent faults (§7).
 #pragma once
 
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Dense>
 
 namespace fdir::supervisor_free {
 
-enum class FaultType { kLoe, kOutage, kStuck };
+/// The project's one fault vocabulary: the scenario, the plant's actuators, both FDIs, the
+/// monitor and the designs all name a channel's condition with it. kNone is a healthy channel;
+/// as a scenario fault or an operator command it restores the channel (written "clear").
+/// The wire codes of the messages are mapped in one place (runtime/wire_codec.h).
+enum class FaultType { kNone, kLoe, kOutage, kStuck };
 
-/// "loe", "outage", "stuck".
+/// "clear" (kNone), "loe", "outage", "stuck".
 const char* ToString(FaultType type);
+/// The inverse of ToString; nullopt for any other text.
+std::optional<FaultType> FaultTypeFromString(std::string_view text);
 
 struct ActuatorFault {
   int actuator = 1;            ///< channel k, 1-based (thesis numbering)
@@ -40,7 +48,7 @@ struct ChannelSets {
 };
 
 /// Channel sets of m channels under `faults`.
-/// @throws DesignError on a channel outside 1..m, two faults on one channel, Gamma_hat <= 0,
+/// @throws DesignError on a channel outside 1..m, a kNone entry (not a fault), two faults on one channel, Gamma_hat <= 0,
 /// xi_M < 0, Gamma_hat - 2 xi_M < 0 (F_tilde indefinite, ch3.md §5.2), a non-finite value, or no
 /// usable channel left.
 ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults);

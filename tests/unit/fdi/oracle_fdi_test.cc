@@ -15,7 +15,7 @@ TrueFault Loe(double t, int actuator, double effectiveness) {
   TrueFault f;
   f.t = t;
   f.actuator = actuator;
-  f.type = TrueFault::Type::kLoe;
+  f.type = fdir::supervisor_free::FaultType::kLoe;
   f.effectiveness = effectiveness;
   return f;
 }
@@ -43,7 +43,7 @@ TEST(OracleFdi, KeepsEveryChannelInForceAndClears) {
   TrueFault outage;
   outage.t = 10;
   outage.actuator = 2;
-  outage.type = TrueFault::Type::kOutage;
+  outage.type = fdir::supervisor_free::FaultType::kOutage;
   oracle.OnTrueFault(outage);
   oracle.OnTrueFault(Loe(10, 1, 0.3));
   auto report = oracle.Update(10.0);
@@ -54,7 +54,7 @@ TEST(OracleFdi, KeepsEveryChannelInForceAndClears) {
   TrueFault clear;
   clear.t = 50;
   clear.actuator = 2;
-  clear.type = TrueFault::Type::kClear;
+  clear.type = fdir::supervisor_free::FaultType::kNone;
   oracle.OnTrueFault(clear);
   report = oracle.Update(50.0);
   ASSERT_TRUE(report);
@@ -83,7 +83,7 @@ TEST(OracleFdi, StuckValueIsExactAndArgumentsChecked) {
   TrueFault stuck;
   stuck.t = 1;
   stuck.actuator = 2;
-  stuck.type = TrueFault::Type::kStuck;
+  stuck.type = fdir::supervisor_free::FaultType::kStuck;
   stuck.stuck_value = 1.0;
   oracle.OnTrueFault(stuck);
   const auto report = oracle.Update(6.0);

@@ -80,15 +80,10 @@ ActuatorFault ParseFaultSpec(const std::string& spec) {
     throw RequestError(where + ": actuator", "actuator " + kv["actuator"] + " is not >= 1 (channels are 1-based)");
   if (!kv.count("type")) throw RequestError(where + ": type", "missing (required: loe, outage or stuck)");
   const std::string& type = kv["type"];
-  if (type == "loe") {
-    f.type = FaultType::kLoe;
-  } else if (type == "outage") {
-    f.type = FaultType::kOutage;
-  } else if (type == "stuck") {
-    f.type = FaultType::kStuck;
-  } else {
+  const auto parsed = supervisor_free::FaultTypeFromString(type);
+  if (!parsed || *parsed == FaultType::kNone)
     throw RequestError(where + ": type", "unknown fault type '" + type + "' (expected loe, outage or stuck)");
-  }
+  f.type = *parsed;
   // Keys that belong to another type are errors, not silently ignored.
   for (const auto& [key, owner] : std::map<std::string, std::string>{
            {"effectiveness", "loe"}, {"bound", "loe"}, {"value", "stuck"}})

@@ -26,7 +26,9 @@ class RunRecord {
 
   void Add(const transport::PlantTruth& truth);
   void Add(const transport::Telemetry& telemetry);
-  void Add(const transport::FdirStatus& fdir) { fdir_reports_.push_back(fdir); }
+  /// Keeps a report whose modes and event are known codes; @throws runtime::WireError naming the
+  /// unknown code otherwise (nothing is kept).
+  void Add(const transport::FdirStatus& fdir);
   const std::vector<transport::FdirStatus>& fdir_reports() const { return fdir_reports_; }
   /// Fault commands and the plant's answers (faults injected over the topic).
   void Add(const transport::FaultCommand& command) { fault_commands_[command.request_id] = command; }

@@ -17,6 +17,7 @@
 
 #include <Eigen/Dense>
 
+#include "supervisor_free/faults.h"
 #include "supervisor_free/graph.h"
 
 namespace fdir::scenario {
@@ -143,8 +144,7 @@ struct Design {
   std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"
 };
 
-enum class FaultType { kLoe, kOutage, kStuck, kClear };
-std::string FaultTypeName(FaultType type);
+using supervisor_free::FaultType;  // the project's one fault vocabulary (kNone: "clear")
 
 /// One actuator fault injected into the plant at time t.
 struct Fault {

@@ -6,12 +6,13 @@
 
 #include <Eigen/Dense>
 
+#include "supervisor_free/faults.h"
+
 namespace fdir::sim_plant {
 
 /// What one actuator channel currently does to its command u^k.
 struct ActuatorCondition {
-  enum class Kind { kHealthy, kLoe, kOutage, kStuck };
-  Kind kind = Kind::kHealthy;
+  supervisor_free::FaultType kind = supervisor_free::FaultType::kNone;
   double effectiveness = 1.0;  // kLoe: applied = effectiveness * command, in (0, 1]
   double stuck_value = 0.0;    // kStuck: applied = stuck_value whatever the command
 };

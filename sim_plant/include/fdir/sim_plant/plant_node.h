@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/sim_plant/team_plant.h"
 #include "fdir/transport/participant.h"
@@ -70,7 +71,7 @@ class PlantNode {
   std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
   // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
-  std::vector<std::pair<long, int32_t>> graph_switches_;
+  std::vector<scenario::GraphChangeKey> graph_switches_;  // GraphStates received
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;
