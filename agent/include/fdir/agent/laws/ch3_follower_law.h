@@ -1,0 +1,33 @@
+// Chapter 3 follower (design.method ch3_cost): the consensus law
+//   u_i = K_i e_i + FF_i u_0 + ubar_i,  e_i = g_i0 (x_i - x_0) + sum_{j in N_i} (x_i - x_j),
+// the healthy gain of Theorem 3.1 designed at start-up and, after a fault
+// report, the on-line re-design of GainDesigner (docs/design/ch3.md §5-§7),
+// which uses the reconfigured loops its neighbours reported. It shares its
+// real state x_i.
+#pragma once
+
+#include "fdir/agent/gain_designer.h"
+#include "fdir/agent/vehicle_law.h"
+
+namespace fdir::agent {
+
+class Ch3FollowerLaw final : public VehicleLaw {
+ public:
+  /// @throws supervisor_free::DesignError when no certified healthy gain exists.
+  Ch3FollowerLaw(const scenario::Scenario& scenario, int vehicle_id);
+
+  std::string Describe() const override;
+  SharedState Share(const Eigen::VectorXd& x, double t) const override;
+  ControlOutput Step(const LawInput& in) override;
+  supervisor_free::ReconfigurationResult Reconfigure(const fdi::FaultReport& report) override;
+  runtime::LoopInForce Loop() const override;
+  double certificate() const override { return designer_.certificate(); }
+  void OnNeighbourLoop(int source, const runtime::NeighbourLoop& loop) override;
+
+ private:
+  GainDesigner designer_;
+  FollowerController controller_;
+  supervisor_free::ReconfigurationMode preferred_;  // design.reconfiguration: the mode tried first
+};
+
+}  // namespace fdir::agent

@@ -1,0 +1,125 @@
+// What one agent has received for the steps it has yet to compute, and the
+// lockstep barrier over it. No DDS: the agent's readers hand samples in, the
+// agent's loop asks whether step k may be computed.
+//
+// Step k may be computed when (docs/architecture.md, "The lockstep step"):
+//   * the neighbour set stamped on Measurement(k) (graph_seq) has arrived
+//     (switching topologies only), and is then in force;
+//   * every source not dropped has sent its VehicleState of step k;
+//   * for every follower whose FDIR reports it applies, the reports announced by
+//     that follower's state of step k (VehicleState.fdir_reports) have arrived;
+//   * oracle FDI: the plant's fault-log records of this vehicle up to step k
+//     (Measurement.faults_applied) have arrived.
+// A source is dropped when the plant declares it lost (Measurement.lost_mask)
+// or, in lockstep, when the agent's wait for step k runs out (DropMissing).
+// A dropped source is no longer waited for, and its states are not used.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "fdir/agent/neighbour_set_tracker.h"
+#include "fdir/transport/messages.h"
+
+namespace fdir::agent {
+
+/// Whom a vehicle hears and whom it waits for.
+struct InboxSources {
+  std::vector<int> states;      ///< vehicles whose VehicleState it receives (N_i and, LF, the leader)
+  std::vector<int> fdir;        ///< followers whose FdirStatus reports it applies
+  bool fault_log = false;       ///< oracle FDI: waits for the plant's fault log of this vehicle
+  bool neighbour_sets = false;  ///< switching topology: waits for the NeighbourSet of each step's graph
+};
+
+/// The in-neighbours in force (fixed graph: the scenario's; switching: the set in force).
+struct Neighbourhood {
+  int graph_seq = 0;
+  bool pinned = false;             ///< hears the leader's state (g_i0 = 1)
+  std::vector<int> in_neighbours;  ///< followers whose states enter the consensus error
+};
+
+/// What is still missing for a step (all empty/false: the step may be computed).
+struct StepGaps {
+  bool graph = false;           ///< the neighbour set of the step's graph_seq
+  std::vector<int> states;      ///< sources without a state for the step
+  std::vector<int> fdir;        ///< sources with announced FDIR reports not yet received
+  bool fault_log = false;       ///< plant fault-log records
+  bool complete() const { return !graph && states.empty() && fdir.empty() && !fault_log; }
+};
+
+class StepInbox {
+ public:
+  /// @param self this vehicle's id, @param sources whom it hears, @param initial the
+  /// neighbourhood in force before any NeighbourSet (the scenario's graph).
+  StepInbox(int self, InboxSources sources, Neighbourhood initial);
+
+  // --- intake; each returns false when the sample was ignored --------------
+  /// A state that arrived on `source`'s topic. Ignored: another sender than the
+  /// topic's, a source not heard, a step already computed (late).
+  bool AddState(int source, const transport::VehicleState& state);
+  /// An FDIR report of `source`, whose model has `inputs` actuators. Ignored: another sender,
+  /// a source not in InboxSources::fdir, a malformed report (n outside 1..kMaxStates, m != inputs).
+  bool AddFdir(int source, const transport::FdirStatus& status, int inputs);
+  /// A plant fault-log record. Ignored: another vehicle's.
+  bool AddFaultRecord(const transport::FaultApplied& record);
+  /// A neighbour set from the graph switcher (NeighbourSetTracker::Add).
+  bool AddNeighbourSet(const transport::NeighbourSet& set);
+
+  // --- the barrier -----------------------------------------------------------
+  /// Drops the sources the plant declares lost; returns those newly dropped.
+  std::vector<int> DropLost(uint64_t lost_mask);
+  /// What step `m.step` still waits for. When the step's neighbour set has
+  /// arrived it is put in force first (see `neighbourhood`).
+  StepGaps Gaps(const transport::Measurement& m);
+  /// Lockstep, after the wait ran out: drops every source with no state for
+  /// `step`; returns them.
+  std::vector<int> DropMissing(long step);
+  /// True once Gaps put a neighbour set in force that differs from the previous one
+  /// (cleared by the call).
+  bool TakeNeighbourhoodChange();
+
+  // --- consumption -------------------------------------------------------------
+  const Neighbourhood& neighbourhood() const { return neighbourhood_; }
+  /// The state of `source` for `step` (lockstep), or null (none, or dropped).
+  const transport::VehicleState* StateAt(int source, long step) const;
+  /// The newest state of `source` (realtime), or null (none, or dropped).
+  const transport::VehicleState* Newest(int source) const;
+  /// The FDIR reports to apply, by source (ascending), each source's in arrival order; they
+  /// count as applied from now on. With `step` (lockstep), a source with a state for that step
+  /// gives only the reports its state announced (VehicleState.fdir_reports): one it publishes
+  /// later in the same step waits for the next, whenever it arrives, so the result does not
+  /// depend on timing. Without (realtime), every report received.
+  std::vector<transport::FdirStatus> TakeFdir(std::optional<long> step);
+  /// The fault-log records of this vehicle up to `count` in all (Measurement.faults_applied),
+  /// in the plant's order; they count as taken from now on.
+  std::vector<transport::FaultApplied> TakeFaultRecords(int32_t count);
+  /// Forgets the states of steps before `step` (they are never needed again).
+  void Prune(long step);
+
+  bool dropped(int source) const { return dropped_.count(source) > 0; }
+  const std::set<int>& dropped_sources() const { return dropped_; }
+
+ private:
+  bool Hears(int source) const;
+
+  int self_;
+  InboxSources sources_;
+  Neighbourhood neighbourhood_;
+  bool neighbourhood_changed_ = false;
+  NeighbourSetTracker tracker_;
+  std::map<int, std::map<long, transport::VehicleState>> states_;  // per source, by step
+  std::map<int, transport::VehicleState> newest_;                  // per source
+  std::set<int> dropped_;
+  long pruned_before_ = 0;                                          // steps below this are computed
+  std::map<int, std::deque<transport::FdirStatus>> fdir_pending_;  // per source, not yet applied
+  std::map<int, int32_t> fdir_taken_;                               // per source, applied so far
+  std::deque<transport::FaultApplied> fault_log_;                  // received, not yet taken
+  int32_t fault_log_taken_ = 0;
+};
+
+}  // namespace fdir::agent

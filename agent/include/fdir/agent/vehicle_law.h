@@ -1,0 +1,79 @@
+// The control law of one vehicle, behind one interface: one implementation per
+// role and method (agent/src/laws/), chosen from the scenario by MakeVehicleLaw.
+// AgentNode only moves data: it hands a law what arrived for step k and sends
+// what the law returns. A new chapter adds a law file and one line in
+// MakeVehicleLaw; no other law changes.
+//
+//   leader     LeaderLaw          u_0 = K_L (x_0 - x_ref(t))        shares x_0 and u_0
+//   ch3_cost   Ch3FollowerLaw     u_i = K_i e_i + u_0 (+ ubar_i)     shares x_i
+//   ch5_switched Ch5FollowerLaw   virtual system + local layer        shares xbar_i
+//
+// Per step k the agent calls Share (before it waits for its neighbours: its
+// listeners need the state of step k), then Step with what arrived. A fault
+// report calls Reconfigure, which applies the new gain only when certified;
+// the gain takes effect in the same step's Step.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fdi/fault_report.h"
+#include "fdir/agent/consensus_controller.h"
+#include "fdir/runtime/wire_codec.h"
+#include "fdir/scenario/scenario.h"
+#include "supervisor_free/reconfiguration.h"
+
+namespace fdir::agent {
+
+/// What one vehicle sends its listeners for step k.
+struct SharedState {
+  Eigen::VectorXd x;                  ///< n: the state the method exchanges (real or virtual)
+  std::optional<Eigen::VectorXd> u0;  ///< m: the leader's input (leader only)
+};
+
+/// What a law sees at step k.
+struct LawInput {
+  double t = 0.0;
+  Eigen::VectorXd x;                        ///< n, own measured state
+  std::optional<Eigen::VectorXd> x_leader;  ///< n, x_0 when pinned and the leader's state arrived
+  std::optional<Eigen::VectorXd> u0;        ///< m, the leader's input (leader-follower teams)
+  std::vector<Eigen::VectorXd> neighbours;  ///< shared states of the in-neighbours in force that arrived
+};
+
+class VehicleLaw {
+ public:
+  virtual ~VehicleLaw() = default;
+
+  /// One line for the log at start-up: the design and its certificate.
+  virtual std::string Describe() const = 0;
+  /// What this vehicle shares for step k (own measured state `x` at time t).
+  virtual SharedState Share(const Eigen::VectorXd& x, double t) const = 0;
+  /// The command of step k. Advances the law's internal states (virtual systems) by one period.
+  virtual ControlOutput Step(const LawInput& in) = 0;
+
+  /// False for a law without on-line re-design (the leader: it has no FDI).
+  virtual bool Reconfigurable() const { return true; }
+  /// Re-designs for every fault of this vehicle now in force. Certified: the new gain is in force
+  /// on return; otherwise nothing changes and the result says why.
+  virtual supervisor_free::ReconfigurationResult Reconfigure(const fdi::FaultReport& report) = 0;
+  /// The loop in force, as this vehicle's FDIR reports carry it to its listeners.
+  virtual runtime::LoopInForce Loop() const = 0;
+  /// Max Re eig of the certified loop in force (the start-up handshake reports it).
+  virtual double certificate() const = 0;
+  /// A follower it hears reported a reconfigured loop. Laws whose designs depend on their
+  /// neighbours' loops (chapter 3) use it in later designs; the default ignores it.
+  virtual void OnNeighbourLoop(int source, const runtime::NeighbourLoop& loop) {
+    (void)source;
+    (void)loop;
+  }
+};
+
+/// The law of vehicle `vehicle_id` for the scenario's role and design.method.
+/// @throws std::invalid_argument naming an unknown design method; the law's own design errors.
+std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, int vehicle_id);
+
+}  // namespace fdir::agent

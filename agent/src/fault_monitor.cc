@@ -1,0 +1,82 @@
+#include "fdir/agent/fault_monitor.h"
+
+#include "fdi/oracle_fdi.h"
+#include "fdir/runtime/conversions.h"
+#include "fdir/runtime/wire_codec.h"
+
+namespace fdir::agent {
+namespace {
+
+// The sensor noise the FDI sets its thresholds from: the plant's where it has
+// some, never below the default Sentry sensor suite (for a 4-state model) or a
+// small floor, so that a noiseless simulation does not make it hair-triggered.
+Eigen::VectorXd SensorNoiseStd(const scenario::Scenario& scenario, int n) {
+  Eigen::VectorXd floor = n == static_cast<int>(fdi::DefaultNoiseStd().size()) ? fdi::DefaultNoiseStd()
+                                                                                : Eigen::VectorXd::Constant(n, 1e-3);
+  const Eigen::VectorXd& plant = scenario.disturbance.measurement_noise_std;
+  if (plant.size() == n) floor = floor.cwiseMax(plant);
+  return floor;
+}
+
+class EstimatorMonitor final : public FaultMonitor {
+ public:
+  EstimatorMonitor(const scenario::Scenario& scenario, int vehicle_id)
+      : fdi_(scenario.ModelOf(vehicle_id).A, scenario.ModelOf(vehicle_id).B, scenario.ModelOf(vehicle_id).Bw,
+             scenario.timing.control_period, SensorNoiseStd(scenario, scenario.ModelOf(vehicle_id).n())) {}
+
+  const char* mode() const override { return "estimator"; }
+  bool NeedsFaultLog() const override { return false; }
+
+  FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
+                             const std::vector<transport::FaultApplied>&) override {
+    FaultMonitorOutput out;
+    fdi_.Observe(m.t, x, sent_);
+    for (const fdi::FdiEvent& event : fdi_.TakeEvents())
+      if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
+    if (!out.news.empty()) out.channels = fdi_.status();
+    out.report = fdi_.Update();
+    return out;
+  }
+
+  // A small bounded dither on suspected channels tells LOE from stuck sooner (fdi/estimator_fdi.h).
+  Eigen::VectorXd Probe(double t, int) const override { return fdi_.ProbingSignal(t); }
+  void CommandSent(const Eigen::VectorXd& u) override { sent_ = u; }
+
+ private:
+  fdi::EstimatorFdi fdi_;
+  Eigen::VectorXd sent_;  // m, the last command sent (dither included); empty before the first
+};
+
+class OracleMonitor final : public FaultMonitor {
+ public:
+  explicit OracleMonitor(const scenario::Scenario& scenario)
+      : scenario_(scenario), oracle_(scenario.fdi.delay, scenario.fdi.severity_error) {}
+
+  const char* mode() const override { return "oracle"; }
+  bool NeedsFaultLog() const override { return true; }
+
+  FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd&,
+                             const std::vector<transport::FaultApplied>& records) override {
+    // The records arrive in the order the plant applied them.
+    for (const transport::FaultApplied& record : records) oracle_.OnTrueFault(runtime::TrueFaultOf(record, scenario_));
+    FaultMonitorOutput out;
+    out.report = oracle_.Update(m.t);
+    return out;
+  }
+
+ private:
+  const scenario::Scenario& scenario_;
+  fdi::OracleFdi oracle_;
+};
+
+}  // namespace
+
+std::unique_ptr<FaultMonitor> MakeFaultMonitor(const scenario::Scenario& scenario, int vehicle_id) {
+  switch (scenario.fdi.mode) {
+    case scenario::FdiMode::kEstimator: return std::make_unique<EstimatorMonitor>(scenario, vehicle_id);
+    case scenario::FdiMode::kOracle: return std::make_unique<OracleMonitor>(scenario);
+  }
+  throw std::invalid_argument("fdi.mode: unknown value " + std::to_string(static_cast<int>(scenario.fdi.mode)));
+}
+
+}  // namespace fdir::agent

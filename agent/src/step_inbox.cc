@@ -1,0 +1,135 @@
+#include "fdir/agent/step_inbox.h"
+
+#include <algorithm>
+
+namespace fdir::agent {
+
+StepInbox::StepInbox(int self, InboxSources sources, Neighbourhood initial)
+    : self_(self), sources_(std::move(sources)), neighbourhood_(std::move(initial)), tracker_(self) {}
+
+bool StepInbox::Hears(int source) const {
+  return std::find(sources_.states.begin(), sources_.states.end(), source) != sources_.states.end();
+}
+
+bool StepInbox::AddState(int source, const transport::VehicleState& state) {
+  if (state.vehicle != source || !Hears(source) || state.step < pruned_before_) return false;
+  states_[source][state.step] = state;
+  auto newest = newest_.find(source);
+  if (newest == newest_.end() || newest->second.step <= state.step) newest_[source] = state;
+  return true;
+}
+
+bool StepInbox::AddFdir(int source, const transport::FdirStatus& status, int inputs) {
+  if (status.vehicle != source || status.n <= 0 || status.n > transport::kMaxStates || status.m != inputs) return false;
+  if (std::find(sources_.fdir.begin(), sources_.fdir.end(), source) == sources_.fdir.end()) return false;
+  fdir_pending_[source].push_back(status);
+  return true;
+}
+
+bool StepInbox::AddFaultRecord(const transport::FaultApplied& record) {
+  if (!sources_.fault_log || record.vehicle != self_) return false;
+  fault_log_.push_back(record);
+  return true;
+}
+
+bool StepInbox::AddNeighbourSet(const transport::NeighbourSet& set) {
+  return sources_.neighbour_sets && tracker_.Add(set);
+}
+
+std::vector<int> StepInbox::DropLost(uint64_t lost_mask) {
+  std::vector<int> newly;
+  for (int source : sources_.states)
+    if (source >= 0 && source < transport::kMaxVehicles && (lost_mask & (uint64_t{1} << source)) &&
+        dropped_.insert(source).second)
+      newly.push_back(source);
+  return newly;
+}
+
+StepGaps StepInbox::Gaps(const transport::Measurement& m) {
+  StepGaps gaps;
+  if (sources_.neighbour_sets && !(m.graph_seq == neighbourhood_.graph_seq && tracker_.InForce())) {
+    if (const NeighbourSet* set = tracker_.For(m.graph_seq)) {
+      neighbourhood_ = {set->seq, set->pinned, set->in_neighbours};
+      neighbourhood_changed_ = true;
+    } else {
+      gaps.graph = true;
+    }
+  }
+  for (int source : sources_.states) {
+    if (dropped(source)) continue;
+    const auto box = states_.find(source);
+    if (box == states_.end() || !box->second.count(m.step)) gaps.states.push_back(source);
+  }
+  for (int source : sources_.fdir) {
+    const transport::VehicleState* state = StateAt(source, m.step);
+    if (!state) continue;  // dropped, or no state yet (counted in gaps.states)
+    const auto pending = fdir_pending_.find(source);
+    const auto taken = fdir_taken_.find(source);
+    const size_t have = (taken == fdir_taken_.end() ? 0 : static_cast<size_t>(taken->second)) +
+                        (pending == fdir_pending_.end() ? 0 : pending->second.size());
+    if (have < static_cast<size_t>(std::max<int32_t>(state->fdir_reports, 0))) gaps.fdir.push_back(source);
+  }
+  gaps.fault_log = sources_.fault_log && fault_log_taken_ + static_cast<int32_t>(fault_log_.size()) < m.faults_applied;
+  return gaps;
+}
+
+std::vector<int> StepInbox::DropMissing(long step) {
+  std::vector<int> newly;
+  for (int source : sources_.states) {
+    if (dropped(source)) continue;
+    const auto box = states_.find(source);
+    if (box == states_.end() || !box->second.count(step)) {
+      dropped_.insert(source);
+      newly.push_back(source);
+    }
+  }
+  return newly;
+}
+
+bool StepInbox::TakeNeighbourhoodChange() { return std::exchange(neighbourhood_changed_, false); }
+
+const transport::VehicleState* StepInbox::StateAt(int source, long step) const {
+  if (dropped(source)) return nullptr;
+  const auto box = states_.find(source);
+  if (box == states_.end()) return nullptr;
+  const auto it = box->second.find(step);
+  return it == box->second.end() ? nullptr : &it->second;
+}
+
+const transport::VehicleState* StepInbox::Newest(int source) const {
+  if (dropped(source)) return nullptr;
+  const auto it = newest_.find(source);
+  return it == newest_.end() ? nullptr : &it->second;
+}
+
+std::vector<transport::FdirStatus> StepInbox::TakeFdir(std::optional<long> step) {
+  std::vector<transport::FdirStatus> out;
+  for (auto& [source, box] : fdir_pending_) {
+    int32_t& taken = fdir_taken_[source];
+    size_t count = box.size();
+    if (step)
+      if (const transport::VehicleState* state = StateAt(source, *step))
+        count = std::min(count, static_cast<size_t>(std::max<int32_t>(state->fdir_reports - taken, 0)));
+    out.insert(out.end(), box.begin(), box.begin() + static_cast<std::ptrdiff_t>(count));
+    box.erase(box.begin(), box.begin() + static_cast<std::ptrdiff_t>(count));
+    taken += static_cast<int32_t>(count);
+  }
+  return out;
+}
+
+std::vector<transport::FaultApplied> StepInbox::TakeFaultRecords(int32_t count) {
+  std::vector<transport::FaultApplied> out;
+  while (!fault_log_.empty() && fault_log_taken_ < count) {
+    out.push_back(fault_log_.front());
+    fault_log_.pop_front();
+    ++fault_log_taken_;
+  }
+  return out;
+}
+
+void StepInbox::Prune(long step) {
+  pruned_before_ = std::max(pruned_before_, step);
+  for (auto& [source, box] : states_) box.erase(box.begin(), box.lower_bound(step));
+}
+
+}  // namespace fdir::agent

@@ -1,0 +1,203 @@
+// The lockstep barrier of one agent (agent/include/fdir/agent/step_inbox.h), without DDS.
+#include "fdir/agent/step_inbox.h"
+
+#include <gtest/gtest.h>
+
+namespace fdir::agent {
+namespace {
+
+// Vehicle 2 hears the leader 0 and follower 1 (whose FDIR reports it applies).
+InboxSources Sources(bool fault_log = false, bool neighbour_sets = false) {
+  InboxSources s;
+  s.states = {0, 1};
+  s.fdir = {1};
+  s.fault_log = fault_log;
+  s.neighbour_sets = neighbour_sets;
+  return s;
+}
+
+transport::VehicleState State(int vehicle, long step, int32_t fdir_reports = 0, double x0 = 0.0) {
+  transport::VehicleState s;
+  s.vehicle = vehicle;
+  s.step = step;
+  s.n = 4;
+  s.x[0] = x0;
+  s.fdir_reports = fdir_reports;
+  return s;
+}
+
+transport::Measurement Step(long step, int32_t faults_applied = 0, int32_t graph_seq = 0) {
+  transport::Measurement m;
+  m.vehicle = 2;
+  m.step = step;
+  m.faults_applied = faults_applied;
+  m.graph_seq = graph_seq;
+  return m;
+}
+
+transport::FdirStatus Report(int vehicle, int32_t event) {
+  transport::FdirStatus s;
+  s.vehicle = vehicle;
+  s.event = event;
+  s.n = 4;
+  s.m = 2;
+  return s;
+}
+
+transport::NeighbourSet Set(int seq, long step_from, std::vector<int> in, bool pinned) {
+  transport::NeighbourSet s;
+  s.vehicle = 2;
+  s.seq = seq;
+  s.step_from = step_from;
+  s.pinned = pinned ? 1 : 0;
+  s.count = static_cast<int32_t>(in.size());
+  for (size_t k = 0; k < in.size(); ++k) s.in_neighbours[k] = in[k];
+  return s;
+}
+
+TEST(StepInbox, CompleteWhenEverySourceHasSentTheStep) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  EXPECT_TRUE(inbox.AddState(0, State(0, 5)));
+  EXPECT_TRUE(inbox.AddState(1, State(1, 5, 0, 3.0)));
+  const StepGaps gaps = inbox.Gaps(Step(5));
+  EXPECT_TRUE(gaps.complete());
+  ASSERT_NE(inbox.StateAt(1, 5), nullptr);
+  EXPECT_EQ(inbox.StateAt(1, 5)->x[0], 3.0);
+}
+
+TEST(StepInbox, IncompleteNamesTheMissingSource) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 4));  // an older step does not count for step 5
+  const StepGaps gaps = inbox.Gaps(Step(5));
+  EXPECT_FALSE(gaps.complete());
+  EXPECT_EQ(gaps.states, std::vector<int>{1});
+  EXPECT_FALSE(gaps.graph);
+  EXPECT_TRUE(gaps.fdir.empty());
+}
+
+TEST(StepInbox, StateOnAnotherSendersTopicOrFromAStrangerIsIgnored) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  EXPECT_FALSE(inbox.AddState(1, State(0, 5)));  // vehicle 0's state on vehicle 1's topic
+  EXPECT_FALSE(inbox.AddState(7, State(7, 5)));  // not a source
+  EXPECT_EQ(inbox.Gaps(Step(5)).states, (std::vector<int>{0, 1}));
+}
+
+TEST(StepInbox, LateStateOfAComputedStepIsIgnored) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 6));
+  inbox.AddState(1, State(1, 6));
+  inbox.Prune(6);  // steps before 6 were computed
+  EXPECT_FALSE(inbox.AddState(1, State(1, 5, 0, 9.0)));
+  EXPECT_EQ(inbox.StateAt(1, 5), nullptr);
+  // ... and never replaces the newest state used in realtime.
+  ASSERT_NE(inbox.Newest(1), nullptr);
+  EXPECT_EQ(inbox.Newest(1)->step, 6);
+}
+
+TEST(StepInbox, DuplicateStateReplacesAndCountsOnce) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 5, 1, 1.0));
+  inbox.AddState(1, State(1, 5, 1, 2.0));
+  inbox.AddFdir(1, Report(1, transport::kFdirReconfigured), 2);
+  EXPECT_TRUE(inbox.Gaps(Step(5)).complete());
+  EXPECT_EQ(inbox.StateAt(1, 5)->x[0], 2.0);
+  EXPECT_EQ(inbox.TakeFdir(5).size(), 1u);
+}
+
+TEST(StepInbox, LostNeighbourIsNotWaitedForAndNotUsed) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 5));
+  EXPECT_EQ(inbox.DropLost(uint64_t{1} << 1), std::vector<int>{1});
+  EXPECT_TRUE(inbox.DropLost(uint64_t{1} << 1).empty());  // dropped once
+  EXPECT_EQ(inbox.StateAt(1, 5), nullptr);
+  inbox.AddState(0, State(0, 6));
+  EXPECT_TRUE(inbox.Gaps(Step(6)).complete());
+  EXPECT_TRUE(inbox.dropped(1));
+}
+
+TEST(StepInbox, SilentNeighbourIsDroppedAfterTheWait) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  EXPECT_FALSE(inbox.Gaps(Step(5)).complete());
+  EXPECT_EQ(inbox.DropMissing(5), std::vector<int>{1});
+  EXPECT_TRUE(inbox.Gaps(Step(5)).complete());
+}
+
+TEST(StepInbox, WaitsForTheFdirReportsAStateAnnounces) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 5, 2));  // vehicle 1 has published two reports before its state of step 5
+  inbox.AddFdir(1, Report(1, transport::kFdirDetected), 2);
+  StepGaps gaps = inbox.Gaps(Step(5));
+  EXPECT_EQ(gaps.fdir, std::vector<int>{1});
+  EXPECT_FALSE(inbox.AddFdir(1, Report(3, transport::kFdirReconfigured), 2));  // wrong sender
+  EXPECT_FALSE(inbox.AddFdir(1, Report(1, transport::kFdirReconfigured), 3));  // wrong input count
+  inbox.AddFdir(1, Report(1, transport::kFdirReconfigured), 2);
+  EXPECT_TRUE(inbox.Gaps(Step(5)).complete());
+}
+
+TEST(StepInbox, ReportPublishedAfterTheStatesStepWaitsForTheNextStep) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 5, 1));
+  inbox.AddFdir(1, Report(1, transport::kFdirDetected), 2);
+  inbox.AddFdir(1, Report(1, transport::kFdirReconfigured), 2);  // published during step 5, after its state
+  const auto at5 = inbox.TakeFdir(5);
+  ASSERT_EQ(at5.size(), 1u);
+  EXPECT_EQ(at5[0].event, transport::kFdirDetected);
+  inbox.AddState(1, State(1, 6, 2));
+  const auto at6 = inbox.TakeFdir(6);
+  ASSERT_EQ(at6.size(), 1u);
+  EXPECT_EQ(at6[0].event, transport::kFdirReconfigured);
+  EXPECT_TRUE(inbox.TakeFdir(std::nullopt).empty());
+}
+
+TEST(StepInbox, OracleWaitsForThePlantsFaultLog) {
+  StepInbox inbox(2, Sources(true), {0, true, {1}});
+  inbox.AddState(0, State(0, 5));
+  inbox.AddState(1, State(1, 5));
+  EXPECT_TRUE(inbox.Gaps(Step(5, 0)).complete());
+  EXPECT_TRUE(inbox.Gaps(Step(5, 1)).fault_log);
+  transport::FaultApplied other;
+  other.vehicle = 3;
+  EXPECT_FALSE(inbox.AddFaultRecord(other));
+  transport::FaultApplied mine;
+  mine.vehicle = 2;
+  mine.actuator = 2;
+  EXPECT_TRUE(inbox.AddFaultRecord(mine));
+  EXPECT_TRUE(inbox.Gaps(Step(5, 1)).complete());
+  EXPECT_EQ(inbox.TakeFaultRecords(1).size(), 1u);
+  EXPECT_TRUE(inbox.TakeFaultRecords(1).empty());
+}
+
+TEST(StepInbox, NeighbourSetArrivingMidStepCompletesItAndChangesTheNeighbours) {
+  StepInbox inbox(2, Sources(false, true), {0, false, {}});
+  inbox.AddNeighbourSet(Set(0, 0, {1}, false));
+  inbox.AddState(0, State(0, 0));
+  inbox.AddState(1, State(1, 0));
+  EXPECT_TRUE(inbox.Gaps(Step(0, 0, 0)).complete());
+  EXPECT_TRUE(inbox.TakeNeighbourhoodChange());
+  EXPECT_EQ(inbox.neighbourhood().in_neighbours, std::vector<int>{1});
+  EXPECT_FALSE(inbox.neighbourhood().pinned);
+  inbox.Prune(0);
+  // Step 10 is stamped with graph 1, whose set has not arrived yet.
+  inbox.AddState(0, State(0, 10));
+  inbox.AddState(1, State(1, 10));
+  EXPECT_TRUE(inbox.Gaps(Step(10, 0, 1)).graph);
+  EXPECT_FALSE(inbox.TakeNeighbourhoodChange());
+  EXPECT_EQ(inbox.neighbourhood().graph_seq, 0);
+  inbox.AddNeighbourSet(Set(1, 10, {}, true));
+  EXPECT_TRUE(inbox.Gaps(Step(10, 0, 1)).complete());
+  EXPECT_TRUE(inbox.TakeNeighbourhoodChange());
+  EXPECT_EQ(inbox.neighbourhood().graph_seq, 1);
+  EXPECT_TRUE(inbox.neighbourhood().pinned);
+  EXPECT_TRUE(inbox.neighbourhood().in_neighbours.empty());
+  // An older set arriving late never comes back into force.
+  EXPECT_FALSE(inbox.AddNeighbourSet(Set(0, 0, {1}, false)));
+}
+
+}  // namespace
+}  // namespace fdir::agent
