@@ -1,8 +1,8 @@
-// Time of each design step of supervisor_free on the ch3.md case study (a22 = -0.35, Q = R = I,
+// Time of each design step of supervisor_free on the docs/design/ch3.md case study (a22 = -0.35, Q = R = I,
 // LF topology of Fig. 3.1), median over many runs. Target: every on-line reconfiguration < 5 ms.
 //
 //   design_bench [runs] [--no-ch5]   (default 200)
-// Chapter 5 section (ch5.md §5 case study, switching graphs G1/G2/G3): Q1, C1 for M = 1, 2, 3 (one
+// Chapter 5 section (docs/design/ch5.md §5 case study, switching graphs G1/G2/G3): Q1, C1 for M = 1, 2, 3 (one
 // run each; the Python prototype took 150-900 s per C1 run, the target is >= 10x faster), R1 (median).
 #include <algorithm>
 #include <cctype>
@@ -60,7 +60,7 @@ void Row(const std::string& name, const Figure& f) {
   std::printf("%-54s %9.3f %9.3f %9.3f\n", name.c_str(), f.median_ms, f.p90_ms, f.max_ms);
 }
 
-// Chapter 5: ch5.md §5 case study.
+// Chapter 5: docs/design/ch5.md §5 case study.
 int RunChapter5(int runs) {
   MatrixXd A(4, 4), B(4, 2), F(1, 4);
   A << -0.61, 0.68, 0, 0.001, 0.27, -0.43, 0, -0.01, 1.00, 0, 0, 1.00, 0, 1.00, 0, 0;

@@ -7,7 +7,7 @@ scenarios/ch3/ are written from these rows by
     python3 launch_scripts/ch3_suite.py --write
 
 and committed; edit the rows here, not the files. Fault data follow
-shared/design/ch3.md section 9: faults at t_f = 200 s (LF) / 10 s (LL); B is an
+docs/design/ch3.md §9: faults at t_f = 200 s (LF) / 10 s (LL); B is an
 LOE of agent 5 with Gamma = diag(0.5, 0.3) reported as Gamma_hat = 1.1 Gamma,
 xi_M = 0.1 Gamma_hat (severity_error 0.1); C an outage of agent 1's stern
 plane; D agent 3's stern plane stuck at 1 rad; E an outage of agent 4 (200 s)
@@ -67,7 +67,7 @@ def lf_rows():
 
 
 def ll_rows():
-    """Table 3.2; the thesis does not name the faulty agents, ch3.md: the same as LF; t_f = 10 s."""
+    """Table 3.2; the thesis does not name the faulty agents, docs/design/ch3.md §9: the same as LF; t_f = 10 s."""
     rows = [("A", "ll_A", [], 0, 0.0, [7.14e5, 2.78e6, 9.87e6, 2.71e6, 1.35e6, 2.41e6], 1.98e7, 1.0, None)]
     thesis = {
         "B": {10: ([7.88e5, 3.00e6, 1.06e7, 3.14e6, 1.93e6, 2.52e6], 2.19e7, 1.106),

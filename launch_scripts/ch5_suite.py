@@ -5,16 +5,16 @@ One row per (scenario, delay), written into scenarios/ch5/ by
     python3 launch_scripts/ch5_suite.py --write
 
 from scenarios/ch5_switching.yaml (model, graphs G1/G2/G3 and their schedule,
-leader reference, current, design choices of shared/design/ch5.md §5.3). Each
+leader reference, current, design choices of docs/design/ch5.md §5.3). Each
 row runs twice, with K_2 from the convex hull (Algorithm 5.1, J^con) and from
 the quadratic Lyapunov function (Lemma 5.3, J^quad); both designs are shared
 by all rows (the faults do not enter them): scenarios/ch5/ch5.<k2>.design.json.
 Faults act at t_f = 400 s and the oracle FDI reports them after Δ:
   B  agent 2 LOE Γ = diag(0.3, 0.5), agent 4 outage of actuator 2
-  C  agent 6 actuator 2 stuck at 1 (the thesis prints u_3^2, ch5.md §5.1), agent 3 outage of actuator 1
+  C  agent 6 actuator 2 stuck at 1 (the thesis prints u_3^2, docs/design/ch5.md §5.1), agent 3 outage of actuator 1
   D  agent 3 LOE Γ = diag(0.4, 0.3), agent 4 outage of actuator 2, agent 6 actuator 2 stuck at 1
 The oracle's error is relative (Γ̂ = Γ (1 + e), ξ_M = e Γ̂): e = 0.2 gives
-Γ̂ = 0.36 / 0.6 for B (ch5.md: Γ + 0.08, ξ_M = 0.1) with a bound that covers the truth.
+Γ̂ = 0.36 / 0.6 for B (docs/design/ch5.md §5.3: Γ + 0.08, ξ_M = 0.1 in the first design note) with a bound that covers the truth.
 """
 import os
 import re

@@ -8,11 +8,11 @@
 # u = [bow plane, stern plane] (rad).
 #
 # Topology: Figure 3.1 is not in the text; this is the graph of
-# shared/design/ch3.md section 9: follower edges 1-3, 1-4, 1-6, 2-3, 2-6, 3-4,
+# docs/design/ch3.md §9: follower edges 1-3, 1-4, 1-6, 2-3, 2-6, 3-4,
 # 3-5, and the leader pinned to followers 3 and 6 (undirected, connected, a
 # spanning tree rooted at the leader; eig(L22) = 0.274 ... 6.014).
 #
-# Weights: the thesis gives no Q, R. Q = 100 I, R = I (ch3.md FLAW-1): with
+# Weights: the thesis gives no Q, R. Q = 100 I, R = I (docs/design/ch3.md, FLAW-1): with
 # Q = R = I the max-trace design of Theorem 3.1 is stable but slow (max Re eig
 # -0.0044, a 230 s time constant) and the local reconfiguration of an outage
 # leaves the team slightly unstable; Q = 100 I gives a healthy loop that has

@@ -1,6 +1,6 @@
 # Thesis section 3.3.2: the leaderless variant. The leader of section 3.3.1 is
 # removed; followers 1..6 keep their ids, initial states and follower graph
-# (shared/design/ch3.md section 9; eig(L) = 0, 0.882, 1.451, 2.534, 3.865,
+# (docs/design/ch3.md §9; eig(L) = 0, 0.882, 1.451, 2.534, 3.865,
 # 5.269). Q = 100 I, R = I as in ch3_leader_follower.yaml. They agree on a common trajectory of x' = A x (A with a(2,2) = -0.35
 # is marginally stable: the depth integrator keeps the agreed depth).
 name: ch3-leaderless

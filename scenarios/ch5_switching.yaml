@@ -1,12 +1,12 @@
 # Thesis chapter 5, section 5.3 (scenario A, healthy team): a leader and six
 # Sentry AUVs (diving plane at 1.5 m/s) on a directed communication graph that
 # switches G1 -> G3 -> G2 -> G3 -> G1 ... every 100 s (dwell time 100 s).
-# Choices of shared/design/ch5.md §5.3 where the thesis gives nothing:
+# Choices of docs/design/ch5.md §5.3 where the thesis gives nothing:
 #
-# Model (ch5.md §5.1): x = [w heave speed, q pitch rate, z depth, theta pitch],
+# Model (docs/design/ch5.md §5.1): x = [w heave speed, q pitch rate, z depth, theta pitch],
 # u = [bow plane, stern plane]; Bw carries the ocean current into heave and pitch.
 #
-# Graphs (Figure 5.1 is not in the text; ch5.md §5.3), [from, to] = 'to' receives
+# Graphs (Figure 5.1 is not in the text; docs/design/ch5.md §5.3), [from, to] = 'to' receives
 # from 'from'; each has a directed spanning tree rooted at the leader and cycles:
 #   G1: pinned 1, 4;  G2: pinned 2;  G3: pinned 1, 6.   lambda_M = 9.607.
 #
@@ -20,7 +20,7 @@
 # Disturbance: independent random walks per vehicle, w_{k+1} = w_k + 0.02 sqrt(h) N(0, 1)
 # (intensity 0.02^2 = 4e-4 per s), seed 12345: the same realisation in every run.
 #
-# Design (ch5.md §2): Q = I_4, F = [0 0 1 0] (integral of the depth error, p = 1),
+# Design (docs/design/ch5.md §2): Q = I_4, F = [0 0 1 0] (integral of the depth error, p = 1),
 # Q2 = I_1, epsilon1 = epsilon2 = 0.01; K_2 by the convex-hull Lyapunov function
 # with M = 2 (Algorithm 5.1; k2: quad selects Lemma 5.3).
 name: ch5-switching

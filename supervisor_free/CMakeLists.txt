@@ -1,4 +1,4 @@
-# supervisor_free: the math of the supervisor-free (distributed) reconfiguration of ch3.md.
+# supervisor_free: the math of the supervisor-free (distributed) reconfiguration of docs/design/ch3.md.
 # Pure library: Eigen + CSDP (Debian libsdp-dev) + LAPACK/BLAS; no I/O, no DDS, no global state.
 # Users include "supervisor_free/<name>.h" (include root: supervisor_free/include).
 

@@ -95,7 +95,7 @@ int MonitorNode::Run() {
   outcome.backends = backends_;
   if (final_status_ && !record_.Complete(final_status_->step - 1, final_status_->lost_mask))
     spdlog::error("team_monitor: samples are missing after the end of the run (recorded {} complete steps)", record_.steps_recorded());
-  // A locally certified gain can still leave the team unstable (ch3.md FLAW-4): say so.
+  // A locally certified gain can still leave the team unstable (docs/design/ch3.md, FLAW-4): say so.
   outcome.team_checks = VerifyTeam(record_);
   for (const TeamCheck& c : outcome.team_checks)
     if (!c.stable)

@@ -61,7 +61,7 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     fj["source"] = source;
     j["faults"].push_back(fj);
   }
-  // ch3.md §8 step V on the true team: the margin right after each reported gain.
+  // docs/design/ch3.md §8 step V on the true team: the margin right after each reported gain.
   const std::vector<TeamCheck>& checks = outcome.team_checks;
   auto margin_after = [&](const transport::FdirStatus& r) -> nlohmann::json {
     for (auto it = checks.rbegin(); it != checks.rend(); ++it)

@@ -1,4 +1,4 @@
-// Persistent chapter-5 off-line designs (ch5.md §2: Q1 "quad" or C1 "hull").
+// Persistent chapter-5 off-line designs (docs/design/ch5.md §2: Q1 "quad" or C1 "hull").
 //
 // File format: one JSON object (nlohmann-json), format "fdir-ch5-design", version 1:
 //   method ("quad" | "hull"), M, follower_ids, K2 {"<id>": m x n_a}, c (N), lambda_bar, P_a, Q_a,

@@ -1,4 +1,4 @@
-// The oracle FDI of the thesis' tables (ch3.md §9): it reports the true fault
+// The oracle FDI of the thesis' tables (docs/design/ch3.md §9): it reports the true fault
 // Δ seconds after it began, with a prescribed relative severity error.
 //
 // It is the stand-in for a real estimator when reproducing Tables 3.1/3.2,

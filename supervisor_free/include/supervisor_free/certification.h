@@ -1,9 +1,9 @@
 // Closed-loop certificates: is the consensus error dynamics Hurwitz for the gains about to be applied?
 //
-// The thesis gives no stability guarantee for its designs (ch3.md FLAW-1..4), so every gain is
+// The thesis gives no stability guarantee for its designs (docs/design/ch3.md, FLAW-1..4), so every gain is
 // certified before use. With per-agent effective input matrices B_j^eff (n x m_j, what the
 // actuators really produce for the estimated fault: B Gamma_hat_j with zero columns on
-// outage/stuck channels) and gains K_j (m_j x n), u_j = K_j e_j, the team error obeys (ch3.md §8 V)
+// outage/stuck channels) and gains K_j (m_j x n), u_j = K_j e_j, the team error obeys (docs/design/ch3.md §8 V)
 //
 //   e' = M e,   M = I_N (x) A + (L_alpha (x) I_n) blkdiag(B_1^eff K_1, ..., B_N^eff K_N)   (Nn x Nn)
 //

@@ -1,4 +1,4 @@
-// Standard stabilising consensus gain (not from the thesis; the fallback of ch3.md FLAW-1).
+// Standard stabilising consensus gain (not from the thesis; the fallback of docs/design/ch3.md, FLAW-1).
 //
 //   P = Ric(A, B, Q, R):   A'P + PA - P B R^-1 B' P + Q = 0  (stabilising)
 //   K = -c R^-1 B' P,      c = margin_factor / (2 min_k Re lambda_k),  margin_factor >= 1

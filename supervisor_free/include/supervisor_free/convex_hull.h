@@ -1,5 +1,5 @@
 // Chapter 5 off-line design with a convex-hull (composite) Lyapunov function: procedure C1
-// (Lemma 5.4, Algorithm 5.1 path-following; ch5.md §2 "What the prototype does for C1").
+// (Lemma 5.4, Algorithm 5.1 path-following; docs/design/ch5.md §2.4).
 //
 // V_c(x) = min_{theta in simplex} x' (sum_l theta_l P^l)^-1 x,  P^l > 0 (N n_a x N n_a), l = 1..M.
 // Condition (5.37), every l = 1..M and graph k = 1..q, lambda_jl^k >= 0 (j != l):

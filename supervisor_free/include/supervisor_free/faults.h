@@ -1,6 +1,6 @@
 // Actuator fault description (the FDI output an agent designs with) and its channel sets.
 //
-// Fault model of one agent (ch3.md §5-§7), channel k = 1..m (1-based as in the thesis):
+// Fault model of one agent (docs/design/ch3.md §5-§7), channel k = 1..m (1-based as in the thesis):
 //   LOE     u_eff^k = Gamma^k u^k,  Gamma^k = Gamma_hat^k + xi^k,  |xi^k| <= xi_M^k   (f^k = 1)
 //   outage  u_eff^k = 0
 //   stuck   u_eff^k = u_bar^k (constant; estimate u_hat^k = stuck_value)
@@ -41,7 +41,7 @@ struct ChannelSets {
 
 /// Channel sets of m channels under `faults`.
 /// @throws DesignError on a channel outside 1..m, two faults on one channel, Gamma_hat <= 0,
-/// xi_M < 0, Gamma_hat - 2 xi_M < 0 (F_tilde indefinite, ch3.md §5.2), a non-finite value, or no
+/// xi_M < 0, Gamma_hat - 2 xi_M < 0 (F_tilde indefinite, docs/design/ch3.md §5.2), a non-finite value, or no
 /// usable channel left.
 ChannelSets AnalyseFaults(int m, const std::vector<ActuatorFault>& faults);
 

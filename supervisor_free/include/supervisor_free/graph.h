@@ -1,6 +1,6 @@
 // Communication graph of the team -> Laplacian blocks, pinning and the local rows of one agent.
 //
-// Conventions (ch3.md §1). An edge {from, to} means that vehicle `to` receives the state of vehicle
+// Conventions (docs/design/ch3.md §1). An edge {from, to} means that vehicle `to` receives the state of vehicle
 // `from`; with `undirected = true` every edge is used both ways (Assumption 3.2). Vehicle ids are
 // arbitrary non-negative ints; the Laplacian index of a follower (LF) or agent (LL) is its rank in
 // ascending id order (FollowerIds). Edge weights are 0/1; a repeated edge counts once.
@@ -43,7 +43,7 @@ struct FollowerLaplacian {
                          ///< component has a pinned node
 };
 
-/// What agent i knows of the graph (ch3.md §2): its row l_i and the rows l_j of its neighbours.
+/// What agent i knows of the graph (docs/design/ch3.md §2): its row l_i and the rows l_j of its neighbours.
 struct LocalRows {
   int self = 0;                 ///< id of agent i
   std::vector<int> neighbours;  ///< N_i: follower ids i receives from, ascending (leader excluded)

@@ -1,4 +1,4 @@
-// Healthy consensus design of Theorem 3.1 (ch3.md §3), by the exact per-eigenvalue reduction.
+// Healthy consensus design of Theorem 3.1 (docs/design/ch3.md §3), by the exact per-eigenvalue reduction.
 //
 //   max tr P   s.t.   [ (P A + A'P)/lambda_k + Q   P B ]
 //                     [  B'P                        R  ]  >= 0   for every distinct lambda_k,
@@ -10,7 +10,7 @@
 // the congruence diag(U (x) I_n, U (x) I_m), L22 = U Lambda U', block-diagonalises it.
 // Sizes: one (n+m) x (n+m) block per distinct lambda_k and one n x n block; n(n+1)/2 variables.
 //
-// [FLAW-1] The max-trace P makes only some blocks active and does not guarantee stability, so the
+// [FLAW-1, docs/design/ch3.md §3.4] The max-trace P makes only some blocks active and does not guarantee stability, so the
 // design is certified (max_k max Re eig(A + lambda_k B K) < -min_decay). If the certificate fails,
 // the SDP fails, or the graph is directed (complex lambda_k, where the reduction does not hold),
 // DesignHealthy falls back to the ARE consensus gain K = -c R^-1 B' Ric(A, B, Q, R) (consensus_gain.h)

@@ -1,4 +1,4 @@
-// Chapter 5 on-line local redesign of a faulty agent i: procedure R1 (Lemma 5.6, ch5.md §3).
+// Chapter 5 on-line local redesign of a faulty agent i: procedure R1 (Lemma 5.6, docs/design/ch5.md §3).
 // Computed on board from local data only (A^a, B^a, lambda_bar, Q, the FDI report), O(n_a^3).
 //
 // Working columns S = healthy + LOE (outage and stuck removed), m_r = |S|:

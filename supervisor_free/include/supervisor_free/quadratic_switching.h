@@ -1,4 +1,4 @@
-// Chapter 5 off-line designs with a quadratic Lyapunov function (ch5.md §2): procedures H1 and Q1.
+// Chapter 5 off-line designs with a quadratic Lyapunov function (docs/design/ch5.md §2): procedures H1 and Q1.
 //
 // H1 (Lemma 5.6, healthy part):  P^h = Ric(A, B, 1/2 I_m, lambda_bar Q), i.e.
 //   A'P + PA - 2 P B B' P + lambda_bar Q = 0,   K_1^h = -B' P^h  (m x n, the same for every agent)

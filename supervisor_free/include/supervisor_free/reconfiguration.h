@@ -1,4 +1,4 @@
-// On-line reconfiguration of one faulty agent i (Theorems 3.2, 3.3; ch3.md §5-§7) and the single
+// On-line reconfiguration of one faulty agent i (Theorems 3.2, 3.3; docs/design/ch3.md §5-§7) and the single
 // entry point an agent calls, ReconfigureAgent.
 //
 // Given the FDI output (faults.h) the agent forms S, Gamma_hat_S, f, xi_M and
@@ -8,7 +8,7 @@
 //              healthy neighbour gives F P^h, P^h F P^h; a reconfigured one its own K_j^r: §7
 //              subsequent faults), solved as Ric(A, G_i, Q) when Rows_i has full row rank, else by
 //              the reduced SDP (CSDP);
-//            mode kLocal ([INTERP-I2]): no neighbour terms, P_i = Ric(A, d_i F_half, Q, I).
+//            mode kLocal (docs/design/ch3.md, INTERP-I2): no neighbour terms, P_i = Ric(A, d_i F_half, Q, I).
 //   K_i^r  = -d_i R_S^-1 Gamma_hat_S B_S' P_i on rows S, 0 on lost rows           m x n
 //   FF_i   = (B_S Gamma_hat_S)^+ B on rows S (LF; 0 in LL)                         m x m
 //   u_bar, Pi: stuck compensation B-1 / B-2 (stuck_compensation.h)                m, n
@@ -16,7 +16,7 @@
 // LOE (Thm 3.2), outage (3.3 A), stuck (3.3 B), concurrent faults (§7) are all this one formula
 // with different channel sets. R must be diagonal (channel-wise formulas).
 //
-// Certification (required, FLAW-1..4): before a gain is returned as applicable, the agent computes
+// Certification (required, docs/design/ch3.md FLAW-1..4): before a gain is returned as applicable, the agent computes
 // the closed-loop spectrum of its local model (itself with B_eff = B diag(Gamma) and K_i^r, and its
 // neighbours with their known loops; certification.h CertifyLocal) at Gamma = Gamma_hat and at every
 // vertex Gamma_hat +- xi_M of the LOE uncertainty box; the certificate is the worst margin.
@@ -41,7 +41,7 @@ namespace fdir::supervisor_free {
 
 enum class ReconfigurationMode {
   kThesis,  ///< literal first LMI of (3.41)/(3.56) with the neighbour terms
-  kLocal,   ///< working variant [INTERP-I2]: own loop only
+  kLocal,   ///< working variant (docs/design/ch3.md, INTERP-I2): own loop only
 };
 const char* ToString(ReconfigurationMode mode);
 
@@ -56,7 +56,7 @@ struct NeighbourState {
   Eigen::VectorXd stuck_residual; ///< Pi_j (n) of a stuck neighbour, empty otherwise (not in the LMI)
 };
 
-/// What agent i knows locally (ch3.md §2).
+/// What agent i knows locally (docs/design/ch3.md §2).
 struct AgentDesignContext {
   Eigen::MatrixXd A;  ///< n x n
   Eigen::MatrixXd B;  ///< n x m

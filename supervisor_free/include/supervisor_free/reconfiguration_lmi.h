@@ -1,6 +1,6 @@
-// The reconfiguration LMIs of Theorems 3.2 / 3.3 for one faulty agent i (ch3.md §5.2, §6.1, §7):
+// The reconfiguration LMIs of Theorems 3.2 / 3.3 for one faulty agent i (docs/design/ch3.md §5.2, §6.1, §7):
 // the exact local reduction, the literal Kronecker form, the equivalent Riccati weight, and the
-// (always infeasible, FLAW-3) neighbour-protection LMI (second LMI of 3.41 / 3.56).
+// (always infeasible, docs/design/ch3.md FLAW-3) neighbour-protection LMI (second LMI of 3.41 / 3.56).
 //
 // Data of agent i with p neighbours j_1..j_p (all matrices n x n unless stated):
 //   F_half  n x m_a, F_tilde = F_half F_half', F_half = B_S diag(sqrt((Gamma_hat_S - 2 f xi_M) Gamma_hat_S / r_S))
@@ -14,7 +14,7 @@
 //                       Phi1(P) = sum_{a,b} (l_a' l_b) (x) M_lin,ab(P)     (N'(n+m_a) square)
 //   Riccati weight (Rows_i full row rank): LMI (a) <=> A'P+PA+Q - P G_i P >= 0,
 //                       G_i = d_i^2 F_tilde + sum_j H_j (Q+W_j)^-1 H_j'; max-trace P = Ric(A, G_i, Q).
-// Mode `local` ([INTERP-I2]) is the same with p = 0 (G_i = d_i^2 F_tilde).
+// Mode `local` (docs/design/ch3.md, INTERP-I2) is the same with p = 0 (G_i = d_i^2 F_tilde).
 #pragma once
 
 #include <vector>
@@ -61,7 +61,7 @@ struct NeighbourProtectionData {
 };
 
 /// Solves LMI (b) for every neighbour row of data.rows (and LMI (a) too if include_a), with
-/// P >= eps I, max tr P. ch3.md FLAW-3: reported infeasible (kInfeasible) for the case study.
+/// P >= eps I, max tr P. docs/design/ch3.md, FLAW-3: reported infeasible (kInfeasible) for the case study.
 SdpSolution SolveNeighbourProtectionLmi(const ReconfigurationLmiData& data,
                                         const NeighbourProtectionData& protection, bool include_a,
                                         double epsilon = 1e-7, const SdpOptions& sdp = {});

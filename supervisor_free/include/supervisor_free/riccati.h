@@ -1,6 +1,6 @@
 // Continuous-time algebraic Riccati and Lyapunov equations on Eigen.
 //
-//   CARE:      A'P + P A - P G P + Q = 0,   G = B R^-1 B'  (or any symmetric PSD G, ch3.md §5.2)
+//   CARE:      A'P + P A - P G P + Q = 0,   G = B R^-1 B'  (or any symmetric PSD G, docs/design/ch3.md §5.2)
 //   stabilising solution: P = P' and A - G P Hurwitz (unique when it exists).
 //   Lyapunov:  A'X + X A + Q = 0  (A Hurwitz, or more generally no lambda_i + conj(lambda_j) = 0).
 //

@@ -1,4 +1,4 @@
-// Stuck-actuator compensation of Theorem 3.3 B and the stuck steady-state error (ch3.md §6.2, §7).
+// Stuck-actuator compensation of Theorem 3.3 B and the stuck steady-state error (docs/design/ch3.md §6.2, §7).
 //
 // With the stuck channels k (values u_hat^k) and the usable channels S (estimated effectiveness
 // Gamma_hat_S), the agent adds a constant u_bar on S to cancel c = sum_k b^k u_hat^k:
@@ -7,7 +7,7 @@
 //   B-2 (otherwise):  u_bar_S = argmin_v || B_S Gamma_hat_S v + c ||_1, solved as the LP
 //        min 1't  s.t.  -t <= B_S Gamma_hat_S v + c <= t   (v in R^|S|, t in R^n; CSDP LP blocks).
 // Residual Pi = B_S Gamma_hat_S u_bar_S + c (n) is a constant disturbance; the team error then
-// settles at (ch3.md §6.2, [INTERP])
+// settles at (docs/design/ch3.md §6.2, [INTERP])
 //   e_s = -M^-1 (L_alpha(:, i) (x) Pi),  M = I (x) A + (L_alpha (x) I_n) blkdiag(B_j^eff K_j)
 // (LL: M restricted to range(L (x) I_n), where e lives).
 #pragma once

@@ -1,20 +1,20 @@
-// Umbrella header of supervisor_free: the math of ch3.md (no I/O, no DDS, no global state).
+// Umbrella header of supervisor_free: the math of docs/design/ch3.md (no I/O, no DDS, no global state).
 //   graph.h               Laplacian blocks, pinning, spanning trees, Rows_i
 //   riccati.h             CARE (B R^-1 B' or general G), Lyapunov
 //   sdp.h                 LMI / SDP / LP layer over CSDP
 //   certification.h       closed-loop certificates (per eigenvalue, team, local)
-//   consensus_gain.h      ARE consensus gain K = -c R^-1 B' P (FLAW-1 fallback)
+//   consensus_gain.h      ARE consensus gain K = -c R^-1 B' P (docs/design/ch3.md, FLAW-1 fallback)
 //   healthy_design.h      Theorem 3.1 (reduced SDP), certified, with fallback
 //   faults.h              fault description and channel sets
-//   reconfiguration_lmi.h LMI (a) local/Kronecker/ARE forms, LMI (b) (FLAW-3)
+//   reconfiguration_lmi.h LMI (a) local/Kronecker/ARE forms, LMI (b) (docs/design/ch3.md, FLAW-3)
 //   stuck_compensation.h  Theorem 3.3 B-1/B-2, stuck steady-state error
 //   reconfiguration.h     per-mode design, certification, ReconfigureAgent (on-line entry point)
-// Chapter 5 (ch5.md, switching directed topologies):
+// Chapter 5 (docs/design/ch5.md, switching directed topologies):
 //   switching.h           set of graphs, lambda_bar, augmented model A^a, B^a, virtual loop
 //   quadratic_switching.h H1 (K_1^h), Q1 (Lemma 5.3, common quadratic Lyapunov function)
 //   convex_hull.h         C1 (Algorithm 5.1, convex-hull Lyapunov function), V_c
 //   local_redesign.h      R1 (on-line local redesign from the FDI report)
-//   switching_bounds.h    cost bounds of ch5.md §4
+//   switching_bounds.h    cost bounds of docs/design/ch5.md §4
 #pragma once
 
 #include "supervisor_free/certification.h"

@@ -1,6 +1,6 @@
-// Chapter 5 (ch5.md): the set of switching graphs of a scenario and the integral-augmented agent.
+// Chapter 5 (docs/design/ch5.md): the set of switching graphs of a scenario and the integral-augmented agent.
 //
-// Switching topology (ch5.md §1.2). Graphs G^1..G^q over the same leader and followers; an edge
+// Switching topology (docs/design/ch5.md §1.2). Graphs G^1..G^q over the same leader and followers; an edge
 // {from, to} means `to` receives from `from` (directed in-edges, graph.h). Per graph k
 //   L^k = [[0, 0], [L21^k, L22^k]],  L21^k = -col{g_i0^k} (N),  L22^k = diag(d^k) - [g_ij^k] (N x N)
 // in follower order (ascending ids, the union over all graphs). Every graph must have a directed
@@ -8,10 +8,10 @@
 // the unreachable vehicles. The constant of the local cost split (5.21) is
 //   lambda_M = max_k lambda_max(L22^k' L22^k),   lambda_bar = max(1, lambda_M).
 //
-// Augmented agent (ch5.md §1.3, F in R^{p x n} of full row rank -- [I]):
+// Augmented agent (docs/design/ch5.md §1.3, F in R^{p x n} of full row rank -- [I]):
 //   A^a = [[A, 0_{n x p}], [F, 0_{p x p}]]  (n_a x n_a, n_a = n + p),   B^a = [B; 0_{p x m}]  (n_a x m)
 // (A^a, B^a) is stabilisable only if rank [[A, B], [F, 0]] = n + p; with F full rank n x n and m < n
-// this is impossible (the n integral columns of A^a are zero, rank <= n + m < 2n, ch5.md §6.1), and
+// this is impossible (the n integral columns of A^a are zero, rank <= n + m < 2n, docs/design/ch5.md §6.1), and
 // BuildAugmentedModel rejects it.
 //
 // Virtual team loop (5.17), K_2 = blkdiag(K_2i) (N m x N n_a):

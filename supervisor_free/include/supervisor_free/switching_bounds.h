@@ -1,4 +1,4 @@
-// Chapter 5 cost upper bounds that need only design data (ch5.md §4). Pure functions.
+// Chapter 5 cost upper bounds that need only design data (docs/design/ch5.md §4). Pure functions.
 //
 //   b_m = max_k ||L21^k (x) B^a||_2 = max_k ||L21^k||_2 ||B^a||_2,   u_0M >= sup ||u_0||
 // Quadratic (Lemma 5.3), horizon T - t_s:
@@ -11,7 +11,7 @@
 //   p~ = (min_l lambda_min P^l)^-1,  e_max = max{G_c, (max_l lambda_max P^l / min_l lambda_min P^l)^{1/2} ||x||}
 //   (ratio printed inverted in the thesis -- [I]).
 // Local part (Lemma 5.6): V_i^f = eta^f' P_i^r eta^f (faulty), eta^h' P^h eta^h (healthy).
-// These bounds ignore the B_w disturbance and the interval [t_f, t_r) (ch5.md §6.6).
+// These bounds ignore the B_w disturbance and the interval [t_f, t_r) (docs/design/ch5.md §6.6).
 #pragma once
 
 #include <Eigen/Dense>

@@ -1,6 +1,6 @@
 // The team cost of the thesis (eqs. 3.3, 3.6), integrated from sampled data:
 //   J_i = 1/2 int_0^T (e_i' Q e_i + u_i' R u_i) dt,   J = sum_i J_i,
-// with u_i the commanded feedback part (ch3.md §4) and the trapezoid rule on
+// with u_i the commanded feedback part (docs/design/ch3.md §4) and the trapezoid rule on
 // the control grid.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The chapter-5 on-board law (SwitchedController), closed in process over exact-ZOH plants:
-// the ch5.md §5 case study (six followers, G1 -> G3 -> G2 -> G3 switching every 100 s), healthy
+// the docs/design/ch5.md §5 case study (six followers, G1 -> G3 -> G2 -> G3 switching every 100 s), healthy
 // and Scenario B (faults at 400 s, reconfiguration at 410 s), with the off-line gains from
 // supervisor_free (Q1: K_2i, H1: K_1^h) and the on-board R1 redesign.
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ constexpr double kDt = 0.05;
 constexpr int kStepsPerGraph = 2000;  // 100 s dwell
 constexpr int kFollowers = 6;
 
-// ch5.md §5.1 / §5.3.
+// docs/design/ch5.md §5.1 / §5.3.
 struct CaseStudy {
   MatrixXd A, B, F, Q, K0;
   std::vector<sf::Graph> graphs;  // G1, G2, G3
@@ -244,7 +244,7 @@ TEST(SwitchedControllerCaseStudy, ScenarioBRecoversWithReconfigurationAndDiverge
   std::printf("scenario B: reconfigured max|z_i - z_0|(1000 s) = %.3e m, peak after the fault agent 2 %.3f m, agent 4"
               " %.3f m; without reconfiguration |z_4 - z_0|(1000 s) = %.3e m, others max %.3e m\n",
               err_rec, rec.peak_after_fault[1], rec.peak_after_fault[3], none.depth_error[3], others);
-  // The healthy law with actuator 2 lost (ch5.md §7: +0.239).
+  // The healthy law with actuator 2 lost (docs/design/ch5.md §7: +0.239).
   EXPECT_NEAR(sf::HealthyLawUnderFaultMaxReal(Study().A, Study().B, Study().h1.K, ScenarioB()[1].report), 0.239, 1e-3);
 }
 

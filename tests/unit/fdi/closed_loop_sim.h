@@ -64,7 +64,7 @@ struct SimRecord {
   int steps = 0;
 };
 
-/// Depth reference of ch3.md section 9: 500 m, ramp to 550 m over 100-300 s, back to 500 m over 600-800 s.
+/// Depth reference of docs/design/ch3.md §9: 500 m, ramp to 550 m over 100-300 s, back to 500 m over 600-800 s.
 double DepthReference(double t);
 
 SimRecord RunClosedLoop(const SimConfig& config, const EstimatorFdiConfig& fdi_config = {});

@@ -104,7 +104,7 @@ TEST(EstimatorFdi, NoAlarmOnHealthyMissions) {
     config.t_start = 0.0;
     config.duration = 1000.0;
     config.seed = seed;
-    config.x0 = (Eigen::VectorXd(4) << 3, 0, 500, 2).finished();  // the leader's x0 of ch3.md section 9
+    config.x0 = (Eigen::VectorXd(4) << 3, 0, 500, 2).finished();  // the leader's x0 of docs/design/ch3.md §9
     const auto record = sim::RunClosedLoop(config);
     EXPECT_EQ(sim::CountDetections(record), 0) << "seed " << seed;
     EXPECT_TRUE(record.reports.empty());

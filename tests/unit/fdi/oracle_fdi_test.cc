@@ -32,7 +32,7 @@ TEST(OracleFdi, ReportsAfterTheDelayWithBoundedSeverityError) {
   ASSERT_EQ(report->faults.size(), 1u);
   const auto& f = report->faults[0];
   EXPECT_EQ(f.type, FaultType::kLoe);
-  EXPECT_DOUBLE_EQ(f.effectiveness, 0.55);          // Γ̂ = 1.1 Γ (ch3.md §9)
+  EXPECT_DOUBLE_EQ(f.effectiveness, 0.55);          // Γ̂ = 1.1 Γ (docs/design/ch3.md §9)
   EXPECT_NEAR(f.bound, 0.055, 1e-15);               // ξ_M = 0.1 Γ̂
   EXPECT_LE(std::fabs(0.5 - f.effectiveness), f.bound + 1e-15);  // the truth is inside the bound
   EXPECT_FALSE(oracle.Update(230.0));               // reported once

@@ -99,7 +99,7 @@ Team LoadTeam(const std::string& path) {
 }
 
 // max Re eig of I (x) A + (L_S (x) I) blkdiag(B_j^eff K_j) over S = {self} u N_self: the local
-// certificate the vehicle can compute (ch3.md §8 V restricted to its neighbourhood).
+// certificate the vehicle can compute (docs/design/ch3.md §8 V restricted to its neighbourhood).
 double LocalMargin(const Team& t, int self, const MatrixXd& B_eff_self, const MatrixXd& K_self,
                    const MatrixXd& K_healthy) {
   const int i = t.Index(self);
@@ -256,7 +256,7 @@ TEST(FdirDesignFault, OutageOfActuator2OnVehicle1) {
 }
 
 TEST(FdirDesignFault, LossOfEffectivenessWithBoundCertifiesTheWorstVertex) {
-  // Scenario B of ch3.md §9 on vehicle 5: Gamma = diag(0.5, 0.3), estimate 10 % high, xi_M = 0.1 Gamma_hat.
+  // Scenario B of docs/design/ch3.md §9 on vehicle 5: Gamma = diag(0.5, 0.3), estimate 10 % high, xi_M = 0.1 Gamma_hat.
   const Team t = LoadTeam(kLF);
   const MatrixXd Kh = Matrix(HealthyJson(kLF)["K"]);
   const ToolRun r = Tool({kLF, "--vehicle", "5", "--fault", "actuator=1,type=loe,effectiveness=0.55,bound=0.055", "--fault",
@@ -296,7 +296,7 @@ TEST(FdirDesignFault, StuckActuator2OnVehicle3IsScenarioD) {
   EXPECT_EQ(j["status"], "certified");
   EXPECT_LT(j["certificate"].get<double>(), 0.0);
   const VectorXd ubar = Vector(j["stuck_compensation"]), Pi = Vector(j["stuck_residual"]);
-  // ch3.md §6.2 (B-2, b^2 not in range(b^1)): u_bar = (-0.8252, 0), Pi = (0, 0.260, 0, 0).
+  // docs/design/ch3.md §6.2 (B-2, b^2 not in range(b^1)): u_bar = (-0.8252, 0), Pi = (0, 0.260, 0, 0).
   EXPECT_NEAR(ubar(0), -0.8252, 5e-4);
   EXPECT_EQ(ubar(1), 0.0);
   EXPECT_NEAR(Pi(0), 0.0, 1e-6);
@@ -383,7 +383,7 @@ TEST(FdirDesignUncertified, UncontrollableAfterOutageExits3AndStillPrintsTheJson
   for (const json& a : r.j["attempts"]) {
     EXPECT_FALSE(a["certified"].get<bool>()) << a["message"];
     // Mode local has no neighbour terms: its Riccati equation has no stabilising solution. (Mode
-    // thesis may still find a P_i through the neighbours' fictitious actuators, FLAW-4, and fail
+    // thesis may still find a P_i through the neighbours' fictitious actuators (docs/design/ch3.md, FLAW-4), and fail
     // the certificate.)
     if (a["mode"] == "local") {
       EXPECT_FALSE(a["designed"].get<bool>());

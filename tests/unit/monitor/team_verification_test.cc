@@ -1,5 +1,5 @@
 // VerifyTeam: the monitor's a-posteriori check of the true team closed loop
-// (ch3.md §8 step V) after every fault and every reported gain.
+// (docs/design/ch3.md §8 step V) after every fault and every reported gain.
 #include <fstream>
 #include <sstream>
 #include <string>

@@ -1,4 +1,4 @@
-// Case-study data of ch3.md §9 with the correction a(2,2) = -0.35 (header note of ch3.md).
+// Case-study data of docs/design/ch3.md §9 with the correction a(2,2) = -0.35 (docs/design/ch3.md §0).
 #pragma once
 
 #include <Eigen/Dense>

@@ -1,4 +1,4 @@
-// Case-study data of ch5.md §5 (Sentry diving subsystem, Figure 5.1 graphs as chosen in §5.3).
+// Case-study data of docs/design/ch5.md §5 (Sentry diving subsystem, Figure 5.1 graphs as chosen in §5.3).
 #pragma once
 
 #include <vector>
@@ -41,7 +41,7 @@ inline Graph DirectedGraph(std::vector<Edge> edges) {
   return g;
 }
 
-/// G1, G2, G3 of ch5.md §5.3 (edge j->i: i receives from j).
+/// G1, G2, G3 of docs/design/ch5.md §5.3 (edge j->i: i receives from j).
 inline std::vector<Graph> Ch5Graphs() {
   return {DirectedGraph({{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 1}, {0, 4}}),
           DirectedGraph({{0, 2}, {2, 1}, {1, 3}, {2, 3}, {3, 5}, {5, 4}, {4, 6}, {6, 5}}),

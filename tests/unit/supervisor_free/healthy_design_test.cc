@@ -25,7 +25,7 @@ const MatrixXd kI4 = MatrixXd::Identity(4, 4);
 const MatrixXd kI2 = MatrixXd::Identity(2, 2);
 
 TEST(HealthyDesign, CaseStudyReferenceCertificates) {
-  // ch3.md correction note: Q = R = I gives LF -0.0044, LL -0.0696; Q = 10 I gives LF -0.064.
+  // docs/design/ch3.md §10 (corrected A of §0): Q = R = I gives LF -0.0044, LL -0.0696; Q = 10 I gives LF -0.064.
   const MatrixXd A = testing::CaseA(), B = testing::CaseB();
   const HealthyDesign lf = DesignHealthy(A, B, kI4, kI2, testing::CaseGraphLF());
   EXPECT_EQ(lf.method, HealthyMethod::kTheorem31) << lf.note;
@@ -71,7 +71,7 @@ TEST(HealthyDesign, ReducedEqualsKronecker) {
 }
 
 TEST(HealthyDesign, FallbackWhenTheorem31IsUnstable) {
-  // The printed (uncorrected) A with a22 = +0.35 and Q = R = I: ch3.md FLAW-1 reports an unstable
+  // The printed (uncorrected) A with a22 = +0.35 and Q = R = I: docs/design/ch3.md, FLAW-1 reports an unstable
   // Theorem 3.1 loop (+0.16 LF). The design must fall back and say so.
   MatrixXd A = testing::CaseA();
   A(1, 1) = 0.35;

@@ -23,7 +23,7 @@ double MinEig(const MatrixXd& X) {
 }
 double MaxRe(const MatrixXd& X) { return Eigen::EigenSolver<MatrixXd>(X).eigenvalues().real().maxCoeff(); }
 
-// Scenario faults of ch3.md §9 ([CHOICE] Gamma_hat = 1.1 Gamma, xi_M = 0.1 Gamma_hat for B).
+// Scenario faults of docs/design/ch3.md §9 ([CHOICE] Gamma_hat = 1.1 Gamma, xi_M = 0.1 Gamma_hat for B).
 std::vector<ActuatorFault> FaultsB() {
   return {{1, FaultType::kLoe, 0.55, 0.055, 0.0}, {2, FaultType::kLoe, 0.33, 0.033, 0.0}};
 }
@@ -122,7 +122,7 @@ TEST(Reconfiguration, LocalModeIsRiccatiOfTheOwnLoop) {
   VectorXd w(2);
   w << std::sqrt((0.55 - 0.11) * 0.55), std::sqrt((0.33 - 0.066) * 0.33);
   EXPECT_LT((d.F_half - testing::CaseB() * w.asDiagonal()).norm(), 1e-14);
-  // A + d_i B Gamma_hat K is Hurwitz by construction (INTERP-I2).
+  // A + d_i B Gamma_hat K is Hurwitz by construction (docs/design/ch3.md, INTERP-I2).
   EXPECT_LT(MaxRe(c.A + c.rows.degree * d.B_eff * d.K), 0.0);
 }
 
@@ -153,7 +153,7 @@ TEST(Reconfiguration, GainFeedForwardAndChannelStructure) {
 }
 
 TEST(Reconfiguration, StuckCompensationReferenceFigures) {
-  // ch3.md §6.2 / §10, scenario D: u_bar = (-0.8252, 0), Pi = (0, 0.260, 0, 0), method B-2.
+  // docs/design/ch3.md §6.2 / §10, scenario D: u_bar = (-0.8252, 0), Pi = (0, 0.260, 0, 0), method B-2.
   const Team t = MakeTeam(true);
   const ReconfigurationDesign d = DesignReconfiguration(Context(t, 3), Stuck2At1(), ReconfigurationMode::kLocal);
   EXPECT_EQ(d.stuck.method, StuckMethod::kL1);
@@ -193,7 +193,7 @@ TEST(Reconfiguration, StuckSteadyStateError) {
 }
 
 TEST(Reconfiguration, NeighbourProtectionLmiIsInfeasible) {
-  // FLAW-3: the second LMI of (3.41)/(3.56) has no solution (B, B with xi_M = 0, C).
+  // docs/design/ch3.md, FLAW-3: the second LMI of (3.41)/(3.56) has no solution (B, B with xi_M = 0, C).
   const Team t = MakeTeam(true);
   const MatrixXd B = testing::CaseB();
   struct Case { int agent; std::vector<ActuatorFault> faults; };
@@ -250,8 +250,8 @@ TEST(Reconfiguration, CertificatesNegativeOnTheCaseStudyInLocalMode) {
 }
 
 TEST(Reconfiguration, TeamStabilityWithQ1000) {
-  // ch3.md §9/§10 CHOICE Q = 1000 I: mode local stabilises every LF case, thesis mode does not
-  // (reconfigured loops ~ +0.33 here for C/D/E with the corrected A; prototype: ~ +0.54).
+  // docs/design/ch3.md §9/§10 CHOICE Q = 1000 I: mode local stabilises every LF case, thesis mode does not
+  // (thesis-mode local loops +0.34 .. +0.35 here for C/D/E with the corrected A; prototype: ~ +0.54).
   const Team t = MakeTeam(true, 1000.0);
   for (const auto& [agent, faults] : std::vector<std::pair<int, std::vector<ActuatorFault>>>{
            {5, FaultsB()}, {1, Outage2()}, {3, Stuck2At1()}, {4, Outage2()}}) {

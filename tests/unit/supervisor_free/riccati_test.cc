@@ -48,7 +48,7 @@ TEST(Riccati, GeneralGVariantMatchesB) {
   const MatrixXd Q = MatrixXd::Identity(4, 4);
   const MatrixXd G = B * R.inverse() * B.transpose();
   EXPECT_LT((SolveCare(A, B, Q, R).P - SolveCareWithG(A, G, Q).P).norm(), 1e-8);
-  // Rank-one G (one usable channel): still stabilisable for the case study (ch3.md §6.1).
+  // Rank-one G (one usable channel): still stabilisable for the case study (docs/design/ch3.md §6.1).
   const MatrixXd b2 = B.col(1);
   const CareSolution s = SolveCareWithG(A, b2 * b2.transpose(), Q);
   EXPECT_LT(s.closed_loop_max_real, 0.0);

@@ -1,5 +1,5 @@
-// Chapter 5 (ch5.md): switching topology, H1, Q1, C1, R1 and the bounds on the §5 case study,
-// against the validation numbers of ch5.md §7.
+// Chapter 5 (docs/design/ch5.md): switching topology, H1, Q1, C1, R1 and the bounds on the §5 case study,
+// against the validation numbers of docs/design/ch5.md §7.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -101,7 +101,7 @@ json HealthyJson(const sf::HealthyDesign& h) {
   return j;
 }
 
-// Whole-team spectrum (ch3.md §8 V) with `self` on its new loop and every other vehicle healthy.
+// Whole-team spectrum (docs/design/ch3.md §8 V) with `self` on its new loop and every other vehicle healthy.
 sf::Certificate TeamCertificate(const sf::Graph& graph, const MatrixXd& A,
                                 const MatrixXd& B, const MatrixXd& K_healthy, int self, const MatrixXd& B_eff,
                                 const MatrixXd& K) {
@@ -282,7 +282,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
                       {"input_hash", design.input_hash},
                       {"recomputed", !kept}};
   if (request.u0_max) {
-    // A-priori bound of the virtual layer's cost over the mission (ch5.md §4), from t_0.
+    // A-priori bound of the virtual layer's cost over the mission (docs/design/ch5.md §4), from t_0.
     const sf::AugmentedModel model = sf::BuildAugmentedModel(inputs.A, inputs.B, inputs.F);
     const sf::SwitchingTopology topology = sf::BuildSwitchingTopology(inputs.graphs, inputs.graph_names);
     const double horizon = s.timing.duration;

@@ -3,7 +3,7 @@
 //
 // Start-up: the healthy design of Theorem 3.1 (max-trace SDP, exact
 // per-eigenvalue reduction, certified; the ARE consensus design when the
-// certificate fails, ch3.md FLAW-1). On line: ReconfigureAgent for the
+// certificate fails, docs/design/ch3.md, FLAW-1). On line: ReconfigureAgent for the
 // reported faults, trying the preferred mode (thesis | local), then the other;
 // a gain is applied only when its certificate holds, otherwise the current
 // gain is kept and the result says `uncertified`.
@@ -32,7 +32,7 @@ class GainDesigner {
 
   /// A neighbour reported its reconfigured loop (FDIR message): its actuators
   /// now produce B_eff (n x m) and it applies K (m x n). Later designs of this
-  /// agent use it (ch3.md §7, subsequent faults). Unknown ids are ignored.
+  /// agent use it (docs/design/ch3.md §7, subsequent faults). Unknown ids are ignored.
   void UpdateNeighbour(int id, const Eigen::MatrixXd& B_eff, const Eigen::MatrixXd& K, const Eigen::VectorXd& stuck_residual);
 
   /// The effective input matrix of this agent's gain in force (B diag(Γ̂), zero columns on lost channels).

@@ -1,6 +1,6 @@
 // The in-neighbours of one vehicle under a switching topology, as the
 // graph_switcher tells it (NeighbourSet on NeighbourSetTopic(i)): the thesis'
-// N_i(t) and g_i0(t) (ch5.md §1.2), never the global graph.
+// N_i(t) and g_i0(t) (docs/design/ch5.md §1.2), never the global graph.
 //
 // A vehicle acts on step k with the set whose seq the plant stamped on that
 // step's Measurement (graph_seq). Sets arrive ahead of time (the schedule before

@@ -1,4 +1,4 @@
-// The on-board chapter-5 control law of ONE follower i (ch5.md §1.3, §2, §3): a virtual system
+// The on-board chapter-5 control law of ONE follower i (docs/design/ch5.md §1.3, §2, §3): a virtual system
 // that cannot fail, a consensus law on the virtual states, and a local law that makes the real
 // vehicle track its virtual copy. Pure: no DDS, no I/O, no logging, no global state.
 //

@@ -5,7 +5,7 @@
 // everything. The supervisor receives every vehicle's FDI data (the oracle's: the true fault
 // fdi.delay / faults[].delay after it acts, with fdi.severity_error on the LOE severity, exactly as
 // fdi::OracleFdi reports it to an agent) and re-designs ALL gains at once by LQR on the whole
-// team's error dynamics (ch3.md §1, §3.1, §8):
+// team's error dynamics (docs/design/ch3.md §1, §3.1, §8):
 //
 //   LF:  e = (L22 (x) I_n) x + (L21 (x) I_n) x_0          (e_i as the agents compute it)
 //        e' = (I_N (x) A) e + (L22 (x) I_n) blkdiag(B_i^est) u_fb   (the feed-forward cancels u_0)
@@ -16,7 +16,7 @@
 //   u_fb = K_c e,  K_c = -(I_N (x) R)^-1 Bcal' P (U' (x) I_n)     (mN x nN: every vehicle's command
 //          depends on every error, which only a supervisor can do)
 //   u_i  = (K_c e)_i + FF_i u_0 + ubar_i,   FF_i = (B_i^est)^+ B_0 (= I healthy; 0 in LL),
-//          ubar_i the stuck compensation B-1/B-2 of ch3.md §6.2 (supervisor_free/stuck_compensation.h)
+//          ubar_i the stuck compensation B-1/B-2 of docs/design/ch3.md §6.2 (supervisor_free/stuck_compensation.h)
 //
 // B_i^est = B_i diag(Gamma_hat_i), zero columns on outage/stuck channels (EffectiveInputMatrix).
 // At each fault's report time t_fault + Δ the team CARE is re-solved with the estimated input

@@ -1,4 +1,4 @@
-// Writes the results contract of scenario-format.md into an output folder:
+// Writes the results contract of docs/scenario-format.md into an output folder:
 // summary.json, trajectory.csv and the PNG plots (drawn with gnuplot).
 #pragma once
 

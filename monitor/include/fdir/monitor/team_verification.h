@@ -1,9 +1,10 @@
-// The a-posteriori team check of ch3.md §8 step V, on the running team.
+// The a-posteriori team check of docs/design/ch3.md §8 step V, on the running team.
 //
 // Each agent certifies its reconfigured gain locally (over itself and its
 // neighbours), which is all a supervisor-free agent can do; the thesis gives
-// no team guarantee (FLAW-4). The monitor, which hears every report and knows
-// the faults the plant really applies, checks the whole team after every
+// no team guarantee (docs/design/ch3.md, FLAW-4). The monitor, which hears every
+// report and knows every fault the plant applies (the scenario's faults and the
+// fault commands the plant acknowledged, AllFaults), checks the whole team after every
 // fault and every gain change: the spectrum of
 //   I (x) A + (L (x) I) blkdiag(B diag(gamma_j) K_j)
 // with gamma_j the true actuator effectiveness (0 on outage and stuck

@@ -1,4 +1,4 @@
-// The scenario contract of shared/design/scenario-format.md as C++ values.
+// The scenario contract of docs/scenario-format.md as C++ values.
 //
 // A Scenario is what every process of a run reads at start-up: the plant takes
 // the models, initial states and faults; an agent takes its own model, the
@@ -119,7 +119,7 @@ struct Topology {
   std::vector<GraphSwitch> Switches(double duration) const;
 };
 
-/// Chapter 5 design data (design.ch5, method ch5_switched; ch5.md §1.3, §2).
+/// Chapter 5 design data (design.ch5, method ch5_switched; docs/design/ch5.md §1.3, §2).
 struct Ch5Design {
   enum class K2 { kQuadratic, kConvexHull };  // quad: Lemma 5.3; hull: Lemma 5.4 / Algorithm 5.1
   K2 k2 = K2::kQuadratic;
@@ -137,7 +137,7 @@ struct Design {
   std::string method = "ch3_cost";
   Eigen::MatrixXd Q;  // n x n SPD
   Eigen::MatrixXd R;  // m x m SPD diagonal
-  // Mode an agent tries first when it re-designs after a fault (ch3.md §5.3):
+  // Mode an agent tries first when it re-designs after a fault (docs/design/ch3.md §5.3):
   // local (the working variant, default) or thesis (the literal LMI); the other is the fallback.
   ReconfigurationMode reconfiguration = ReconfigurationMode::kLocal;
   std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"

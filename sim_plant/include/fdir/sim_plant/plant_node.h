@@ -43,7 +43,8 @@ class PlantNode {
   /// FaultAck; with `closed` non-empty, rejects each with that reason (the mission is over).
   void HandleFaultCommands(const std::string& closed = "");
   uint64_t lost_mask() const;
-  /// Logs and publishes the faults applied at this step (the oracle FDIs and the monitor read them).
+  /// Logs and publishes the faults applied at this step (the agents' oracle FDIs read them; the monitor
+  /// rebuilds them from the scenario and the FaultAcks: AllFaults, fdir/monitor/team_verification.h).
   void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
   /// Takes the GraphStates received so far; the graph seq in force at the current step.
   int32_t GraphSeqNow();

@@ -105,8 +105,12 @@ struct RunStatus {
 enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
 
 /// Agent i -> its neighbours and the monitor (topic FdirStatusTopic(i)): what its
-/// FDI found and what it did about it (thesis §3.2.3: a neighbour's later
-/// design uses the reconfigured gain K_i^r and effective input B Γ̂_i).
+/// FDI found and what it did about it. Every report carries, per actuator, the
+/// fault type, Γ̂ (0 on lost channels), ξ_M, the stuck value and the confidence,
+/// and the gain K_i in force with its Lyapunov matrix P_i. A neighbour applies only
+/// certified reconfigurations (kFdirReconfigured, chapter 3): its later designs use
+/// K_i and B diag(Γ̂_i) built from `effectiveness` (thesis section 3.2.3,
+/// docs/design/ch3.md §7); P_i is recorded by the monitor, not used by neighbours.
 struct FdirStatus {
   int32_t vehicle = 0;
   int64_t step = 0;
@@ -159,7 +163,8 @@ struct FaultAck {
 };
 
 /// Plant -> everyone (topic kFaultAppliedTopic): a fault the plant applied at
-/// step k (its ground-truth log). Only the monitor and oracle FDIs read it.
+/// step k (its ground-truth log). Only the agents' oracle FDIs read it (the monitor takes
+/// the scenario's faults and the accepted FaultCommands instead).
 struct FaultApplied {
   int64_t step = 0;
   double t = 0.0;

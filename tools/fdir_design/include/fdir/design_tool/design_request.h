@@ -3,7 +3,7 @@
 //   fdir_design SCENARIO.yaml [--vehicle ID] [--fault SPEC]... [--mode thesis|local] [--json]
 //   fdir_design SCENARIO.yaml --ch5-offline [--out FILE] [--if-stale] [--json]
 //
-// SPEC is a comma-separated list of key=value (one actuator fault, ch3.md §5-§7):
+// SPEC is a comma-separated list of key=value (one actuator fault, docs/design/ch3.md §5-§7):
 //   actuator       channel k, 1-based (thesis numbering), in 1..m            (required)
 //   type           loe | outage | stuck                                      (required)
 //   effectiveness  loe only: Gamma_hat^k in (0, 1]                            (required for loe)
