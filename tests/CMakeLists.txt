@@ -7,3 +7,10 @@ foreach(dir unit/supervisor_free unit/transport unit/scenario unit/sim_plant uni
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Documentation: every design-note reference in a tracked file resolves inside the repository
+# (docs/README.md). Needs only Python and git.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs.references
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.references PROPERTIES LABELS docs TIMEOUT 60)
