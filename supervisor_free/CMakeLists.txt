@@ -1,4 +1,4 @@
-# supervisor_free: the math of the supervisor-free (distributed) reconfiguration (chapters 3, 5, 6).
+# supervisor_free: the math of the supervisor-free (distributed) reconfiguration (docs/design/ch3.md, ch5.md, ch6.md).
 # Pure library: Eigen + CSDP (Debian libsdp-dev) + LAPACK/BLAS; no I/O, no DDS, no global state.
 # Users include "supervisor_free/<name>.h" (include root: supervisor_free/include).
 

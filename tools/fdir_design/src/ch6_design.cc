@@ -53,12 +53,12 @@ sf::ActuatorFault ToActuatorFault(const scenario::Fault& f) {
   sf::ActuatorFault a;
   a.actuator = f.actuator;
   switch (f.type) {
-    case scenario::FaultType::kLoe:
+    case sf::FaultType::kLoe:
       a.type = sf::FaultType::kLoe;
       a.effectiveness = f.effectiveness;
       break;
-    case scenario::FaultType::kOutage: a.type = sf::FaultType::kOutage; break;
-    case scenario::FaultType::kStuck:
+    case sf::FaultType::kOutage: a.type = sf::FaultType::kOutage; break;
+    case sf::FaultType::kStuck:
       if (!f.value)
         throw sf::DesignError("fdir_design: the stuck fault of vehicle " + std::to_string(f.vehicle) + " actuator " +
                               std::to_string(f.actuator) +
@@ -66,7 +66,7 @@ sf::ActuatorFault ToActuatorFault(const scenario::Fault& f) {
       a.type = sf::FaultType::kStuck;
       a.stuck_value = *f.value;
       break;
-    case scenario::FaultType::kClear: break;
+    case sf::FaultType::kNone: break;  // "clear": skipped by the caller
   }
   return a;
 }
@@ -147,7 +147,7 @@ Ch6Problem Ch6ProblemOf(const scenario::Scenario& s) {
   p.options.observer_form = c.thesis_observer_lmi ? sf::ObserverLmiForm::kThesis : sf::ObserverLmiForm::kCorrected;
   p.scenario_faults.resize(static_cast<size_t>(p.team.size()));
   for (const scenario::Fault& f : s.faults) {
-    if (f.type == scenario::FaultType::kClear) continue;
+    if (f.type == sf::FaultType::kNone) continue;  // clear
     const int index = sf::FollowerIndex(graph, f.vehicle);
     p.scenario_faults[static_cast<size_t>(index)].push_back(ToActuatorFault(f));
   }

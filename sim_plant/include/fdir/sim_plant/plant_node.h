@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/sim_plant/team_plant.h"
 #include "fdir/transport/participant.h"
@@ -43,7 +44,8 @@ class PlantNode {
   /// FaultAck; with `closed` non-empty, rejects each with that reason (the mission is over).
   void HandleFaultCommands(const std::string& closed = "");
   uint64_t lost_mask() const;
-  /// Logs and publishes the faults applied at this step (the oracle FDIs and the monitor read them).
+  /// Logs and publishes the faults applied at this step (the agents' oracle FDIs read them; the monitor
+  /// rebuilds them from the scenario and the FaultAcks: AllFaults, fdir/monitor/team_verification.h).
   void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
   /// Takes the GraphStates received so far; the graph seq in force at the current step.
   int32_t GraphSeqNow();
@@ -70,7 +72,7 @@ class PlantNode {
   std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
   // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
-  std::vector<std::pair<long, int32_t>> graph_switches_;
+  std::vector<scenario::GraphChangeKey> graph_switches_;  // GraphStates received
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;
