@@ -19,7 +19,7 @@
 
 #include <Eigen/Dense>
 
-#include "fdir/design_tool/ch6_design.h"
+#include "fdir/scenario/ch6_problem.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/supervisor_free.h"
 
@@ -137,9 +137,8 @@ int RunChapter5(int runs) {
 
 // Chapter 6: the case-study team of scenarios/ch6 (the scenario files are the data's one source).
 int RunChapter6(int runs) {
-  namespace dt = fdir::design_tool;
   const std::string dir = FDIR_SCENARIO_DIR "/ch6/";
-  const dt::Ch6Problem p = dt::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + "ch6_A.yaml"));
+  const fdir::scenario::Ch6Problem p = fdir::scenario::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + "ch6_A.yaml"));
   const std::vector<std::vector<sf::ActuatorFault>> none(static_cast<size_t>(p.team.size()));
   std::printf("\nchapter 6 (scenarios/ch6: two model sets, ramp exo-system heard by vehicle 1, kappa %.4g, h = %g s)\n",
               p.options.kappa, p.control_period);
@@ -150,7 +149,7 @@ int RunChapter6(int runs) {
   bool ok = healthy.ok();
   double worst = 0.0;
   for (const char* file : {"ch6_B_d3.yaml", "ch6_C_d6.yaml", "ch6_D_d2.yaml"}) {
-    const dt::Ch6Problem f = dt::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + file));
+    const fdir::scenario::Ch6Problem f = fdir::scenario::Ch6ProblemOf(fdir::scenario::LoadScenario(dir + file));
     for (int i = 0; i < f.team.size(); ++i) {
       const auto& faults = f.scenario_faults[static_cast<size_t>(i)];
       if (faults.empty()) continue;

@@ -3,3 +3,9 @@ target_link_libraries(agent_test PRIVATE fdir_agent fdir_plant GTest::gtest_main
 target_sources(agent_test PRIVATE switched_controller_test.cc)
 target_compile_definitions(agent_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(agent_test)
+
+# The chapter-6 vehicle law through the VehicleLaw interface (no DDS).
+add_executable(ch6_regulation_law_test ch6_regulation_law_test.cc)
+target_link_libraries(ch6_regulation_law_test PRIVATE fdir_agent GTest::gtest_main)
+target_compile_definitions(ch6_regulation_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch6_regulation_law_test)

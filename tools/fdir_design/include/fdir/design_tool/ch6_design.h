@@ -13,34 +13,17 @@
 // Re-design: also vehicle, faults, members (the vehicles certified together), healthy_status.
 #pragma once
 
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "fdir/design_tool/design_report.h"
 #include "fdir/design_tool/design_request.h"
+#include "fdir/scenario/ch6_problem.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/output_regulation.h"
 
 namespace fdir::design_tool {
-
-/// What the chapter-6 design needs from a scenario.
-struct Ch6Problem {
-  supervisor_free::RegulationTeam team;
-  std::vector<supervisor_free::RegulationWeights> weights;  ///< per vehicle, Laplacian order
-  supervisor_free::RegulationOptions options;               ///< kappa resolved
-  std::optional<double> kappa_min;                          ///< when design.ch6.kappa is auto
-  /// Every fault of the scenario (clear excluded) per vehicle, Laplacian order: the configuration
-  /// kappa: auto covers besides the healthy team.
-  std::vector<std::vector<supervisor_free::ActuatorFault>> scenario_faults;
-  double control_period = 0.0;
-};
-
-/// @throws supervisor_free::DesignError with the reason: the scenario is not a chapter-6 one, the
-/// team is refused (MakeRegulationTeam), a stuck fault has no value, kappa: auto failed.
-Ch6Problem Ch6ProblemOf(const scenario::Scenario& s);
 
 /// The fdir_design report of a chapter-6 scenario. exit_code: kExitOk (certified), kExitUncertified
 /// (designed, not certified: the current gain stays), kExitDesignError (no solution / bad input).
