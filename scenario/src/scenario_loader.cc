@@ -364,7 +364,10 @@ void ParseTopology(const YAML::Node& node, Scenario* s) {
     for (const char* key : {"schedule", "period"})
       if (node[key]) throw ScenarioError(std::string("topology.") + key, std::string("only a switching topology (topology.graphs) takes a ") + key);
     topo.edges = ParseEdges(node["edges"], "topology.edges", *s);
-    const std::string problem = TopologyProblem(topo, s->VehicleIds(), s->RootId());
+    std::string problem = TopologyProblem(topo, s->VehicleIds(), s->RootId());
+    const std::string leader_text = "the leader (vehicle " + std::to_string(s->RootId().value_or(-1)) + ")";
+    if (s->exo && problem.find(leader_text) != std::string::npos)
+      problem.replace(problem.find(leader_text), leader_text.size(), "the exo node " + std::to_string(s->exo->id));
     if (!problem.empty()) throw ScenarioError("topology", problem);
     return;
   }
@@ -466,6 +469,8 @@ void ParseCh6Design(const YAML::Node& node, Scenario* s) {
   if (node["reconfiguration"])
     throw ScenarioError("design.reconfiguration", std::string("method ") + kCh6Method + " has one reconfiguration (P1 + P2): drop this field");
   if (!s->exo) throw ScenarioError("exo", std::string("required with method ") + kCh6Method + " (S, R, w0)");
+  if (s->topology.Switching())
+    throw ScenarioError("topology.graphs", std::string("method ") + kCh6Method + " takes one graph (topology.edges), not a switching topology");
   const int m = static_cast<int>(s->exo->R.rows()), r = static_cast<int>(s->exo->S.rows());
   s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", m, false) : Eigen::MatrixXd::Identity(m, m);
   Ch6Design d;

@@ -103,7 +103,13 @@ TEST(Ch6Scenario, ExoFieldsAreValidatedByName) {
 
 TEST(Ch6Scenario, ExoNodeRootsTheGraph) {
   ExpectError(Edited("edges: [[0, 1], ", "edges: [[1, 0], [0, 1], "), "topology.edges[0]", "exo node 0 listens to no one");
-  ExpectError(Edited("edges: [[0, 1], ", "edges: ["), "topology", "cannot reach vehicle(s) 1, 2, 3, 4, 5, 6");
+  ExpectError(Edited("edges: [[0, 1], ", "edges: ["), "topology",
+              "has no spanning tree rooted at the exo node 0: it cannot reach vehicle(s) 1, 2, 3, 4, 5, 6");
+  // One graph only: a switching topology is refused for this method.
+  const std::string edges =
+      "  edges: [[0, 1], [5, 1], [1, 2], [4, 2], [2, 3], [4, 3], [2, 4], [5, 4], [4, 5], [6, 5], [1, 6], [3, 6], [5, 6]]";
+  ExpectError(Edited(edges, "  graphs:\n    G1: {edges: [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6]]}\n  schedule: [[0, G1]]"),
+              "topology.graphs", "takes one graph");
   ExpectError(Edited("[1, 6], [3, 6], [5, 6]]", "[1, 6], [3, 6], [5, 6], [0, 7]]"), "topology.edges[13]", "names vehicle 7");
 }
 
