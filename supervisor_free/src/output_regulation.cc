@@ -346,8 +346,14 @@ void DesignObserverGain(const RegulatedVehicle& vehicle, const RegulationWeights
   const double eps = options.lmi_epsilon;
   AddAffineMatrixBlock(sdp, basis, 0, [&](const MatrixXd& X) { return MatrixXd(X - eps * MatrixXd::Identity(n, n)); });
   sdp.SetObjective(basis.TraceObjective());  // maximal trace: the maximal Riccati solution
-  d.observer_sdp = sdp.Solve(options.sdp);
   std::ostringstream os;
+  try {
+    d.observer_sdp = sdp.Solve(options.sdp);
+  } catch (const DesignError& e) {
+    d.status = RegulationStatus::kBadInput;
+    d.reason = std::string("P2: ") + e.what();
+    return;
+  }
   if (!d.observer_sdp.ok()) {
     os << "P2: the observer LMI (" << (form == ObserverLmiForm::kCorrected ? "corrected" : "thesis (6.30)")
        << " form) at kappa = " << kappa << ", eta_1 = " << eta1 << ", eta_2 = " << eta2 << " (cost scale s = "
@@ -399,7 +405,13 @@ ObserverScaleResult MinimumObserverScale(const RegulatedVehicle& vehicle, const 
   VectorXd c = VectorXd::Zero(kv + 1);
   c(kv) = 1.0;
   sdp.SetObjective(c);
-  const SdpSolution sol = sdp.Solve(options.sdp);
+  SdpSolution sol;
+  try {
+    sol = sdp.Solve(options.sdp);
+  } catch (const DesignError& e) {  // ill-posed: C = 0
+    out.reason = std::string("MinimumObserverScale: ") + e.what();
+    return out;
+  }
   if (!sol.ok()) {
     out.status = RegulationStatus::kNoSolution;
     // Off range(C') the LMI does not depend on kappa: infeasible there means infeasible for all kappa.
@@ -434,7 +446,13 @@ PinningScaleResult SolvePinningScale(const Eigen::Ref<const MatrixXd>& LL, doubl
     sdp.SetCoefficient(b, i, Fi);
   }
   sdp.SetObjective(VectorXd::Ones(N));
-  const SdpSolution sol = sdp.Solve();
+  SdpSolution sol;
+  try {
+    sol = sdp.Solve();
+  } catch (const DesignError& e) {  // ill-posed: a vehicle with an empty row of LL
+    out.reason = std::string("SolvePinningScale: ") + e.what();
+    return out;
+  }
   if (!sol.ok()) {
     out.status = RegulationStatus::kNoSolution;
     out.reason = "(6.31) LL' mu + mu LL >= kappa I has no diagonal solution: " + sol.message +

@@ -50,8 +50,9 @@
 //   controller exactly (matrix exponential, zero_order_hold.h); the plant holds u_i. The sampled
 //   team loop is certified by its spectral radius; a period it cannot take is refused with why.
 //
-// Every function is pure (no I/O, no global state) and returns a result with status and reason;
-// none throws for bad input or an infeasible design.
+// Every function is pure (no I/O, no global state). The design, certificate and check functions
+// return a result with status and reason and do not throw for bad input or an infeasible design;
+// the per-step StepRegulationController throws std::invalid_argument on a size mismatch.
 #pragma once
 
 #include <complex>
