@@ -25,6 +25,10 @@ add_library(fdir_supervisor_free STATIC
   src/convex_hull.cc
   src/local_redesign.cc
   src/switching_bounds.cc
+  src/subspace.cc
+  src/hinf_consensus.cc
+  src/hinf_reconfiguration.cc
+  src/hinf_analysis.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

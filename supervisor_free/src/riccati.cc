@@ -122,7 +122,7 @@ CareSolution Solve(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, cons
   return out;
 }
 
-void CheckCommon(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, const char* where) {
+void CheckCommon(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, const char* where, bool g_psd = true) {
   internal::RequireSquare(A, where, "A");
   const Eigen::Index n = A.rows();
   internal::RequireSize(G, n, n, where, "G");
@@ -136,7 +136,7 @@ void CheckCommon(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, const 
   if (internal::MinEigSym(Q) < tolQ)
     throw DesignError(std::string(where) + ": Q is not positive semidefinite");
   const double tolG = -1e-12 * std::max(1.0, G.norm());
-  if (internal::MinEigSym(G) < tolG)
+  if (g_psd && internal::MinEigSym(G) < tolG)
     throw DesignError(std::string(where) + ": G is not positive semidefinite");
 }
 
@@ -163,6 +163,13 @@ CareSolution SolveCareWithG(const Eigen::Ref<const Eigen::MatrixXd>& A,
                             const Eigen::Ref<const Eigen::MatrixXd>& Q) {
   CheckCommon(A, G, Q, "SolveCareWithG");
   return Solve(A, Symmetrize(G), Symmetrize(Q), "SolveCareWithG");
+}
+
+CareSolution SolveCareIndefinite(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& G,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& Q) {
+  CheckCommon(A, G, Q, "SolveCareIndefinite", /*g_psd=*/false);
+  return Solve(A, Symmetrize(G), Symmetrize(Q), "SolveCareIndefinite");
 }
 
 Eigen::MatrixXd SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& A,

@@ -42,6 +42,14 @@ CareSolution SolveCareWithG(const Eigen::Ref<const Eigen::MatrixXd>& A,
                             const Eigen::Ref<const Eigen::MatrixXd>& G,
                             const Eigen::Ref<const Eigen::MatrixXd>& Q);
 
+/// Stabilising solution of A'P + PA - P G P + Q = 0 for a symmetric, possibly indefinite G: the
+/// H-infinity-type ARE (G = B B'/c - B_w B_w'/gamma^2, chapter 4). Same method and checks as
+/// SolveCareWithG; P need not be positive (semi)definite, so callers that need P > 0 check it.
+/// @throws DesignError as SolveCareWithG (no stabilising solution: e.g. gamma below gamma_min).
+CareSolution SolveCareIndefinite(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& G,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& Q);
+
 /// X (n x n) solving A'X + X A + Q = 0. Q need not be symmetric (then X is not either).
 /// @throws DesignError if the equation is singular (eigenvalues lambda_i + conj(lambda_j) ~ 0).
 Eigen::MatrixXd SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& A,

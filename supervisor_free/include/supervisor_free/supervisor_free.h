@@ -15,6 +15,11 @@
 //   convex_hull.h         C1 (Algorithm 5.1, convex-hull Lyapunov function), V_c
 //   local_redesign.h      R1 (on-line local redesign from the FDI report)
 //   switching_bounds.h    cost bounds of ch5.md §4
+// Chapter 4 (docs/design/ch4.md, H-infinity consensus through virtual auxiliary systems):
+//   subspace.h            image, kernel, sum, intersection, preimage, V* (geometric approach)
+//   hinf_consensus.h      healthy design H1-H8, auxiliary law, sampled-data check
+//   hinf_reconfiguration.h  on-line reconfiguration R1-R10 (V*, K1r, K2r, u^C, regularised LMI)
+//   hinf_analysis.h       Cases I-V and the Gamma-hat sweep
 #pragma once
 
 #include "supervisor_free/certification.h"
@@ -24,6 +29,9 @@
 #include "supervisor_free/faults.h"
 #include "supervisor_free/graph.h"
 #include "supervisor_free/healthy_design.h"
+#include "supervisor_free/hinf_analysis.h"
+#include "supervisor_free/hinf_consensus.h"
+#include "supervisor_free/hinf_reconfiguration.h"
 #include "supervisor_free/local_redesign.h"
 #include "supervisor_free/quadratic_switching.h"
 #include "supervisor_free/reconfiguration.h"
@@ -31,5 +39,6 @@
 #include "supervisor_free/riccati.h"
 #include "supervisor_free/sdp.h"
 #include "supervisor_free/stuck_compensation.h"
+#include "supervisor_free/subspace.h"
 #include "supervisor_free/switching.h"
 #include "supervisor_free/switching_bounds.h"
