@@ -22,3 +22,13 @@ if(TARGET fdir_design_store)
   target_link_libraries(design_store_tests PRIVATE fdir_design_store GTest::gtest_main)
   gtest_discover_tests(design_store_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Chapter 4 (docs/design/ch4.md): subspaces, healthy design H1-H8, reconfiguration R1-R10, Cases I-V.
+add_executable(supervisor_free_ch4_tests
+  case_study_ch4.h
+  subspace_test.cc
+  hinf_consensus_test.cc
+  hinf_reconfiguration_test.cc
+)
+target_link_libraries(supervisor_free_ch4_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+gtest_discover_tests(supervisor_free_ch4_tests DISCOVERY_TIMEOUT 60)
