@@ -11,6 +11,7 @@
 
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
+#include "supervisor_free/hinf_consensus.h"
 
 namespace fdir::scenario {
 namespace {
@@ -409,8 +410,117 @@ void ParseCh5(const YAML::Node& node, Scenario* s) {
   s->design.ch5 = d;
 }
 
+// design.ch4 (method ch4_hinf): the chapter-4 parameters, and the model checks the method needs
+// (a disturbance input Bw not in Im B, identical agents, a leader; C is the output a
+// reconfigured agent matches). Estimates are checked against the
+// faults in CheckCh4Estimates, once those are read.
+void ParseCh4(const YAML::Node& node, Scenario* s) {
+  CheckKeys(node, "design.ch4", {"coupling", "c3", "epsilon_Q", "gamma", "gamma_factor", "u0_bound", "u0_margin", "delta0",
+                                 "layer_epsilon", "reconfigure", "lmi", "envelope", "estimates"}, {});
+  if (!s->LeaderId()) throw ScenarioError("design.method", "ch4_hinf is a leader-follower design: a vehicle needs role leader");
+  const Model& model = s->models.at(s->vehicles.front().model);
+  for (const auto& v : s->vehicles)
+    if (v.model != model.name)
+      throw ScenarioError("vehicles", "ch4_hinf needs identical agents: vehicle " + std::to_string(v.id) + " uses model '" + v.model +
+                                          "', vehicle " + std::to_string(s->vehicles.front().id) + " uses '" + model.name + "'");
+  const std::string mfield = "models." + model.name;
+  if (model.Bw.cols() == 0) throw ScenarioError(mfield + ".Bw", "required with method ch4_hinf (the disturbance the design attenuates)");
+  const std::string problem = supervisor_free::HinfModelProblem({model.A, model.B, model.C, model.Bw});
+  if (!problem.empty()) throw ScenarioError(problem.find("Bw") != std::string::npos ? mfield + ".Bw" : mfield, problem);
+  Ch4Design d;
+  if (node["coupling"]) {
+    const std::string c = ReadString(node["coupling"], "design.ch4.coupling");
+    if (c == "closed_form") d.coupling = Ch4Design::Coupling::kClosedForm;
+    else if (c == "sdp") d.coupling = Ch4Design::Coupling::kSdp;
+    else throw ScenarioError("design.ch4.coupling", "'" + c + "' is not an H2 method (expected closed_form or sdp)");
+  }
+  auto positive = [&](const char* key, double* out, bool allow_zero = false) {
+    if (!node[key]) return;
+    const std::string field = std::string("design.ch4.") + key;
+    const double value = ReadNumber(node[key], field);
+    if (allow_zero ? value < 0 : !(value > 0)) throw ScenarioError(field, std::string("must be ") + (allow_zero ? ">= 0" : "> 0") + ", got " + node[key].Scalar());
+    *out = value;
+  };
+  positive("c3", &d.c3);
+  positive("epsilon_Q", &d.epsilon_Q);
+  positive("gamma", &d.gamma);
+  positive("u0_bound", &d.u0_bound);
+  positive("delta0", &d.delta0);
+  positive("layer_epsilon", &d.layer_epsilon, true);
+  if (node["gamma_factor"]) {
+    d.gamma_factor = ReadNumber(node["gamma_factor"], "design.ch4.gamma_factor");
+    if (!(d.gamma_factor > 1.0)) throw ScenarioError("design.ch4.gamma_factor", "must be > 1 (gamma_min itself is the boundary), got " + node["gamma_factor"].Scalar());
+  }
+  if (node["u0_margin"]) {
+    d.u0_margin = ReadNumber(node["u0_margin"], "design.ch4.u0_margin");
+    if (!(d.u0_margin >= 1.0)) throw ScenarioError("design.ch4.u0_margin", "must be >= 1, got " + node["u0_margin"].Scalar());
+  }
+  if (node["reconfigure"]) d.reconfigure = ReadBool(node["reconfigure"], "design.ch4.reconfigure");
+  if (node["lmi"]) {
+    const YAML::Node lmi = node["lmi"];
+    CheckKeys(lmi, "design.ch4.lmi", {"regularise", "sigma_u", "gain_bound", "x_lower"}, {});
+    if (lmi["regularise"]) d.regularise = ReadBool(lmi["regularise"], "design.ch4.lmi.regularise");
+    for (auto [key, out] : {std::pair<const char*, double*>{"sigma_u", &d.sigma_u}, {"gain_bound", &d.gain_bound}, {"x_lower", &d.x_lower}}) {
+      if (!lmi[key]) continue;
+      const std::string field = std::string("design.ch4.lmi.") + key;
+      if (!d.regularise) throw ScenarioError(field, "only the regularised LMI (regularise: true) takes " + std::string(key));
+      *out = ReadNumber(lmi[key], field);
+      if (!(*out > 0)) throw ScenarioError(field, "must be > 0, got " + lmi[key].Scalar());
+    }
+  }
+  if (node["envelope"]) {
+    d.envelope = ReadVector(node["envelope"], "design.ch4.envelope");
+    if (d.envelope.size() != model.n())
+      throw ScenarioError("design.ch4.envelope", "expected n = " + std::to_string(model.n()) + " numbers, got " + std::to_string(d.envelope.size()));
+    if (!(d.envelope.minCoeff() > 0)) throw ScenarioError("design.ch4.envelope", "every entry must be > 0");
+  }
+  if (node["estimates"]) {
+    const YAML::Node list = node["estimates"];
+    if (!list.IsSequence()) throw ScenarioError("design.ch4.estimates", "expected a list of {vehicle, actuator, effectiveness | value}");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string field = "design.ch4.estimates[" + std::to_string(i) + "]";
+      CheckKeys(list[i], field, {"vehicle", "actuator", "effectiveness", "value"}, {"vehicle", "actuator"});
+      Ch4Design::Estimate e;
+      e.vehicle = ReadInt(list[i]["vehicle"], field + ".vehicle");
+      e.actuator = ReadInt(list[i]["actuator"], field + ".actuator");
+      if (list[i]["effectiveness"] && list[i]["value"]) throw ScenarioError(field, "give effectiveness (loe) or value (stuck), not both");
+      if (!list[i]["effectiveness"] && !list[i]["value"]) throw ScenarioError(field, "needs effectiveness (loe) or value (stuck)");
+      if (list[i]["effectiveness"]) {
+        e.effectiveness = ReadNumber(list[i]["effectiveness"], field + ".effectiveness");
+        if (!(*e.effectiveness > 0 && *e.effectiveness <= 1))
+          throw ScenarioError(field + ".effectiveness", "must be in (0, 1], got " + list[i]["effectiveness"].Scalar());
+      }
+      if (list[i]["value"]) e.value = ReadNumber(list[i]["value"], field + ".value");
+      d.estimates.push_back(e);
+    }
+  }
+  s->design.ch4 = d;
+}
+
+// Each design.ch4.estimates entry names a fault of the scenario of the matching type.
+void CheckCh4Estimates(const Scenario& s) {
+  if (!s.design.ch4) return;
+  const auto& list = s.design.ch4->estimates;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "design.ch4.estimates[" + std::to_string(i) + "]";
+    const auto& e = list[i];
+    const Fault* match = nullptr;
+    for (const auto& f : s.faults)
+      if (f.vehicle == e.vehicle && f.actuator == e.actuator && f.type != FaultType::kClear) match = &f;
+    if (!match)
+      throw ScenarioError(field, "no fault of vehicle " + std::to_string(e.vehicle) + " actuator " + std::to_string(e.actuator) + " in faults");
+    if (e.effectiveness && match->type != FaultType::kLoe)
+      throw ScenarioError(field + ".effectiveness", "the fault it estimates is " + FaultTypeName(match->type) + ", not loe");
+    if (e.value && match->type != FaultType::kStuck)
+      throw ScenarioError(field + ".value", "the fault it estimates is " + FaultTypeName(match->type) + ", not stuck");
+    for (size_t j = 0; j < i; ++j)
+      if (list[j].vehicle == e.vehicle && list[j].actuator == e.actuator)
+        throw ScenarioError(field, "a second estimate for vehicle " + std::to_string(e.vehicle) + " actuator " + std::to_string(e.actuator));
+  }
+}
+
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch5"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch4", "ch5"}, {});
   if (node["reconfiguration"]) {
     const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
     if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
@@ -421,8 +531,8 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   static const std::set<std::string> kKnown = {"ch3_cost", "ch4_hinf", "ch5_switched", "ch6_output_regulation"};
   if (!kKnown.count(s->design.method))
     throw ScenarioError("design.method", "'" + s->design.method + "' is not a design method (expected ch3_cost, ch4_hinf, ch5_switched or ch6_output_regulation)");
-  if (s->design.method != "ch3_cost" && s->design.method != "ch5_switched")
-    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost, ch5_switched)");
+  if (s->design.method != "ch3_cost" && s->design.method != "ch4_hinf" && s->design.method != "ch5_switched")
+    throw ScenarioError("design.method", "'" + s->design.method + "' is not implemented in this version (available: ch3_cost, ch4_hinf, ch5_switched)");
   const Model& model = s->models.at(s->vehicles.front().model);
   s->design.Q = node["Q"] ? ReadWeight(node["Q"], "design.Q", model.n(), false) : Eigen::MatrixXd::Identity(model.n(), model.n());
   s->design.R = node["R"] ? ReadWeight(node["R"], "design.R", model.m(), true) : Eigen::MatrixXd::Identity(model.m(), model.m());
@@ -433,6 +543,8 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   } else if (node["ch5"]) {
     throw ScenarioError("design.ch5", "only method ch5_switched takes ch5 design data");
   }
+  if (s->design.method == "ch4_hinf") ParseCh4(node["ch4"] ? node["ch4"] : YAML::Node(YAML::NodeType::Map), s);
+  else if (node["ch4"]) throw ScenarioError("design.ch4", "only method ch4_hinf takes ch4 design data");
 }
 
 void ParseFaults(const YAML::Node& node, Scenario* s) {
@@ -549,6 +661,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     ParseTopology(root["topology"], &s);
     ParseDesign(root["design"] ? root["design"] : YAML::Node(YAML::NodeType::Map), &s);
     if (root["faults"]) ParseFaults(root["faults"], &s);
+    CheckCh4Estimates(s);
     if (root["fdi"]) ParseFdi(root["fdi"], &s);
     ParseDisturbance(root["disturbance"] ? root["disturbance"] : YAML::Node(YAML::NodeType::Map), &s);
     return s;

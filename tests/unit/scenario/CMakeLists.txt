@@ -8,3 +8,9 @@ add_executable(graph_schedule_test graph_schedule_test.cc)
 target_link_libraries(graph_schedule_test PRIVATE fdir_graph_schedule GTest::gtest_main)
 target_compile_definitions(graph_schedule_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(graph_schedule_test)
+
+# Chapter-4 scenarios (design.method ch4_hinf).
+add_executable(ch4_scenario_test ch4_scenario_test.cc)
+target_link_libraries(ch4_scenario_test PRIVATE fdir_scenario GTest::gtest_main)
+target_compile_definitions(ch4_scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch4_scenario_test)

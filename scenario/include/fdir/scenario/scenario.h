@@ -131,6 +131,35 @@ struct Ch5Design {
   std::string design_file;   // "" or a path (relative ones resolved against the scenario file)
 };
 
+/// Chapter 4 design data (design.ch4, method ch4_hinf; docs/design/ch4.md §7).
+struct Ch4Design {
+  enum class Coupling { kClosedForm, kSdp };  // H2: y_i / x_i closed form, or max c3 by SDP
+  Coupling coupling = Coupling::kClosedForm;
+  double c3 = 1e6;             // c3* of the bandwidth scaling, > 0
+  double epsilon_Q = 0.05;     // H4 ARE constant, > 0
+  double gamma = 0.0;          // > 0: the attenuation gamma (refused below gamma_min); 0: gamma_factor * gamma_min
+  double gamma_factor = 1.5;   // > 1
+  double u0_bound = 0.0;       // > 0: u0M; 0: u0_margin * max ||u_0||_inf of the disturbance-free leader run
+  double u0_margin = 1.2;      // >= 1
+  double delta0 = 0.05;        // H7 margin, > 0
+  double layer_epsilon = 0.01; // boundary layer eps_L >= 0 (0: the exact sign term)
+  bool reconfigure = true;     // false: the healthy law stays on after a fault (scenario 1)
+  // The reconfiguration LMI (R7): the regularised working variant, or the literal (4.45).
+  bool regularise = true;
+  double sigma_u = 1e3;        // > 0
+  double gain_bound = 1.0;     // y_b > 0
+  double x_lower = 0.1;        // x_lo > 0
+  Eigen::VectorXd envelope;    // n, > 0: the state envelope x^M of Case V (empty: not given)
+  /// What the FDI reports instead of the true severity (scenario 3), per faulty actuator.
+  struct Estimate {
+    int vehicle = 0;
+    int actuator = 1;                    // 1-based
+    std::optional<double> effectiveness;  // loe faults: Gamma_hat in (0, 1]
+    std::optional<double> value;          // stuck faults: u_hat
+  };
+  std::vector<Estimate> estimates;
+};
+
 enum class ReconfigurationMode { kLocal, kThesis };
 
 struct Design {
@@ -141,6 +170,7 @@ struct Design {
   // local (the working variant, default) or thesis (the literal LMI); the other is the fallback.
   ReconfigurationMode reconfiguration = ReconfigurationMode::kLocal;
   std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"
+  std::optional<Ch4Design> ch4;  // present iff method == "ch4_hinf"
 };
 
 enum class FaultType { kLoe, kOutage, kStuck, kClear };
