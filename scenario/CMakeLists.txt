@@ -1,5 +1,5 @@
 # Scenario files: parsing and validation (reads files; no DDS).
-add_library(fdir_scenario STATIC src/scenario.cc src/scenario_loader.cc src/graph_checks.cc)
+add_library(fdir_scenario STATIC src/scenario.cc src/scenario_loader.cc src/ch4_inputs.cc src/graph_checks.cc)
 target_include_directories(fdir_scenario PUBLIC include)
 target_link_libraries(fdir_scenario PUBLIC Eigen3::Eigen fdir_supervisor_free PRIVATE yaml-cpp)
 

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ch4_report.h"
 #include "fdir/scenario/graph_checks.h"
+#include "report_json.h"
 #include "supervisor_free/certification.h"
 #include "supervisor_free/design_error.h"
 #include "supervisor_free/graph.h"
@@ -23,30 +25,10 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using nlohmann::json;
 
-// NaN and infinities have no JSON literal; nlohmann prints them as null, so do it explicitly.
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json Rows(const MatrixXd& M) {
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(Number(M(i, j)));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json Vector(const VectorXd& v) {
-  json out = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(Number(v(i)));
-  return out;
-}
-
-json OneBased(const std::vector<int>& channels) {
-  json out = json::array();
-  for (int k : channels) out.push_back(k + 1);
-  return out;
-}
+using report_json::Number;
+using report_json::OneBased;
+using report_json::Rows;
+using report_json::Vector;
 
 json Lambdas(const std::vector<std::complex<double>>& lambdas) {
   bool real = true;
@@ -344,9 +326,15 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     err << "fdir_design: " << e.what() << "\n";
     return kExitUsage;
   }
+  if (request.analyse && s.design.method != "ch4_hinf") {
+    err << "fdir_design: --analyse: the Cases I-V are the chapter-4 analysis; scenario '" << s.name << "' has design.method "
+        << s.design.method << "\n";
+    return kExitUsage;
+  }
   DesignReport report;
+  const bool ch4 = s.design.method == "ch4_hinf";
   try {
-    report = RunDesign(request, s);
+    report = ch4 ? RunCh4Design(request, s) : RunDesign(request, s);
   } catch (const supervisor_free::DesignError& e) {
     err << "fdir_design: design failed: " << e.what() << "\n";
     return kExitDesignError;
@@ -357,7 +345,7 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   if (request.json) {
     out << report.json.dump() << "\n";
   } else {
-    out << HumanSummary(report.json);
+    out << (ch4 ? Ch4HumanSummary(report.json) : HumanSummary(report.json));
   }
   if (report.exit_code == kExitUncertified)
     err << "fdir_design: not certified"

@@ -155,6 +155,9 @@ DesignRequest ParseDesignArgs(const std::vector<std::string>& args) {
     } else if (arg == "--ch5-offline") {
       no_value();
       r.ch5_offline = true;
+    } else if (arg == "--analyse") {
+      no_value();
+      r.analyse = true;
     } else if (arg == "--if-stale") {
       no_value();
       r.if_stale = true;
@@ -200,6 +203,7 @@ DesignRequest ParseDesignArgs(const std::vector<std::string>& args) {
   r.scenario_path = positional[0];
   if (!r.faults.empty() && !r.vehicle)
     throw RequestError("--vehicle", "missing: --fault needs --vehicle ID (the faulty follower)");
+  if (r.analyse && !r.vehicle) throw RequestError("--vehicle", "missing: --analyse needs --vehicle ID (the faulty follower)");
   return r;
 }
 
@@ -250,6 +254,13 @@ std::string Usage() {
          "  with a hash of its inputs in FILE (default: the scenario's design file); agents load it and\n"
          "  refuse a stale one. --if-stale: keep a file that is up to date. --u0-max U: also the\n"
          "  a-priori bound J1 of the virtual layer (ch5.md §4) over the mission for sup |u_0| <= U.\n"
+         "\n"
+         "fdir_design SCENARIO.yaml --vehicle ID [--fault SPEC]... [--analyse] [--json]   (design.method ch4_hinf)\n"
+         "  chapter 4: the healthy design H1-H8 (refused when timing.control_period exceeds the sampled-data\n"
+         "  limit it prints), the vehicle's re-design R1-R10 for SPEC (default: its faults in the scenario as\n"
+         "  the FDI reports them, design.ch4.estimates applied) and with --analyse the Cases I-V: recovery\n"
+         "  rate, matching, stuck/estimate offset, max tolerable LOE error (sigma_max), max recovery delay\n"
+         "  (design.ch4.envelope), and the stable range of Gamma_hat from a sweep 0.05..1.\n"
          "Exit status: 0 certified, 1 design error, 2 bad arguments or scenario, 3 uncertified.\n";
 }
 

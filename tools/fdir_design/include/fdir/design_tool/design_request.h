@@ -2,6 +2,7 @@
 //
 //   fdir_design SCENARIO.yaml [--vehicle ID] [--fault SPEC]... [--mode thesis|local] [--json]
 //   fdir_design SCENARIO.yaml --ch5-offline [--out FILE] [--if-stale] [--json]
+//   fdir_design SCENARIO.yaml --vehicle ID [--fault SPEC]... --analyse [--json]    (ch4_hinf)
 //
 // SPEC is a comma-separated list of key=value (one actuator fault, ch3.md §5-§7):
 //   actuator       channel k, 1-based (thesis numbering), in 1..m            (required)
@@ -57,6 +58,8 @@ struct DesignRequest {
   std::string out_path;  ///< "" = the scenario's design file (design_store::Ch5DesignPath)
   bool if_stale = false; ///< only when the file is missing or stale
   std::optional<double> u0_max;  ///< with --ch5-offline: also print the a-priori J1 bound for sup |u_0| <= u0_max
+  // Chapter 4 (design.method ch4_hinf): also the Cases I-V of §4.2.2 for --vehicle.
+  bool analyse = false;
 };
 
 /// One SPEC (see above) -> fault. Checks everything that does not need the scenario (syntax, keys,
