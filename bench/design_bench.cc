@@ -1,9 +1,12 @@
 // Time of each design step of supervisor_free on the ch3.md case study (a22 = -0.35, Q = R = I,
 // LF topology of Fig. 3.1), median over many runs. Target: every on-line reconfiguration < 5 ms.
 //
-//   design_bench [runs] [--no-ch5]   (default 200)
+//   design_bench [runs] [--no-ch5] [--no-ch4]   (default 200)
 // Chapter 5 section (ch5.md §5 case study, switching graphs G1/G2/G3): Q1, C1 for M = 1, 2, 3 (one
 // run each; the Python prototype took 150-900 s per C1 run, the target is >= 10x faster), R1 (median).
+// Chapter 4 section (docs/design/ch4.md §7 case study, Sentry speed-heading, five followers): the
+// healthy design H1-H8 and the on-line re-design R1-R10 (ReconfigureHinfAgent: V*, K2r, u^C, the
+// regularised LMI on CSDP, certificate) per fault of section 4.3. Target: < 5 ms per re-design.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -129,12 +132,63 @@ int RunChapter5(int runs) {
   return ok && worst < 1.0 ? 0 : 1;
 }
 
+
+// Chapter 4: docs/design/ch4.md §7 case study.
+int RunChapter4(int runs) {
+  sf::HinfModel m;
+  m.A.resize(4, 4);
+  m.A << -0.0401, 0, 0, 0, 0, -0.709, -0.648, 0, 0, -1.770, 1.414, 0, 0, 0, 1.00, 0;
+  m.B.resize(4, 4);
+  m.B << 0.44, 0.44, 0.44, 0.44, 0.06, -0.06, 0.06, -0.06, 0.49, -0.49, 0.49, -0.49, 0, 0, 0, 0;
+  m.B *= 1e-3;
+  m.C = Eigen::RowVector4d(1, 0, 0, 0);
+  m.Bw = Eigen::Vector4d(0.023, 0.017, 0.03, 0);
+  sf::Graph g;
+  g.leader = 0;
+  g.undirected = false;
+  g.edges = {{0, 1}, {0, 2}, {1, 2}, {1, 3}, {4, 3}, {2, 4}, {3, 4}, {4, 5}};
+  sf::HinfHealthyOptions o;
+  o.u0_bound = 93.4;
+
+  std::printf("\nchapter 4 (ch4.md §7 case study: Sentry speed-heading, 4 thrusters, 5 followers, c3* = 1e6)\n");
+  std::printf("%-54s %9s %9s %9s\n", "step", "median", "p90", "max");
+  sf::HinfHealthyDesign h;
+  Row("H1-H8 healthy (gamma bisection + ARE + certificate)", Time(std::max(1, runs / 4), [&] { h = sf::DesignHinfHealthy(m, g, o); }));
+  std::printf("    -> %s, gamma_min %.5f (%d ARE solves), gamma %.5f\n", sf::ToString(h.status), h.gamma_search.gamma_min,
+              h.gamma_search.solves, h.gamma);
+  if (!h.ok()) return 1;
+  sf::HinfAgentLaw current;
+  current.gains = h.AgentGains(1);
+  using FT = sf::FaultType;
+  const std::vector<std::pair<std::string, std::vector<sf::ActuatorFault>>> faults = {
+      {"outage thruster 2 (agent 1)", {{2, FT::kOutage, 1, 0, 0}}},
+      {"LOE 0.7 + stuck 1 (agent 2, scenario 2)", {{1, FT::kLoe, 0.7, 0, 0}, {2, FT::kStuck, 1, 0, 1.0}}},
+      {"LOE 0.6 + stuck 0.9 (agent 2, scenario 3)", {{1, FT::kLoe, 0.6, 0, 0}, {2, FT::kStuck, 1, 0, 0.9}}},
+      {"LOE 0.5 thrusters 3 and 4", {{3, FT::kLoe, 0.5, 0, 0}, {4, FT::kLoe, 0.5, 0, 0}}},
+      {"outage 1 + stuck 4 at 2", {{1, FT::kOutage, 1, 0, 0}, {4, FT::kStuck, 1, 0, 2.0}}}};
+  double worst = 0.0;
+  bool ok = true;
+  for (const auto& [name, f] : faults) {
+    const Figure fig = Time(runs, [&] { sf::ReconfigureHinfAgent(m, current, f); });
+    worst = std::max(worst, fig.median_ms);
+    Row("R1-R10 " + name, fig);
+    const auto r = sf::ReconfigureHinfAgent(m, current, f);
+    std::printf("    -> %s, alpha %.1f, max Re eig(A + B_r K1r) %.4f, SDP %.3f ms, %d variables\n",
+                r.applied ? "certified" : r.reason.c_str(), r.design.alpha, r.design.closed_loop_max_real,
+                r.design.sdp.solve_ms, r.design.sdp_variables);
+    ok &= r.applied;
+  }
+  std::printf("worst median re-design: %.3f ms (target < 5 ms): %s\n", worst, worst < 5.0 ? "met" : "NOT met");
+  return ok && worst < 5.0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 && std::isdigit(static_cast<unsigned char>(argv[1][0])) ? std::max(1, std::atoi(argv[1])) : 200;
-  bool ch5 = true;
+  bool ch5 = true, ch4 = true;
   for (int a = 1; a < argc; ++a) ch5 &= std::string(argv[a]) != "--no-ch5";
+  for (int a = 1; a < argc; ++a) ch4 &= std::string(argv[a]) != "--no-ch4";
   const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   const sf::Graph g = CaseGraph();
   const sf::Graph ll = sf::WithoutLeader(g);
@@ -196,5 +250,6 @@ int main(int argc, char** argv) {
   std::printf("\nworst median of an on-line ReconfigureAgent call: %.3f ms (target < 5 ms): %s\n", worst_online,
               worst_online < 5.0 ? "met" : "NOT met");
   const int ch5_rc = ch5 ? RunChapter5(runs) : 0;
-  return worst_online < 5.0 && ch5_rc == 0 ? 0 : 1;
+  const int ch4_rc = ch4 ? RunChapter4(runs) : 0;
+  return worst_online < 5.0 && ch5_rc == 0 && ch4_rc == 0 ? 0 : 1;
 }
