@@ -58,18 +58,9 @@ namespace {
 sf::ActuatorFault ToActuatorFault(const Fault& f) {
   sf::ActuatorFault a;
   a.actuator = f.actuator;
-  switch (f.type) {
-    case FaultType::kLoe:
-      a.type = sf::FaultType::kLoe;
-      a.effectiveness = f.effectiveness;
-      break;
-    case FaultType::kOutage: a.type = sf::FaultType::kOutage; break;
-    case FaultType::kStuck:
-      a.type = sf::FaultType::kStuck;
-      a.stuck_value = f.value ? *f.value : std::nan("");
-      break;
-    case FaultType::kClear: break;
-  }
+  a.type = f.type;
+  if (f.type == sf::FaultType::kLoe) a.effectiveness = f.effectiveness;
+  if (f.type == sf::FaultType::kStuck) a.stuck_value = f.value ? *f.value : std::nan("");
   return a;
 }
 
@@ -79,7 +70,7 @@ std::vector<sf::ActuatorFault> Ch4TrueFaults(const Scenario& s, int vehicle, dou
   std::map<int, sf::ActuatorFault> in_force;
   for (const Fault& f : s.faults) {  // file order; faults at the same time apply in that order
     if (f.vehicle != vehicle || f.t > t) continue;
-    if (f.type == FaultType::kClear) in_force.erase(f.actuator);
+    if (f.type == sf::FaultType::kNone) in_force.erase(f.actuator);
     else in_force[f.actuator] = ToActuatorFault(f);
   }
   std::vector<sf::ActuatorFault> out;

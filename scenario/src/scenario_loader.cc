@@ -506,13 +506,13 @@ void CheckCh4Estimates(const Scenario& s) {
     const auto& e = list[i];
     const Fault* match = nullptr;
     for (const auto& f : s.faults)
-      if (f.vehicle == e.vehicle && f.actuator == e.actuator && f.type != FaultType::kClear) match = &f;
+      if (f.vehicle == e.vehicle && f.actuator == e.actuator && f.type != FaultType::kNone) match = &f;
     if (!match)
       throw ScenarioError(field, "no fault of vehicle " + std::to_string(e.vehicle) + " actuator " + std::to_string(e.actuator) + " in faults");
     if (e.effectiveness && match->type != FaultType::kLoe)
-      throw ScenarioError(field + ".effectiveness", "the fault it estimates is " + FaultTypeName(match->type) + ", not loe");
+      throw ScenarioError(field + ".effectiveness", "the fault it estimates is " + std::string(supervisor_free::ToString(match->type)) + ", not loe");
     if (e.value && match->type != FaultType::kStuck)
-      throw ScenarioError(field + ".value", "the fault it estimates is " + FaultTypeName(match->type) + ", not stuck");
+      throw ScenarioError(field + ".value", "the fault it estimates is " + std::string(supervisor_free::ToString(match->type)) + ", not stuck");
     for (size_t j = 0; j < i; ++j)
       if (list[j].vehicle == e.vehicle && list[j].actuator == e.actuator)
         throw ScenarioError(field, "a second estimate for vehicle " + std::to_string(e.vehicle) + " actuator " + std::to_string(e.actuator));
@@ -564,10 +564,7 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
     if (f.actuator < 1 || f.actuator > m)
       throw ScenarioError(field + ".actuator", "must be in 1.." + std::to_string(m) + " (actuators are numbered from 1), got " + std::to_string(f.actuator));
     const std::string type = ReadString(node[i]["type"], field + ".type");
-    if (type == "loe") f.type = FaultType::kLoe;
-    else if (type == "outage") f.type = FaultType::kOutage;
-    else if (type == "stuck") f.type = FaultType::kStuck;
-    else if (type == "clear") f.type = FaultType::kClear;
+    if (const auto parsed = supervisor_free::FaultTypeFromString(type)) f.type = *parsed;
     else throw ScenarioError(field + ".type", "'" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
     if (node[i]["effectiveness"]) {
       if (f.type != FaultType::kLoe) throw ScenarioError(field + ".effectiveness", "only a loe fault takes an effectiveness");

@@ -144,7 +144,7 @@ json AnalysisJson(const scenario::Scenario& s, const sf::HinfModel& model, const
                                                              s.timing.control_period, s.timing.duration - t_fault);
     a["case_V"] = {{"status", sf::ToString(delay.status)}, {"reason", delay.reason},
                    {"max_real", Number(delay.max_real)},   {"reached", delay.reached},
-                   {"max_delay", Number(delay.delay)},     {"state", delay.state + 1},
+                   {"max_delay", Number(delay.delay)},     {"state", delay.reached ? json(delay.state + 1) : json(nullptr)},
                    {"envelope", Vector(d.envelope)},       {"horizon", Number(s.timing.duration - t_fault)}};
   } else {
     a["case_V"] = {{"status", "not computed"}, {"reason", "design.ch4.envelope (the state envelope x^M) is not given"}};
