@@ -53,7 +53,7 @@ enum class HinfStatus {
   kOk,                   ///< designed and certified
   kInvalidInput,         ///< dimensions, non-finite data, a parameter out of range
   kNoSpanningTree,       ///< some eigenvalue of L22 has Re <= 0
-  kMatchedDisturbance,   ///< B_w has a column in Im B (refused, see docs/design/ch4.md §6)
+  kMatchedDisturbance,   ///< B_w has a column in Im B (refused, see docs/design/ch4.md §6.10)
   kGammaBelowMinimum,    ///< the requested gamma < gamma_min: the ARE has no stabilising P > 0
   kRiccatiFailed,        ///< no gamma gives a stabilising P > 0 ((A, B) not stabilisable)
   kLmiInfeasible,        ///< the SDP reported no solution / numerical trouble
