@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "fdir/agent/laws/ch3_follower_law.h"
+#include "fdir/agent/laws/ch4_follower_law.h"
 #include "fdir/agent/laws/ch5_follower_law.h"
 #include "fdir/agent/laws/leader_law.h"
 
@@ -12,8 +13,9 @@ std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, i
   if (scenario.LeaderId() == vehicle_id) return std::make_unique<LeaderLaw>(scenario, vehicle_id);
   const std::string& method = scenario.design.method;
   if (method == "ch3_cost") return std::make_unique<Ch3FollowerLaw>(scenario, vehicle_id);
+  if (method == "ch4_hinf") return std::make_unique<Ch4FollowerLaw>(scenario, vehicle_id);
   if (method == "ch5_switched") return std::make_unique<Ch5FollowerLaw>(scenario, vehicle_id);
-  throw std::invalid_argument("design.method: '" + method + "' has no vehicle law (known: ch3_cost, ch5_switched)");
+  throw std::invalid_argument("design.method: '" + method + "' has no vehicle law (known: ch3_cost, ch4_hinf, ch5_switched)");
 }
 
 }  // namespace fdir::agent

@@ -3,3 +3,9 @@ target_link_libraries(agent_test PRIVATE fdir_agent fdir_plant GTest::gtest_main
 target_sources(agent_test PRIVATE switched_controller_test.cc)
 target_compile_definitions(agent_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(agent_test)
+
+# The chapter-4 vehicle law in an in-process lockstep team (section-4.3 scenarios).
+add_executable(ch4_follower_law_test ch4_follower_law_test.cc)
+target_link_libraries(ch4_follower_law_test PRIVATE fdir_agent GTest::gtest_main)
+target_compile_definitions(ch4_follower_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch4_follower_law_test)

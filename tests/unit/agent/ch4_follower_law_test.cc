@@ -1,0 +1,131 @@
+// The chapter-4 vehicle law (agent/include/fdir/agent/laws/ch4_follower_law.h) in an in-process
+// lockstep team on the section-4.3 scenarios: every vehicle's law from MakeVehicleLaw, each plant
+// advanced by the exact zero-order hold with the true fault, only shared states exchanged, no
+// disturbance. Scenario 2 recovers (surge within 10 % of the leader's), scenario 1 does not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "fdir/agent/laws/ch4_follower_law.h"
+#include "fdir/agent/vehicle_law.h"
+#include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/scenario.h"
+#include "supervisor_free/zero_order_hold.h"
+
+namespace fdir::agent {
+namespace {
+
+namespace sf = supervisor_free;
+using Eigen::VectorXd;
+
+const std::string kDir = std::string(FDIR_SCENARIO_DIR) + "/ch4/";
+
+struct TeamRun {
+  double worst_relative_surge_error = 0.0;  // over [90, 100] s, max over followers
+  double max_state = 0.0;
+  int reconfigured = 0;
+};
+
+TeamRun RunTeam(const scenario::Scenario& s) {
+  const double h = s.timing.control_period;
+  const auto& model = s.ModelOf(0);
+  const sf::ZeroOrderHold zoh = sf::DiscretizeZeroOrderHold(model.A, model.B, h);
+  const sf::Graph graph = scenario::GraphOf(s);
+  std::map<int, std::unique_ptr<VehicleLaw>> laws;
+  std::map<int, VectorXd> x;
+  for (const auto& v : s.vehicles) {
+    laws[v.id] = MakeVehicleLaw(s, v.id);
+    x[v.id] = v.x0;
+  }
+  const int leader = *s.LeaderId();
+  TeamRun run;
+  const long steps = s.timing.Steps();
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * h;
+    std::map<int, SharedState> shared;
+    for (const auto& [id, law] : laws) shared[id] = law->Share(x[id], t);
+    if (std::abs(t - 30.0) < 0.5 * h)  // oracle report at t_f + delay
+      for (int id : {1, 2}) {
+        fdi::FaultReport report;
+        report.t_reported = t;
+        for (const auto& f : s.faults)
+          if (f.vehicle == id) {
+            sf::ActuatorFault a;
+            a.actuator = f.actuator;
+            a.type = f.type;
+            a.effectiveness = f.effectiveness;
+            a.stuck_value = f.value.value_or(0.0);
+            report.faults.push_back(a);
+          }
+        run.reconfigured += laws[id]->Reconfigure(report).status == sf::DesignStatus::kCertified;
+      }
+    std::map<int, VectorXd> u;
+    for (const auto& [id, law] : laws) {
+      LawInput in;
+      in.t = t;
+      in.x = x[id];
+      if (id != leader) {
+        for (int j : sf::InNeighbours(graph, id)) in.neighbours.push_back(shared[j].x);
+        for (const auto& e : graph.edges)
+          if (e.from == leader && e.to == id) in.x_leader = shared[leader].x;
+        in.u0 = shared[leader].u0;
+      }
+      u[id] = law->Step(in).u;
+    }
+    for (auto& [id, xi] : x) {
+      VectorXd hcmd = u[id];
+      for (const auto& f : s.faults) {
+        if (f.vehicle != id || t < f.t) continue;
+        if (f.type == sf::FaultType::kLoe) hcmd(f.actuator - 1) *= f.effectiveness;
+        if (f.type == sf::FaultType::kOutage) hcmd(f.actuator - 1) = 0.0;
+        if (f.type == sf::FaultType::kStuck) hcmd(f.actuator - 1) = f.value.value_or(0.0);
+      }
+      xi = zoh.Ad * xi + zoh.Bd * hcmd;
+      run.max_state = std::max(run.max_state, xi.cwiseAbs().maxCoeff());
+    }
+    if (t >= 90.0)
+      for (const auto& [id, xi] : x)
+        if (id != leader)
+          run.worst_relative_surge_error =
+              std::max(run.worst_relative_surge_error, std::abs(xi(0) - x[leader](0)) / std::abs(x[leader](0)));
+  }
+  return run;
+}
+
+TEST(Ch4FollowerLaw, SharesItsAuxiliaryStateAndDescribesTheDesign) {
+  const scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
+  Ch4FollowerLaw law(s, 3);
+  EXPECT_EQ(law.Share(VectorXd::Constant(4, 9.0), 0.0).x, s.VehicleById(3).x0);
+  EXPECT_FALSE(law.Share(VectorXd::Zero(4), 0.0).u0.has_value());
+  EXPECT_NE(law.Describe().find("chapter-4"), std::string::npos);
+  EXPECT_LT(law.certificate(), 0.0);
+  EXPECT_EQ(law.Loop().K.rows(), 4);
+}
+
+TEST(Ch4FollowerLaw, RefusesAControlPeriodBeyondTheSampledDataLimit) {
+  scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
+  s.timing.control_period = 0.05;
+  try {
+    Ch4FollowerLaw law(s, 1);
+    ADD_FAILURE() << "accepted h = 0.05 s";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the limit is"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Ch4FollowerLaw, Scenario2RecoversAndScenario1DoesNot) {
+  const TeamRun s2 = RunTeam(scenario::LoadScenario(kDir + "s2_reconfiguration.yaml"));
+  EXPECT_EQ(s2.reconfigured, 2);
+  EXPECT_LT(s2.worst_relative_surge_error, 0.10);
+  const TeamRun s1 = RunTeam(scenario::LoadScenario(kDir + "s1_no_reconfiguration.yaml"));
+  EXPECT_EQ(s1.reconfigured, 0);
+  EXPECT_GT(s1.worst_relative_surge_error, 0.10);
+  std::printf("scenario 2: worst surge error %.4g, max |x| %.3g; scenario 1: %.4g, max |x| %.3g\n",
+              s2.worst_relative_surge_error, s2.max_state, s1.worst_relative_surge_error, s1.max_state);
+}
+
+}  // namespace
+}  // namespace fdir::agent
