@@ -1,7 +1,9 @@
 // The chapter-4 vehicle law (agent/include/fdir/agent/laws/ch4_follower_law.h) in an in-process
-// lockstep team on the section-4.3 scenarios: every vehicle's law from MakeVehicleLaw, each plant
-// advanced by the exact zero-order hold with the true fault, only shared states exchanged, no
-// disturbance. Scenario 2 recovers (surge within 10 % of the leader's), scenario 1 does not.
+// lockstep team on the section-4.3 scenarios: every follower's law from MakeVehicleLaw, the leader
+// driven by the chapter-4 leader law u_0 = K1 x_0 + F0 r (docs/design/ch4.md §7; the runtime's
+// leader-tracking law barely moves this model), each plant advanced by the exact zero-order hold
+// with the true fault, only shared states exchanged, no disturbance. Scenario 2 recovers (surge
+// within 10 % of the leader's), scenario 1 does not.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 
 #include "fdir/agent/laws/ch4_follower_law.h"
 #include "fdir/agent/vehicle_law.h"
+#include "fdir/scenario/ch4_inputs.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/zero_order_hold.h"
@@ -26,6 +29,7 @@ const std::string kDir = std::string(FDIR_SCENARIO_DIR) + "/ch4/";
 struct TeamRun {
   double worst_relative_surge_error = 0.0;  // over [90, 100] s, max over followers
   double max_state = 0.0;
+  double leader_max_surge = 0.0;
   int reconfigured = 0;
 };
 
@@ -36,17 +40,20 @@ TeamRun RunTeam(const scenario::Scenario& s) {
   const sf::Graph graph = scenario::GraphOf(s);
   std::map<int, std::unique_ptr<VehicleLaw>> laws;
   std::map<int, VectorXd> x;
+  const int leader = *s.LeaderId();
   for (const auto& v : s.vehicles) {
-    laws[v.id] = MakeVehicleLaw(s, v.id);
+    if (v.id != leader) laws[v.id] = MakeVehicleLaw(s, v.id);
     x[v.id] = v.x0;
   }
-  const int leader = *s.LeaderId();
+  const sf::HinfHealthyDesign healthy = scenario::Ch4HealthyDesign(s);
+  const sf::LeaderLaw leader_law = sf::MakeLeaderLaw(scenario::Ch4Model(s), healthy.K1);
   TeamRun run;
   const long steps = s.timing.Steps();
   for (long k = 0; k < steps; ++k) {
     const double t = k * h;
     std::map<int, SharedState> shared;
     for (const auto& [id, law] : laws) shared[id] = law->Share(x[id], t);
+    shared[leader].x = x[leader];
     if (std::abs(t - 30.0) < 0.5 * h)  // oracle report at t_f + delay
       for (int id : {1, 2}) {
         fdi::FaultReport report;
@@ -63,16 +70,14 @@ TeamRun RunTeam(const scenario::Scenario& s) {
         run.reconfigured += laws[id]->Reconfigure(report).status == sf::DesignStatus::kCertified;
       }
     std::map<int, VectorXd> u;
+    u[leader] = leader_law.K0 * x[leader] + leader_law.F0 * s.reference->Evaluate(t);
     for (const auto& [id, law] : laws) {
       LawInput in;
       in.t = t;
       in.x = x[id];
-      if (id != leader) {
-        for (int j : sf::InNeighbours(graph, id)) in.neighbours.push_back(shared[j].x);
-        for (const auto& e : graph.edges)
-          if (e.from == leader && e.to == id) in.x_leader = shared[leader].x;
-        in.u0 = shared[leader].u0;
-      }
+      for (int j : sf::InNeighbours(graph, id)) in.neighbours.push_back(shared[j].x);
+      for (const auto& e : graph.edges)
+        if (e.from == leader && e.to == id) in.x_leader = shared[leader].x;
       u[id] = law->Step(in).u;
     }
     for (auto& [id, xi] : x) {
@@ -85,6 +90,7 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       }
       xi = zoh.Ad * xi + zoh.Bd * hcmd;
       run.max_state = std::max(run.max_state, xi.cwiseAbs().maxCoeff());
+      if (id == leader) run.leader_max_surge = std::max(run.leader_max_surge, std::abs(xi(0)));
     }
     if (t >= 90.0)
       for (const auto& [id, xi] : x)
@@ -120,11 +126,12 @@ TEST(Ch4FollowerLaw, Scenario2RecoversAndScenario1DoesNot) {
   const TeamRun s2 = RunTeam(scenario::LoadScenario(kDir + "s2_reconfiguration.yaml"));
   EXPECT_EQ(s2.reconfigured, 2);
   EXPECT_LT(s2.worst_relative_surge_error, 0.10);
+  EXPECT_GT(s2.leader_max_surge, 1.4);  // the leader follows the 1.5 m/s reference
   const TeamRun s1 = RunTeam(scenario::LoadScenario(kDir + "s1_no_reconfiguration.yaml"));
   EXPECT_EQ(s1.reconfigured, 0);
   EXPECT_GT(s1.worst_relative_surge_error, 0.10);
-  std::printf("scenario 2: worst surge error %.4g, max |x| %.3g; scenario 1: %.4g, max |x| %.3g\n",
-              s2.worst_relative_surge_error, s2.max_state, s1.worst_relative_surge_error, s1.max_state);
+  std::printf("scenario 2: worst surge error %.4g, max |x| %.3g, leader max surge %.3g; scenario 1: %.4g, max |x| %.3g\n",
+              s2.worst_relative_surge_error, s2.max_state, s2.leader_max_surge, s1.worst_relative_surge_error, s1.max_state);
 }
 
 }  // namespace
