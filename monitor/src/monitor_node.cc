@@ -110,7 +110,10 @@ int MonitorNode::Run() {
                    "max Re eig {:+.4g}", c.t, c.event, c.vehicle, c.margin);
   WriteTrajectory(record_, out_dir_ + "/trajectory.csv");
   WriteSummary(record_, outcome, out_dir_ + "/summary.json");
-  WritePlots(record_, out_dir_);
+  if (record_.steps_recorded() >= 2)
+    WritePlots(record_, out_dir_);
+  else
+    spdlog::warn("team_monitor: the run recorded {} steps: no plots", record_.steps_recorded());
   spdlog::info("team_monitor: results in {} ({} steps, status {})", out_dir_, record_.steps_recorded(), outcome.status);
   return outcome.status == "finished" ? 0 : 1;
 }

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/shutdown.h"
+#include "fdir/runtime/startup_failure.h"
 
 namespace fdir::runtime {
 
@@ -20,6 +21,9 @@ int RunProcessMain(int argc, char** argv, const std::string& name, const std::st
     auto participant = transport::CreateParticipant(options.participant);
     InstallShutdownHandlers(participant.get());
     return body({options, scenario, *participant});
+  } catch (const StartupFailure& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
   } catch (const UsageError& e) {
     std::cerr << name << ": " << e.what() << "\nusage: " << usage << "\n" << CommonUsage();
     return 2;

@@ -72,10 +72,15 @@ bool PlantNode::WaitForTeam() {
     while (participant_reader_->Take(&status)) {
       if (status.state == transport::kReady) ready_.insert(status.vehicle);
       if (status.state == transport::kFailed) {
-        spdlog::error("participant {} reported a start-up failure; aborting", status.vehicle);
-        return false;
+        status.reason.back() = '\0';
+        const std::string who = status.vehicle == transport::kMonitorId ? "team_monitor"
+                                : status.vehicle == kGraphSwitcherParticipantId ? "graph_switcher"
+                                                                                : "vehicle " + std::to_string(status.vehicle);
+        spdlog::error("{} cannot start: {}; aborting the run", who, status.reason.data());
+        failed_.insert(status.vehicle);
       }
     }
+    if (!failed_.empty()) return false;
     bool matched = truth_writer_->MatchedReaders() >= 1 &&
                    status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1 &&
                    command_reader_->MatchedWriters() >= static_cast<int>(vehicles);
@@ -284,6 +289,19 @@ int PlantNode::Run() {
   spdlog::info("sim_plant: {} vehicles, {} steps of {} s, mode {}, waiting for the team", plant_.vehicles().size(), steps_total_,
                plant_.control_period(), scenario::TimeModeName(scenario_.timing.mode));
   if (!WaitForTeam()) {
+    // A process that failed at start-up may have spoken before the others were discovered: keep
+    // announcing the abort (volatile samples reach only matched readers) until everyone left
+    // listens, for at most a second, so nobody waits for start_timeout.
+    const int everyone = static_cast<int>(plant_.vehicles().size()) + 1 + (graph_reader_ ? 1 : 0);
+    const auto until = Clock::now() + 1s;
+    transport::ParticipantStatus status;
+    do {
+      PublishRunStatus(transport::kAborted);
+      participant_->WaitForData(100ms);
+      while (participant_reader_->Take(&status))
+        if (status.state == transport::kFailed) failed_.insert(status.vehicle);
+    } while (status_writer_->MatchedReaders() < everyone - static_cast<int>(failed_.size()) && Clock::now() < until &&
+             !runtime::ShutdownRequested());
     PublishRunStatus(transport::kAborted);
     status_writer_->WaitForAcknowledgments(2s);
     return 1;

@@ -72,6 +72,7 @@ class PlantNode {
   std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
   // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
+  std::set<int32_t> failed_;  // participants that reported a start-up failure
   std::vector<scenario::GraphChangeKey> graph_switches_;  // GraphStates received
   std::set<int> ready_;
   long deadline_misses_ = 0;
