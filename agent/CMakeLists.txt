@@ -15,6 +15,7 @@ add_library(fdir_agent STATIC
   src/vehicle_law.cc
   src/laws/leader_law.cc
   src/laws/ch3_follower_law.cc
+  src/laws/ch4_follower_law.cc
   src/laws/ch5_follower_law.cc
   src/laws/ch6_regulation_law.cc)
 target_include_directories(fdir_agent PUBLIC include)

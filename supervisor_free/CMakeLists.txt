@@ -25,6 +25,10 @@ add_library(fdir_supervisor_free STATIC
   src/convex_hull.cc
   src/local_redesign.cc
   src/switching_bounds.cc
+  src/subspace.cc
+  src/hinf_consensus.cc
+  src/hinf_reconfiguration.cc
+  src/hinf_analysis.cc
   src/output_regulation.cc
   src/output_regulation_loop.cc
 )
