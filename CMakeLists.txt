@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
-project(fdir_team LANGUAGES C CXX)
+# The one version of the project: VERSION at the root, read here and by the launch scripts
+# (launch_scripts/fdir_cli.py, launch_scripts/build, launch_scripts/install_deps).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION FDIR_VERSION LIMIT_COUNT 1)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION)
+project(fdir_team VERSION ${FDIR_VERSION} LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,6 +22,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
 
 enable_testing()
 

@@ -7,5 +7,5 @@ target_include_directories(fdir_baseline PUBLIC include)
 target_link_libraries(fdir_baseline PUBLIC Eigen3::Eigen fdir_scenario fdir_supervisor_free fdir_plant fdir_agent fdir_fdi)
 
 add_executable(hls_baseline src/main.cc)
-target_link_libraries(hls_baseline PRIVATE fdir_baseline nlohmann_json::nlohmann_json)
+target_link_libraries(hls_baseline PRIVATE fdir_baseline fdir_cli nlohmann_json::nlohmann_json)
 install(TARGETS hls_baseline)

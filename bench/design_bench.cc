@@ -15,6 +15,8 @@
 
 #include <Eigen/Dense>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "supervisor_free/supervisor_free.h"
 
 namespace sf = fdir::supervisor_free;
@@ -126,15 +128,23 @@ int RunChapter5(int runs) {
     ok &= r.certified();
   }
   std::printf("worst median R1: %.4f ms (target well under 1 ms): %s\n", worst, worst < 1.0 ? "met" : "NOT met");
-  return ok && worst < 1.0 ? 0 : 1;
+  return ok && worst < 1.0 ? fdir::exit_code::kOk : fdir::exit_code::kFailed;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 && std::isdigit(static_cast<unsigned char>(argv[1][0])) ? std::max(1, std::atoi(argv[1])) : 200;
-  bool ch5 = true;
-  for (int a = 1; a < argc; ++a) ch5 &= std::string(argv[a]) != "--no-ch5";
+  CLI::App app{"design_bench: time of each supervisor_free design step (median over many runs)"};
+  fdir::runtime::ConfigureApp(app, "design_bench", "Exit status: 0 every target met, 1 a target missed or a design failed.");
+  int runs = 200;
+  bool no_ch5 = false;
+  app.add_option_function<std::string>(
+         "RUNS", [&runs](const std::string& text) { runs = fdir::runtime::ParseIntFlag("RUNS", text, 1, 1000000); },
+         "runs per figure (default 200)")
+      ->type_name("INT");
+  fdir::runtime::AddSwitch(app, "--no-ch5", &no_ch5, "skip the chapter-5 section (C1 takes minutes)");
+  if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
+  const bool ch5 = !no_ch5;
   const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   const sf::Graph g = CaseGraph();
   const sf::Graph ll = sf::WithoutLeader(g);
@@ -196,5 +206,5 @@ int main(int argc, char** argv) {
   std::printf("\nworst median of an on-line ReconfigureAgent call: %.3f ms (target < 5 ms): %s\n", worst_online,
               worst_online < 5.0 ? "met" : "NOT met");
   const int ch5_rc = ch5 ? RunChapter5(runs) : 0;
-  return worst_online < 5.0 && ch5_rc == 0 ? 0 : 1;
+  return worst_online < 5.0 && ch5_rc == fdir::exit_code::kOk ? fdir::exit_code::kOk : fdir::exit_code::kFailed;
 }

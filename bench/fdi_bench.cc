@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "closed_loop_sim.h"
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 
 namespace {
 
@@ -36,12 +38,14 @@ std::string Stat(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"fdi_bench: the estimator FDI over every fault type, actuator, noise level and seed"};
+  fdir::runtime::ConfigureApp(app, "fdi_bench");
   double hours = 10.0;
   int seeds = 3;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (!std::strcmp(argv[i], "--hours")) hours = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[++i]);
-  }
+  fdir::runtime::AddNumberFlag(app, "--hours", &hours, fdir::runtime::NumberRule::kPositive,
+                               "healthy hours per noise level (default 10)");
+  fdir::runtime::AddIntFlag(app, "--seeds", &seeds, 1, 1000, "vehicles (seed and initial state) per case (default 3)");
+  if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
   const Kind kinds[] = {{"loe 0.5", InjectedFault::Type::kLoe, 0.5, std::nullopt, 100.0},
                         {"loe 0.3", InjectedFault::Type::kLoe, 0.3, std::nullopt, 100.0},
                         {"outage", InjectedFault::Type::kOutage, 1.0, std::nullopt, 100.0},
@@ -109,5 +113,5 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f | %d | %.3f |\n", noise.name, h, alarms, alarms / h);
   }
   std::printf("\nObserve + Update: %.1f us per call (mean over %ld calls).\n", 1e6 * observe_s / steps, steps);
-  return 0;
+  return fdir::exit_code::kOk;
 }

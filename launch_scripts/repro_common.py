@@ -4,14 +4,10 @@ import math
 import os
 import subprocess
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+import fdir_cli
 
-
-def find_bin(explicit):
-    for d in [explicit, os.environ.get("FDIR_BIN_DIR"), os.path.join(REPO, "build", "bin")]:
-        if d and os.path.isfile(os.path.join(d, "sim_plant")):
-            return d
-    return None
+REPO = fdir_cli.REPO
+find_bin = fdir_cli.find_bin_dir
 
 
 def run(cmd, log_path):

@@ -1,4 +1,12 @@
-# What every process main shares: flags, shutdown on signals.
+# fdir_cli: the command line of every binary (CLI11, strict numbers, --version, exit statuses);
+# no DDS, so the tools without a participant (fdir_design, scenario_check, hls_baseline, the
+# benchmarks) use it too. fdir_runtime: what every process main of a run shares (the shared
+# flags, the process main, shutdown on signals).
+configure_file(include/fdir/runtime/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fdir/version.h @ONLY)
+add_library(fdir_cli STATIC src/cli.cc)
+target_include_directories(fdir_cli PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(fdir_cli PUBLIC CLI11::CLI11)
+
 add_library(fdir_runtime STATIC src/process_options.cc src/process_main.cc src/shutdown.cc)
 target_include_directories(fdir_runtime PUBLIC include)
-target_link_libraries(fdir_runtime PUBLIC fdir_scenario fdir_transport spdlog::spdlog)
+target_link_libraries(fdir_runtime PUBLIC fdir_cli fdir_scenario fdir_transport spdlog::spdlog)

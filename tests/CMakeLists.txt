@@ -2,8 +2,15 @@
 # launch the real processes on localhost through launch_scripts/run_scenario.
 include(GoogleTest)
 
-foreach(dir unit/supervisor_free unit/transport unit/scenario unit/sim_plant unit/agent unit/monitor unit/fdi unit/fdir_design unit/baseline integration)
+foreach(dir unit/supervisor_free unit/transport unit/runtime unit/scenario unit/sim_plant unit/agent unit/monitor unit/fdi unit/fdir_design unit/baseline integration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every binary in build/bin and every launch script: --help, --version (one version), malformed
+# numbers and unused flags refused with exit 2 (tests/cli/test_command_lines.py). Starts no team.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli.command_lines
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_command_lines.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 300 LABELS cli)

@@ -4,14 +4,21 @@
 
 int main(int argc, char** argv) {
   using namespace fdir;
-  return runtime::RunProcessMain(
-      argc, argv, "auv_agent", "auv_agent --scenario FILE --vehicle ID [flags]", {"vehicle"}, {"scenario", "vehicle"},
-      [](const runtime::ProcessContext& c) {
-        const int vehicle = runtime::ExtraInt(c.options, "vehicle");
-        if (!c.scenario.HasVehicle(vehicle))
-          throw runtime::UsageError("--vehicle: " + std::to_string(vehicle) + " is not a vehicle of scenario '" +
-                                    c.scenario.name + "'");
-        agent::AgentNode node(c.scenario, vehicle, &c.participant);
-        return node.Run();
-      });
+  int vehicle = -1;
+  const runtime::ProcessSpec spec{
+      "auv_agent", "auv_agent: the controller of one vehicle (leader or follower) of a running team",
+      "Exit status: 0 the run finished, 1 it failed or was aborted, 2 bad command line or scenario,\n"
+      "4 the plant declared this vehicle lost.",
+      [&](CLI::App& app) {
+        runtime::AddIntFlag(app, "--vehicle", &vehicle, 0, runtime::kMaxVehicleId, "this vehicle's id in the scenario")
+            ->required();
+      },
+      [&] { return std::to_string(vehicle); }};
+  return runtime::RunProcessMain(argc, argv, spec, [&](const runtime::ProcessContext& c) {
+    if (!c.scenario.HasVehicle(vehicle))
+      throw runtime::UsageError("--vehicle: " + std::to_string(vehicle) + " is not a vehicle of scenario '" +
+                                c.scenario.name + "'");
+    agent::AgentNode node(c.scenario, vehicle, &c.participant);
+    return node.Run();
+  });
 }

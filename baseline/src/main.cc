@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fdir/baseline/central_supervisor.h"
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "supervisor_free/design_error.h"
 
 namespace {
-
-constexpr const char* kUsage = "usage: hls_baseline --scenario FILE --out DIR [--trajectory]\n";
 
 std::ofstream OpenOrThrow(const std::string& path) {
   std::ofstream out(path);
@@ -76,32 +76,22 @@ void WriteTrajectory(const fdir::baseline::CentralResult& r, const std::string& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  using namespace fdir;
+  CLI::App app{"hls_baseline: the centralized HLS comparison baseline (no DDS, no agents)"};
+  runtime::ConfigureApp(app, "hls_baseline",
+                        "Exit status: 0 done, 1 failure, 2 bad command line or invalid/unsupported scenario.");
   std::string scenario_path, out_dir;
   bool trajectory = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if ((arg == "--scenario" || arg == "--out") && i + 1 < argc) {
-      (arg == "--scenario" ? scenario_path : out_dir) = argv[++i];
-    } else if (arg == "--trajectory") {
-      trajectory = true;
-    } else if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else {
-      std::cerr << "hls_baseline: unknown or incomplete argument '" << arg << "'\n" << kUsage;
-      return 2;
-    }
-  }
-  if (scenario_path.empty() || out_dir.empty()) {
-    std::cerr << "hls_baseline: --scenario and --out are required\n" << kUsage;
-    return 2;
-  }
+  runtime::AddTextFlag(app, "--scenario", &scenario_path, "scenario YAML")->type_name("FILE")->required();
+  runtime::AddTextFlag(app, "--out", &out_dir, "output folder (summary.json)")->type_name("DIR")->required();
+  runtime::AddSwitch(app, "--trajectory", &trajectory, "also write trajectory.csv");
+  if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
   fdir::scenario::Scenario scenario;
   try {
     scenario = fdir::scenario::LoadScenario(scenario_path);
   } catch (const fdir::scenario::ScenarioError& e) {
     std::cerr << "hls_baseline: invalid scenario: " << e.what() << "\n";
-    return 2;
+    return exit_code::kBadInput;
   }
   try {
     const auto start = std::chrono::steady_clock::now();
@@ -115,12 +105,12 @@ int main(int argc, char** argv) {
     std::cout << "hls_baseline: " << scenario.name << ": J = " << result.J << ", final consensus error = "
               << result.final_consensus_error << ", " << result.reconfigurations.size() << " reconfiguration(s), " << wall
               << " s -> " << out_dir << "/summary.json\n";
-    return 0;
+    return exit_code::kOk;
   } catch (const fdir::scenario::ScenarioError& e) {
     std::cerr << "hls_baseline: unsupported scenario: " << e.what() << "\n";
-    return 2;
+    return exit_code::kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "hls_baseline: " << e.what() << "\n";
-    return 1;
+    return exit_code::kFailed;
   }
 }

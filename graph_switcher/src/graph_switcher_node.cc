@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/conversions.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/transport/topics.h"
 
@@ -131,17 +132,17 @@ int GraphSwitcherNode::Run() {
   const auto deadline = Clock::now() + runtime::Seconds(scenario_.timing.start_timeout);
   // 1. Every reader of what we publish is matched (the plant, the monitor, each follower).
   while (!Matched()) {
-    if (runtime::ShutdownRequested()) return 1;
+    if (runtime::ShutdownRequested()) return exit_code::kFailed;
     if (DrainRunStatus() || running_) {
       spdlog::error("graph_switcher: the run started (or ended) before the switcher was matched with the team");
-      return 1;
+      return exit_code::kFailed;
     }
     if (Clock::now() > deadline) {
       spdlog::error("graph_switcher: start-up timeout after {} s: GraphState readers {} (want 2: plant, monitor), "
                     "followers' NeighbourSet readers {}/{}", scenario_.timing.start_timeout, graph_writer_->MatchedReaders(),
                     std::count_if(neighbour_writers_.begin(), neighbour_writers_.end(), [](const auto& w) { return w->MatchedReaders() >= 1; }),
                     neighbour_writers_.size());
-      return 1;
+      return exit_code::kFailed;
     }
     participant_->WaitForData(20ms);
   }
@@ -154,12 +155,12 @@ int GraphSwitcherNode::Run() {
   next_seq_ = static_cast<int32_t>(schedule.size());
   if (!WaitForAcknowledgments(10s)) {
     spdlog::error("graph_switcher: the schedule was not acknowledged by every reader within 10 s");
-    return 1;
+    return exit_code::kFailed;
   }
   // 3. Ready until the plant starts; then serve operator commands until the end.
   auto next_announce = Clock::now();
   while (!running_ && !ended_) {
-    if (runtime::ShutdownRequested()) return 1;
+    if (runtime::ShutdownRequested()) return exit_code::kFailed;
     DrainRunStatus();
     HandleCommands();
     if (Clock::now() >= next_announce) {
@@ -182,7 +183,7 @@ int GraphSwitcherNode::Run() {
   spdlog::info("graph_switcher: run {} at t = {:.3f} s; {} graph states published ({} scheduled)",
                run_.state == transport::kFinished ? "finished" : run_.state == transport::kAborted ? "aborted" : "stopped", run_.t,
                published_.size(), schedule.size());
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace fdir::graph_switcher

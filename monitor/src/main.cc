@@ -4,13 +4,21 @@
 
 int main(int argc, char** argv) {
   using namespace fdir;
-  return runtime::RunProcessMain(
-      argc, argv, "team_monitor", "team_monitor --scenario FILE --out DIR [--backends LIST] [flags]", {"out", "backends"},
-      {"scenario", "out"}, [](const runtime::ProcessContext& c) {
-        const auto backends = c.options.extra.count("backends")
-                                  ? c.options.extra.at("backends")
-                                  : "all=" + transport::BackendName(c.options.participant.backend);
-        monitor::MonitorNode node(c.scenario, &c.participant, c.options.extra.at("out"), backends);
-        return node.Run();
-      });
+  std::string out_dir, backends;
+  const runtime::ProcessSpec spec{
+      "team_monitor", "team_monitor: records a run and writes summary.json, trajectory.csv and the plots",
+      "Exit status: 0 the run finished and the results are written, 1 the run or the writing failed,\n"
+      "2 bad command line or scenario.",
+      [&](CLI::App& app) {
+        runtime::AddTextFlag(app, "--out", &out_dir, "output folder for the results")->type_name("DIR")->required();
+        runtime::AddTextFlag(app, "--backends", &backends,
+                             "who runs which DDS backend, for the summary: plant=cyclone,monitor=fast,1=fast,... "
+                             "(default all=<--dds>)")
+            ->type_name("LIST");
+      }};
+  return runtime::RunProcessMain(argc, argv, spec, [&](const runtime::ProcessContext& c) {
+    if (backends.empty()) backends = "all=" + transport::BackendName(c.options.participant.backend);
+    monitor::MonitorNode node(c.scenario, &c.participant, out_dir, backends);
+    return node.Run();
+  });
 }

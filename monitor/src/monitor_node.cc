@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/monitor/team_verification.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/transport/topics.h"
 
@@ -58,7 +59,7 @@ int MonitorNode::Run() {
   auto next_announce = Clock::now();
   // Start-up: announce readiness once every producer is matched.
   while (!running_ && !final_status_) {
-    if (runtime::ShutdownRequested()) return 1;
+    if (runtime::ShutdownRequested()) return exit_code::kFailed;
     Drain();
     const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
                        run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1 &&
@@ -105,7 +106,7 @@ int MonitorNode::Run() {
   WriteSummary(record_, outcome, out_dir_ + "/summary.json");
   WritePlots(record_, out_dir_);
   spdlog::info("team_monitor: results in {} ({} steps, status {})", out_dir_, record_.steps_recorded(), outcome.status);
-  return outcome.status == "finished" ? 0 : 1;
+  return outcome.status == "finished" ? exit_code::kOk : exit_code::kFailed;
 }
 
 }  // namespace fdir::monitor

@@ -4,28 +4,36 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 
 namespace fdir::runtime {
 
-int RunProcessMain(int argc, char** argv, const std::string& name, const std::string& usage,
-                   const std::vector<std::string>& extra_flags, const std::vector<std::string>& required,
-                   const std::function<int(const ProcessContext&)>& body) {
+int ExitStatusOf(const std::exception& e) {
+  if (dynamic_cast<const UsageError*>(&e) || dynamic_cast<const scenario::ScenarioError*>(&e)) return exit_code::kBadInput;
+  return exit_code::kFailed;
+}
+
+int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::function<int(const ProcessContext&)>& body) {
+  ProcessOptions options;
+  CLI::App app{spec.description};
+  ConfigureApp(app, spec.name, spec.footer);
+  AddSharedFlags(app, &options, kProcessFlags);
+  app.get_option("--scenario")->required();
+  spec.add_flags(app);
+  if (const auto status = ParseCommandLine(app, argc, argv)) return *status;
   try {
-    const ProcessOptions options = ParseProcessOptions(argc, argv, extra_flags, required);
     spdlog::set_level(spdlog::level::from_str(options.log_level));
-    const auto vehicle = options.extra.find("vehicle");
-    spdlog::set_pattern("[%H:%M:%S.%e] [" + name + (vehicle == options.extra.end() ? "" : " " + vehicle->second) + "] [%l] %v");
+    const std::string tag = spec.log_tag();
+    spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.name + (tag.empty() ? "" : " " + tag) + "] [%l] %v");
     const scenario::Scenario scenario = LoadScenarioWithOverrides(options);
     auto participant = transport::CreateParticipant(options.participant);
     InstallShutdownHandlers(participant.get());
     return body({options, scenario, *participant});
-  } catch (const UsageError& e) {
-    std::cerr << name << ": " << e.what() << "\nusage: " << usage << "\n" << CommonUsage();
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << name << ": " << e.what() << "\n";
-    return 2;
+    const int status = ExitStatusOf(e);
+    std::cerr << spec.name << ": " << (status == exit_code::kBadInput ? "" : "failed: ") << e.what() << "\n";
+    return status;
   }
 }
 

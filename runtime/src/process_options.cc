@@ -1,102 +1,74 @@
 #include "fdir/runtime/process_options.h"
 
-#include <algorithm>
-#include <cmath>
-#include <set>
+#include <cctype>
 
 namespace fdir::runtime {
 namespace {
 
-const std::set<std::string> kCommonFlags = {"scenario", "dds", "domain", "mode", "warp", "max-warp",
-                                            "dds-interface", "dds-peer", "log-level"};
-
-double ParseDouble(const std::string& flag, const std::string& value) {
-  const double x = ParseFlagNumber(flag, value);
-  if (!std::isfinite(x)) throw UsageError("--" + flag + ": '" + value + "' is not a finite number");
-  return x;
+// A host name or an IPv4 address as the transport accepts it (transport/src/address.cc): 1..253
+// letters, digits, '.', '-'. Whether it resolves is the transport's to say, when it starts.
+std::string HostFlag(const std::string& flag, const std::string& text) {
+  if (text.empty()) throw UsageError(flag + ": empty value (expected a host name or an IPv4 address)");
+  bool ok = text.size() <= 253;
+  for (char c : text) ok &= std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-';
+  if (!ok) throw UsageError(flag + ": '" + text + "' is not a host name or an IPv4 address");
+  return text;
 }
 
 }  // namespace
 
-double ParseFlagNumber(const std::string& flag, const std::string& value) {
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
+void AddSharedFlags(CLI::App& app, ProcessOptions* o, unsigned groups) {
+  if (groups & kScenarioFlag)
+    AddTextFlag(app, "--scenario", &o->scenario_path, "scenario YAML file")->type_name("FILE");
+  if (groups & kParticipantFlags) {
+    app.add_option_function<std::string>(
+           "--dds",
+           [o](const std::string& text) {
+             try {
+               o->participant.backend = transport::ParseBackend(text);
+             } catch (const std::invalid_argument& e) {
+               throw UsageError(std::string("--dds: ") + e.what());
+             }
+           },
+           "DDS backend of this process (default cyclone)")
+        ->type_name("fast|cyclone");
+    AddIntFlag(app, "--domain", &o->participant.domain_id, 0, 232, "DDS domain id (default 0)");
+    app.add_option_function<std::string>(
+           "--dds-interface",
+           [o](const std::string& text) { o->participant.network.interface_address = HostFlag("--dds-interface", text); },
+           "interface address for DDS (default 127.0.0.1: loopback only)")
+        ->type_name("ADDR");
+    app.add_option_function<std::vector<std::string>>(
+           "--dds-peer",
+           [o](const std::vector<std::string>& peers) {
+             o->participant.network.peers.clear();
+             for (const auto& p : peers) o->participant.network.peers.push_back(HostFlag("--dds-peer", p));
+           },
+           "unicast discovery peer, repeatable (default 127.0.0.1)")
+        ->type_name("ADDR")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
-  if (used != value.size()) throw UsageError("--" + flag + ": '" + value + "' is not a number");
-  return x;
-}
-
-int ParseFlagInt(const std::string& flag, const std::string& value) {
-  const double x = ParseFlagNumber(flag, value);
-  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 1e9)
-    throw UsageError("--" + flag + ": '" + value + "' is not an integer");
-  return static_cast<int>(x);
-}
-
-ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std::string>& extra_flags,
-                                   const std::vector<std::string>& required) {
-  ProcessOptions options;
-  bool peers_given = false;
-  std::set<std::string> seen;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "' (flags start with --)");
-    std::string flag = arg.substr(2), value;
-    const size_t eq = flag.find('=');
-    if (eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    } else {
-      if (i + 1 >= argc) throw UsageError("--" + flag + " needs a value");
-      value = argv[++i];
-    }
-    const bool extra = std::find(extra_flags.begin(), extra_flags.end(), flag) != extra_flags.end();
-    if (!kCommonFlags.count(flag) && !extra) throw UsageError("unknown flag --" + flag);
-    seen.insert(flag);
-    if (flag == "scenario") options.scenario_path = value;
-    else if (flag == "dds") {
-      try {
-        options.participant.backend = transport::ParseBackend(value);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--dds: ") + e.what());
-      }
-    } else if (flag == "domain") {
-      options.participant.domain_id = ParseFlagInt(flag, value);
-      if (options.participant.domain_id < 0 || options.participant.domain_id > 232)
-        throw UsageError("--domain: " + value + " is outside 0..232 (the RTPS port formula)");
-    } else if (flag == "mode") {
-      try {
-        options.mode = scenario::ParseTimeMode(value, "--mode");
-      } catch (const scenario::ScenarioError& e) {
-        throw UsageError(e.what());
-      }
-    } else if (flag == "warp") {
-      options.warp = ParseDouble(flag, value);
-      if (*options.warp <= 0) throw UsageError("--warp: must be > 0, got " + value);
-    } else if (flag == "max-warp") {
-      options.max_warp = ParseDouble(flag, value);
-      if (!(*options.max_warp > 0)) throw UsageError("--max-warp: must be > 0, got " + value);
-    } else if (flag == "dds-interface") {
-      options.participant.network.interface_address = value;
-    } else if (flag == "dds-peer") {
-      if (!peers_given) options.participant.network.peers.clear();
-      peers_given = true;
-      options.participant.network.peers.push_back(value);
-    } else if (flag == "log-level") {
-      static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error", "off"};
-      if (!kLevels.count(value)) throw UsageError("--log-level: '" + value + "' (expected trace|debug|info|warn|error|off)");
-      options.log_level = value;
-    } else {
-      options.extra[flag] = value;
-    }
+  if (groups & kTimingFlags) {
+    app.add_option_function<std::string>(
+           "--mode",
+           [o](const std::string& text) {
+             try {
+               o->mode = scenario::ParseTimeMode(text, "--mode");
+             } catch (const scenario::ScenarioError& e) {
+               throw UsageError(e.what());
+             }
+           },
+           "overrides timing.mode")
+        ->type_name("lockstep|realtime");
+    AddNumberFlag(app, "--warp", &o->warp, NumberRule::kPositive,
+                  "realtime: simulated seconds per wall second (overrides timing.warp)");
+    AddNumberFlag(app, "--max-warp", &o->max_warp, NumberRule::kPositive,
+                  "lockstep: at most this many simulated seconds per wall second (overrides timing.max_warp)");
   }
-  for (const auto& r : required)
-    if (!seen.count(r)) throw UsageError("missing required flag --" + r);
-  return options;
+  if (groups & kLogFlag)
+    AddChoiceFlag(app, "--log-level", &o->log_level, {"trace", "debug", "info", "warn", "error", "off"},
+                  "log level (default info)");
 }
 
 scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options) {
@@ -105,24 +77,6 @@ scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options) {
   if (options.warp) s.timing.warp = *options.warp;
   if (options.max_warp) s.timing.max_warp = *options.max_warp;
   return s;
-}
-
-int ExtraInt(const ProcessOptions& options, const std::string& flag) {
-  const auto it = options.extra.find(flag);
-  if (it == options.extra.end()) throw UsageError("missing required flag --" + flag);
-  return ParseFlagInt(flag, it->second);
-}
-
-std::string CommonUsage() {
-  return "  --scenario FILE        scenario YAML (scenario-format.md)\n"
-         "  --dds fast|cyclone     DDS backend of this process (default cyclone)\n"
-         "  --domain N             DDS domain id, 0..232 (default 0)\n"
-         "  --mode lockstep|realtime   overrides timing.mode\n"
-         "  --warp W               realtime: simulated seconds per wall second (overrides timing.warp)\n"
-         "  --max-warp W           lockstep: at most W simulated seconds per wall second (overrides timing.max_warp)\n"
-         "  --dds-interface ADDR   interface address for DDS (default 127.0.0.1: loopback only)\n"
-         "  --dds-peer ADDR        unicast discovery peer, repeatable (default 127.0.0.1)\n"
-         "  --log-level LEVEL      trace|debug|info|warn|error|off (default info)\n";
 }
 
 }  // namespace fdir::runtime

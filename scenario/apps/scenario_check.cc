@@ -3,15 +3,19 @@
 // naming the field otherwise.
 #include <iostream>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/scenario/scenario.h"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: scenario_check SCENARIO.yaml\n";
-    return 2;
-  }
+  using namespace fdir;
+  CLI::App app{"scenario_check: validates a scenario and prints what a launcher needs as one JSON line"};
+  runtime::ConfigureApp(app, "scenario_check", "Exit status: 0 valid, 2 invalid (the error names the field) or bad command line.");
+  std::string path;
+  app.add_option("SCENARIO", path, "scenario YAML")->required();
+  if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    const auto s = fdir::scenario::LoadScenario(argv[1]);
+    const auto s = fdir::scenario::LoadScenario(path);
     std::cout << "{\"name\": \"" << s.name << "\", \"vehicles\": [";
     for (size_t i = 0; i < s.vehicles.size(); ++i) std::cout << (i ? ", " : "") << s.vehicles[i].id;
     std::cout << "], \"leader\": " << (s.LeaderId() ? std::to_string(*s.LeaderId()) : "null") << ", \"mode\": \""
@@ -23,9 +27,12 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < names.size(); ++i) std::cout << (i ? ", " : "") << '"' << names[i] << '"';
     std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << ", \"method\": \""
               << s.design.method << "\"}\n";
-    return 0;
-  } catch (const std::exception& e) {
+    return exit_code::kOk;
+  } catch (const scenario::ScenarioError& e) {
     std::cerr << "invalid scenario: " << e.what() << "\n";
-    return 2;
+    return exit_code::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "scenario_check: failed: " << e.what() << "\n";
+    return exit_code::kFailed;
   }
 }

@@ -4,9 +4,11 @@
 
 int main(int argc, char** argv) {
   using namespace fdir;
-  return runtime::RunProcessMain(argc, argv, "sim_plant", "sim_plant --scenario FILE [flags]", {}, {"scenario"},
-                                 [](const runtime::ProcessContext& c) {
-                                   sim_plant::PlantNode node(c.scenario, &c.participant);
-                                   return node.Run();
-                                 });
+  const runtime::ProcessSpec spec{"sim_plant", "sim_plant: integrates every vehicle of a scenario and owns simulated time",
+                                  "Exit status: 0 the mission ran to its end, 1 the run failed or was aborted,\n"
+                                  "2 bad command line or scenario."};
+  return runtime::RunProcessMain(argc, argv, spec, [](const runtime::ProcessContext& c) {
+    sim_plant::PlantNode node(c.scenario, &c.participant);
+    return node.Run();
+  });
 }

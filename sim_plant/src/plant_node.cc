@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/conversions.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/sim_plant/fault_validation.h"
 #include "fdir/transport/topics.h"
@@ -289,7 +290,7 @@ int PlantNode::Run() {
   if (!WaitForTeam()) {
     PublishRunStatus(transport::kAborted);
     status_writer_->WaitForAcknowledgments(2s);
-    return 1;
+    return exit_code::kFailed;
   }
   run_start_ = Clock::now();
   for (auto& t : last_answer_) t = run_start_;
@@ -353,7 +354,7 @@ int PlantNode::Run() {
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",
                per_step_us(publish_time), per_step_us(wait_time), per_step_us(integrate_time));
-  return completed ? 0 : 1;
+  return completed ? exit_code::kOk : exit_code::kFailed;
 }
 
 }  // namespace fdir::sim_plant

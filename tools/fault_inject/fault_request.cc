@@ -1,49 +1,45 @@
 #include "fault_request.h"
 
-#include <cmath>
-
+#include "fdir/runtime/cli.h"
 #include "fdir/runtime/process_options.h"
 
 namespace fdir::tools {
-namespace {
 
-// Non-finite numbers are passed on: the plant rejects them with its reason.
-double Number(const std::map<std::string, std::string>& flags, const std::string& flag) {
-  return runtime::ParseFlagNumber(flag, flags.at(flag));
+void AddFaultRequestFlags(CLI::App& app, FaultRequestFlags* f) {
+  using runtime::NumberRule;
+  runtime::AddIntFlag(app, "--vehicle", &f->vehicle, 0, runtime::kMaxVehicleId, "the faulty vehicle's id")->required();
+  // The plant checks the actuator against the vehicle's model; here only that it is a channel number.
+  runtime::AddIntFlag(app, "--actuator", &f->actuator, 1, transport::kMaxInputs, "actuator channel, 1-based (thesis numbering)")->required();
+  runtime::AddChoiceFlag(app, "--type", &f->type, {"loe", "outage", "stuck", "clear"}, "fault type")->required();
+  runtime::AddNumberFlag(app, "--effectiveness", &f->effectiveness, NumberRule::kUnchecked,
+                         "loe: remaining effectiveness in (0, 1]");
+  runtime::AddNumberFlag(app, "--value", &f->value, NumberRule::kUnchecked, "stuck: the stuck command (rad); default: held");
+  runtime::AddNumberFlag(app, "--at", &f->at, NumberRule::kUnchecked, "mission time the fault acts from (s); default now");
 }
 
-int Integer(const std::map<std::string, std::string>& flags, const std::string& flag) {
-  return runtime::ParseFlagInt(flag, flags.at(flag));
-}
-
-}  // namespace
-
-transport::FaultCommand ParseFaultRequest(const std::map<std::string, std::string>& flags) {
-  for (const char* required : {"vehicle", "actuator", "type"})
-    if (!flags.count(required)) throw runtime::UsageError(std::string("missing required flag --") + required);
+transport::FaultCommand MakeFaultCommand(const FaultRequestFlags& f) {
   transport::FaultCommand c;
-  c.vehicle = Integer(flags, "vehicle");
-  c.actuator = Integer(flags, "actuator");
-  const std::string& type = flags.at("type");
-  if (type == "loe") c.type = transport::kFaultLoe;
-  else if (type == "outage") c.type = transport::kFaultOutage;
-  else if (type == "stuck") c.type = transport::kFaultStuck;
-  else if (type == "clear") c.type = transport::kFaultClear;
-  else throw runtime::UsageError("--type: '" + type + "' is not a fault type (expected loe, outage, stuck or clear)");
-  if (flags.count("effectiveness")) {
+  c.vehicle = f.vehicle;
+  c.actuator = f.actuator;
+  if (f.type == "loe") c.type = transport::kFaultLoe;
+  else if (f.type == "outage") c.type = transport::kFaultOutage;
+  else if (f.type == "stuck") c.type = transport::kFaultStuck;
+  else if (f.type == "clear") c.type = transport::kFaultClear;
+  else throw runtime::UsageError("--type: '" + f.type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  if (f.effectiveness) {
     if (c.type != transport::kFaultLoe) throw runtime::UsageError("--effectiveness: only a loe fault takes an effectiveness");
-    c.effectiveness = Number(flags, "effectiveness");
+    c.effectiveness = *f.effectiveness;
   } else if (c.type == transport::kFaultLoe) {
     throw runtime::UsageError("--effectiveness: a loe fault needs an effectiveness in (0, 1]");
   }
-  if (flags.count("value")) {
+  if (f.value) {
     if (c.type != transport::kFaultStuck) throw runtime::UsageError("--value: only a stuck fault takes a value");
     c.has_value = 1;
-    c.value = Number(flags, "value");
+    c.value = *f.value;
   }
-  if (flags.count("at")) {
+  if (f.at) {
     c.apply_now = 0;
-    c.t_apply = Number(flags, "at");
+    c.t_apply = *f.at;
   }
   return c;
 }

@@ -2,17 +2,17 @@
 // graph_switcher decides whether the switch can be made and answers with a GraphSwitchAck).
 #pragma once
 
-#include <map>
+#include <optional>
 #include <string>
 
 #include "fdir/transport/messages.h"
 
 namespace fdir::tools {
 
-/// @param flags the process-specific flags of graph_switch (graph, at).
-/// @throws runtime::UsageError naming the flag (missing --graph, a name longer than 31 characters,
-/// --at not a number).
-transport::GraphSwitchCommand ParseGraphSwitchRequest(const std::map<std::string, std::string>& flags);
+/// @param graph the --graph name, @param at the --at time (nullopt: now; non-finite passes: the
+/// switcher rejects it with its reason). @throws runtime::UsageError naming --graph for a name of
+/// 0 or more than 31 characters.
+transport::GraphSwitchCommand MakeGraphSwitchCommand(const std::string& graph, std::optional<double> at);
 
 /// "graph G2 now" / "graph G2 at t = 350 s" for messages.
 std::string DescribeGraphSwitch(const transport::GraphSwitchCommand& command);

@@ -1,16 +1,19 @@
 // graph_switch: asks the graph_switcher of a running team to put one of the
 // scenario's named graphs in force and prints its answer.
 //
-//   graph_switch --graph NAME [--at T] [--domain N] [--dds fast|cyclone] [--scenario FILE] [--timeout S]
+//   graph_switch --graph NAME [--at T] [--scenario FILE] [--timeout S]
+//                [--domain N] [--dds fast|cyclone] [--dds-interface ADDR] [--dds-peer ADDR]...
 //
 // --scenario (optional) checks the name against topology.graphs before anything is sent.
-// Exit status: 0 accepted (the seq and the time it acts from are printed), 1 rejected (the
-// reason is printed; nothing changed), 2 bad command line, 3 no graph_switcher answered
-// (discovery within --timeout seconds, default 10, then 3 s for the answer).
+// Exit status (exit_codes.h): 0 accepted (the seq and the time it acts from are printed), 1
+// rejected (the reason is printed; nothing changed), 2 bad command line, 3 no graph_switcher
+// answered (discovery within --timeout seconds, default 10, then 3 s for the answer).
 #include <chrono>
 #include <iostream>
 
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/operator_request.h"
+#include "fdir/runtime/process_main.h"
 #include "fdir/runtime/process_options.h"
 #include "fdir/transport/participant.h"
 #include "fdir/transport/topics.h"
@@ -18,24 +21,33 @@
 
 int main(int argc, char** argv) {
   using namespace fdir;
+  CLI::App app{"graph_switch: asks the graph_switcher of a running team to put one of the scenario's graphs in force"};
+  runtime::ConfigureApp(app, "graph_switch",
+                        "Exit status: 0 accepted, 1 rejected (the reason is printed; nothing changed), 2 bad command line,\n"
+                        "3 no graph_switcher answered (discovery within --timeout seconds, then 3 s for the answer).");
+  runtime::ProcessOptions options;
+  runtime::AddSharedFlags(app, &options, runtime::kParticipantFlags | runtime::kScenarioFlag);
+  app.get_option("--scenario")->description("optional: check the graph name against its topology.graphs first");
+  std::string graph;
+  std::optional<double> at;
+  double timeout_s = 10.0;
+  // Not AddTextFlag: an empty or too long name gets MakeGraphSwitchCommand's message.
+  app.add_option("--graph", graph, "name of the graph to put in force")->type_name("NAME")->required();
+  runtime::AddNumberFlag(app, "--at", &at, runtime::NumberRule::kUnchecked, "mission time it acts from (s); default now");
+  runtime::AddNumberFlag(app, "--timeout", &timeout_s, runtime::NumberRule::kPositive,
+                         "seconds to find the graph_switcher (default 10)");
+  if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    const auto options = runtime::ParseProcessOptions(argc, argv, {"graph", "at", "timeout"}, {});
-    transport::GraphSwitchCommand command = tools::ParseGraphSwitchRequest(options.extra);
+    transport::GraphSwitchCommand command = tools::MakeGraphSwitchCommand(graph, at);
     if (!options.scenario_path.empty()) {
       const auto scenario = scenario::LoadScenario(options.scenario_path);
-      const std::string name = options.extra.at("graph");
-      if (!scenario.topology.GraphIndex(name)) {
+      if (!scenario.topology.GraphIndex(graph)) {
         std::string known;
         for (const auto& g : scenario.GraphNames()) known += (known.empty() ? "" : ", ") + g;
-        std::cout << "rejected: " << tools::DescribeGraphSwitch(command) << ": unknown graph '" << name
+        std::cout << "rejected: " << tools::DescribeGraphSwitch(command) << ": unknown graph '" << graph
                   << "'; known: " << (known.empty() ? "(none)" : known) << " (checked against " << options.scenario_path << ")\n";
-        return 1;
+        return exit_code::kRejected;
       }
-    }
-    double timeout_s = 10.0;
-    if (options.extra.count("timeout")) {
-      timeout_s = runtime::ParseFlagNumber("timeout", options.extra.at("timeout"));
-      if (!(timeout_s > 0)) throw runtime::UsageError("--timeout: must be a positive number of seconds");
     }
     command.request_id = runtime::NewRequestId();
     auto participant = transport::CreateParticipant(options.participant);
@@ -46,27 +58,22 @@ int main(int argc, char** argv) {
       case runtime::RequestOutcome::kNoServer:
         std::cerr << "graph_switch: no graph_switcher found in DDS domain " << options.participant.domain_id << " within "
                   << timeout_s << " s\n";
-        return 3;
+        return exit_code::kNoAnswer;
       case runtime::RequestOutcome::kNoAnswer:
         std::cerr << "graph_switch: the graph_switcher did not answer within 3 s\n";
-        return 3;
+        return exit_code::kNoAnswer;
       case runtime::RequestOutcome::kAnswered:
         break;
     }
     if (ack.accepted) {
       std::cout << "accepted: " << tools::DescribeGraphSwitch(command) << ": seq " << ack.seq << " from t = " << ack.t_apply
                 << " s\n";
-      return 0;
+      return exit_code::kOk;
     }
     std::cout << "rejected: " << tools::DescribeGraphSwitch(command) << ": " << ack.reason.data() << "\n";
-    return 1;
-  } catch (const runtime::UsageError& e) {
-    std::cerr << "graph_switch: " << e.what()
-              << "\nusage: graph_switch --graph NAME [--at T] [--timeout S] [flags]\n"
-              << runtime::CommonUsage();
-    return 2;
+    return exit_code::kRejected;
   } catch (const std::exception& e) {
     std::cerr << "graph_switch: " << e.what() << "\n";
-    return 2;
+    return runtime::ExitStatusOf(e);
   }
 }

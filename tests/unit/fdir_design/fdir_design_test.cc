@@ -18,6 +18,7 @@
 #include "fdir/design_tool/design_report.h"
 #include "fdir/design_tool/design_request.h"
 #include "fdir/scenario/scenario.h"
+#include "fdir/version.h"
 
 namespace fdir::design_tool {
 namespace {
@@ -144,7 +145,7 @@ void ExpectSpd(const MatrixXd& P) {
 
 json HealthyJson(const std::string& path) {
   const ToolRun r = Tool({path, "--json"});
-  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(r.code, exit_code::kOk) << r.err;
   return r.j;
 }
 
@@ -154,7 +155,7 @@ json HealthyJson(const std::string& path) {
 TEST(FdirDesignHealthy, LeaderFollowerCertificateIsTheClosedLoopSpectrum) {
   const Team t = LoadTeam(kLF);
   const ToolRun r = Tool({kLF, "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const json& j = r.j;
   ExpectAllKeys(j, t.A.rows(), t.B.cols());
@@ -201,7 +202,7 @@ TEST(FdirDesignHealthy, LeaderlessUsesTheNonZeroEigenvaluesAndNoFeedforward) {
 TEST(FdirDesignHealthy, VehicleWithoutFaultIsTheTeamDesign) {
   const json team = HealthyJson(kLF);
   const ToolRun r = Tool({kLF, "--vehicle", "4", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   EXPECT_EQ(r.j["vehicle"], 4);
   EXPECT_EQ(r.j["K"], team["K"]);
   EXPECT_EQ(r.j["mode"], "healthy");
@@ -209,7 +210,7 @@ TEST(FdirDesignHealthy, VehicleWithoutFaultIsTheTeamDesign) {
 
 TEST(FdirDesignHealthy, HumanReadableSummaryWithoutJson) {
   const ToolRun r = Tool({kLF});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   EXPECT_TRUE(r.j.is_discarded());
   EXPECT_NE(r.out.find("healthy design"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("status certified"), std::string::npos) << r.out;
@@ -223,7 +224,7 @@ TEST(FdirDesignFault, OutageOfActuator2OnVehicle1) {
   const Team t = LoadTeam(kLF);
   const MatrixXd Kh = Matrix(HealthyJson(kLF)["K"]);
   const ToolRun r = Tool({kLF, "--vehicle", "1", "--fault", "actuator=2,type=outage", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   const json& j = r.j;
   ExpectAllKeys(j, 4, 2);
   EXPECT_EQ(j["status"], "certified");
@@ -261,7 +262,7 @@ TEST(FdirDesignFault, LossOfEffectivenessWithBoundCertifiesTheWorstVertex) {
   const MatrixXd Kh = Matrix(HealthyJson(kLF)["K"]);
   const ToolRun r = Tool({kLF, "--vehicle", "5", "--fault", "actuator=1,type=loe,effectiveness=0.55,bound=0.055", "--fault",
                       "actuator=2,type=loe,effectiveness=0.33,bound=0.033", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   const json& j = r.j;
   ExpectAllKeys(j, 4, 2);
   EXPECT_EQ(j["status"], "certified");
@@ -290,7 +291,7 @@ TEST(FdirDesignFault, LossOfEffectivenessWithBoundCertifiesTheWorstVertex) {
 TEST(FdirDesignFault, StuckActuator2OnVehicle3IsScenarioD) {
   const Team t = LoadTeam(kLF);
   const ToolRun r = Tool({kLF, "--vehicle", "3", "--fault", "actuator=2,type=stuck,value=1.0", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   const json& j = r.j;
   ExpectAllKeys(j, 4, 2);
   EXPECT_EQ(j["status"], "certified");
@@ -314,7 +315,7 @@ TEST(FdirDesignFault, ConcurrentLossOfEffectivenessAndStuck) {
   const Team t = LoadTeam(kLF);
   const ToolRun r = Tool({kLF, "--vehicle", "4", "--fault", "actuator=1,type=loe,effectiveness=0.5", "--fault",
                       "actuator=2,type=stuck,value=0.5", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   const json& j = r.j;
   ExpectAllKeys(j, 4, 2);
   EXPECT_EQ(j["status"], "certified");
@@ -334,19 +335,19 @@ TEST(FdirDesignFault, ConcurrentLossOfEffectivenessAndStuck) {
 
 TEST(FdirDesignFault, ThesisModeIsTriedFirstWhenRequested) {
   const ToolRun r = Tool({kLF, "--vehicle", "1", "--fault", "actuator=2,type=outage", "--mode", "thesis", "--json"});
-  ASSERT_TRUE(r.code == kExitOk || r.code == kExitUncertified) << r.err;
+  ASSERT_TRUE(r.code == exit_code::kOk || r.code == exit_code::kUncertified) << r.err;
   ExpectAllKeys(r.j, 4, 2);
   EXPECT_EQ(r.j["requested_mode"], "thesis");
   ASSERT_GE(r.j["attempts"].size(), 1u);
   EXPECT_EQ(r.j["attempts"][0]["mode"], "thesis");
-  if (r.code == kExitOk) {
+  if (r.code == exit_code::kOk) {
     EXPECT_EQ(r.j["mode"], r.j["attempts"].back()["mode"]);
   }
 }
 
 TEST(FdirDesignFault, HumanReadableSummaryNamesTheVehicleAndStatus) {
   const ToolRun r = Tool({kLF, "--vehicle", "3", "--fault", "actuator=2,type=stuck,value=1.0"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   EXPECT_NE(r.out.find("vehicle 3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("status certified"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stuck compensation"), std::string::npos) << r.out;
@@ -376,7 +377,7 @@ TEST(FdirDesignUncertified, UncontrollableAfterOutageExits3AndStillPrintsTheJson
   const std::string path = WriteScenario(
       "uncontrollable", "  m: {A: [[0, 0], [0, 0.5]], B: [[1, 0], [0, 1]], C: [[1, 0]]}\n", "m");
   const ToolRun r = Tool({path, "--vehicle", "1", "--fault", "actuator=2,type=outage", "--json"});
-  ASSERT_EQ(r.code, kExitUncertified) << r.err << r.out;
+  ASSERT_EQ(r.code, exit_code::kUncertified) << r.err << r.out;
   ExpectAllKeys(r.j, 2, 2);
   EXPECT_EQ(r.j["status"], "uncertified");
   ASSERT_EQ(r.j["attempts"].size(), 2u);
@@ -400,7 +401,7 @@ TEST(FdirDesignUncertified, UncontrollableAfterOutageExits3AndStillPrintsTheJson
 TEST(FdirDesignErrors, EveryActuatorLostIsADesignError) {
   const ToolRun r = Tool({kLF, "--vehicle", "1", "--fault", "actuator=1,type=outage", "--fault", "actuator=2,type=outage",
                       "--json"});
-  EXPECT_EQ(r.code, kExitDesignError);
+  EXPECT_EQ(r.code, exit_code::kFailed);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("every actuator is lost"), std::string::npos) << r.err;
 }
@@ -411,7 +412,7 @@ TEST(FdirDesignErrors, DifferentVehicleModelsAreADesignError) {
                                          "  other: {A: [[0, 1], [0, -1]], B: [[0, 0], [1, 1]], C: [[1, 0]]}\n",
                                          "other");
   const ToolRun r = Tool({path, "--json"});
-  EXPECT_EQ(r.code, kExitDesignError);
+  EXPECT_EQ(r.code, exit_code::kFailed);
   EXPECT_NE(r.err.find("identical vehicles"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("other"), std::string::npos) << r.err;
 }
@@ -423,7 +424,7 @@ void ExpectUsageError(const std::vector<std::string>& args, const std::vector<st
   const ToolRun r = Tool(args);
   std::string cmd;
   for (const auto& a : args) cmd += " " + a;
-  EXPECT_EQ(r.code, kExitUsage) << cmd << "\n" << r.err;
+  EXPECT_EQ(r.code, exit_code::kBadInput) << cmd << "\n" << r.err;
   EXPECT_TRUE(r.out.empty()) << cmd << "\n" << r.out;
   for (const auto& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << cmd << ": '" << n << "' not in: " << r.err;
 }
@@ -458,6 +459,9 @@ TEST(FdirDesignErrors, VehicleIsTheLeaderOrUnknown) {
   ExpectUsageError({kLF, "--vehicle", "0", "--json"}, {"--vehicle", "leader"});
   ExpectUsageError({kLF, "--vehicle", "9", "--fault", "actuator=2,type=outage"}, {"--vehicle", "9"});
   ExpectUsageError({kLF, "--vehicle", "x1", "--fault", "actuator=2,type=outage"}, {"--vehicle", "x1"});
+  ExpectUsageError({kLF, "--vehicle", "0x1", "--fault", "actuator=2,type=outage"}, {"--vehicle", "0x1"});
+  ExpectUsageError({kLF, "--vehicle", "", "--fault", "actuator=2,type=outage"}, {"--vehicle", "''"});
+  ExpectUsageError({kLF, "--vehicle", "64", "--fault", "actuator=2,type=outage"}, {"--vehicle", "64", "0..63"});
 }
 
 TEST(FdirDesignErrors, UnknownKeyAndMissingValue) {
@@ -471,7 +475,7 @@ TEST(FdirDesignErrors, UnknownKeyAndMissingValue) {
   ExpectUsageError({kLF, "--vehicle", "1", "--fault", "actuator=2,type=stuck"}, {"value", "missing"});
   ExpectUsageError({kLF, "--vehicle", "1", "--fault", "actuator=2,type=outage,value=1"}, {"value", "type=stuck"});
   ExpectUsageError({kLF, "--vehicle", "1", "--fault", "actuator=2,type=outage,actuator=1"}, {"actuator", "twice"});
-  ExpectUsageError({kLF, "--vehicle", "1", "--fault"}, {"--fault", "missing value"});
+  ExpectUsageError({kLF, "--vehicle", "1", "--fault"}, {"--fault", "missing"});
 }
 
 TEST(FdirDesignErrors, NotANumber) {
@@ -494,6 +498,10 @@ TEST(FdirDesignErrors, CommandLineAndScenario) {
   ExpectUsageError({kLF, kLL}, {"SCENARIO"});
   ExpectUsageError({kLF, "--verbose"}, {"--verbose"});
   ExpectUsageError({kLF, "--mode", "global"}, {"--mode", "global"});
+  ExpectUsageError({kLF, "--mode", "local", "--mode", "thesis"}, {"--mode"});
+  ExpectUsageError({kLF, "--json=yes"}, {"json"});
+  ExpectUsageError({kLF, "--ch5-offline", "--u0-max", "-1"}, {"--u0-max", "-1"});
+  ExpectUsageError({kLF, "--ch5-offline", "--u0-max", "1e400"}, {"--u0-max", "1e400"});
   ExpectUsageError({kDir + "/no_such_scenario.yaml", "--json"}, {"no_such_scenario.yaml", "cannot read"});
   const std::string bad = ::testing::TempDir() + "/fdir_design_bad.yaml";
   std::ofstream(bad) << "name: bad\n";
@@ -528,8 +536,14 @@ TEST(FdirDesignArgs, ParsesEveryForm) {
 
 TEST(FdirDesignTool, HelpExitsZero) {
   const ToolRun r = Tool({"--help"});
-  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_EQ(r.code, exit_code::kOk);
   EXPECT_NE(r.out.find("usage: fdir_design"), std::string::npos);
+}
+
+TEST(FdirDesignTool, VersionExitsZero) {
+  const ToolRun r = Tool({"--version"});
+  EXPECT_EQ(r.code, exit_code::kOk);
+  EXPECT_EQ(r.out, std::string("fdir_design (fdir_team) ") + kVersion + "\n");
 }
 
 }  // namespace

@@ -3,10 +3,10 @@
 include(GoogleTest)
 
 add_executable(transport_echo echo_main.cc)
-target_link_libraries(transport_echo PRIVATE fdir_transport)
+target_link_libraries(transport_echo PRIVATE fdir_transport fdir_cli)
 
 add_executable(transport_discovery_check discovery_check.cc)
-target_link_libraries(transport_discovery_check PRIVATE fdir_transport)
+target_link_libraries(transport_discovery_check PRIVATE fdir_transport fdir_cli)
 
 add_executable(transport_unit_tests
   message_samples.cc

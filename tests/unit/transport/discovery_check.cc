@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::transport {
@@ -30,24 +32,6 @@ struct Args {
   int domain = 180;
   double timeout_s = 60.0;
 };
-
-Args ParseArgs(int argc, char** argv) {
-  Args args;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    const std::string value = argv[i + 1];
-    if (flag == "--backend") args.backend = ParseBackend(value);
-    else if (flag == "--id") args.id = std::stoi(value);
-    else if (flag == "--count") args.count = std::stoi(value);
-    else if (flag == "--domain") args.domain = std::stoi(value);
-    else if (flag == "--timeout") args.timeout_s = std::stod(value);
-    else throw std::invalid_argument("unknown flag " + flag);
-  }
-  if (args.count < 1 || args.id < 0 || args.id >= args.count) {
-    throw std::invalid_argument("need 0 <= --id < --count");
-  }
-  return args;
-}
 
 int Run(const Args& args) {
   const auto start = Clock::now();
@@ -122,17 +106,42 @@ int Run(const Args& args) {
       args.id, BackendName(args.backend).c_str(), heard_count, args.count, done_count, args.count,
       discovered_after, peak_readers, peak_writers, acknowledged ? "yes" : "no", missing.c_str(),
       ok ? "OK" : "FAIL");
-  return ok ? 0 : 1;
+  return ok ? exit_code::kOk : exit_code::kFailed;
 }
 
 }  // namespace
 }  // namespace fdir::transport
 
 int main(int argc, char** argv) {
+  using namespace fdir;
+  CLI::App app{"transport_discovery_check: one of N processes that must all discover each other"};
+  runtime::ConfigureApp(app, "transport_discovery_check",
+                        "Exit status: 0 all N heard within the timeout, 1 some missing or a failure, 2 bad command line.");
+  transport::Args args;
+  app.add_option_function<std::string>(
+         "--backend",
+         [&args](const std::string& text) {
+           try {
+             args.backend = transport::ParseBackend(text);
+           } catch (const std::invalid_argument& e) {
+             throw runtime::UsageError(std::string("--backend: ") + e.what());
+           }
+         },
+         "fast|cyclone (default cyclone)")
+      ->type_name("fast|cyclone");
+  runtime::AddIntFlag(app, "--count", &args.count, 1, 1000, "number of processes N (default 2)");
+  runtime::AddIntFlag(app, "--id", &args.id, 0, 999, "this process's id, 0..N-1 (default 0)");
+  runtime::AddIntFlag(app, "--domain", &args.domain, 0, 232, "DDS domain id (default 180)");
+  runtime::AddNumberFlag(app, "--timeout", &args.timeout_s, runtime::NumberRule::kPositive, "seconds (default 60)");
+  if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
+  if (args.id >= args.count) {
+    std::fprintf(stderr, "transport_discovery_check: --id: %d is not below --count %d\n", args.id, args.count);
+    return exit_code::kBadInput;
+  }
   try {
-    return fdir::transport::Run(fdir::transport::ParseArgs(argc, argv));
+    return transport::Run(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "transport_discovery_check: %s\n", e.what());
-    return 2;
+    return exit_code::kFailed;
   }
 }

@@ -13,6 +13,8 @@
 #include <thread>
 #include <tuple>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::transport {
@@ -69,21 +71,38 @@ int Run(Backend backend, int domain_id) {
     std::apply([](auto&... channel) { (channel.Pump(), ...); }, channels);
   }
   stdin_watch.join();
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace
 }  // namespace fdir::transport
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s <fast|cyclone> <domain_id>\n", argv[0]);
-    return 2;
-  }
+  using namespace fdir;
+  CLI::App app{"transport_echo: republishes every sample of every message type (helper of the cross-process tests)"};
+  runtime::ConfigureApp(app, "transport_echo", "Exits when its standard input closes.");
+  transport::Backend backend = transport::Backend::kCyclone;
+  int domain = 0;
+  app.add_option_function<std::string>(
+         "BACKEND",
+         [&backend](const std::string& text) {
+           try {
+             backend = transport::ParseBackend(text);
+           } catch (const std::invalid_argument& e) {
+             throw runtime::UsageError(std::string("BACKEND: ") + e.what());
+           }
+         },
+         "fast|cyclone")
+      ->required();
+  app.add_option_function<std::string>(
+         "DOMAIN", [&domain](const std::string& text) { domain = runtime::ParseIntFlag("DOMAIN", text, 0, 232); },
+         "DDS domain id")
+      ->required();
+  if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    return fdir::transport::Run(fdir::transport::ParseBackend(argv[1]), std::stoi(argv[2]));
+    return transport::Run(backend, domain);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "transport_echo: %s\n", e.what());
-    return 1;
+    return exit_code::kFailed;
   }
 }

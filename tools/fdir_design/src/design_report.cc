@@ -149,7 +149,7 @@ DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s
     j["theorem31_certificate"] = h["theorem31_certificate"];
     j["sdp_status"] = h["sdp_status"];
     j["solve_ms"] = Number(healthy.solve_ms);
-    report.exit_code = healthy.certificate.certified ? kExitOk : kExitUncertified;
+    report.exit_code = healthy.certificate.certified ? exit_code::kOk : exit_code::kUncertified;
     return report;
   }
 
@@ -195,7 +195,7 @@ DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s
   j["neighbours"] = ctx.rows.neighbours;
   j["team_certificate"] = Number(team.margin);
   j["healthy"] = HealthyJson(healthy);
-  report.exit_code = certified ? kExitOk : kExitUncertified;
+  report.exit_code = certified ? exit_code::kOk : exit_code::kUncertified;
   return report;
 }
 
@@ -246,7 +246,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
     inputs = design_store::Ch5InputsOf(s);
   } catch (const std::exception& e) {
     err << "fdir_design: --ch5-offline: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   const std::string path = request.out_path.empty() ? design_store::Ch5DesignPath(s) : request.out_path;
   design_store::StoredCh5Design design;
@@ -266,7 +266,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
     }
   } catch (const std::exception& e) {
     err << "fdir_design: chapter-5 design failed: " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   }
   nlohmann::json j = {{"file", path},
                       {"method", design.method},
@@ -309,7 +309,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
         << ") in " << design.solve_ms << " ms, " << (design.certificate.certified ? "certified" : "NOT certified")
         << " for every graph; bound " << design.bound << "; stored in " << path << " (hash " << design.input_hash << ")\n";
   }
-  return design.certificate.certified ? kExitOk : kExitUncertified;
+  return design.certificate.certified ? exit_code::kOk : exit_code::kUncertified;
 }
 
 }  // namespace
@@ -318,20 +318,24 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   DesignRequest request;
   try {
     request = ParseDesignArgs(args);
-  } catch (const RequestError& e) {
+  } catch (const runtime::UsageError& e) {
     err << "fdir_design: " << e.what() << "\n" << Usage();
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   if (request.help) {
     out << Usage();
-    return kExitOk;
+    return exit_code::kOk;
+  }
+  if (request.version) {
+    out << runtime::VersionLine("fdir_design") << "\n";
+    return exit_code::kOk;
   }
   scenario::Scenario s;
   try {
     s = scenario::LoadScenario(request.scenario_path);
   } catch (const scenario::ScenarioError& e) {
     err << "fdir_design: invalid scenario: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   if (request.ch5_offline) return RunCh5Offline(request, s, out, err);
   if (!request.mode_given)
@@ -340,26 +344,26 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
                        : supervisor_free::ReconfigurationMode::kLocal;
   try {
     ValidateRequest(request, s);
-  } catch (const RequestError& e) {
+  } catch (const runtime::UsageError& e) {
     err << "fdir_design: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   DesignReport report;
   try {
     report = RunDesign(request, s);
   } catch (const supervisor_free::DesignError& e) {
     err << "fdir_design: design failed: " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   } catch (const std::exception& e) {
     err << "fdir_design: design failed (unexpected error): " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   }
   if (request.json) {
     out << report.json.dump() << "\n";
   } else {
     out << HumanSummary(report.json);
   }
-  if (report.exit_code == kExitUncertified)
+  if (report.exit_code == exit_code::kUncertified)
     err << "fdir_design: not certified"
         << (report.json.contains("vehicle") ? " (vehicle " + std::to_string(report.json["vehicle"].get<int>()) + ")" : "")
         << ": " << report.json.value("message", report.json.value("note", "")) << "\n";

@@ -1,8 +1,6 @@
 #include "fdir/design_tool/design_request.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -18,27 +16,6 @@ std::string Trim(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t");
   return s.substr(b, e - b + 1);
-}
-
-// Whole-token, finite number; std::strtod alone accepts "nan", "inf" and trailing garbage.
-double ParseNumber(const std::string& text, const std::string& field) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
-    throw RequestError(field, "expected a number, got '" + text + "'");
-  if (!std::isfinite(v)) throw RequestError(field, "must be a finite number, got '" + text + "'");
-  return v;
-}
-
-int ParseInteger(const std::string& text, const std::string& field, const std::string& what) {
-  errno = 0;
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < -2147483647L ||
-      v > 2147483647L)
-    throw RequestError(field, "expected " + what + " (an integer), got '" + text + "'");
-  return static_cast<int>(v);
 }
 
 std::string Join(const std::vector<int>& ids) {
@@ -75,7 +52,8 @@ ActuatorFault ParseFaultSpec(const std::string& spec) {
 
   ActuatorFault f;
   if (!kv.count("actuator")) throw RequestError(where + ": actuator", "missing (required, 1-based channel)");
-  f.actuator = ParseInteger(kv["actuator"], where + ": actuator", "an actuator number");
+  f.actuator = runtime::ParseIntFlag(where + ": actuator", kv["actuator"], std::numeric_limits<int>::min(),
+                                     std::numeric_limits<int>::max());
   if (f.actuator < 1)
     throw RequestError(where + ": actuator", "actuator " + kv["actuator"] + " is not >= 1 (channels are 1-based)");
   if (!kv.count("type")) throw RequestError(where + ": type", "missing (required: loe, outage or stuck)");
@@ -99,13 +77,13 @@ ActuatorFault ParseFaultSpec(const std::string& spec) {
   if (f.type == FaultType::kLoe) {
     if (!kv.count("effectiveness"))
       throw RequestError(where + ": effectiveness", "missing (required for type=loe: Gamma_hat in (0, 1])");
-    f.effectiveness = ParseNumber(kv["effectiveness"], where + ": effectiveness");
+    f.effectiveness = runtime::ParseNumberFlag(where + ": effectiveness", kv["effectiveness"], runtime::NumberRule::kFinite);
     if (!(f.effectiveness > 0.0 && f.effectiveness <= 1.0))
       throw RequestError(where + ": effectiveness", "must lie in (0, 1], got " + kv["effectiveness"] +
                                                         (f.effectiveness <= 0.0 ? " (use type=outage for a lost actuator)" : ""));
     f.bound = 0.0;
     if (kv.count("bound")) {
-      f.bound = ParseNumber(kv["bound"], where + ": bound");
+      f.bound = runtime::ParseNumberFlag(where + ": bound", kv["bound"], runtime::NumberRule::kFinite);
       if (!(f.bound >= 0.0)) throw RequestError(where + ": bound", "must be >= 0, got " + kv["bound"]);
     }
     if (f.effectiveness - 2.0 * f.bound < 0.0) {
@@ -119,85 +97,65 @@ ActuatorFault ParseFaultSpec(const std::string& spec) {
   } else if (f.type == FaultType::kStuck) {
     if (!kv.count("value"))
       throw RequestError(where + ": value", "missing (required for type=stuck: the stuck command, rad)");
-    f.stuck_value = ParseNumber(kv["value"], where + ": value");
+    f.stuck_value = runtime::ParseNumberFlag(where + ": value", kv["value"], runtime::NumberRule::kFinite);
   }
   return f;
 }
 
 DesignRequest ParseDesignArgs(const std::vector<std::string>& args) {
   DesignRequest r;
-  bool& mode_given = r.mode_given;
+  CLI::App app{"fdir_design: the design library as a command-line tool"};
+  runtime::ConfigureApp(app, "fdir_design");
+  // --help and --version are plain switches here: RunDesignTool prints Usage() and the version.
+  app.set_help_flag();
+  app.set_version_flag();
+  runtime::AddSwitch(app, "-h,--help", &r.help, "print the usage and exit");
+  runtime::AddSwitch(app, "--version", &r.version, "print the version and exit");
+  runtime::AddSwitch(app, "--json", &r.json, "one JSON object on stdout");
+  runtime::AddSwitch(app, "--ch5-offline", &r.ch5_offline, "the chapter-5 off-line switching design");
+  runtime::AddSwitch(app, "--if-stale", &r.if_stale, "with --ch5-offline: keep an up-to-date file");
+  runtime::AddNumberFlag(app, "--u0-max", &r.u0_max, runtime::NumberRule::kNonNegative, "sup |u_0| of the leader (rad)");
+  runtime::AddTextFlag(app, "--out", &r.out_path, "file for the chapter-5 design");
+  runtime::AddIntFlag(app, "--vehicle", &r.vehicle, 0, runtime::kMaxVehicleId, "the faulty vehicle");
+  app.add_option_function<std::vector<std::string>>(
+         "--fault",
+         [&r](const std::vector<std::string>& specs) {
+           for (const auto& spec : specs) {
+             r.faults.push_back(ParseFaultSpec(spec));
+             r.fault_specs.push_back(spec);
+           }
+         },
+         "one actuator fault, repeatable")
+      ->type_name("SPEC")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option_function<std::string>(
+      "--mode",
+      [&r](const std::string& m) {
+        r.mode_given = true;
+        if (m == "thesis") {
+          r.mode = ReconfigurationMode::kThesis;
+        } else if (m == "local") {
+          r.mode = ReconfigurationMode::kLocal;
+        } else {
+          throw RequestError("--mode", "unknown mode '" + m + "' (expected thesis or local)");
+        }
+      },
+      "preferred reconfiguration mode");
   std::vector<std::string> positional;
-  for (size_t i = 0; i < args.size(); ++i) {
-    std::string arg = args[i];
-    std::optional<std::string> inline_value;
-    if (arg.rfind("--", 0) == 0) {
-      const auto eq = arg.find('=');
-      if (eq != std::string::npos) {
-        inline_value = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-      }
-    }
-    auto value = [&](const std::string& what) -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw RequestError(arg, "missing value (expected " + what + ")");
-      return args[++i];
-    };
-    auto no_value = [&]() {
-      if (inline_value) throw RequestError(arg, "takes no value, got '" + *inline_value + "'");
-    };
-    if (arg == "--help" || arg == "-h") {
-      no_value();
-      r.help = true;
-    } else if (arg == "--json") {
-      no_value();
-      r.json = true;
-    } else if (arg == "--ch5-offline") {
-      no_value();
-      r.ch5_offline = true;
-    } else if (arg == "--if-stale") {
-      no_value();
-      r.if_stale = true;
-    } else if (arg == "--u0-max") {
-      const std::string v = value("sup |u_0| of the leader (rad)");
-      try {
-        r.u0_max = std::stod(v);
-      } catch (const std::exception&) {
-        throw RequestError("--u0-max", "not a number: '" + v + "'");
-      }
-      if (!std::isfinite(*r.u0_max) || *r.u0_max < 0) throw RequestError("--u0-max", "must be finite and >= 0, got " + v);
-    } else if (arg == "--out") {
-      r.out_path = value("a file for the chapter-5 design");
-    } else if (arg == "--vehicle") {
-      const std::string v = value("a vehicle id");
-      if (r.vehicle) throw RequestError("--vehicle", "given twice (" + std::to_string(*r.vehicle) + " and " + v + ")");
-      r.vehicle = ParseInteger(v, "--vehicle", "a vehicle id");
-    } else if (arg == "--fault") {
-      const std::string spec = value("a fault, e.g. 'actuator=2,type=outage'");
-      r.faults.push_back(ParseFaultSpec(spec));
-      r.fault_specs.push_back(spec);
-    } else if (arg == "--mode") {
-      const std::string m = value("thesis or local");
-      if (mode_given) throw RequestError("--mode", "given twice");
-      mode_given = true;
-      if (m == "thesis") {
-        r.mode = ReconfigurationMode::kThesis;
-      } else if (m == "local") {
-        r.mode = ReconfigurationMode::kLocal;
-      } else {
-        throw RequestError("--mode", "unknown mode '" + m + "' (expected thesis or local)");
-      }
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw RequestError("option", "unknown option '" + args[i] + "' (see --help)");
-    } else {
-      positional.push_back(arg);
-    }
+  app.add_option("SCENARIO", positional, "scenario YAML");
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes the vector in reverse
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw runtime::UsageError(e.what());  // names the flag: "--fault: 1 required SPEC missing"
   }
-  if (r.help) return r;
+  if (r.help || r.version) return r;
   if (positional.empty()) throw RequestError("SCENARIO", "missing scenario file (fdir_design SCENARIO.yaml ...)");
   if (positional.size() > 1)
     throw RequestError("SCENARIO", "one scenario file expected, got '" + positional[0] + "' and '" + positional[1] + "'");
   r.scenario_path = positional[0];
+  if (r.scenario_path.empty()) throw RequestError("SCENARIO", "empty file name");
   if (!r.faults.empty() && !r.vehicle)
     throw RequestError("--vehicle", "missing: --fault needs --vehicle ID (the faulty follower)");
   return r;
@@ -231,6 +189,7 @@ void ValidateRequest(const DesignRequest& r, const scenario::Scenario& s) {
 
 std::string Usage() {
   return "usage: fdir_design SCENARIO.yaml [--vehicle ID] [--fault SPEC]... [--mode thesis|local] [--json]\n"
+         "       fdir_design --help | --version\n"
          "\n"
          "Without --fault: the healthy team design (Theorem 3.1, certified; ARE fallback otherwise).\n"
          "With --fault (needs --vehicle, a follower): the reconfiguration of that vehicle after the\n"

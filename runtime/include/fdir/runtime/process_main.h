@@ -1,11 +1,12 @@
-// The common body of every process main: parse flags, set up logging, load the
-// scenario, create the DDS participant, install signal handling, run, and turn
-// every error into a message on stderr and an exit status (2: usage or input).
+// The common body of every process main of a run: parse the flags (the shared ones and the
+// process's own), set up logging, load the scenario, create the DDS participant, install signal
+// handling, run, and turn every error into a message on stderr and an exit status:
+// exit_code::kBadInput for bad input (a UsageError, an invalid scenario), exit_code::kFailed for
+// anything else (a failed design, a transport error, ...).
 #pragma once
 
 #include <functional>
 #include <string>
-#include <vector>
 
 #include "fdir/runtime/process_options.h"
 
@@ -17,10 +18,21 @@ struct ProcessContext {
   transport::Participant& participant;
 };
 
-/// @param name process name for logs and errors, @param usage its usage line,
-/// @param body the process loop; its return value is the exit status.
-int RunProcessMain(int argc, char** argv, const std::string& name, const std::string& usage,
-                   const std::vector<std::string>& extra_flags, const std::vector<std::string>& required,
-                   const std::function<int(const ProcessContext&)>& body);
+struct ProcessSpec {
+  std::string name;         ///< binary name, for --help, logs and errors
+  std::string description;  ///< first line of --help
+  std::string footer;       ///< end of --help (exit statuses)
+  /// Adds the process's own flags (besides kProcessFlags) to the app, bound to the caller's variables.
+  std::function<void(CLI::App&)> add_flags = [](CLI::App&) {};
+  /// After parsing: text added to `name` in every log line (e.g. the agent's vehicle id); may be empty.
+  std::function<std::string()> log_tag = [] { return std::string(); };
+};
+
+/// @param body the process loop, called once everything is set up; its return value is the exit status.
+int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::function<int(const ProcessContext&)>& body);
+
+/// The exit status and message of an exception escaping a process main: kBadInput for a
+/// UsageError or a scenario::ScenarioError, kFailed for every other std::exception.
+int ExitStatusOf(const std::exception& e);
 
 }  // namespace fdir::runtime

@@ -34,7 +34,7 @@ namespace fdir::design_tool {
 
 struct DesignReport {
   nlohmann::json json;
-  int exit_code = kExitOk;  ///< kExitOk or kExitUncertified
+  int exit_code = exit_code::kOk;  ///< exit_code::kOk or exit_code::kUncertified
 };
 
 /// Runs the request on the scenario. The request must have passed ValidateRequest.
@@ -46,7 +46,7 @@ DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s
 std::string HumanSummary(const nlohmann::json& report);
 
 /// The whole tool: parse, load, validate, design, print the report to `out` and errors to `err`.
-/// @return the exit status (kExit*).
+/// @return the exit status (exit_codes.h: kOk, kFailed, kBadInput, kUncertified).
 int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fdir::design_tool

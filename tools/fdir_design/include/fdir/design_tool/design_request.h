@@ -11,8 +11,14 @@
 //   value          stuck only: the stuck command u_hat^k (rad), finite       (required for stuck)
 // Several --fault flags are concurrent faults of the same vehicle (on different actuators); they
 // need --vehicle, a follower (LF) or agent (LL) id. Without --fault the healthy team design is
-// reported. Every problem is a RequestError naming the field and the offending value; the tool
-// exits with kExitUsage for them.
+// reported. Every problem is a runtime::UsageError (a RequestError for the fault specs and the
+// scenario checks) naming the field and the offending value; the tool exits with
+// exit_code::kBadInput for them. The flags are read with CLI11 (runtime/cli.h): --help, --version,
+// strict numbers, unknown flags refused.
+//
+// Exit status (exit_codes.h): kOk designed and certified; kFailed the design failed (DesignError:
+// infeasible, every actuator lost, ...); kBadInput bad command line, fault spec or scenario;
+// kUncertified no mode certified (the JSON is printed, the current gain kept).
 #pragma once
 
 #include <optional>
@@ -20,23 +26,19 @@
 #include <string>
 #include <vector>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/faults.h"
 #include "supervisor_free/reconfiguration.h"
 
 namespace fdir::design_tool {
 
-/// Exit status of fdir_design.
-inline constexpr int kExitOk = 0;           ///< designed and certified
-inline constexpr int kExitDesignError = 1;  ///< DesignError (infeasible, all actuators lost, ...)
-inline constexpr int kExitUsage = 2;        ///< bad command line, fault spec or scenario
-inline constexpr int kExitUncertified = 3;  ///< no mode certified: JSON printed, current gain kept
-
-/// A command-line problem; what() reads "<field>: <problem>".
-class RequestError : public std::runtime_error {
+/// A command-line problem with the field it is about; what() reads "<field>: <problem>".
+class RequestError : public runtime::UsageError {
  public:
   RequestError(const std::string& field, const std::string& problem)
-      : std::runtime_error(field + ": " + problem), field_(field) {}
+      : runtime::UsageError(field + ": " + problem), field_(field) {}
   const std::string& field() const { return field_; }
 
  private:
@@ -52,6 +54,7 @@ struct DesignRequest {
   bool mode_given = false;  ///< false: the scenario's design.reconfiguration decides (as in the agents)
   bool json = false;
   bool help = false;
+  bool version = false;
   // Chapter 5: compute the off-line switching design (Q1 or C1) and store it (design_store).
   bool ch5_offline = false;
   std::string out_path;  ///< "" = the scenario's design file (design_store::Ch5DesignPath)
@@ -64,8 +67,8 @@ struct DesignRequest {
 /// apply to the type). @throws RequestError with field "--fault '<spec>': <key>".
 supervisor_free::ActuatorFault ParseFaultSpec(const std::string& spec);
 
-/// Arguments after argv[0] -> request. @throws RequestError (unknown option, missing value, no or
-/// two scenario files, --fault without --vehicle, a bad SPEC).
+/// Arguments after argv[0] -> request. @throws runtime::UsageError (unknown option, missing value,
+/// a malformed number, no or two scenario files, --fault without --vehicle, a bad SPEC).
 DesignRequest ParseDesignArgs(const std::vector<std::string>& args);
 
 /// Checks the request against the scenario: the vehicle exists and is not the leader, every
