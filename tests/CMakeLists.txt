@@ -8,9 +8,16 @@ foreach(dir unit/supervisor_free unit/transport unit/runtime unit/scenario unit/
   endif()
 endforeach()
 
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Documentation: every design-note reference in a tracked file resolves inside the repository
+# (docs/README.md). Needs only Python and git.
+add_test(NAME docs.references
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.references PROPERTIES LABELS docs TIMEOUT 60)
+
 # Every binary in build/bin and every launch script: --help, --version (one version), malformed
 # numbers and unused flags refused with exit 2 (tests/cli/test_command_lines.py). Starts no team.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli.command_lines
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_command_lines.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 300 LABELS cli)

@@ -2,6 +2,7 @@
 
 #include "fdir/runtime/cli.h"
 #include "fdir/runtime/process_options.h"
+#include "fdir/runtime/wire_codec.h"
 
 namespace fdir::tools {
 
@@ -21,11 +22,9 @@ transport::FaultCommand MakeFaultCommand(const FaultRequestFlags& f) {
   transport::FaultCommand c;
   c.vehicle = f.vehicle;
   c.actuator = f.actuator;
-  if (f.type == "loe") c.type = transport::kFaultLoe;
-  else if (f.type == "outage") c.type = transport::kFaultOutage;
-  else if (f.type == "stuck") c.type = transport::kFaultStuck;
-  else if (f.type == "clear") c.type = transport::kFaultClear;
-  else throw runtime::UsageError("--type: '" + f.type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  const auto parsed = supervisor_free::FaultTypeFromString(f.type);
+  if (!parsed) throw runtime::UsageError("--type: '" + f.type + "' is not a fault type (expected loe, outage, stuck or clear)");
+  c.type = runtime::FaultCommandCode(*parsed);
   if (f.effectiveness) {
     if (c.type != transport::kFaultLoe) throw runtime::UsageError("--effectiveness: only a loe fault takes an effectiveness");
     c.effectiveness = *f.effectiveness;
@@ -45,9 +44,8 @@ transport::FaultCommand MakeFaultCommand(const FaultRequestFlags& f) {
 }
 
 std::string DescribeFault(const transport::FaultCommand& c) {
-  static const char* kNames[] = {"?", "loe", "outage", "stuck", "clear"};
   std::string text = "vehicle " + std::to_string(c.vehicle) + " actuator " + std::to_string(c.actuator) + " " +
-                     kNames[(c.type >= 1 && c.type <= 4) ? c.type : 0];
+                     supervisor_free::ToString(runtime::FaultTypeOfCommandCode(c.type));
   if (c.type == transport::kFaultLoe) text += " effectiveness " + std::to_string(c.effectiveness);
   if (c.has_value) text += " value " + std::to_string(c.value);
   return text;
