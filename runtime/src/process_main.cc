@@ -6,6 +6,7 @@
 
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
+#include "fdir/runtime/startup_failure.h"
 
 namespace fdir::runtime {
 
@@ -32,7 +33,8 @@ int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::fu
     return body({options, scenario, *participant});
   } catch (const std::exception& e) {
     const int status = ExitStatusOf(e);
-    std::cerr << spec.name << ": " << (status == exit_code::kBadInput ? "" : "failed: ") << e.what() << "\n";
+    const bool says_why = status == exit_code::kBadInput || dynamic_cast<const StartupFailure*>(&e);
+    std::cerr << spec.name << ": " << (says_why ? "" : "failed: ") << e.what() << "\n";
     return status;
   }
 }

@@ -31,8 +31,9 @@ struct ProcessSpec {
 /// @param body the process loop, called once everything is set up; its return value is the exit status.
 int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::function<int(const ProcessContext&)>& body);
 
-/// The exit status and message of an exception escaping a process main: kBadInput for a
-/// UsageError or a scenario::ScenarioError, kFailed for every other std::exception.
+/// The exit status of an exception escaping a process main: kBadInput for a UsageError or a
+/// scenario::ScenarioError, kFailed for every other std::exception (a StartupFailure included:
+/// a process that cannot start is an internal failure, whatever the cause it reports).
 int ExitStatusOf(const std::exception& e);
 
 }  // namespace fdir::runtime
