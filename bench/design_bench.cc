@@ -22,6 +22,8 @@
 
 #include <Eigen/Dense>
 
+#include "fdir/runtime/cli.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/scenario/ch6_problem.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/supervisor_free.h"
@@ -135,7 +137,7 @@ int RunChapter5(int runs) {
     ok &= r.certified();
   }
   std::printf("worst median R1: %.4f ms (target well under 1 ms): %s\n", worst, worst < 1.0 ? "met" : "NOT met");
-  return ok && worst < 1.0 ? 0 : 1;
+  return ok && worst < 1.0 ? fdir::exit_code::kOk : fdir::exit_code::kFailed;
 }
 
 
@@ -162,7 +164,7 @@ int RunChapter4(int runs) {
   Row("H1-H8 healthy (gamma bisection + ARE + certificate)", Time(std::max(1, runs / 4), [&] { h = sf::DesignHinfHealthy(m, g, o); }));
   std::printf("    -> %s, gamma_min %.5f (%d ARE solves), gamma %.5f\n", sf::ToString(h.status), h.gamma_search.gamma_min,
               h.gamma_search.solves, h.gamma);
-  if (!h.ok()) return 1;
+  if (!h.ok()) return fdir::exit_code::kFailed;
   sf::HinfAgentLaw current;
   current.gains = h.AgentGains(1);
   using FT = sf::FaultType;
@@ -185,7 +187,7 @@ int RunChapter4(int runs) {
     ok &= r.applied;
   }
   std::printf("worst median re-design: %.3f ms (target < 5 ms): %s\n", worst, worst < 5.0 ? "met" : "NOT met");
-  return ok && worst < 5.0 ? 0 : 1;
+  return ok && worst < 5.0 ? fdir::exit_code::kOk : fdir::exit_code::kFailed;
 }
 
 // Chapter 6: the case-study team of scenarios/ch6 (the scenario files are the data's one source).
@@ -230,11 +232,20 @@ int RunChapter6(int runs) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 && std::isdigit(static_cast<unsigned char>(argv[1][0])) ? std::max(1, std::atoi(argv[1])) : 200;
-  bool ch5 = true, ch4 = true, ch6 = true;
-  for (int a = 1; a < argc; ++a) ch5 &= std::string(argv[a]) != "--no-ch5";
-  for (int a = 1; a < argc; ++a) ch4 &= std::string(argv[a]) != "--no-ch4";
-  for (int a = 1; a < argc; ++a) ch6 &= std::string(argv[a]) != "--no-ch6";
+  CLI::App app{"design_bench: time of each supervisor_free design step (median over many runs)"};
+  fdir::runtime::ConfigureApp(app, "design_bench", "Exit status: 0 every target met, 1 a target missed or a design failed.");
+  int runs = 200;
+  bool no_ch5 = false;
+  app.add_option_function<std::string>(
+         "RUNS", [&runs](const std::string& text) { runs = fdir::runtime::ParseIntFlag("RUNS", text, 1, 1000000); },
+         "runs per figure (default 200)")
+      ->type_name("INT");
+  bool no_ch4 = false, no_ch6 = false;
+  fdir::runtime::AddSwitch(app, "--no-ch5", &no_ch5, "skip the chapter-5 section (C1 takes minutes)");
+  fdir::runtime::AddSwitch(app, "--no-ch4", &no_ch4, "skip the chapter-4 section");
+  fdir::runtime::AddSwitch(app, "--no-ch6", &no_ch6, "skip the chapter-6 section");
+  if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
+  const bool ch5 = !no_ch5, ch4 = !no_ch4, ch6 = !no_ch6;
   const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   const sf::Graph g = CaseGraph();
   const sf::Graph ll = sf::WithoutLeader(g);
@@ -295,8 +306,11 @@ int main(int argc, char** argv) {
   }
   std::printf("\nworst median of an on-line ReconfigureAgent call: %.3f ms (target < 5 ms): %s\n", worst_online,
               worst_online < 5.0 ? "met" : "NOT met");
-  const int ch5_rc = ch5 ? RunChapter5(runs) : 0;
-  const int ch4_rc = ch4 ? RunChapter4(runs) : 0;
-  const int ch6_rc = ch6 ? RunChapter6(runs) : 0;
-  return worst_online < 5.0 && ch5_rc == 0 && ch4_rc == 0 && ch6_rc == 0 ? 0 : 1;
+  const int ch5_rc = ch5 ? RunChapter5(runs) : fdir::exit_code::kOk;
+  const int ch4_rc = ch4 ? RunChapter4(runs) : fdir::exit_code::kOk;
+  const int ch6_rc = ch6 ? RunChapter6(runs) : fdir::exit_code::kOk;
+  return worst_online < 5.0 && ch5_rc == fdir::exit_code::kOk && ch4_rc == fdir::exit_code::kOk &&
+                 ch6_rc == fdir::exit_code::kOk
+             ? fdir::exit_code::kOk
+             : fdir::exit_code::kFailed;
 }

@@ -189,7 +189,7 @@ DesignReport RunCh4Design(const DesignRequest& request, const scenario::Scenario
   if (!healthy.ok()) {
     j["status"] = "refused";
     j["message"] = "healthy design: " + std::string(sf::ToString(healthy.status)) + ": " + healthy.reason;
-    out.exit_code = kExitDesignError;
+    out.exit_code = exit_code::kFailed;
     return out;
   }
   if (!sampled.ok()) {
@@ -199,7 +199,7 @@ DesignReport RunCh4Design(const DesignRequest& request, const scenario::Scenario
        << ", boundary layer " << sampled.layer_radius << "); the limit is " << h_max << " s";
     j["status"] = "refused";
     j["message"] = os.str();
-    out.exit_code = kExitDesignError;
+    out.exit_code = exit_code::kFailed;
     return out;
   }
   j["status"] = "certified";
@@ -235,7 +235,7 @@ DesignReport RunCh4Design(const DesignRequest& request, const scenario::Scenario
   if (!res.applied) {
     j["status"] = "uncertified";
     j["message"] = res.reason;
-    out.exit_code = kExitUncertified;
+    out.exit_code = exit_code::kUncertified;
   }
   if (request.analyse) j["analysis"] = AnalysisJson(s, model, healthy, res.design, reported, truth, t_fault);
   return out;
