@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fdir/design_tool/design_report.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/design_tool/design_request.h"
 #include "fdir/scenario/scenario.h"
 
@@ -88,7 +89,7 @@ MatrixXd ClosedLoopFromReport(const scenario::Scenario& s, const json& vehicles)
 TEST(Ch6Tool, HealthyDesignIsWhatTheTheoremsAsk) {
   const std::string file = kDir + "ch6_A.yaml";
   const ToolRun r = Tool({file, "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   ASSERT_FALSE(r.j.is_discarded()) << r.out;
   EXPECT_EQ(r.j["status"], "certified");
   EXPECT_EQ(r.j["mode"], "healthy");
@@ -115,7 +116,7 @@ TEST(Ch6Tool, HealthyDesignIsWhatTheTheoremsAsk) {
 
 TEST(Ch6Tool, StuckReDesignIsCertifiedWithItsNeighbours) {
   const ToolRun r = Tool({kDir + "ch6_C_d6.yaml", "--vehicle", "4", "--fault", "actuator=2,type=stuck,value=5", "--json"});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
+  ASSERT_EQ(r.code, exit_code::kOk) << r.err;
   EXPECT_EQ(r.j["status"], "certified");
   EXPECT_EQ(r.j["members"], json::array({2, 4, 5}));
   const json& v = r.j["vehicles"][0];
@@ -139,7 +140,7 @@ TEST(Ch6Tool, TooLongAControlPeriodIsRefusedWithTheReason) {
   const std::string path = ::testing::TempDir() + "/ch6_long_period.yaml";
   std::ofstream(path) << yaml;
   const ToolRun r = Tool({path, "--json"});
-  EXPECT_EQ(r.code, kExitUncertified);
+  EXPECT_EQ(r.code, exit_code::kUncertified);
   EXPECT_EQ(r.j["status"], "uncertified");
   EXPECT_NE(r.j["reason"].get<std::string>().find("control period h = 0.2 s too long"), std::string::npos);
   EXPECT_NE(r.err.find("shorten the control period"), std::string::npos) << r.err;
@@ -148,11 +149,11 @@ TEST(Ch6Tool, TooLongAControlPeriodIsRefusedWithTheReason) {
 
 TEST(Ch6Tool, ModeAndImpossibleFaultsAreRefused) {
   ToolRun r = Tool({kDir + "ch6_A.yaml", "--vehicle", "2", "--fault", "actuator=1,type=outage", "--mode", "local"});
-  EXPECT_EQ(r.code, kExitUsage);
+  EXPECT_EQ(r.code, exit_code::kBadInput);
   EXPECT_NE(r.err.find("--mode"), std::string::npos) << r.err;
   r = Tool({kDir + "ch6_A.yaml", "--vehicle", "2", "--fault", "actuator=1,type=outage", "--fault", "actuator=2,type=outage",
             "--json"});
-  EXPECT_EQ(r.code, kExitDesignError);
+  EXPECT_EQ(r.code, exit_code::kFailed);
   EXPECT_EQ(r.j["status"], "bad input");
   EXPECT_NE(r.j["reason"].get<std::string>().find("every actuator is lost"), std::string::npos) << r.j["reason"];
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/scenario/graph_checks.h"
 #include "supervisor_free/design_error.h"
 
@@ -45,8 +46,8 @@ const char* StatusText(sf::RegulationStatus status) {
 }
 
 int ExitCode(sf::RegulationStatus status) {
-  if (status == sf::RegulationStatus::kOk) return kExitOk;
-  return status == sf::RegulationStatus::kUncertified ? kExitUncertified : kExitDesignError;
+  if (status == sf::RegulationStatus::kOk) return exit_code::kOk;
+  return status == sf::RegulationStatus::kUncertified ? exit_code::kUncertified : exit_code::kFailed;
 }
 
 json VehicleJson(const sf::RegulationTeam& team, int index, const sf::VehicleRegulatorDesign& d) {
@@ -173,7 +174,7 @@ DesignReport RunCh6Design(const DesignRequest& request, const scenario::Scenario
     j["sampled"] = SampledJson({});
     j["vehicles"] = json::array();
     j["solve_ms"] = Number(0.0);
-    report.exit_code = kExitDesignError;
+    report.exit_code = exit_code::kFailed;
     return report;
   }
   const sf::RegulationReconfiguration r = sf::ReconfigureRegulationVehicle(

@@ -341,7 +341,7 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   const bool ch6 = s.design.ch6.has_value();
   if (ch6 && request.mode_given) {
     err << "fdir_design: --mode: method ch6_output_regulation has one re-design (P1 + P2); drop --mode\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   DesignReport report;
   const bool ch4 = s.design.method == "ch4_hinf";
@@ -359,7 +359,7 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   } else {
     out << (ch6 ? Ch6HumanSummary(report.json) : ch4 ? Ch4HumanSummary(report.json) : HumanSummary(report.json));
   }
-  if (ch6 && report.exit_code != kExitOk) {
+  if (ch6 && report.exit_code != exit_code::kOk) {
     err << "fdir_design: " << report.json["status"].get<std::string>() << ": " << report.json["reason"].get<std::string>() << "\n";
     return report.exit_code;
   }

@@ -25,8 +25,8 @@
 
 namespace fdir::design_tool {
 
-/// The fdir_design report of a chapter-6 scenario. exit_code: kExitOk (certified), kExitUncertified
-/// (designed, not certified: the current gain stays), kExitDesignError (no solution / bad input).
+/// The fdir_design report of a chapter-6 scenario. exit_code: exit_code::kOk (certified), exit_code::kUncertified
+/// (designed, not certified: the current gain stays), exit_code::kFailed (no solution / bad input).
 DesignReport RunCh6Design(const DesignRequest& request, const scenario::Scenario& s);
 
 /// A few human-readable lines of a RunCh6Design report.
