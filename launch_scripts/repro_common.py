@@ -84,18 +84,36 @@ def write_dat(path, times, data, name):
     return ids
 
 
-def gnuplot(script):
-    subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=False,
+def gq(text):
+    """`text` as a single-quoted gnuplot string: ' doubled; control characters, ` and @ (gnuplot's
+    command and macro substitutions) replaced by '?'. Same rule as fdir::monitor::GnuplotQuoted."""
+    out = []
+    for c in str(text):
+        if c == "'":
+            out.append("''")
+        elif ord(c) < 0x20 or ord(c) == 0x7f or c in "`@":
+            out.append("?")
+        else:
+            out.append(c)
+    return "'" + "".join(out) + "'"
+
+
+def gnuplot(script, cwd):
+    """Runs gnuplot (no shell) inside `cwd`: scripts name their files relative to it, so no path is
+    spliced into them; every title goes through gq()."""
+    subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=False, cwd=cwd,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
 def panel(dat, ids, title, ylabel, yrange=None, marks=()):
-    """gnuplot lines of one multiplot panel: one curve per vehicle, vertical lines at `marks`."""
-    lines = [f"set title '{title}'", f"set ylabel '{ylabel}'", "unset arrow"]
-    lines.append(f"set yrange [{yrange[0]}:{yrange[1]}]" if yrange else "set yrange [*:*]")
+    """gnuplot lines of one multiplot panel: one curve per vehicle, vertical lines at `marks`.
+    `dat` is read relative to the folder gnuplot() runs in (the PNG's folder)."""
+    lines = [f"set title {gq(title)}", f"set ylabel {gq(ylabel)}", "unset arrow"]
+    lines.append(f"set yrange [{float(yrange[0])!r}:{float(yrange[1])!r}]" if yrange else "set yrange [*:*]")
     for t in marks:
-        lines.append(f"set arrow from {t}, graph 0 to {t}, graph 1 nohead dt 3 lc rgb '#888888'")
-    parts = [f"'{dat}' using 1:{k + 2} with lines title '{'leader' if vid == 0 else f'vehicle {vid}'}'"
+        t = float(t)  # from summary.json: a number, never text
+        lines.append(f"set arrow from {t!r}, graph 0 to {t!r}, graph 1 nohead dt 3 lc rgb '#888888'")
+    parts = [f"{gq(os.path.basename(dat))} using 1:{k + 2} with lines title {gq('leader' if vid == 0 else f'vehicle {int(vid)}')}"
              for k, vid in enumerate(ids)]
     lines.append("plot " + ", ".join(parts))
     return lines

@@ -1,11 +1,18 @@
 #include "fdir/monitor/results_writer.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +39,57 @@ nlohmann::json BackendsObject(const std::string& text) {
 }
 
 }  // namespace
+
+std::string GnuplotQuoted(std::string_view text) {
+  std::string out = "'";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') {
+      out += "''";  // the only escape a single-quoted gnuplot string knows
+    } else if (u < 0x20 || u == 0x7f || c == '`' || c == '@') {
+      out += '?';  // line breaks end the command; backquotes and @ are gnuplot's substitutions
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+int RunGnuplot(const std::string& script, const std::string& dir) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  char arg0[] = "gnuplot";
+  char* argv[] = {arg0, nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[0]);
+  if (spawned != 0) {
+    close(fds[1]);
+    return -1;
+  }
+  // A gnuplot that dies early must not take the monitor with it (SIGPIPE): ignore it while writing.
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &previous);
+  size_t written = 0;
+  while (written < script.size()) {
+    const ssize_t w = write(fds[1], script.data() + written, script.size() - written);
+    if (w <= 0) break;  // gnuplot died: its exit status says why
+    written += static_cast<size_t>(w);
+  }
+  close(fds[1]);
+  sigaction(SIGPIPE, &previous, nullptr);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status)) return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : (written == script.size() ? 0 : -1);
+}
 
 void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std::string& path) {
   const auto& s = record.scenario();
@@ -147,7 +205,7 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
   for (int id : s.VehicleIds()) {
     const bool is_leader = leader && id == *leader;
     outputs_plot << (outputs_plot.tellp() > 0 ? ", " : "") << "'-' using 1:2 with lines lw " << (is_leader ? 3 : 1.5)
-                 << " title '" << (is_leader ? "leader " : "vehicle ") << id << "'";
+                 << " title " << GnuplotQuoted((is_leader ? "leader " : "vehicle ") + std::to_string(id));
     for (long k = 0; k < steps; k += stride) {
       const auto& r = record.steps(id)[static_cast<size_t>(k)];
       const Eigen::Map<const Eigen::VectorXd> x(r.truth.x.data(), n);
@@ -177,19 +235,17 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
     if (g.t_switch > 0)
       script << "set arrow from " << g.t_switch << ", graph 0 to " << g.t_switch
              << ", graph 1 nohead dt 3 lw 1 lc rgb 'gray40' back\n";
-  script << "set output '" << out_dir << "/outputs.png'\n"
-         << "set title '" << s.name << ": output y_1 = C_1 x of every vehicle" << (leader ? " against the leader" : "") << "'\n"
+  // gnuplot runs inside out_dir, so no path is spliced into the script; the scenario name is quoted as data.
+  script << "set output 'outputs.png'\n"
+         << "set title " << GnuplotQuoted(s.name + ": output y_1 = C_1 x of every vehicle" + (leader ? " against the leader" : "")) << "\n"
          << "set ylabel 'y_1 (depth [m] for the Sentry model)'\n"
          << "plot " << outputs_plot.str() << "\n" << outputs_data.str()
-         << "set output '" << out_dir << "/consensus_error.png'\n"
-         << "set title '" << s.name << ": consensus error norms |e_i|'\n"
+         << "set output 'consensus_error.png'\n"
+         << "set title " << GnuplotQuoted(s.name + ": consensus error norms |e_i|") << "\n"
          << "set ylabel '|e_i| (Euclidean norm, state units)'\nset logscale y\nset format y '10^{%L}'\n"
          << "plot " << errors_plot.str() << "\n" << errors_data.str();
-  FILE* gnuplot = popen("gnuplot", "w");
-  if (!gnuplot) throw std::runtime_error("cannot start gnuplot (apt-get install gnuplot-nox)");
-  const std::string text = script.str();
-  fwrite(text.data(), 1, text.size(), gnuplot);
-  const int status = pclose(gnuplot);
+  const int status = RunGnuplot(script.str(), out_dir);
+  if (status < 0) throw std::runtime_error("cannot run gnuplot in " + out_dir + " (apt-get install gnuplot-nox)");
   if (status != 0) throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) + ") drawing the plots in " + out_dir);
 }
 

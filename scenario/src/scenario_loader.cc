@@ -538,8 +538,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
               {"name", "timing", "models", "vehicles", "topology"});
     Scenario s;
     s.name = ReadString(root["name"], "name");
-    if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
-      throw ScenarioError("name", "must be a non-empty word without spaces or slashes, got '" + s.name + "'");
+    // The name reaches file names, plot titles and logs: letters, digits and _ . - only, so that no
+    // character of it can mean anything to a shell, an interpreter or a path.
+    if (s.name.empty() || s.name.size() > kMaxScenarioNameLength ||
+        s.name.find_first_not_of(kScenarioNameCharacters) != std::string::npos || s.name.front() == '.')
+      throw ScenarioError("name", "must be 1.." + std::to_string(kMaxScenarioNameLength) +
+                                      " characters of [A-Za-z0-9_.-], not starting with '.', got '" + Show(root["name"]) + "'");
     ParseTiming(root["timing"], &s.timing);
     ParseModels(root["models"], &s.models);
     ParseVehicles(root["vehicles"], &s);

@@ -1,5 +1,6 @@
 // Scenario validation: every bad input gives one error naming the field.
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +43,16 @@ TEST(Scenario, UnknownFieldIsNamed) {
   ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  contrl_period: 0.05"), "timing.contrl_period",
               "unknown field");
   ExpectError(Edited("name: ch3-leader-follower", "name: x\nnmae: y"), "nmae", "unknown field");
+}
+
+// The name reaches plot titles and file names: anything outside [A-Za-z0-9_.-] is refused, naming the field.
+TEST(Scenario, NameIsRestrictedToASafeCharacterSet) {
+  for (const std::string& bad : std::vector<std::string>{"\"a';x=system('id>PWNED_BY_SCENARIO');#\"", "\"a b\"", "\"a/b\"", "\"..\"", "\".hidden\"",
+                                "\"a`id`\"", "\"a@b\"", "\"a$(id)\"", "\"a\\nb\"", "\"\"", std::string(65, 'x')})
+    ExpectError(Edited("name: ch3-leader-follower", "name: " + bad), "name", "[A-Za-z0-9_.-]");
+  EXPECT_NO_THROW(ParseScenario(testing::ReadFile(kDefault)));
+  const std::string ok = "A-z_0.9" + std::string(57, 'x');
+  EXPECT_EQ(ParseScenario(testing::EditedFile(kDefault, "name: ch3-leader-follower", "name: " + ok)).name, ok);
 }
 
 TEST(Scenario, MissingRequiredField) {

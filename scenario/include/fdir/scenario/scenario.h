@@ -175,8 +175,13 @@ struct Disturbance {
   bool Any() const { return current_intensity > 0 || (measurement_noise_std.size() && measurement_noise_std.maxCoeff() > 0); }
 };
 
+/// Scenario names (field `name`): 1..64 of these characters, not starting with '.'.
+inline constexpr const char* kScenarioNameCharacters =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-";
+inline constexpr size_t kMaxScenarioNameLength = 64;
+
 struct Scenario {
-  std::string name;
+  std::string name;  // kScenarioNameCharacters only (it reaches file names and plot titles)
   std::string source;  // file the scenario was read from ("" when parsed from text)
   Timing timing;
   std::map<std::string, Model> models;
