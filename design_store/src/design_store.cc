@@ -1,13 +1,19 @@
 #include "design_store/design_store.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "supervisor_free/design_error.h"
 #include "supervisor_free/switching_bounds.h"
@@ -224,16 +230,46 @@ void Save(const std::string& path, const StoredCh5Design& d) {
   j["solve_ms"] = d.solve_ms;
   j["input_hash"] = d.input_hash;
   j["hash_algorithm"] = "FNV-1a 64 of the canonical input text (design_store.h)";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw DesignStoreError("Save: cannot open " + tmp + " for writing");
-    f << j.dump(2) << "\n";
-    if (!f) throw DesignStoreError("Save: writing " + tmp + " failed");
+  RefuseToReplaceForeignFile(path);
+  // A fresh temporary file (O_EXCL, never an existing file or a planted link), then an atomic rename.
+  std::string tmp = path + ".XXXXXX";
+  const int fd = mkstemp(tmp.data());
+  if (fd < 0) throw DesignStoreError("Save: cannot create a temporary file next to " + path + ": " + std::strerror(errno));
+  const std::string text = j.dump(2) + "\n";
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t w = write(fd, text.data() + written, text.size() - written);
+    if (w <= 0) break;
+    written += static_cast<size_t>(w);
+  }
+  const bool ok = written == text.size() && fchmod(fd, 0644) == 0 && close(fd) == 0;
+  if (!ok) {
+    if (written != text.size()) close(fd);
+    std::remove(tmp.c_str());
+    throw DesignStoreError("Save: writing " + tmp + " failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw DesignStoreError("Save: cannot rename " + tmp + " to " + path + ": " + ec.message());
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw DesignStoreError("Save: cannot rename " + tmp + " to " + path + ": " + ec.message());
+  }
+}
+
+bool IsDesignFile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return false;
+  const json j = json::parse(f, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("format") && j["format"].is_string() && j["format"].get<std::string>() == kFormat;
+}
+
+void RefuseToReplaceForeignFile(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::symlink_status(path, ec);
+  if (ec || status.type() == std::filesystem::file_type::not_found) return;  // nothing there: free to write
+  if (status.type() != std::filesystem::file_type::regular || !IsDesignFile(path))
+    throw DesignStoreError("refusing to overwrite " + path + ": it exists and is not a " + kFormat +
+                           " design file (its \"format\" field does not say so); remove it or choose another path");
 }
 
 StoredCh5Design LoadUnchecked(const std::string& path) {

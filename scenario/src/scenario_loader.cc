@@ -403,8 +403,7 @@ void ParseCh5(const YAML::Node& node, Scenario* s) {
   const int p = static_cast<int>(d.F.rows());
   d.Q2 = node["Q2"] ? ReadWeight(node["Q2"], "design.ch5.Q2", p, false) : Eigen::MatrixXd::Identity(p, p);
   if (node["design_file"]) {
-    d.design_file = ReadString(node["design_file"], "design.ch5.design_file");
-    if (d.design_file.empty()) throw ScenarioError("design.ch5.design_file", "must not be empty");
+    d.design_file = CheckRelativeInside(ReadString(node["design_file"], "design.ch5.design_file"), "design.ch5.design_file");
   }
   s->design.ch5 = d;
 }
@@ -571,10 +570,40 @@ Scenario LoadScenario(const std::string& path) {
   Scenario s = ParseScenario(text.str(), path);
   s.source = path;
   if (s.design.ch5 && !s.design.ch5->design_file.empty()) {
-    const std::filesystem::path file(s.design.ch5->design_file);
-    if (file.is_relative()) s.design.ch5->design_file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    try {
+      s.design.ch5->design_file = ResolveInside(folder.empty() ? "." : folder, s.design.ch5->design_file, "design.ch5.design_file");
+    } catch (const ScenarioError& e) {
+      throw ScenarioError(path + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    }
   }
   return s;
+}
+
+std::string CheckRelativeInside(const std::string& text, const std::string& field) {
+  if (text.empty()) throw ScenarioError(field, "must not be empty");
+  if (text.find('\0') != std::string::npos) throw ScenarioError(field, "contains a NUL character");
+  const std::filesystem::path p(text);
+  if (p.has_root_path())
+    throw ScenarioError(field, "'" + text + "' is absolute: give a path relative to the scenario's folder");
+  const std::filesystem::path normal = p.lexically_normal();
+  if (normal.empty() || normal == "." || *normal.begin() == "..")
+    throw ScenarioError(field, "'" + text + "' leaves the scenario's folder: give a path inside it (no '..' out of it)");
+  return normal.string();
+}
+
+std::string ResolveInside(const std::string& base, const std::string& relative, const std::string& field) {
+  namespace fs = std::filesystem;
+  const fs::path inside = CheckRelativeInside(relative, field);
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(base), ec);
+  if (ec) throw ScenarioError(field, "cannot resolve the folder '" + base + "': " + ec.message());
+  const fs::path full = fs::weakly_canonical(root / inside, ec);  // follows the links that exist
+  if (ec) throw ScenarioError(field, "cannot resolve '" + relative + "': " + ec.message());
+  const fs::path rel = full.lexically_relative(root);
+  if (rel.empty() || *rel.begin() == ".." || rel == ".")
+    throw ScenarioError(field, "'" + relative + "' leads outside '" + base + "' through a symbolic link (to " + full.string() + ")");
+  return (fs::path(base) / inside).lexically_normal().string();
 }
 
 }  // namespace fdir::scenario

@@ -85,8 +85,16 @@ StoredCh5Design PackCh5Design(const Ch5DesignInputs& inputs, const supervisor_fr
                               const supervisor_free::QuadraticSwitchingDesign& quad,
                               const supervisor_free::ConvexHullDesign* hull);
 
-/// Writes `design` to `path` (atomically: temporary file + rename). @throws DesignStoreError.
+/// Writes `design` to `path` (atomically: a fresh temporary file + rename). An existing `path` is
+/// replaced only if it is a design file of this project (IsDesignFile): anything else, a symbolic
+/// link included, is left untouched. @throws DesignStoreError.
 void Save(const std::string& path, const StoredCh5Design& design);
+
+/// True if `path` is a readable JSON object whose "format" is "fdir-ch5-design" (detected by content).
+bool IsDesignFile(const std::string& path);
+
+/// @throws DesignStoreError if something exists at `path` that is not a regular design file.
+void RefuseToReplaceForeignFile(const std::string& path);
 
 /// Reads `path` and checks its input_hash against InputHash(expected_inputs).
 /// @throws DesignStoreError if the file cannot be read, is malformed, or is stale (message names the

@@ -1,4 +1,5 @@
 // Scenario validation: every bad input gives one error naming the field.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,34 @@ TEST(Scenario, NameIsRestrictedToASafeCharacterSet) {
   EXPECT_NO_THROW(ParseScenario(testing::ReadFile(kDefault)));
   const std::string ok = "A-z_0.9" + std::string(57, 'x');
   EXPECT_EQ(ParseScenario(testing::EditedFile(kDefault, "name: ch3-leader-follower", "name: " + ok)).name, ok);
+}
+
+// Issue 13: a design file stays inside the scenario's folder.
+TEST(Scenario, DesignFileStaysInsideTheScenarioFolder) {
+  const std::string ch5 = std::string(FDIR_SCENARIO_DIR) + "/ch5/ch5_A.yaml";
+  const std::string from = "design_file: ch5.hull.design.json";
+  for (const std::string bad : {"/etc/passwd", "../x.json", "a/../../x.json", "..", ".", "./", "a/.."})
+    ExpectError(testing::EditedFile(ch5, from, "design_file: '" + bad + "'"), "design.ch5.design_file", "'" + bad + "'");
+  EXPECT_EQ(ParseScenario(testing::EditedFile(ch5, from, "design_file: sub/../d.json")).design.ch5->design_file, "d.json");
+  EXPECT_EQ(LoadScenario(ch5).design.ch5->design_file, std::string(FDIR_SCENARIO_DIR) + "/ch5/ch5.hull.design.json");
+}
+
+TEST(Scenario, ResolveInsideRefusesLinksOutOfTheFolder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "resolve_inside_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "in");
+  fs::create_symlink(fs::temp_directory_path(), dir / "in" / "out_link");
+  EXPECT_EQ(ResolveInside((dir / "in").string(), "a/b.json", "f"), (dir / "in" / "a" / "b.json").string());
+  try {
+    ResolveInside((dir / "in").string(), "out_link/x.json", "security.folder");
+    ADD_FAILURE() << "followed a link out of the folder";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "security.folder");
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ResolveInside((dir / "in").string(), "../in2/x", "f"), ScenarioError);
+  fs::remove_all(dir);
 }
 
 TEST(Scenario, MissingRequiredField) {

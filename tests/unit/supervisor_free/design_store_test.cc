@@ -119,5 +119,49 @@ TEST(DesignStore, MalformedFile) {
   std::filesystem::remove(path);
 }
 
+// Issue 13: Save replaces a design file of this project, never anything else (detected by content).
+TEST(DesignStore, SaveNeverOverwritesAForeignFile) {
+  StoredCh5Design d;
+  d.method = "quad";
+  d.input_hash = "0123456789abcdef";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ch5_foreign_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto text_of = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const auto foreign = dir / "notes.txt";
+  std::ofstream(foreign) << "precious";
+  EXPECT_FALSE(IsDesignFile(foreign.string()));
+  try {
+    Save(foreign.string(), d);
+    ADD_FAILURE() << "overwrote a file that is not a design file";
+  } catch (const DesignStoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("refusing to overwrite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(foreign.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(text_of(foreign), "precious");
+  // JSON of another kind, and a link to the foreign file, are refused too.
+  const auto other_json = dir / "other.json";
+  std::ofstream(other_json) << R"({"format": "something-else", "version": 1})";
+  EXPECT_THROW(Save(other_json.string(), d), DesignStoreError);
+  EXPECT_EQ(text_of(other_json), R"({"format": "something-else", "version": 1})");
+  const auto link = dir / "link.json";
+  std::filesystem::create_symlink(foreign, link);
+  EXPECT_THROW(Save(link.string(), d), DesignStoreError);
+  EXPECT_EQ(text_of(foreign), "precious");
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  // A new path, then the design file itself, are written; no temporary file is left behind.
+  const auto design = dir / "d.design.json";
+  Save(design.string(), d);
+  EXPECT_TRUE(IsDesignFile(design.string()));
+  d.input_hash = "fedcba9876543210";
+  Save(design.string(), d);
+  EXPECT_EQ(LoadUnchecked(design.string()).input_hash, "fedcba9876543210");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 4);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fdir::design_store

@@ -213,7 +213,17 @@ struct Scenario {
 /// @throws ScenarioError naming the first invalid field.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& origin = "scenario");
 
-/// Reads and validates a scenario file. @throws ScenarioError (also for an unreadable file).
+/// Reads and validates a scenario file; design.ch5.design_file comes back resolved against the
+/// scenario's folder (ResolveInside). @throws ScenarioError (also for an unreadable file).
 Scenario LoadScenario(const std::string& path);
+
+/// A path a scenario (or a command line) names relative to a folder: it must be relative and stay
+/// inside the folder lexically (no leading "/", no ".." that leaves it, not the folder itself).
+/// Returns it normalised. @throws ScenarioError naming `field` and the value.
+std::string CheckRelativeInside(const std::string& text, const std::string& field);
+
+/// base / CheckRelativeInside(relative): refused also when symbolic links already on disk lead it
+/// outside `base` (the existing part of the path is resolved). @throws ScenarioError naming `field`.
+std::string ResolveInside(const std::string& base, const std::string& relative, const std::string& field);
 
 }  // namespace fdir::scenario
