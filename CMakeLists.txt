@@ -7,6 +7,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# FDIR_FUZZ=ON (clang++): the decoders' libraries are instrumented for libFuzzer with ASan and UBSan
+# (fuzz/CMakeLists.txt); build only the fuzz_* targets (launch_scripts/fuzz does it).
+option(FDIR_FUZZ "build the libFuzzer targets of fuzz/ (clang++ only)" OFF)
+if(FDIR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "FDIR_FUZZ=ON needs clang++ (got ${CMAKE_CXX_COMPILER_ID}): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+endif()
 # Every process lands in <build>/bin, where launch_scripts/run_scenario looks first.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -38,4 +44,5 @@ add_subdirectory(tools/fdir_design)
 add_subdirectory(tools/fault_inject)
 add_subdirectory(tools/graph_switch)
 add_subdirectory(tests)
+add_subdirectory(fuzz)
 add_subdirectory(bench)

@@ -275,10 +275,16 @@ void RefuseToReplaceForeignFile(const std::string& path) {
 StoredCh5Design LoadUnchecked(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw DesignStoreError("design file " + path + ": cannot be opened");
+  std::stringstream text;
+  text << f.rdbuf();
+  return ParseDesignText(text.str(), path);
+}
+
+StoredCh5Design ParseDesignText(const std::string& text, const std::string& origin) {
   try {
-    return Parse(path, json::parse(f));
+    return Parse(origin, json::parse(text));
   } catch (const json::exception& e) {
-    throw DesignStoreError("design file " + path + ": malformed: " + e.what());
+    throw DesignStoreError("design file " + origin + ": malformed: " + e.what());
   }
 }
 

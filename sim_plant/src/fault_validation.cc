@@ -38,4 +38,14 @@ std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant, d
   return "";
 }
 
+std::string CommandProblem(int declared_m, const double* u, size_t capacity, int model_m) {
+  if (declared_m != model_m)
+    return "it has " + std::to_string(declared_m) + " inputs, the model has " + std::to_string(model_m);
+  if (model_m < 0 || static_cast<size_t>(model_m) > capacity)
+    return "the model's " + std::to_string(model_m) + " inputs do not fit a command of " + std::to_string(capacity);
+  for (int k = 0; k < model_m; ++k)
+    if (!std::isfinite(u[k])) return "a non-finite input (u" + std::to_string(k + 1) + ")";
+  return "";
+}
+
 }  // namespace fdir::sim_plant

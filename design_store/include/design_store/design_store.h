@@ -104,4 +104,8 @@ StoredCh5Design Load(const std::string& path, const Ch5DesignInputs& expected_in
 /// Reads without the staleness check (inspection tools).
 StoredCh5Design LoadUnchecked(const std::string& path);
 
+/// The text of a design file -> design, without the staleness check; `origin` names it in errors.
+/// @throws DesignStoreError (and only that) for anything malformed.
+StoredCh5Design ParseDesignText(const std::string& text, const std::string& origin);
+
 }  // namespace fdir::design_store

@@ -16,4 +16,9 @@ namespace fdir::sim_plant {
 std::string FaultProblem(const scenario::Fault& fault, const TeamPlant& plant,
                          double mission_end = std::numeric_limits<double>::infinity());
 
+/// "" when a vehicle's Command can be applied to a model with `model_m` inputs: it declares
+/// `declared_m` == model_m inputs, model_m <= `capacity` (the entries of `u`), and u[0..model_m) are
+/// finite; else the reason (for the plant's log; the previous command is then held).
+std::string CommandProblem(int declared_m, const double* u, size_t capacity, int model_m);
+
 }  // namespace fdir::sim_plant

@@ -1,0 +1,39 @@
+// Runs a fuzz target's LLVMFuzzerTestOneInput once on every file given (or every file in every
+// folder given), without libFuzzer: the regression inputs and seeds run in the ordinary build and
+// test suite. A crash, an uncaught exception or a trap fails the run.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
+
+int main(int argc, char** argv) {
+  std::vector<std::filesystem::path> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::filesystem::path p(argv[i]);
+    if (std::filesystem::is_directory(p)) {
+      for (const auto& e : std::filesystem::recursive_directory_iterator(p))
+        if (e.is_regular_file()) files.push_back(e.path());
+    } else if (std::filesystem::is_regular_file(p)) {
+      files.push_back(p);
+    } else {
+      std::fprintf(stderr, "%s: no such file or folder: %s\n", argv[0], argv[i]);
+      return 2;
+    }
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "%s: no inputs\n", argv[0]);
+    return 2;
+  }
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  }
+  std::printf("%zu inputs ran without a failure\n", files.size());
+  return 0;
+}
