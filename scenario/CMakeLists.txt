@@ -4,5 +4,5 @@ target_include_directories(fdir_scenario PUBLIC include)
 target_link_libraries(fdir_scenario PUBLIC Eigen3::Eigen fdir_supervisor_free PRIVATE yaml-cpp)
 
 add_executable(scenario_check apps/scenario_check.cc)
-target_link_libraries(scenario_check PRIVATE fdir_scenario)
+target_link_libraries(scenario_check PRIVATE fdir_scenario nlohmann_json::nlohmann_json)
 install(TARGETS scenario_check)

@@ -125,7 +125,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       if (j != view_.leader)
         fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
   }
-  command_writer_ = participant_->CreateWriter<transport::Command>(transport::kCommandTopic);
+  command_writer_ = participant_->CreateWriter<transport::Command>(transport::CommandTopic(id_));
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }

@@ -8,7 +8,7 @@ namespace fdir::runtime {
 namespace {
 
 const std::set<std::string> kCommonFlags = {"scenario", "dds", "domain", "mode", "warp", "max-warp",
-                                            "dds-interface", "dds-peer", "log-level"};
+                                            "dds-interface", "dds-peer", "log-level", "security", "identity"};
 
 double ParseDouble(const std::string& flag, const std::string& value) {
   const double x = ParseFlagNumber(flag, value);
@@ -41,6 +41,7 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
                                    const std::vector<std::string>& required) {
   ProcessOptions options;
   bool peers_given = false;
+  std::optional<std::string> security_folder, identity;
   std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -86,6 +87,10 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
       if (!peers_given) options.participant.network.peers.clear();
       peers_given = true;
       options.participant.network.peers.push_back(value);
+    } else if (flag == "security") {
+      security_folder = value;
+    } else if (flag == "identity") {
+      identity = value;
     } else if (flag == "log-level") {
       static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error", "off"};
       if (!kLevels.count(value)) throw UsageError("--log-level: '" + value + "' (expected trace|debug|info|warn|error|off)");
@@ -96,6 +101,16 @@ ProcessOptions ParseProcessOptions(int argc, char** argv, const std::vector<std:
   }
   for (const auto& r : required)
     if (!seen.count(r)) throw UsageError("missing required flag --" + r);
+  if (security_folder.has_value() != identity.has_value())
+    throw UsageError(security_folder ? "--security needs --identity NAME (plant, monitor, switcher, vehicle_<id>, operator)"
+                                     : "--identity is used only with --security DIR");
+  if (security_folder) {
+    try {
+      options.participant.security = transport::SecurityFiles(*security_folder, *identity);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--security: ") + e.what());
+    }
+  }
   return options;
 }
 
@@ -122,7 +137,9 @@ std::string CommonUsage() {
          "  --max-warp W           lockstep: at most W simulated seconds per wall second (overrides timing.max_warp)\n"
          "  --dds-interface ADDR   interface address for DDS (default 127.0.0.1: loopback only)\n"
          "  --dds-peer ADDR        unicast discovery peer, repeatable (default 127.0.0.1)\n"
-         "  --log-level LEVEL      trace|debug|info|warn|error|off (default info)\n";
+         "  --log-level LEVEL      trace|debug|info|warn|error|off (default info)\n"
+         "  --security DIR         DDS Security: the folder launch_scripts/make_security wrote (with --identity)\n"
+         "  --identity NAME        this process's identity in DIR: plant, monitor, switcher, vehicle_<id>, operator\n";
 }
 
 }  // namespace fdir::runtime

@@ -3,6 +3,8 @@
 // naming the field otherwise.
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "fdir/scenario/scenario.h"
 
 int main(int argc, char** argv) {
@@ -22,7 +24,8 @@ int main(int argc, char** argv) {
     const auto names = s.GraphNames();
     for (size_t i = 0; i < names.size(); ++i) std::cout << (i ? ", " : "") << '"' << names[i] << '"';
     std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << ", \"method\": \""
-              << s.design.method << "\"}\n";
+              << s.design.method << "\", \"security_folder\": "
+              << (s.security ? nlohmann::json(s.security->folder).dump() : std::string("null")) << "}\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "invalid scenario: " << e.what() << "\n";

@@ -533,7 +533,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     } catch (const YAML::Exception& e) {
       throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
     }
-    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance"},
+    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance",
+                         "security"},
               {"name", "timing", "models", "vehicles", "topology"});
     Scenario s;
     s.name = ReadString(root["name"], "name");
@@ -554,6 +555,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     if (root["faults"]) ParseFaults(root["faults"], &s);
     if (root["fdi"]) ParseFdi(root["fdi"], &s);
     ParseDisturbance(root["disturbance"] ? root["disturbance"] : YAML::Node(YAML::NodeType::Map), &s);
+    if (root["security"]) {
+      CheckKeys(root["security"], "security", {"folder"}, {"folder"});
+      s.security = Security{CheckRelativeInside(ReadString(root["security"]["folder"], "security.folder"), "security.folder")};
+    }
     return s;
   } catch (const ScenarioError& e) {
     throw ScenarioError(origin + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
@@ -569,13 +574,14 @@ Scenario LoadScenario(const std::string& path) {
   text << in.rdbuf();
   Scenario s = ParseScenario(text.str(), path);
   s.source = path;
-  if (s.design.ch5 && !s.design.ch5->design_file.empty()) {
-    const std::string folder = std::filesystem::path(path).parent_path().string();
-    try {
-      s.design.ch5->design_file = ResolveInside(folder.empty() ? "." : folder, s.design.ch5->design_file, "design.ch5.design_file");
-    } catch (const ScenarioError& e) {
-      throw ScenarioError(path + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
-    }
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  const std::string folder = parent.empty() ? "." : parent;
+  try {
+    if (s.design.ch5 && !s.design.ch5->design_file.empty())
+      s.design.ch5->design_file = ResolveInside(folder, s.design.ch5->design_file, "design.ch5.design_file");
+    if (s.security) s.security->folder = ResolveInside(folder, s.security->folder, "security.folder");
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(path + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
   }
   return s;
 }

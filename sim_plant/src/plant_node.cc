@@ -26,11 +26,12 @@ constexpr int32_t kGraphSwitcherParticipantId = -2;
 
 PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant* participant)
     : scenario_(scenario), participant_(participant), plant_(scenario), steps_total_(scenario.timing.Steps()) {
-  for (const auto& v : plant_.vehicles())
+  for (const auto& v : plant_.vehicles()) {
     measurement_writers_.push_back(participant_->CreateWriter<transport::Measurement>(transport::MeasurementTopic(v.id)));
+    command_readers_.push_back(participant_->CreateReader<transport::Command>(transport::CommandTopic(v.id)));
+  }
   truth_writer_ = participant_->CreateWriter<transport::PlantTruth>(transport::kPlantTruthTopic);
   status_writer_ = participant_->CreateWriter<transport::RunStatus>(transport::kRunStatusTopic);
-  command_reader_ = participant_->CreateReader<transport::Command>(transport::kCommandTopic);
   participant_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
   fault_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
   fault_ack_writer_ = participant_->CreateWriter<transport::FaultAck>(transport::kFaultAckTopic);
@@ -75,9 +76,9 @@ bool PlantNode::WaitForTeam() {
       }
     }
     bool matched = truth_writer_->MatchedReaders() >= 1 &&
-                   status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1 &&
-                   command_reader_->MatchedWriters() >= static_cast<int>(vehicles);
+                   status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1;
     for (const auto& w : measurement_writers_) matched = matched && w->MatchedReaders() >= 1;
+    for (const auto& r : command_readers_) matched = matched && r->MatchedWriters() >= 1;
     // Oracle FDIs read the fault log: a record must not go out before they listen (volatile QoS).
     if (scenario_.fdi.mode == scenario::FdiMode::kOracle)
       matched = matched && fault_applied_writer_->MatchedReaders() >= static_cast<int>(scenario_.FollowerIds().size());
@@ -164,33 +165,30 @@ void PlantNode::PublishMeasurements() {
 
 void PlantNode::DrainCommands() {
   transport::Command c;
-  while (command_reader_->Take(&c)) {
-    if (!plant_.HasVehicle(c.vehicle)) {
-      spdlog::warn("ignored a command from unknown vehicle {}", c.vehicle);
-      continue;
+  for (size_t reader = 0; reader < command_readers_.size(); ++reader) {
+    while (command_readers_[reader]->Take(&c)) {
+      // Vehicle i's topic carries vehicle i's commands only (in secure mode only vehicle i may write it).
+      if (c.vehicle != plant_.vehicles()[reader].id) {
+        spdlog::warn("ignored a command for vehicle {} on the command topic of vehicle {}", c.vehicle, plant_.vehicles()[reader].id);
+        continue;
+      }
+      if (c.step != plant_.step()) continue;  // late (realtime) or duplicate: the step has gone
+      const auto& v = plant_.vehicle(c.vehicle);
+      const auto index = static_cast<size_t>(plant_.index_of(c.vehicle));
+      if (v.lost) continue;
+      last_answer_[index] = Clock::now();
+      last_command_step_[index] = c.step;
+      answered_.insert(c.vehicle);
+      const int m = static_cast<int>(v.u_commanded.size());
+      const std::string problem = CommandProblem(c.m, c.u.data(), c.u.size(), m);
+      if (!problem.empty()) {
+        ++rejected_commands_;
+        spdlog::error("rejected the command of vehicle {} at step {}: {} (the previous command is held)", c.vehicle, c.step,
+                      problem);
+        continue;
+      }
+      plant_.SetCommand(c.vehicle, Eigen::Map<const Eigen::VectorXd>(c.u.data(), m));
     }
-    if (c.step != plant_.step()) continue;  // late (realtime) or duplicate: the step has gone
-    const auto& v = plant_.vehicle(c.vehicle);
-    const auto index = static_cast<size_t>(plant_.index_of(c.vehicle));
-    if (v.lost) continue;
-    last_answer_[index] = Clock::now();
-    last_command_step_[index] = c.step;
-    answered_.insert(c.vehicle);
-    const int m = static_cast<int>(v.u_commanded.size());
-    bool valid = c.m == m;
-    Eigen::VectorXd u(m);
-    for (int k = 0; k < m && valid; ++k) {
-      u(k) = c.u[static_cast<size_t>(k)];
-      valid = std::isfinite(u(k));
-    }
-    if (!valid) {
-      ++rejected_commands_;
-      spdlog::error("rejected the command of vehicle {} at step {}: {} (the previous command is held)", c.vehicle, c.step,
-                    c.m != m ? "it has " + std::to_string(c.m) + " inputs, the model has " + std::to_string(m)
-                             : std::string("a non-finite input"));
-      continue;
-    }
-    plant_.SetCommand(c.vehicle, u);
   }
 }
 

@@ -17,3 +17,19 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
     RUN_SERIAL TRUE)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
+
+# Secure mode (issue 13) on each vendor and mixed; fdir_forge is the attacker.
+foreach(dds cyclone fast mixed)
+  add_test(NAME integration.secure_mode_${dds}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_secure_mode.py ${_domain} ${dds})
+  set_tests_properties(integration.secure_mode_${dds} PROPERTIES
+    ENVIRONMENT "FDIR_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+    TIMEOUT 900
+    LABELS integration
+    RUN_SERIAL TRUE)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+
+# The attacker of the secure-mode tests (forged run status and vehicle states).
+add_executable(fdir_forge forge_main.cc)
+target_link_libraries(fdir_forge PRIVATE fdir_runtime)

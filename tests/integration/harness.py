@@ -59,7 +59,7 @@ def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
     return proc.returncode, summary, proc.stdout + proc.stderr
 
 
-def start_run(scenario_path, out_dir, domain, max_warp):
+def start_run(scenario_path, out_dir, domain, max_warp, extra=()):
     """Starts run_scenario in the background; returns once the monitor records (the team runs).
 
     A lockstep run goes as fast as the machine allows, so a test that sends
@@ -67,7 +67,7 @@ def start_run(scenario_path, out_dir, domain, max_warp):
     must still be going when the commands arrive, however fast or loaded the
     machine is."""
     proc = subprocess.Popen([sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain),
-                             "--max-warp", str(max_warp)],
+                             "--max-warp", str(max_warp)] + list(extra),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = os.path.join(out_dir, "logs", "team_monitor.log")
     deadline = time.monotonic() + 120

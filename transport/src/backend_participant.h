@@ -20,7 +20,7 @@ template <class Derived, class Core, Backend kBackend>
 class BackendParticipant : public Participant {
  public:
   explicit BackendParticipant(const ParticipantOptions& options)
-      : core_(std::make_shared<Core>(options.domain_id, options.network)) {}
+      : core_(std::make_shared<Core>(options)) {}
 
   Backend backend() const override { return kBackend; }
   bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }

@@ -4,6 +4,8 @@
 
 #include "address.h"
 
+#include <dds/dds.h>
+
 namespace fdir::transport::internal {
 
 std::string MakeCycloneConfig(const NetworkOptions& network) {
@@ -39,6 +41,29 @@ std::string MakeCycloneConfig(const NetworkOptions& network) {
   // DDS does up to its max_samples.
   xml << "<Tracing><Verbosity>none</Verbosity></Tracing></Domain></CycloneDDS>";
   return xml.str();
+}
+
+dds_qos_t* MakeCycloneParticipantQos(const SecurityOptions& security) {
+  if (!security.enabled()) return nullptr;
+  dds_qos_t* qos = dds_create_qos();
+  auto set = [&](const std::string& name, const std::string& value) { dds_qset_prop(qos, name.c_str(), value.c_str()); };
+  const std::string dir = FDIR_CYCLONE_SECURITY_DIR;
+  set("dds.sec.auth.library.path", dir + "/libdds_security_auth.so");
+  set("dds.sec.auth.library.init", "init_authentication");
+  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  set("dds.sec.crypto.library.path", dir + "/libdds_security_crypto.so");
+  set("dds.sec.crypto.library.init", "init_crypto");
+  set("dds.sec.crypto.library.finalize", "finalize_crypto");
+  set("dds.sec.access.library.path", dir + "/libdds_security_ac.so");
+  set("dds.sec.access.library.init", "init_access_control");
+  set("dds.sec.access.library.finalize", "finalize_access_control");
+  set("dds.sec.auth.identity_ca", "file:" + security.identity_ca);
+  set("dds.sec.auth.identity_certificate", "file:" + security.identity_certificate);
+  set("dds.sec.auth.private_key", "file:" + security.private_key);
+  set("dds.sec.access.permissions_ca", "file:" + security.permissions_ca);
+  set("dds.sec.access.governance", "file:" + security.governance);
+  set("dds.sec.access.permissions", "file:" + security.permissions);
+  return qos;
 }
 
 }  // namespace fdir::transport::internal

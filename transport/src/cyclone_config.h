@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <dds/dds.h>
+
 #include "fdir/transport/participant.h"
 
 namespace fdir::transport::internal {
@@ -14,5 +16,9 @@ namespace fdir::transport::internal {
 // tracing. @throws std::invalid_argument on an address that is neither an
 // IPv4 literal nor a resolvable host name.
 std::string MakeCycloneConfig(const NetworkOptions& network);
+
+// Participant QoS with the DDS Security properties of Cyclone DDS 0.10 (its builtin plugins, loaded
+// from FDIR_CYCLONE_SECURITY_DIR), or nullptr for plain DDS. The caller deletes it.
+dds_qos_t* MakeCycloneParticipantQos(const SecurityOptions& security);
 
 }  // namespace fdir::transport::internal

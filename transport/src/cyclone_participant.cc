@@ -51,12 +51,14 @@ class CycloneQos {
 
 class CycloneCore {
  public:
-  CycloneCore(int domain_id, const NetworkOptions& network) : domain_id_(domain_id) {
-    AcquireCycloneDomain(domain_id, MakeCycloneConfig(network));
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+  explicit CycloneCore(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+    AcquireCycloneDomain(domain_id_, MakeCycloneConfig(options.network));
+    dds_qos_t* qos = MakeCycloneParticipantQos(options.security);
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos, nullptr);
+    if (qos) dds_delete_qos(qos);
     if (participant_ < 0) {
       const dds_return_t error = participant_;
-      ReleaseCycloneDomain(domain_id);
+      ReleaseCycloneDomain(domain_id_);
       Fail("dds_create_participant", error);
     }
   }

@@ -40,13 +40,13 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 class FastCore {
  public:
-  FastCore(int domain_id, const NetworkOptions& network) : domain_id_(domain_id) {
+  explicit FastCore(const ParticipantOptions& options) : domain_id_(options.domain_id) {
     // Fast DDS logs warnings to stdout; processes print their own diagnostics.
     static std::once_flag quiet_log;
     std::call_once(quiet_log, [] { dds::Log::SetVerbosity(dds::Log::Kind::Error); });
 
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(domain_id, MakeFastParticipantQos(network));
+    participant_ = factory->create_participant(options.domain_id, MakeFastParticipantQos(options.network, options.security));
     if (participant_ == nullptr) Fail("DDS refused to create the DomainParticipant");
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

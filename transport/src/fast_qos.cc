@@ -54,9 +54,24 @@ void ApplyCommonQos(EndpointQos* qos, int32_t depth) {
 
 }  // namespace
 
-dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network) {
+dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, const SecurityOptions& security) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name("fdir_transport");
+  if (security.enabled()) {
+    // Fast DDS 2.9 builtin security plugins, configured by participant properties ("file://" + an
+    // absolute path: Fast DDS takes what follows "file://" as the path).
+    auto& props = qos.properties().properties();
+    auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+    set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + security.identity_ca);
+    set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + security.identity_certificate);
+    set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + security.private_key);
+    set("dds.sec.access.plugin", "builtin.Access-Permissions");
+    set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + security.permissions_ca);
+    set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + security.governance);
+    set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + security.permissions);
+    set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);

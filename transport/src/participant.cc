@@ -1,6 +1,7 @@
 // Backend-independent part of the transport: names, option checks, dispatch to
 // a backend, and the typed Writer<T>/Reader<T> wrappers over the type-erased
 // hooks each backend implements.
+#include <filesystem>
 #include "fdir/transport/participant.h"
 
 #include <stdexcept>
@@ -46,6 +47,27 @@ void ValidateOptions(const ParticipantOptions& options) {
 }
 
 }  // namespace
+
+SecurityOptions SecurityFiles(const std::string& folder, const std::string& identity) {
+  if (identity.empty() || identity.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+    throw std::invalid_argument("security identity '" + identity + "': expected [a-z0-9_]+ (plant, vehicle_3, operator...)");
+  const std::filesystem::path dir = std::filesystem::absolute(folder);
+  auto file = [&](const std::string& name) {
+    const std::filesystem::path p = dir / name;
+    if (!std::filesystem::is_regular_file(p))
+      throw std::invalid_argument("security folder " + dir.string() + ": no file " + name +
+                                  " (create the folder with launch_scripts/make_security)");
+    return p.string();
+  };
+  SecurityOptions s;
+  s.identity_ca = file("ca.pem");
+  s.permissions_ca = s.identity_ca;
+  s.identity_certificate = file(identity + ".pem");
+  s.private_key = file(identity + ".key");
+  s.governance = file("governance.p7s");
+  s.permissions = file("permissions.p7s");
+  return s;
+}
 
 std::unique_ptr<Participant> CreateParticipant(const ParticipantOptions& options) {
   ValidateOptions(options);

@@ -20,7 +20,7 @@ class UsageError : public std::runtime_error {
 
 struct ProcessOptions {
   std::string scenario_path;
-  transport::ParticipantOptions participant;     // --dds, --domain, --dds-interface, --dds-peer
+  transport::ParticipantOptions participant;     // --dds, --domain, --dds-interface, --dds-peer, --security + --identity
   std::optional<scenario::TimeMode> mode;         // --mode overrides timing.mode
   std::optional<double> warp;                     // --warp overrides timing.warp
   std::optional<double> max_warp;                 // --max-warp overrides timing.max_warp

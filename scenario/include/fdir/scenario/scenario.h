@@ -175,6 +175,12 @@ struct Disturbance {
   bool Any() const { return current_intensity > 0 || (measurement_noise_std.size() && measurement_noise_std.maxCoeff() > 0); }
 };
 
+/// Optional `security` section: where the DDS Security files of a secure run are
+/// (launch_scripts/make_security's folder). A scenario with it always runs secure.
+struct Security {
+  std::string folder;  // relative to the scenario's folder and inside it; LoadScenario resolves it
+};
+
 /// Scenario names (field `name`): 1..64 of these characters, not starting with '.'.
 inline constexpr const char* kScenarioNameCharacters =
     "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-";
@@ -183,6 +189,7 @@ inline constexpr size_t kMaxScenarioNameLength = 64;
 struct Scenario {
   std::string name;  // kScenarioNameCharacters only (it reaches file names and plot titles)
   std::string source;  // file the scenario was read from ("" when parsed from text)
+  std::optional<Security> security;
   Timing timing;
   std::map<std::string, Model> models;
   std::vector<Vehicle> vehicles;  // sorted by id

@@ -56,7 +56,7 @@ class PlantNode {
   std::vector<std::unique_ptr<transport::Writer<transport::Measurement>>> measurement_writers_;  // per vehicle
   std::unique_ptr<transport::Writer<transport::PlantTruth>> truth_writer_;
   std::unique_ptr<transport::Writer<transport::RunStatus>> status_writer_;
-  std::unique_ptr<transport::Reader<transport::Command>> command_reader_;
+  std::vector<std::unique_ptr<transport::Reader<transport::Command>>> command_readers_;  // per vehicle
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;
   std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_reader_;
   std::unique_ptr<transport::Writer<transport::FaultAck>> fault_ack_writer_;

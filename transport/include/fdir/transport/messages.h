@@ -51,7 +51,7 @@ struct VehicleState {
   int32_t fdir_reports = 0;
 };
 
-/// Agent i -> plant (topic kCommandTopic): actuator command for step k, held over [t_k, t_k+1).
+/// Agent i -> plant (topic CommandTopic(i)): actuator command for step k, held over [t_k, t_k+1).
 struct Command {
   int32_t vehicle = 0;
   int64_t step = 0;

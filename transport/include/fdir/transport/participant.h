@@ -3,7 +3,7 @@
 //
 // Usage (the same for every process):
 //   auto p = CreateParticipant({.backend = ParseBackend("cyclone"), .domain_id = 7});
-//   auto w = p->CreateWriter<Command>(kCommandTopic);
+//   auto w = p->CreateWriter<Command>(CommandTopic(3));
 //   auto r = p->CreateReader<Measurement>(MeasurementTopic(3));
 //   while (p->WaitForData(100ms)) { Measurement m; while (r->Take(&m)) { ... } }
 //
@@ -37,10 +37,29 @@ struct NetworkOptions {
   int max_participants_per_host = 100;
 };
 
+/// DDS Security (OMG DDS Security 1.1 builtin plugins: PKI-DH authentication, Permissions access
+/// control, AES-GCM-GMAC crypto), the same files for both vendors. All empty: plain DDS. Paths are
+/// absolute or relative to the working directory (SecurityFiles makes them absolute).
+struct SecurityOptions {
+  std::string identity_ca;           // PEM certificate of the identity CA
+  std::string identity_certificate;  // PEM certificate of this participant, signed by identity_ca
+  std::string private_key;           // PEM private key of identity_certificate
+  std::string permissions_ca;        // PEM certificate that signed governance and permissions
+  std::string governance;            // S/MIME-signed governance XML
+  std::string permissions;           // S/MIME-signed permissions XML (grants by subject name)
+  bool enabled() const { return !identity_certificate.empty(); }
+};
+
+/// The files launch_scripts/make_security writes in `folder` for `identity` (plant, monitor,
+/// switcher, vehicle_<id>, operator, guest): ca.pem, <identity>.pem, <identity>.key, governance.p7s,
+/// permissions.p7s. @throws std::invalid_argument naming a missing file or a bad identity name.
+SecurityOptions SecurityFiles(const std::string& folder, const std::string& identity);
+
 struct ParticipantOptions {
   Backend backend = Backend::kCyclone;
   int domain_id = 0;  // 0..232 (RTPS port formula)
   NetworkOptions network;
+  SecurityOptions security;  // plain DDS unless enabled()
 };
 
 template <typename T>

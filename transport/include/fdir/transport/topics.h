@@ -6,7 +6,6 @@
 
 namespace fdir::transport {
 
-inline constexpr const char* kCommandTopic = "fdir_command";
 inline constexpr const char* kPlantTruthTopic = "fdir_plant_truth";
 inline constexpr const char* kTelemetryTopic = "fdir_telemetry";
 inline constexpr const char* kParticipantStatusTopic = "fdir_participant_status";
@@ -18,6 +17,8 @@ inline constexpr const char* kGraphStateTopic = "fdir_graph_state";
 inline constexpr const char* kGraphSwitchCommandTopic = "fdir_graph_switch_command";
 inline constexpr const char* kGraphSwitchAckTopic = "fdir_graph_switch_ack";
 
+// One command topic per vehicle, so that DDS Security can grant vehicle i alone its commands.
+inline std::string CommandTopic(int vehicle) { return "fdir_command_" + std::to_string(vehicle); }
 inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + std::to_string(vehicle); }
 inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }
 inline std::string NeighbourSetTopic(int vehicle) { return "fdir_neighbours_" + std::to_string(vehicle); }
