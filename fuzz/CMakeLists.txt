@@ -12,7 +12,7 @@ set(_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recove
 if(FDIR_FUZZ)
   # The libraries that decode untrusted input get coverage and sanitizers; the math below them
   # (supervisor_free) is built plain, which keeps the fuzz build affordable.
-  foreach(lib fdir_scenario fdir_design_store fdir_plant fdir_design_lib)
+  foreach(lib fdir_scenario fdir_design_store fdir_plant fdir_wire fdir_graph_schedule fdir_design_lib)
     set_property(TARGET ${lib} APPEND PROPERTY COMPILE_OPTIONS ${_fuzz_flags})
   endforeach()
 endif()
@@ -40,11 +40,9 @@ endfunction()
 
 fdir_fuzz_target(scenario LIBS fdir_scenario)
 fdir_fuzz_target(design_file LIBS fdir_design_store)
-# Header-only parts of transport and runtime (message structs, FaultOf): no DDS library is linked.
-fdir_fuzz_target(plant_messages LIBS fdir_plant
-                 INCLUDES ${PROJECT_SOURCE_DIR}/transport/include ${PROJECT_SOURCE_DIR}/runtime/include)
-fdir_fuzz_target(graph_switch SOURCES ${PROJECT_SOURCE_DIR}/graph_switcher/src/graph_schedule.cc LIBS fdir_scenario
-                 INCLUDES ${PROJECT_SOURCE_DIR}/graph_switcher/include ${PROJECT_SOURCE_DIR}/transport/include)
+# No DDS library is linked: the message structs (fdir_messages) and the wire codec (fdir_wire) only.
+fdir_fuzz_target(plant_messages LIBS fdir_plant fdir_wire)
+fdir_fuzz_target(graph_switch LIBS fdir_graph_schedule)
 fdir_fuzz_target(fault_spec LIBS fdir_design_lib)
 
 if(NOT FDIR_FUZZ)

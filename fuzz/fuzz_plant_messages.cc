@@ -1,11 +1,12 @@
 // Fuzz target: what the plant does with untrusted samples: a FaultCommand (operator request ->
 // runtime::FaultOf -> FaultProblem) and a vehicle's Command (CommandProblem), against the plant of
 // the default scenario. The first byte picks the message; the rest are its fields in order.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "fdir/runtime/conversions.h"
+#include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/sim_plant/fault_validation.h"
 #include "fdir/sim_plant/team_plant.h"
@@ -37,13 +38,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     c.value = in.Take<double>();
     c.apply_now = in.Take<int32_t>();
     c.t_apply = in.Take<double>();
-    const auto fault = fdir::runtime::FaultOf(c, plant.time());
-    if (fault) {
-      const std::string problem = fdir::sim_plant::FaultProblem(*fault, plant, 1000.0);
+    try {
+      const fdir::scenario::Fault fault = fdir::runtime::FaultOf(c, plant.time());
+      const std::string problem = fdir::sim_plant::FaultProblem(fault, plant, 1000.0);
       if (problem.empty()) {
         // Accepted: it must name a real vehicle and actuator, finite numbers, a time not in the past.
-        if (!plant.HasVehicle(fault->vehicle) || fault->actuator < 1 || !std::isfinite(fault->t)) __builtin_trap();
+        if (!plant.HasVehicle(fault.vehicle) || fault.actuator < 1 || !std::isfinite(fault.t)) __builtin_trap();
       }
+    } catch (const fdir::runtime::WireError&) {  // an unknown fault type: the plant rejects it so
     }
   } else {
     fdir::transport::Command c;

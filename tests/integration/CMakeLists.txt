@@ -19,7 +19,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
 endforeach()
 
 # Secure mode (issue 13) on each vendor and mixed; fdir_forge is the attacker.
-foreach(dds cyclone fast mixed)
+foreach(dds cyclone fast)  # mixed: see README, Secure mode
   add_test(NAME integration.secure_mode_${dds}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_secure_mode.py ${_domain} ${dds})
   set_tests_properties(integration.secure_mode_${dds} PROPERTIES

@@ -1,3 +1,5 @@
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +33,32 @@ TEST(ParseBackend, RejectsUnknownNamesNamingTheValue) {
       EXPECT_NE(message.find("expected fast or cyclone"), std::string::npos) << message;
     }
   }
+}
+
+// Issue 13: the DDS Security files of an identity, found in make_security's folder.
+TEST(SecurityFiles, FindsAnIdentitysFilesAndNamesWhatIsMissing) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "security_files_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"ca.pem", "governance.p7s", "permissions.p7s", "plant.pem", "plant.key"}) std::ofstream(dir / f) << "x";
+  const SecurityOptions s = SecurityFiles(dir.string(), "plant");
+  EXPECT_TRUE(s.enabled());
+  EXPECT_EQ(s.identity_certificate, (dir / "plant.pem").string());
+  EXPECT_EQ(s.private_key, (dir / "plant.key").string());
+  EXPECT_EQ(s.identity_ca, (dir / "ca.pem").string());
+  EXPECT_EQ(s.permissions_ca, s.identity_ca);
+  EXPECT_EQ(s.governance, (dir / "governance.p7s").string());
+  EXPECT_EQ(s.permissions, (dir / "permissions.p7s").string());
+  try {
+    SecurityFiles(dir.string(), "vehicle_3");
+    ADD_FAILURE() << "accepted an identity without files";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle_3.pem"), std::string::npos) << e.what();
+  }
+  for (const std::string bad : {"", "../plant", "Plant", "plant/x", "a b"})
+    EXPECT_THROW(SecurityFiles(dir.string(), bad), std::invalid_argument) << bad;
+  EXPECT_FALSE(SecurityOptions{}.enabled());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CreateParticipant, RejectsDomainOutOfRange) {
