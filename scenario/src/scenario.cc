@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fdir::scenario {
 
@@ -17,7 +18,12 @@ long Timing::Steps() const { return std::lround(duration / control_period); }
 
 long Timing::StepAt(double t) const {
   // Tolerance: t = 100 with a 0.05 s period is step 2000, not 2001 after rounding error.
-  return std::max(0L, static_cast<long>(std::ceil(t / control_period - 1e-9)));
+  const double step = std::ceil(t / control_period - 1e-9);
+  // t may come from a message: NaN and t <= 0 are step 0, a time past any mission saturates
+  // (a double-to-long conversion out of range is undefined behaviour; found by fuzz_graph_switch).
+  if (!(step > 0)) return 0;
+  constexpr long kLast = std::numeric_limits<long>::max() / 2;
+  return step >= static_cast<double>(kLast) ? kLast : static_cast<long>(step);
 }
 
 std::optional<int> Topology::GraphIndex(const std::string& name) const {

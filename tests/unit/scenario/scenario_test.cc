@@ -1,5 +1,7 @@
 // Scenario validation: every bad input gives one error naming the field.
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,18 @@ TEST(Scenario, ResolveInsideRefusesLinksOutOfTheFolder) {
   }
   EXPECT_THROW(ResolveInside((dir / "in").string(), "../in2/x", "f"), ScenarioError);
   fs::remove_all(dir);
+}
+
+// Found by fuzz_graph_switch: a time from a message (NaN, infinite, huge) maps to a step without UB.
+TEST(Scenario, StepAtSaturatesTimesFromMessages) {
+  Timing timing;
+  timing.control_period = 0.05;
+  EXPECT_EQ(timing.StepAt(100.0), 2000);
+  EXPECT_EQ(timing.StepAt(-3.0), 0);
+  EXPECT_EQ(timing.StepAt(std::nan("")), 0);
+  EXPECT_EQ(timing.StepAt(-INFINITY), 0);
+  EXPECT_EQ(timing.StepAt(INFINITY), std::numeric_limits<long>::max() / 2);
+  EXPECT_EQ(timing.StepAt(1e300), std::numeric_limits<long>::max() / 2);
 }
 
 TEST(Scenario, MissingRequiredField) {
