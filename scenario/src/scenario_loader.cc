@@ -558,7 +558,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     }
     return s;
   } catch (const ScenarioError& e) {
-    throw ScenarioError(origin + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    throw ScenarioError(origin + ": " + e.field(), e.problem());
   } catch (const YAML::Exception& e) {
     throw ScenarioError(origin, std::string("invalid YAML: ") + e.what());
   }
@@ -578,7 +578,7 @@ Scenario LoadScenario(const std::string& path) {
       s.design.ch5->design_file = ResolveInside(folder, s.design.ch5->design_file, "design.ch5.design_file");
     if (s.security) s.security->folder = ResolveInside(folder, s.security->folder, "security.folder");
   } catch (const ScenarioError& e) {
-    throw ScenarioError(path + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    throw ScenarioError(path + ": " + e.field(), e.problem());
   }
   return s;
 }

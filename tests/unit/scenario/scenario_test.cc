@@ -98,6 +98,19 @@ TEST(Scenario, StepAtSaturatesTimesFromMessages) {
   EXPECT_EQ(timing.StepAt(1e300), std::numeric_limits<long>::max() / 2);
 }
 
+// Found by fuzz_scenario: a key holding a NUL byte is refused with a ScenarioError naming it (the
+// re-thrown error used to cut what() at the NUL and throw std::out_of_range).
+TEST(Scenario, FieldNamesWithNulBytesAreReported) {
+  const std::string key("ab\0cd", 5);
+  try {
+    ParseScenario(Edited("  control_period: 0.05", "  control_period: 0.05\n  \"ab\\0cd\": 1"), "test.yaml");
+    ADD_FAILURE() << "accepted an unknown field";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "test.yaml: timing." + key);
+    EXPECT_NE(e.problem().find("unknown field"), std::string::npos) << e.problem();
+  }
+}
+
 TEST(Scenario, MissingRequiredField) {
   ExpectError(Edited("  duration: 1000.0\n", ""), "timing.duration", "missing");
 }

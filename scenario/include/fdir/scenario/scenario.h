@@ -26,11 +26,14 @@ namespace fdir::scenario {
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(const std::string& field, const std::string& problem)
-      : std::runtime_error(field + ": " + problem), field_(field) {}
+      : std::runtime_error(field + ": " + problem), field_(field), problem_(problem) {}
   const std::string& field() const { return field_; }
+  /// what() without the field (kept apart: a field may hold any byte, NUL included).
+  const std::string& problem() const { return problem_; }
 
  private:
   std::string field_;
+  std::string problem_;
 };
 
 enum class TimeMode { kLockstep, kRealtime };
