@@ -6,7 +6,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_domain 40)
 foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_vehicle leaderless_consensus
              realtime_mode bad_input online_reconfiguration fault_commands graph_switching graph_switch_reject
-             estimator_fdi ch3_oracle_ordering ch5_oracle_ordering scenario_injection
+             estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure scenario_injection
              design_file_containment)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
@@ -18,7 +18,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 
-# Secure mode (issue 13) on each vendor and mixed; fdir_forge is the attacker.
+# Secure mode (issue 13) on each vendor; fdir_forge is the attacker.
 foreach(dds cyclone fast)  # mixed: see README, Secure mode
   add_test(NAME integration.secure_mode_${dds}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_secure_mode.py ${_domain} ${dds})
