@@ -1,6 +1,7 @@
 #include "fdir/runtime/process_options.h"
 
 #include <cctype>
+#include <memory>
 
 namespace fdir::runtime {
 namespace {
@@ -48,6 +49,27 @@ void AddSharedFlags(CLI::App& app, ProcessOptions* o, unsigned groups) {
         ->type_name("ADDR")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    // DDS Security: both flags or neither. CLI11 runs the callbacks in the order the options are
+    // defined, so --identity finds the folder of --security already read.
+    auto folder = std::make_shared<std::string>();
+    CLI::Option* security = app.add_option_function<std::string>(
+                                   "--security", [folder](const std::string& text) { *folder = text; },
+                                   "DDS Security: the folder launch_scripts/make_security wrote (with --identity)")
+                                ->type_name("DIR");
+    CLI::Option* identity =
+        app.add_option_function<std::string>(
+               "--identity",
+               [o, folder](const std::string& name) {
+                 try {
+                   o->participant.security = transport::SecurityFiles(*folder, name);
+                 } catch (const std::invalid_argument& e) {
+                   throw UsageError(std::string("--security/--identity: ") + e.what());
+                 }
+               },
+               "this process's identity in the --security folder: plant, monitor, switcher, vehicle_<id>, operator")
+            ->type_name("NAME");
+    security->needs(identity);
+    identity->needs(security);
   }
   if (groups & kTimingFlags) {
     app.add_option_function<std::string>(

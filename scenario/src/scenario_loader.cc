@@ -420,8 +420,7 @@ void ParseCh5(const YAML::Node& node, Scenario* s) {
   const int p = static_cast<int>(d.F.rows());
   d.Q2 = node["Q2"] ? ReadWeight(node["Q2"], "design.ch5.Q2", p, false) : Eigen::MatrixXd::Identity(p, p);
   if (node["design_file"]) {
-    d.design_file = ReadString(node["design_file"], "design.ch5.design_file");
-    if (d.design_file.empty()) throw ScenarioError("design.ch5.design_file", "must not be empty");
+    d.design_file = CheckRelativeInside(ReadString(node["design_file"], "design.ch5.design_file"), "design.ch5.design_file");
   }
   s->design.ch5 = d;
 }
@@ -781,12 +780,17 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     } catch (const YAML::Exception& e) {
       throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
     }
-    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance", "exo"},
+    CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance", "exo",
+                         "security"},
               {"name", "timing", "models", "vehicles", "topology"});
     Scenario s;
     s.name = ReadString(root["name"], "name");
-    if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
-      throw ScenarioError("name", "must be a non-empty word without spaces or slashes, got '" + s.name + "'");
+    // The name reaches file names, plot titles and logs: letters, digits and _ . - only, so that no
+    // character of it can mean anything to a shell, an interpreter or a path.
+    if (s.name.empty() || s.name.size() > kMaxScenarioNameLength ||
+        s.name.find_first_not_of(kScenarioNameCharacters) != std::string::npos || s.name.front() == '.')
+      throw ScenarioError("name", "must be 1.." + std::to_string(kMaxScenarioNameLength) +
+                                      " characters of [A-Za-z0-9_.-], not starting with '.', got '" + Show(root["name"]) + "'");
     ParseTiming(root["timing"], &s.timing);
     ParseModels(root["models"], &s.models);
     const bool ch6 = PeekMethod(root) == kCh6Method;
@@ -801,9 +805,13 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     CheckCh4Estimates(s);
     if (root["fdi"]) ParseFdi(root["fdi"], &s);
     ParseDisturbance(root["disturbance"] ? root["disturbance"] : YAML::Node(YAML::NodeType::Map), &s);
+    if (root["security"]) {
+      CheckKeys(root["security"], "security", {"folder"}, {"folder"});
+      s.security = Security{CheckRelativeInside(ReadString(root["security"]["folder"], "security.folder"), "security.folder")};
+    }
     return s;
   } catch (const ScenarioError& e) {
-    throw ScenarioError(origin + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    throw ScenarioError(origin + ": " + e.field(), e.problem());
   } catch (const YAML::Exception& e) {
     throw ScenarioError(origin, std::string("invalid YAML: ") + e.what());
   }
@@ -816,11 +824,42 @@ Scenario LoadScenario(const std::string& path) {
   text << in.rdbuf();
   Scenario s = ParseScenario(text.str(), path);
   s.source = path;
-  if (s.design.ch5 && !s.design.ch5->design_file.empty()) {
-    const std::filesystem::path file(s.design.ch5->design_file);
-    if (file.is_relative()) s.design.ch5->design_file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  const std::string folder = parent.empty() ? "." : parent;
+  try {
+    if (s.design.ch5 && !s.design.ch5->design_file.empty())
+      s.design.ch5->design_file = ResolveInside(folder, s.design.ch5->design_file, "design.ch5.design_file");
+    if (s.security) s.security->folder = ResolveInside(folder, s.security->folder, "security.folder");
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(path + ": " + e.field(), e.problem());
   }
   return s;
+}
+
+std::string CheckRelativeInside(const std::string& text, const std::string& field) {
+  if (text.empty()) throw ScenarioError(field, "must not be empty");
+  if (text.find('\0') != std::string::npos) throw ScenarioError(field, "contains a NUL character");
+  const std::filesystem::path p(text);
+  if (p.has_root_path())
+    throw ScenarioError(field, "'" + text + "' is absolute: give a path relative to the scenario's folder");
+  const std::filesystem::path normal = p.lexically_normal();
+  if (normal.empty() || normal == "." || *normal.begin() == "..")
+    throw ScenarioError(field, "'" + text + "' leaves the scenario's folder: give a path inside it (no '..' out of it)");
+  return normal.string();
+}
+
+std::string ResolveInside(const std::string& base, const std::string& relative, const std::string& field) {
+  namespace fs = std::filesystem;
+  const fs::path inside = CheckRelativeInside(relative, field);
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(base), ec);
+  if (ec) throw ScenarioError(field, "cannot resolve the folder '" + base + "': " + ec.message());
+  const fs::path full = fs::weakly_canonical(root / inside, ec);  // follows the links that exist
+  if (ec) throw ScenarioError(field, "cannot resolve '" + relative + "': " + ec.message());
+  const fs::path rel = full.lexically_relative(root);
+  if (rel.empty() || *rel.begin() == ".." || rel == ".")
+    throw ScenarioError(field, "'" + relative + "' leads outside '" + base + "' through a symbolic link (to " + full.string() + ")");
+  return (fs::path(base) / inside).lexically_normal().string();
 }
 
 }  // namespace fdir::scenario

@@ -26,11 +26,14 @@ namespace fdir::scenario {
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(const std::string& field, const std::string& problem)
-      : std::runtime_error(field + ": " + problem), field_(field) {}
+      : std::runtime_error(field + ": " + problem), field_(field), problem_(problem) {}
   const std::string& field() const { return field_; }
+  /// what() without the field (kept apart: a field may hold any byte, NUL included).
+  const std::string& problem() const { return problem_; }
 
  private:
   std::string field_;
+  std::string problem_;
 };
 
 enum class TimeMode { kLockstep, kRealtime };
@@ -228,9 +231,21 @@ struct Disturbance {
   bool Any() const { return current_intensity > 0 || (measurement_noise_std.size() && measurement_noise_std.maxCoeff() > 0); }
 };
 
+/// Optional `security` section: where the DDS Security files of a secure run are
+/// (launch_scripts/make_security's folder). A scenario with it always runs secure.
+struct Security {
+  std::string folder;  // relative to the scenario's folder and inside it; LoadScenario resolves it
+};
+
+/// Scenario names (field `name`): 1..64 of these characters, not starting with '.'.
+inline constexpr const char* kScenarioNameCharacters =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-";
+inline constexpr size_t kMaxScenarioNameLength = 64;
+
 struct Scenario {
-  std::string name;
+  std::string name;  // kScenarioNameCharacters only (it reaches file names and plot titles)
   std::string source;  // file the scenario was read from ("" when parsed from text)
+  std::optional<Security> security;
   Timing timing;
   std::map<std::string, Model> models;
   std::vector<Vehicle> vehicles;  // sorted by id
@@ -264,7 +279,17 @@ struct Scenario {
 /// @throws ScenarioError naming the first invalid field.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& origin = "scenario");
 
-/// Reads and validates a scenario file. @throws ScenarioError (also for an unreadable file).
+/// Reads and validates a scenario file; design.ch5.design_file comes back resolved against the
+/// scenario's folder (ResolveInside). @throws ScenarioError (also for an unreadable file).
 Scenario LoadScenario(const std::string& path);
+
+/// A path a scenario (or a command line) names relative to a folder: it must be relative and stay
+/// inside the folder lexically (no leading "/", no ".." that leaves it, not the folder itself).
+/// Returns it normalised. @throws ScenarioError naming `field` and the value.
+std::string CheckRelativeInside(const std::string& text, const std::string& field);
+
+/// base / CheckRelativeInside(relative): refused also when symbolic links already on disk lead it
+/// outside `base` (the existing part of the path is resolved). @throws ScenarioError naming `field`.
+std::string ResolveInside(const std::string& base, const std::string& relative, const std::string& field);
 
 }  // namespace fdir::scenario
