@@ -2,6 +2,7 @@
 #include "fdi/zero_order_hold.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,12 @@ using fdir::supervisor_free::ActuatorFault;
 using fdir::supervisor_free::FaultType;
 
 namespace {
+
+// The classes an isolated channel is tested against, in the order of Classify's distances.
+constexpr int kClasses = 4;
+constexpr int kLoeClass = 1, kOutageClass = 2, kStuckClass = 3;
+constexpr std::array<ChannelState, kClasses> kClassStates = {ChannelState::kHealthy, ChannelState::kLoe, ChannelState::kOutage,
+                                                             ChannelState::kStuck};
 
 double TwoSidedConfidence(double z) { return std::clamp(std::erf(std::max(0.0, z) / std::sqrt(2.0)), 0.0, 1.0); }
 
@@ -66,7 +73,7 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   Require(c.change_search > 0 && c.pre_window > 0 && c.refine_window > c.change_search, "config: need change_search, pre_window > 0 and refine_window > change_search");
   Require(c.excitation_sigma_max > 0 && c.stuck_min >= 0 && c.xi_z > 0 && c.xi_inflation >= 1 && c.xi_floor >= 0, "config: bad classification constants");
   Require(c.current_intensity > 0 && c.current_knot > 0, "config: current_intensity and current_knot must be > 0");
-  Require(c.probe_amplitude >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
+  Require(c.probe_snr >= 0 && c.probe_amplitude_max >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
   Require(c.gain_window >= 0 && c.isolation_time > 0, "config: need gain_window >= 0 and isolation_time > 0");
 
   // Exact ZOH of [B Bw] (commands and the current held over a period).
@@ -100,6 +107,10 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   refine_len_ = steps(c.refine_window);
   gain_len_ = c.gain_window > 0 ? steps(c.gain_window) : 0;
   isolation_len_ = steps(c.isolation_time);
+  persistence_len_ = steps(c.decision_persistence);
+  steps_per_s_ = steps(1.0);
+  unflagged_len_ = steps(c.unflagged_persistence);
+  class_min_len_ = steps(c.class_min_time);
   buffer_len_ = std::max({det_len_, gain_len_, search_len_ + pre_len_ + steps(c.current_knot)}) + 2;
   knot_len_ = steps(c.current_knot);
   nominal_.assign(m_, Nominal{});
@@ -107,6 +118,15 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   in_force_.assign(m_, std::nullopt);
   in_force_confidence_.assign(m_, 0.0);
   probe_until_.assign(m_, -1.0);
+  // The probe's amplitude per channel: probe_snr times the input resolution of one sample, the
+  // standard deviation of a one-step input estimate from the stated noise, 1 / sqrt(Bd_k' W Bd_k).
+  // The information on (a, c) per second then does not depend on the noise level, nor the time to
+  // a decision; probe_amplitude_max bounds it.
+  probe_amplitude_.resize(m_);
+  for (int k = 0; k < m_; ++k) {
+    const double info = Bd_.col(k).cwiseQuotient(noise_std_).squaredNorm();
+    probe_amplitude_(k) = std::min(c.probe_amplitude_max, c.probe_snr / std::sqrt(info));
+  }
   isolated_.assign(m_, false);
   PrecomputeDetector();
   if (gain_len_ > 0) PrecomputeGainDetector();
@@ -223,6 +243,10 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
   Require(x_measured_k.size() == n_, "Observe: " + Size("x_measured_k", x_measured_k.size(), n_));
   Require(x_measured_k.allFinite(), "Observe: x_measured_k must be finite");
   if (!t_.empty()) {
+    // The dither the agent was told to add over [t_{k-1}, t_k) (the status it depends on only changes here).
+    const Eigen::VectorXd probe = ProbingSignal(t_.back());
+    probe_energy_ += probe.squaredNorm() * (t_k - t_.back());
+    if (probe.squaredNorm() > 0) probe_time_ += t_k - t_.back();
     Require(u_commanded_prev.size() == m_, "Observe: " + Size("u_commanded_prev", u_commanded_prev.size(), m_));
     Require(u_commanded_prev.allFinite(), "Observe: u_commanded_prev must be finite");
     u_.back() = u_commanded_prev;
@@ -356,8 +380,11 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   const int tau = EstimateChangeTime();
   const int start = std::max(first_, tau - pre_len_);
   const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
-  episode_ = Episode{tau, start, Last(), w.knots, nominal_, Build(w, Last(), nominal_)};
+  episode_ = Episode{tau, start, Last(), Last(), w.knots, nominal_, Build(w, Last(), nominal_)};
   isolated_.assign(m_, false);
+  isolation_run_.assign(m_, 0);
+  class_run_.assign(m_, 0);
+  class_candidate_.assign(m_, -1);
   for (int k = 0; k < m_; ++k)
     if (detected[k]) status_[k].t_fault_start = t_[Index(tau)];
   StepEpisode(t);
@@ -377,7 +404,13 @@ void EstimatorFdi::StepEpisode(double t) {
       cov << s.covariance(ia, ia), s.covariance(ia, ic), s.covariance(ic, ia), s.covariance(ic, ic);
       const Eigen::Vector2d change(a - e.pre[k].gain, c - e.pre[k].offset);
       const double wald = change.dot(cov.ldlt().solve(change));
-      if (!isolated_[k] && wald > config_.isolation_threshold) {
+      // Isolation and class decisions must hold for decision_persistence: right after tau the
+      // few post samples and a slightly misplaced tau make transient excursions of the estimates.
+      isolation_run_[k] = wald > config_.isolation_threshold ? isolation_run_[k] + 1 : 0;
+      // A channel the detector did not flag is isolated only on longer evidence: right after tau the
+      // misfit of a slightly misplaced tau on the faulty channel leaks into the others' parameters.
+      const bool flagged = status_[k].state == ChannelState::kSuspected;
+      if (!isolated_[k] && isolation_run_[k] >= (flagged ? persistence_len_ : unflagged_len_)) {
         isolated_[k] = true;
         if (status_[k].state != ChannelState::kSuspected) {  // isolated without having been detected
           status_[k].t_detected = t;
@@ -395,7 +428,9 @@ void EstimatorFdi::StepEpisode(double t) {
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
-  if (final_call || (none_isolated && post >= isolation_len_)) CloseEpisode(t);
+  // (A slow onset has its tau far back: an isolation still gets its persistence and a second after the detection.)
+  const bool unexplained = none_isolated && post >= isolation_len_ && Last() - e.opened >= persistence_len_ + steps_per_s_;
+  if (final_call || unexplained) CloseEpisode(t);
 }
 
 void EstimatorFdi::CloseEpisode(double t) {
@@ -421,35 +456,76 @@ void EstimatorFdi::CloseEpisode(double t) {
 
 void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call) {
   const auto& cf = config_;
-  const double sa = std::sqrt(cov(0, 0)), sc = std::sqrt(cov(1, 1));
-  // Conditional estimates: c given a = 0 (stuck / outage), a given c = 0 (LOE, healthy).
-  const double c0 = c - cov(1, 0) / cov(0, 0) * a, sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
-  const double a0 = a - cov(0, 1) / cov(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
-  const double z = cf.class_z;
-  const double c_small = std::max(z * sc, cf.stuck_min);
-  const bool excited = sa <= cf.excitation_sigma_max;
-  if (std::fabs(a) + z * sa <= cf.lost_max) {  // the actuator produces (almost) nothing proportional to its command
-    const double lost = (1.0 - std::fabs(a)) / sa;
-    if (std::fabs(c0) > std::max(z * sc0, cf.stuck_min)) {
-      Decide(k, t, ChannelState::kStuck, TwoSidedConfidence(std::min(lost, std::fabs(c0) / sc0)), 0.0, 0.0, c0);
-    } else {
-      Decide(k, t, ChannelState::kOutage, TwoSidedConfidence(lost), 0.0, 0.0, 0.0);
+  // The class decision is a set of GLR tests on (a, c): the regression is linear and Gaussian, so
+  // the profile likelihood of a hypothesis region R is the Mahalanobis distance D_R of (a, c) to
+  // R under cov (inflated for the unmodelled). R is rejected when D_R > class_chi2; the channel is
+  // classified when exactly one region is left, and stays ambiguous (with the regions still open)
+  // otherwise. Regions: healthy (1, 0); LOE {(g, 0): lost_max <= g <= 1 - loe_min}; outage
+  // {(0, u): |u| < stuck_min} (nothing useful, at most a small frozen value); stuck {(0, u): |u| >=
+  // stuck_min}. The gaps between LOE, healthy and outage are indifference zones.
+  const Eigen::Matrix2d S = cf.class_inflation * cf.class_inflation * cov;
+  const Eigen::Matrix2d Si = S.inverse();
+  auto dist = [&](double ha, double hc) {
+    const Eigen::Vector2d e(a - ha, c - hc);
+    return e.dot(Si * e);
+  };
+  // Nearest point of a segment on the line a = 0 (stuck) or c = 0 (LOE): the conditional estimate, clipped.
+  const double c0 = c - S(1, 0) / S(0, 0) * a;
+  const double a0 = a - S(0, 1) / S(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
+  const double stuck_c = std::fabs(c0) >= cf.stuck_min ? c0 : (c0 >= 0 ? cf.stuck_min : -cf.stuck_min);
+  const double outage_c = std::clamp(c0, -cf.stuck_min, cf.stuck_min);
+  const double loe_a = std::clamp(a0, cf.lost_max, 1.0 - cf.loe_min);
+  const std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(0.0, stuck_c)};
+  int open = 0, last_open = -1;
+  ChannelStatus& st = status_[k];
+  st.open.clear();
+  for (int i = 0; i < kClasses; ++i)
+    if (d2[i] <= cf.class_chi2) ++open, last_open = i, st.open.push_back(kClassStates[i]);
+  // Confidence of the decided class: the weakest rejection of the others, as a two-sided z.
+  auto confidence = [&](int chosen) {
+    double zmin = INFINITY;
+    for (int i = 0; i < kClasses; ++i)
+      if (i != chosen) zmin = std::min(zmin, std::sqrt(d2[i]));
+    return TwoSidedConfidence(zmin);
+  };
+  const bool undecided = st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous;
+  const int candidate = open == 1 ? last_open : -1;
+  class_run_[k] = candidate == class_candidate_[k] ? class_run_[k] + 1 : 1;
+  class_candidate_[k] = candidate;
+  // At the episode's end a channel known to be lost (LOE and healthy rejected) whose frozen value
+  // sits near stuck_min (outage and stuck both open) is not left undecided: it is reported as stuck
+  // at its estimate when that differs from 0 by class_z standard deviations, else as an outage.
+  const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
+  if (final_call && lost_only && undecided) {
+    const double sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
+    const bool stuck = std::fabs(c0) > cf.class_z * cf.class_inflation * sc0;
+    Decide(k, t, stuck ? ChannelState::kStuck : ChannelState::kOutage,
+           TwoSidedConfidence(stuck ? std::fabs(c0) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? c0 : 0.0);
+    return;
+  }
+  if (open != 1 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {
+    // Nothing, or more than one class, explains the data: no decision (a class already decided stands).
+    if (undecided) st.state = ChannelState::kAmbiguous;
+    return;
+  }
+  // The one class left; a decided class is revised when the data leave only another one.
+  const ChannelState state = kClassStates[last_open];
+  switch (state) {
+    case ChannelState::kHealthy:
+      Decide(k, t, state, confidence(last_open), 1.0, 0.0, 0.0);
+      break;
+    case ChannelState::kOutage:
+      Decide(k, t, state, confidence(last_open), 0.0, 0.0, 0.0);
+      break;
+    case ChannelState::kStuck:
+      Decide(k, t, state, confidence(last_open), 0.0, 0.0, c0);
+      break;
+    default: {  // LOE: Gamma_hat = a given c = 0, bound from its standard deviation
+      const double gamma = std::clamp(a0, 1e-3, 1.0);
+      const double xi = cf.xi_inflation * cf.xi_z * sa0 + cf.xi_floor;
+      const double bound = std::min(xi, 0.5 * gamma);
+      Decide(k, t, ChannelState::kLoe, confidence(last_open) * (bound / xi), gamma, bound, 0.0);
     }
-  } else if (excited && a0 >= 1.0 - z * sa0 && std::fabs(c) <= c_small) {
-    Decide(k, t, ChannelState::kHealthy, TwoSidedConfidence(a0 / sa0 - z), 1.0, 0.0, 0.0);
-  } else if (excited && (std::fabs(c) <= c_small || final_call)) {
-    if (std::fabs(c) > c_small && std::fabs(c0) / sc0 > a0 / sa0) {  // offset dominates: stuck, a best guess
-      Decide(k, t, ChannelState::kStuck, 0.5 * TwoSidedConfidence(std::fabs(c0) / sc0 - z), 0.0, 0.0, c0);
-      return;
-    }
-    const double gamma = std::clamp(a0, 1e-3, 1.0);
-    const double xi = cf.xi_inflation * cf.xi_z * sa0 + cf.xi_floor;
-    const double bound = std::min(xi, 0.5 * gamma);
-    double conf = TwoSidedConfidence(std::min(a0, 1.0 - a0) / sa0) * (bound / xi);
-    if (std::fabs(c) > c_small) conf *= 0.5;
-    Decide(k, t, ChannelState::kLoe, conf, gamma, bound, 0.0);
-  } else if (status_[k].state == ChannelState::kSuspected) {
-    status_[k].state = ChannelState::kAmbiguous;  // isolated, class not decidable yet (low excitation)
   }
 }
 
@@ -536,7 +612,7 @@ Eigen::VectorXd EstimatorFdi::ProbingSignal(double t) const {
     if ((s != ChannelState::kSuspected && s != ChannelState::kAmbiguous) || t > probe_until_[k]) continue;
     const double period = config_.probe_period * (1.0 + 0.5 * k);  // distinct periods: channels separable
     const double phase = std::fmod(t - status_[k].t_detected, period);
-    d(k) = phase < 0.5 * period ? config_.probe_amplitude : -config_.probe_amplitude;
+    d(k) = phase < 0.5 * period ? probe_amplitude_(k) : -probe_amplitude_(k);
   }
   return d;
 }

@@ -86,21 +86,28 @@ Eigen::VectorXd HighNoiseStd();
 struct EstimatorFdiConfig {
   double detection_window = 5.0;      ///< s, sliding window of the detector
   double detection_post = 1.0;        ///< s, recent part of it tested for an input change
-  double detection_threshold = 6.5;   ///< |c| / sigma(c) that raises a detection
+  double detection_threshold = 5.5;   ///< |c| / sigma(c) that raises a detection
   double change_search = 15.0;        ///< s before the detection scanned for the change time tau (coarse-to-fine)
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
   double excitation_sigma_max = 0.05; ///< sigma(a) below which LOE and healthy can be told apart
   double lost_max = 0.25;             ///< outage / stuck when |a| + class_z sigma(a) <= this (gamma < 0.25 counts as lost)
   double class_z = 3.0;               ///< z of the class decisions
-  double stuck_min = 0.02;            ///< rad: a frozen value |u_bar| below this is reported as outage
+  double class_chi2 = 20.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
+  double class_inflation = 1.2;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
+  double decision_persistence = 0.25; ///< s an isolation or a class must hold before it is declared
+  double unflagged_persistence = 1.0; ///< s: the same for isolating a channel the detector did not flag
+  double class_min_time = 0.5;        ///< s after tau before any class decision
+  double loe_min = 0.05;              ///< LOE means gamma <= 1 - loe_min (the gap to healthy is an indifference zone)
+  double stuck_min = 0.08;            ///< rad: a frozen value |u_bar| below this is reported as outage
   double xi_z = 3.0;                  ///< LOE bound xi_M = xi_inflation xi_z sigma + xi_floor
   double xi_inflation = 1.5;          ///< margin for the unmodelled (closed-loop correlation, current drift)
   double xi_floor = 0.02;
   double refine_window = 30.0;        ///< s after tau: the episode closes, estimates freeze
   double current_intensity = 4e-4;    ///< (units of w)^2 / s per Bw column: the random-walk prior (ch5 scenario value)
   double current_knot = 1.0;          ///< s between the knots of the piecewise-linear current estimate
-  double probe_amplitude = 0.02;      ///< rad, ProbingSignal amplitude
+  double probe_snr = 0.7;             ///< ProbingSignal amplitude per channel in units of its one-sample input resolution
+  double probe_amplitude_max = 0.15;  ///< rad, bound on the ProbingSignal amplitude
   double probe_period = 2.0;          ///< s, square-wave period on channel 1 (channel k: k * period / 2 + period / 2)
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
   double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
@@ -119,6 +126,9 @@ struct ChannelStatus {
   double effectiveness = 1.0;  ///< Gamma_hat (kLoe), a estimate otherwise while in an episode
   double bound = 0.0;          ///< xi_M (kLoe)
   double stuck_value = 0.0;    ///< u_bar estimate (kStuck)
+  /// While isolated: the classes the data do not reject yet (kAmbiguous with two or more: undecidable
+  /// so far; empty: none explains the data yet). Of kHealthy, kLoe, kOutage, kStuck.
+  std::vector<ChannelState> open;
 };
 
 struct FdiEvent {
@@ -153,6 +163,12 @@ class EstimatorFdi {
   const std::vector<ChannelStatus>& status() const { return status_; }
   /// The faults in force now (classified channels), by actuator.
   FaultReport CurrentEstimate() const;
+  /// The ProbingSignal amplitude per channel (rad, m): designed from the noise, see probe_snr.
+  const Eigen::VectorXd& probe_amplitude() const { return probe_amplitude_; }
+  /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
+  /// direct share of the LQR cost J) and the time during which it was non-zero (s).
+  double probe_energy() const { return probe_energy_; }
+  double probe_time() const { return probe_time_; }
   /// Observe calls accepted so far.
   int steps() const { return first_ + static_cast<int>(t_.size()); }
 
@@ -163,6 +179,7 @@ class EstimatorFdi {
   struct Episode {
     int tau = 0;                 // sample index (absolute) of the first affected command
     int start = 0;               // sample index of y0
+    int opened = 0;              // absolute index of the sample that opened it (the detection)
     int added = 0;               // absolute index of the last sample added
     int knots = 0;
     std::vector<Nominal> pre;    // nominal models before tau
@@ -225,7 +242,7 @@ class EstimatorFdi {
   double dt_;
   Eigen::VectorXd noise_std_;
   EstimatorFdiConfig config_;
-  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_;
+  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 
   // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
   std::deque<double> t_;
@@ -237,8 +254,12 @@ class EstimatorFdi {
   std::vector<std::optional<fdir::supervisor_free::ActuatorFault>> in_force_;  // classified, per channel
   std::vector<double> in_force_confidence_;
   std::vector<double> probe_until_;
+  Eigen::VectorXd probe_amplitude_;               // m, rad
+  double probe_energy_ = 0.0, probe_time_ = 0.0;
   std::optional<Episode> episode_;
   std::vector<bool> isolated_;                    // in the open episode
+  std::vector<int> isolation_run_;                // per channel: consecutive steps with the Wald statistic above threshold
+  std::vector<int> class_run_, class_candidate_;  // per channel: consecutive steps with the same single class left (-1: none)
   std::vector<FdiEvent> events_;
   FaultReport reported_;                          // what the last report said
   std::optional<FaultReport> pending_report_;

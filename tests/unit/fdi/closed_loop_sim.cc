@@ -128,6 +128,8 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
     u_applied_prev = applied;
   }
   rec.steps = steps + 1;
+  rec.probe_energy = fdi.probe_energy();
+  rec.probe_time = fdi.probe_time();
   return rec;
 }
 

@@ -61,6 +61,8 @@ struct SimRecord {
   double max_abs_command = 0.0;
   double mean_abs_command = 0.0;
   double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
+  double probe_energy = 0.0;        // EstimatorFdi::probe_energy at the end (rad^2 s)
+  double probe_time = 0.0;          // EstimatorFdi::probe_time at the end (s)
   int steps = 0;
 };
 

@@ -73,6 +73,16 @@ TEST_P(EveryFault, DetectedIsolatedAndClassified) {
     EXPECT_LE(*o.detection_delay, 2.0);
     EXPECT_LE(*o.isolation_delay, 5.0);
   }
+  // Frozen below stuck_min is the FDI's indifference zone between outage and stuck: either is right.
+  if (held && std::fabs(record.held_values[0]) < EstimatorFdiConfig{}.stuck_min) {
+    ASSERT_TRUE(o.final_estimate) << c.name;
+    EXPECT_NE(o.final_estimate->type, FaultType::kLoe);
+    if (o.final_estimate->type == FaultType::kStuck) {
+      EXPECT_LE(o.severity_error, 0.05);
+    }
+    EXPECT_EQ(sim::CountDetections(record), 1);
+    return;
+  }
   ASSERT_TRUE(o.report_delay) << c.name;
   EXPECT_TRUE(o.classified_right);
   if (c.type == InjectedFault::Type::kLoe) {
@@ -200,7 +210,7 @@ TEST(EstimatorFdi, ProbingOnlyOnSuspectedChannelsAndBounded) {
     fdi.Observe(t, x, u_prev);  // exact measurements: the thresholds still hold
     const Eigen::VectorXd d = fdi.ProbingSignal(t);
     EXPECT_EQ(d(0), 0.0);
-    EXPECT_LE(std::fabs(d(1)), cfg.probe_amplitude);
+    EXPECT_LE(std::fabs(d(1)), cfg.probe_amplitude_max);
     probed = probed || d(1) != 0.0;
     const Eigen::Vector2d u = Eigen::Vector2d(0.2 * std::sin(0.3 * t), 0.2 * std::cos(0.2 * t)) + d;
     const Eigen::Vector2d applied(u(0), t >= 5.0 ? 0.0 : u(1));
