@@ -32,6 +32,57 @@ std::string Size(const char* name, Eigen::Index got, Eigen::Index want) {
 
 }  // namespace
 
+void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
+  Require(std::isfinite(dt) && dt > 0, "dt = " + std::to_string(dt) + " must be finite and > 0");
+  // Every field: finite and inside [lo, hi]; the consistency between fields after.
+  auto field = [&](const char* name, double v, double lo, double hi, const std::string& why) {
+    Require(std::isfinite(v) && v >= lo && v <= hi, "config." + std::string(name) + " = " + std::to_string(v) +
+                                                        " is outside its valid range [" + std::to_string(lo) + ", " +
+                                                        std::to_string(hi) + "]" + (why.empty() ? "" : ": " + why));
+  };
+  auto consistent = [&](bool ok, const char* name, double v, const std::string& why) {
+    Require(ok, "config." + std::string(name) + " = " + std::to_string(v) + " is inconsistent: " + why);
+  };
+  const std::string one_sample = "at least one sample (dt = " + std::to_string(dt) + " s)";
+  field("detection_window", c.detection_window, 2 * dt, 600, "two samples to 10 min");
+  field("detection_post", c.detection_post, dt, 600, one_sample);
+  consistent(c.detection_post < c.detection_window, "detection_post", c.detection_post, "must be < detection_window");
+  field("detection_threshold", c.detection_threshold, 3, 100, "below 3 sigma the healthy false-alarm rate is several per minute");
+  field("change_search", c.change_search, dt, 600, one_sample);
+  field("pre_window", c.pre_window, dt, 600, one_sample);
+  field("isolation_threshold", c.isolation_threshold, 9, 1e4, "a chi^2 (2 dof); below 9 a healthy channel is isolated 1 time in 90");
+  field("class_chi2", c.class_chi2, 4, 1e4, "a chi^2 (2 dof); below 4 the true class is rejected 1 time in 7");
+  field("class_inflation", c.class_inflation, 1, 10, "");
+  field("class_z", c.class_z, 1, 20, "");
+  field("loe_min", c.loe_min, 1e-3, 0.5, "");
+  field("lost_max", c.lost_max, 0, 1, "");
+  consistent(c.lost_max < 1 - c.loe_min, "lost_max", c.lost_max, "the LOE region [lost_max, 1 - loe_min] must not be empty");
+  field("stuck_min", c.stuck_min, 0, 10, "rad");
+  field("decision_persistence", c.decision_persistence, 0, 10, "");
+  field("unflagged_persistence", c.unflagged_persistence, 0, 60, "");
+  consistent(c.unflagged_persistence >= c.decision_persistence, "unflagged_persistence", c.unflagged_persistence,
+             "must be >= decision_persistence");
+  field("class_min_time", c.class_min_time, 0, 60, "");
+  field("xi_z", c.xi_z, 0.5, 20, "");
+  field("xi_inflation", c.xi_inflation, 1, 10, "");
+  field("xi_floor", c.xi_floor, 0, 0.5, "");
+  field("refine_window", c.refine_window, dt, 600, one_sample);
+  consistent(c.refine_window > c.change_search, "refine_window", c.refine_window, "must be > change_search");
+  field("current_intensity", c.current_intensity, 1e-12, 1e3, "must be > 0: a current that never moves would make every drift a fault");
+  field("current_knot", c.current_knot, dt, 60, one_sample);
+  consistent(c.current_knot <= c.detection_window, "current_knot", c.current_knot, "must be <= detection_window");
+  field("probe_snr", c.probe_snr, 0, 100, "");
+  field("probe_amplitude_max", c.probe_amplitude_max, 0, 1, "rad");
+  field("probe_period", c.probe_period, 2 * dt, 600, "at least two samples");
+  field("probe_max_time", c.probe_max_time, 0, 600, "");
+  field("gain_window", c.gain_window, 0, 600, "0 switches the gain detector off");
+  consistent(c.gain_window == 0 || c.gain_window >= c.detection_window, "gain_window", c.gain_window,
+             "must be 0 or >= detection_window");
+  field("isolation_time", c.isolation_time, dt, 600, one_sample);
+  consistent(c.isolation_time < c.refine_window, "isolation_time", c.isolation_time, "must be < refine_window");
+  field("max_sample_interval", c.max_sample_interval, 1, 100, "in dt");
+}
+
 Eigen::VectorXd DefaultNoiseStd() { return (Eigen::VectorXd(4) << 0.005, 0.0005, 0.01, 0.001).finished(); }
 Eigen::VectorXd HighNoiseStd() { return 3.0 * DefaultNoiseStd(); }
 
@@ -64,17 +115,12 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   Require(B.rows() == A.rows() && B.cols() > 0, "B must be n x m with m > 0");
   Require(Bw.size() == 0 || Bw.rows() == A.rows(), "Bw must be n x q (or empty)");
   Require(A.allFinite() && B.allFinite() && Bw.allFinite(), "A, B, Bw must be finite");
-  Require(std::isfinite(dt) && dt > 0, "dt must be finite and > 0");
   Require(noise_std.size() == A.rows(), Size("noise_std", noise_std.size(), A.rows()));
-  Require(noise_std.allFinite() && noise_std.minCoeff() > 0, "noise_std must be finite and > 0");
+  for (Eigen::Index i = 0; i < noise_std.size(); ++i)
+    Require(std::isfinite(noise_std(i)) && noise_std(i) > 0,
+            "noise_std(" + std::to_string(i) + ") = " + std::to_string(noise_std(i)) + " must be finite and > 0");
+  ValidateConfig(config, dt);
   const auto& c = config;
-  Require(c.detection_window > c.detection_post && c.detection_post > 0, "config: need detection_window > detection_post > 0");
-  Require(c.detection_threshold > 0 && c.isolation_threshold > 0 && c.class_z > 0, "config: thresholds must be > 0");
-  Require(c.change_search > 0 && c.pre_window > 0 && c.refine_window > c.change_search, "config: need change_search, pre_window > 0 and refine_window > change_search");
-  Require(c.excitation_sigma_max > 0 && c.stuck_min >= 0 && c.xi_z > 0 && c.xi_inflation >= 1 && c.xi_floor >= 0, "config: bad classification constants");
-  Require(c.current_intensity > 0 && c.current_knot > 0, "config: current_intensity and current_knot must be > 0");
-  Require(c.probe_snr >= 0 && c.probe_amplitude_max >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
-  Require(c.gain_window >= 0 && c.isolation_time > 0, "config: need gain_window >= 0 and isolation_time > 0");
 
   // Exact ZOH of [B Bw] (commands and the current held over a period).
   const int q = static_cast<int>(Bw.cols());
@@ -238,19 +284,46 @@ void EstimatorFdi::PrecomputeDetector() {
 }
 
 void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, const Eigen::VectorXd& u_commanded_prev) {
-  Require(std::isfinite(t_k), "Observe: t_k must be finite");
-  Require(t_.empty() || t_k > t_.back(), "Observe: t_k must increase");
+  Require(std::isfinite(t_k), "Observe: t_k = " + std::to_string(t_k) + " must be finite");
+  Require(!last_t_ || t_k > *last_t_, "Observe: t_k = " + std::to_string(t_k) + " must increase (last " +
+                                          std::to_string(last_t_.value_or(0.0)) + ")");
   Require(x_measured_k.size() == n_, "Observe: " + Size("x_measured_k", x_measured_k.size(), n_));
-  Require(x_measured_k.allFinite(), "Observe: x_measured_k must be finite");
-  if (!t_.empty()) {
+  const bool have_previous = !t_.empty();
+  if (have_previous && !gap_)
+    Require(u_commanded_prev.size() == m_, "Observe: " + Size("u_commanded_prev", u_commanded_prev.size(), m_));
+  last_t_ = t_k;
+  // A sample that cannot be used (a non-finite measurement or command) or a missing stretch of
+  // samples is a data gap: it is reported, and the windows restart after it, so that no window ever
+  // spans it and nothing is concluded from it.
+  const char* reason = nullptr;
+  if (!x_measured_k.allFinite()) {
+    reason = "x_measured_k not finite";
+  } else if (have_previous && !gap_ && !u_commanded_prev.allFinite()) {
+    reason = "u_commanded_prev not finite";
+  } else if (have_previous && !gap_ && t_k - t_.back() > config_.max_sample_interval * dt_) {
+    reason = "samples missing";
+  }
+  if (reason) {
+    if (!gap_) {
+      gap_ = DataGap{have_previous ? t_.back() : t_k, t_k, reason};
+      Restart(t_k);
+    }
+    gap_->t_end = t_k;
+    CheckReport();
+    return;
+  }
+  if (gap_) {  // the first good sample after a gap: the gap is over, the windows start here
+    gap_->t_end = t_k;
+    gaps_.push_back(*gap_);
+    gap_.reset();
+  } else if (have_previous) {
     // The dither the agent was told to add over [t_{k-1}, t_k) (the status it depends on only changes here).
     const Eigen::VectorXd probe = ProbingSignal(t_.back());
     probe_energy_ += probe.squaredNorm() * (t_k - t_.back());
     if (probe.squaredNorm() > 0) probe_time_ += t_k - t_.back();
-    Require(u_commanded_prev.size() == m_, "Observe: " + Size("u_commanded_prev", u_commanded_prev.size(), m_));
-    Require(u_commanded_prev.allFinite(), "Observe: u_commanded_prev must be finite");
     u_.back() = u_commanded_prev;
   }
+  ++accepted_;
   t_.push_back(t_k);
   y_.push_back(x_measured_k);
   u_.push_back(Eigen::VectorXd::Zero(m_));
@@ -267,6 +340,22 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
     Detect(t_k);
   }
   CheckReport();
+}
+
+void EstimatorFdi::Restart(double t) {
+  // An open episode ends as if its refine window had run out: decided channels keep their class,
+  // undecided ones the model in force. Then the sample buffer is emptied.
+  if (episode_) CloseEpisode(t);
+  first_ += static_cast<int>(t_.size());
+  t_.clear();
+  y_.clear();
+  u_.clear();
+}
+
+std::vector<DataGap> EstimatorFdi::TakeDataGaps() {
+  std::vector<DataGap> out;
+  out.swap(gaps_);
+  return out;
 }
 
 void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
@@ -313,6 +402,12 @@ OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::v
   OutputErrorRegression r(Ad_, Bd_, noise_std_, Params(w));
   r.Start(y_[Index(w.start)]);
   ForEachKnotPrior(w, [&](int a, int b, double var) { r.AddPrior(a, b, var); });
+  if (w.model == Model::kEpisode) {
+    // A weak prior on every (a, c) (sigma 10, i.e. uninformative for any real fault): an exactly
+    // constant command makes a and c collinear; the prior keeps the normal matrix regular, so the
+    // well-determined combination a u + c is still tested and the covariance shows the rest is open.
+    for (int i = 0; i < 2 * m_; ++i) r.AddPrior(n_ + m_ + i, -1, 100.0);
+  }
   for (int j = w.start; j < end; ++j) AddStep(r, w, j, pre);
   return r;
 }
@@ -367,6 +462,28 @@ int EstimatorFdi::EstimateChangeTime() const {
   return best;
 }
 
+void EstimatorFdi::RefineChangeTime() {
+  Episode& e = *episode_;
+  const int radius = 3;  // samples either side
+  int best = e.tau;
+  double best_rss = INFINITY;
+  std::optional<OutputErrorRegression> best_r;
+  for (int tau = std::max(e.start + 1, e.tau - radius); tau <= std::min(Last() - 1, e.tau + radius); ++tau) {
+    OutputErrorRegression r = Build({Model::kEpisode, e.start, tau, e.knots}, Last(), e.pre);
+    const auto s = r.Solve();
+    if (s.ok && s.rss < best_rss) {
+      best_rss = s.rss;
+      best = tau;
+      best_r = std::move(r);
+    }
+  }
+  if (best == e.tau || !best_r) return;
+  e.tau = best;
+  e.regression = std::move(*best_r);
+  for (int k = 0; k < m_; ++k)
+    if (isolated_[k] || status_[k].state == ChannelState::kSuspected) status_[k].t_fault_start = t_[Index(best)];
+}
+
 void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   for (int k = 0; k < m_; ++k) {
     if (!detected[k]) continue;
@@ -380,7 +497,7 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   const int tau = EstimateChangeTime();
   const int start = std::max(first_, tau - pre_len_);
   const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
-  episode_ = Episode{tau, start, Last(), Last(), w.knots, nominal_, Build(w, Last(), nominal_)};
+  episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_)};
   isolated_.assign(m_, false);
   isolation_run_.assign(m_, 0);
   class_run_.assign(m_, 0);
@@ -423,8 +540,21 @@ void EstimatorFdi::StepEpisode(double t) {
         status_[k].confidence = TwoSidedConfidence(std::sqrt(wald) - std::sqrt(config_.isolation_threshold) + 2.0);
         Emit(FdiEvent::Kind::kIsolated, k, t);
       }
-      if (isolated_[k]) Classify(k, t, a, c, cov, final_call);
+      if (isolated_[k]) {
+        Classify(k, t, a, c, cov, final_call);
+      } else if (status_[k].state == ChannelState::kSuspected && post >= isolation_len_ &&
+                 Last() - e.opened >= unflagged_len_ + steps_per_s_) {
+        // Flagged by the detector, never isolated: not this channel. Back to its model in force (and no more probing).
+        RestoreInForce(k, t);
+      }
     }
+  }
+  // tau was estimated from the data up to the detection; a sample off leaks a large fault's misfit
+  // into the other channels and biases (a, c). It is refined on the first isolation and 1 s later.
+  const bool any_isolated = std::any_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
+  if (any_isolated && (e.refine_at < 0 || Last() == e.refine_at)) {
+    if (e.refine_at < 0) e.refine_at = Last() + steps_per_s_;
+    RefineChangeTime();
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
@@ -433,18 +563,22 @@ void EstimatorFdi::StepEpisode(double t) {
   if (final_call || unexplained) CloseEpisode(t);
 }
 
+void EstimatorFdi::RestoreInForce(int k, double t) {
+  ChannelStatus& st = status_[k];
+  const auto& f = in_force_[k];
+  st.state = !f ? ChannelState::kHealthy
+                : f->type == FaultType::kLoe ? ChannelState::kLoe
+                : f->type == FaultType::kOutage ? ChannelState::kOutage : ChannelState::kStuck;
+  st.confidence = f ? in_force_confidence_[k] : 0.5;
+  st.open.clear();
+  Emit(FdiEvent::Kind::kCleared, k, t);
+}
+
 void EstimatorFdi::CloseEpisode(double t) {
   for (int k = 0; k < m_; ++k) {
     ChannelStatus& st = status_[k];
-    if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) {
-      // Still undecided (no excitation in refine_window): keep the model in force.
-      const auto& f = in_force_[k];
-      st.state = !f ? ChannelState::kHealthy
-                    : f->type == FaultType::kLoe ? ChannelState::kLoe
-                    : f->type == FaultType::kOutage ? ChannelState::kOutage : ChannelState::kStuck;
-      st.confidence = f ? in_force_confidence_[k] : 0.5;
-      Emit(FdiEvent::Kind::kCleared, k, t);
-    }
+    // Still undecided (no excitation in refine_window): keep the model in force.
+    if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) RestoreInForce(k, t);
     const auto& f = in_force_[k];
     nominal_[k] = !f ? Nominal{}
                      : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
@@ -558,7 +692,7 @@ void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_bac
 
 FaultReport EstimatorFdi::CurrentEstimate() const {
   FaultReport r;
-  r.t_reported = t_.empty() ? 0.0 : t_.back();
+  r.t_reported = last_t_.value_or(0.0);
   for (int k = 0; k < m_; ++k) {
     if (!in_force_[k]) continue;
     r.faults.push_back(*in_force_[k]);

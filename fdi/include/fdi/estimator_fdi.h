@@ -90,16 +90,15 @@ struct EstimatorFdiConfig {
   double change_search = 15.0;        ///< s before the detection scanned for the change time tau (coarse-to-fine)
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
-  double excitation_sigma_max = 0.05; ///< sigma(a) below which LOE and healthy can be told apart
   double lost_max = 0.25;             ///< outage / stuck when |a| + class_z sigma(a) <= this (gamma < 0.25 counts as lost)
   double class_z = 3.0;               ///< z of the class decisions
-  double class_chi2 = 20.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
-  double class_inflation = 1.2;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
+  double class_chi2 = 16.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
+  double class_inflation = 1.0;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
   double decision_persistence = 0.25; ///< s an isolation or a class must hold before it is declared
   double unflagged_persistence = 1.0; ///< s: the same for isolating a channel the detector did not flag
   double class_min_time = 0.5;        ///< s after tau before any class decision
   double loe_min = 0.05;              ///< LOE means gamma <= 1 - loe_min (the gap to healthy is an indifference zone)
-  double stuck_min = 0.08;            ///< rad: a frozen value |u_bar| below this is reported as outage
+  double stuck_min = 0.05;            ///< rad: a frozen value |u_bar| below this is reported as outage
   double xi_z = 3.0;                  ///< LOE bound xi_M = xi_inflation xi_z sigma + xi_floor
   double xi_inflation = 1.5;          ///< margin for the unmodelled (closed-loop correlation, current drift)
   double xi_floor = 0.02;
@@ -112,7 +111,12 @@ struct EstimatorFdiConfig {
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
   double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
   double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
+  double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
 };
+
+/// Refuses a configuration with a field out of its valid range or inconsistent with another (or a
+/// bad dt): std::invalid_argument naming the field and its value. The constructor calls it.
+void ValidateConfig(const EstimatorFdiConfig& config, double dt);
 
 enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
 const char* ToString(ChannelState state);
@@ -139,6 +143,15 @@ struct FdiEvent {
 };
 const char* ToString(FdiEvent::Kind kind);
 
+/// A stretch of the sensor stream the FDI could not use (a non-finite measurement or command, or
+/// samples missing): from the last good sample before it to the newest sample of it (or, once it is
+/// over, the first good sample after it). Nothing is concluded from it: the windows restart after it.
+struct DataGap {
+  double t_begin = 0.0;
+  double t_end = 0.0;
+  std::string reason;
+};
+
 class EstimatorFdi {
  public:
   /// @param A n x n, @param B n x m, @param Bw n x q (q = 0: no current input), @param dt > 0 control
@@ -157,6 +170,12 @@ class EstimatorFdi {
   /// Events since the last call (detected, isolated, classified, cleared), in time order.
   std::vector<FdiEvent> TakeEvents();
 
+  /// Data gaps that ended since the last call, in time order.
+  std::vector<DataGap> TakeDataGaps();
+  /// True while the newest sample was unusable (inside a data gap); current_gap() is that gap so far.
+  bool in_gap() const { return gap_.has_value(); }
+  const std::optional<DataGap>& current_gap() const { return gap_; }
+
   /// Dither (m) to add to the command at time t: non-zero only on suspected / ambiguous channels.
   Eigen::VectorXd ProbingSignal(double t) const;
 
@@ -169,8 +188,8 @@ class EstimatorFdi {
   /// direct share of the LQR cost J) and the time during which it was non-zero (s).
   double probe_energy() const { return probe_energy_; }
   double probe_time() const { return probe_time_; }
-  /// Observe calls accepted so far.
-  int steps() const { return first_ + static_cast<int>(t_.size()); }
+  /// Samples used so far (Observe calls that were neither rejected nor inside a data gap).
+  int steps() const { return accepted_; }
 
  private:
   struct Nominal {  // a channel's model in force: u_applied = gain u + offset
@@ -182,12 +201,13 @@ class EstimatorFdi {
     int opened = 0;              // absolute index of the sample that opened it (the detection)
     int added = 0;               // absolute index of the last sample added
     int knots = 0;
+    int refine_at = -1;          // absolute index of the second tau refinement (-1: none isolated yet)
     std::vector<Nominal> pre;    // nominal models before tau
     OutputErrorRegression regression;
   };
   enum class Model { kDetector, kEpisode, kGain };
   int Index(int absolute) const { return absolute - first_; }
-  int Last() const { return steps() - 1; }
+  int Last() const { return first_ + static_cast<int>(t_.size()) - 1; }
   struct Window {  // a regression's layout: samples from `start`, input change at `tau`, `knots` current knots
     Model model;
     int start, tau, knots;
@@ -214,14 +234,17 @@ class EstimatorFdi {
   /// Regression over samples [w.start, end] (absolute).
   OutputErrorRegression Build(const Window& w, int end, const std::vector<Nominal>& pre) const;
   void AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const;
+  void Restart(double t);
   void PrecomputeDetector();
   void PrecomputeGainDetector();
   bool GainDetect(std::vector<bool>& detected) const;
   void Detect(double t);
   int EstimateChangeTime() const;
+  void RefineChangeTime();
   void StartEpisode(double t, const std::vector<bool>& detected);
   void StepEpisode(double t);
   void CloseEpisode(double t);
+  void RestoreInForce(int k, double t);  // an undecided channel back to its model in force ("cleared")
   void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call);
   void Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck);
   void Emit(FdiEvent::Kind kind, int k, double t);
@@ -248,6 +271,10 @@ class EstimatorFdi {
   std::deque<double> t_;
   std::deque<Eigen::VectorXd> y_, u_;
   int first_ = 0;  // absolute index of t_[0] (old samples are dropped)
+  int accepted_ = 0;
+  std::optional<double> last_t_;   // newest Observe time, usable or not
+  std::optional<DataGap> gap_;     // the gap in progress
+  std::vector<DataGap> gaps_;      // ended, not yet taken
 
   std::vector<Nominal> nominal_;                  // per channel, the model the detector assumes
   std::vector<ChannelStatus> status_;

@@ -135,7 +135,10 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
 
 FaultOutcome Evaluate(const SimRecord& record, const SimConfig& config, int fault_index) {
   const InjectedFault& f = config.faults.at(fault_index);
-  const double t_end = fault_index + 1 < static_cast<int>(config.faults.size()) ? config.faults[fault_index + 1].t : INFINITY;
+  // Until the next fault on the same actuator (faults on the other one may come at the same instant).
+  double t_end = INFINITY;
+  for (std::size_t i = fault_index + 1; i < config.faults.size() && std::isinf(t_end); ++i)
+    if (config.faults[i].actuator == f.actuator) t_end = config.faults[i].t;
   FaultOutcome o;
   for (const auto& e : record.events) {
     if (e.t < f.t - 1e-9 || e.t >= t_end) continue;

@@ -71,7 +71,8 @@ double DepthReference(double t);
 
 SimRecord RunClosedLoop(const SimConfig& config, const EstimatorFdiConfig& fdi_config = {});
 
-/// What happened to one injected fault (from the events and reports after it began).
+/// What happened to one injected fault (from the events and reports after it began, until the next
+/// fault on the same actuator).
 struct FaultOutcome {
   std::optional<double> detection_delay;  // s, first "detected" event on its actuator
   std::optional<double> visible_delay;    // s, the same counted from when the fault became visible (visible_at)

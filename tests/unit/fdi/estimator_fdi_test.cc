@@ -1,7 +1,9 @@
 // The estimator FDI in closed loop (closed_loop_sim.h): every fault type on every actuator is
 // detected, isolated and classified with a bound that covers the truth; no alarm on healthy
 // missions; concurrent, subsequent and cleared faults; determinism; argument checks.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -240,13 +242,149 @@ TEST(EstimatorFdi, RejectsBadArgumentsNamingThem) {
   EXPECT_NE(message([&] { fdi.Observe(0.0, Eigen::VectorXd::Zero(3), {}); }).find("x_measured_k"), std::string::npos);
   fdi.Observe(0.0, x, {});
   EXPECT_NE(message([&] { fdi.Observe(0.05, x, Eigen::VectorXd::Zero(3)); }).find("u_commanded_prev"), std::string::npos);
-  Eigen::VectorXd nan = x;
-  nan(1) = NAN;
-  EXPECT_NE(message([&] { fdi.Observe(0.05, nan, Eigen::VectorXd::Zero(2)); }).find("x_measured_k"), std::string::npos);
   EXPECT_NE(message([&] { fdi.Observe(0.0, x, Eigen::VectorXd::Zero(2)); }).find("t_k"), std::string::npos);
   EXPECT_EQ(fdi.steps(), 1);  // rejected calls change nothing
   fdi.Observe(0.05, x, Eigen::VectorXd::Zero(2));
   EXPECT_EQ(fdi.steps(), 2);
+}
+
+TEST(EstimatorFdi, RefusesABadConfigurationNamingTheField) {
+  const auto m = sim::Ch3Model();
+  auto message = [&](auto&& edit) {
+    EstimatorFdiConfig c;
+    edit(c);
+    try {
+      EstimatorFdi(m.A, m.B, m.Bw, 0.05, DefaultNoiseStd(), c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  auto names = [&](auto&& edit, const char* field) {
+    const std::string what = message(edit);
+    EXPECT_NE(what.find(std::string("config.") + field), std::string::npos) << what;
+  };
+  // Out of range.
+  names([](auto& c) { c.detection_threshold = 1.0; }, "detection_threshold");
+  names([](auto& c) { c.detection_post = 0.0; }, "detection_post");
+  names([](auto& c) { c.class_chi2 = NAN; }, "class_chi2");
+  names([](auto& c) { c.current_intensity = 0.0; }, "current_intensity");
+  names([](auto& c) { c.current_knot = 0.01; }, "current_knot");  // shorter than a sample
+  names([](auto& c) { c.probe_amplitude_max = -0.1; }, "probe_amplitude_max");
+  names([](auto& c) { c.isolation_threshold = 2.0; }, "isolation_threshold");
+  // Inconsistent with another field.
+  names([](auto& c) { c.detection_post = 6.0; }, "detection_post");  // > detection_window
+  names([](auto& c) { c.refine_window = 10.0; }, "refine_window");   // < change_search
+  names([](auto& c) { c.lost_max = 0.97; }, "lost_max");             // no room for LOE below 1 - loe_min
+  names([](auto& c) { c.gain_window = 2.0; }, "gain_window");         // shorter than detection_window
+  names([](auto& c) { c.unflagged_persistence = 0.1; }, "unflagged_persistence");
+  EXPECT_NE(message([](auto& c) { c.detection_post = 6.0; }).find("6.0"), std::string::npos);  // and the value
+  // The noise levels: by index, with the value.
+  Eigen::VectorXd noise = DefaultNoiseStd();
+  noise(2) = -1.0;
+  try {
+    EstimatorFdi(m.A, m.B, m.Bw, 0.05, noise);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("noise_std(2)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(message([](auto&) {}), "no throw");  // the defaults are valid
+}
+
+// Feeds the FDI an exact open-loop simulation of the ch3 model; `applied` maps (t, command) to the applied input.
+template <typename Command, typename Applied, typename Measure>
+void OpenLoop(double t0, int steps, Eigen::VectorXd& x, Command&& command, Applied&& applied,
+              Measure&& measure) {
+  const auto m = sim::Ch3Model();
+  const auto zoh = DiscretizeZeroOrderHold(m.A, m.B, 0.05);
+  Eigen::VectorXd u_prev(0);
+  for (int k = 0; k < steps; ++k) {
+    const double t = t0 + 0.05 * k;
+    measure(t, x, u_prev);
+    const Eigen::Vector2d u = command(t);
+    x = zoh.Ad * x + zoh.Bd * applied(t, u);
+    u_prev = u;
+  }
+}
+
+TEST(EstimatorFdi, NaNAndMissingSamplesAreGapsAndRaiseNoFault) {
+  const auto m = sim::Ch3Model();
+  EstimatorFdi fdi(m.A, m.B, Eigen::MatrixXd(4, 0), 0.05, DefaultNoiseStd());
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished();
+  auto command = [](double t) { return Eigen::Vector2d(0.2 * std::sin(0.3 * t), 0.2 * std::cos(0.2 * t)); };
+  auto healthy = [](double, const Eigen::Vector2d& u) { return u; };
+  int gaps_seen = 0;
+  OpenLoop(0.0, 2400, x, command, healthy, [&](double t, const Eigen::VectorXd& xk, const Eigen::VectorXd& u_prev) {
+    Eigen::VectorXd y = xk;
+    if (t >= 30.0 && t < 31.0) y(1) = NAN;                             // a sensor dropout: NaN for 1 s
+    if (t >= 60.0 && t < 62.0) return;                                 // samples missing for 2 s
+    if (t >= 90.0 && t < 90.2) y.setConstant(std::numeric_limits<double>::infinity());
+    fdi.Observe(t, y, u_prev);
+    for (const auto& g : fdi.TakeDataGaps()) {
+      ++gaps_seen;
+      EXPECT_FALSE(g.reason.empty());
+      EXPECT_LE(g.t_begin, g.t_end);
+    }
+    if (t > 30.02 && t < 30.98) {
+      EXPECT_TRUE(fdi.in_gap());
+      ASSERT_TRUE(fdi.current_gap());
+      EXPECT_NEAR(fdi.current_gap()->t_begin, 29.95, 1e-9);
+    }
+  });
+  EXPECT_EQ(gaps_seen, 3);
+  for (const auto& e : fdi.TakeEvents()) ADD_FAILURE() << "event " << ToString(e.kind) << " at " << e.t;
+  EXPECT_FALSE(fdi.Update().has_value());
+  EXPECT_FALSE(fdi.in_gap());
+  for (const auto& st : fdi.status()) EXPECT_EQ(st.state, ChannelState::kHealthy);
+}
+
+TEST(EstimatorFdi, ResumesAfterAGapAndStillFindsAFault) {
+  const auto m = sim::Ch3Model();
+  EstimatorFdi fdi(m.A, m.B, Eigen::MatrixXd(4, 0), 0.05, DefaultNoiseStd());
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished();
+  auto command = [](double t) { return Eigen::Vector2d(0.2 * std::sin(0.3 * t), 0.2 * std::cos(0.2 * t)); };
+  auto outage2 = [](double t, const Eigen::Vector2d& u) { return Eigen::Vector2d(u(0), t >= 40.0 ? 0.0 : u(1)); };
+  OpenLoop(0.0, 1200, x, command, outage2, [&](double t, const Eigen::VectorXd& xk, const Eigen::VectorXd& u_prev) {
+    Eigen::VectorXd y = xk;
+    if (t >= 20.0 && t < 21.0) y(0) = NAN;
+    fdi.Observe(t, y, u_prev);
+  });
+  EXPECT_EQ(fdi.TakeDataGaps().size(), 1u);
+  EXPECT_EQ(fdi.status()[1].state, ChannelState::kOutage);
+  EXPECT_EQ(fdi.status()[0].state, ChannelState::kHealthy);
+}
+
+TEST(EstimatorFdi, NeverGuessesWithoutExcitationAndListsTheOpenClasses) {
+  // Channel 1 loses half its effectiveness at a constant command, and the probe is not applied:
+  // LOE at 0.5 and stuck at half the command explain the data equally, so the FDI must not decide.
+  // When the command starts to move (t = 40 s, inside the episode), stuck is rejected and the LOE reported.
+  const auto m = sim::Ch3Model();
+  EstimatorFdi fdi(m.A, m.B, Eigen::MatrixXd(4, 0), 0.05, DefaultNoiseStd());
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished();
+  auto command = [](double t) {
+    return Eigen::Vector2d(t < 40.0 ? 0.3 : 0.3 + 0.15 * std::sin(1.5 * (t - 40.0)), 0.0);
+  };
+  auto loe1 = [](double t, const Eigen::Vector2d& u) { return Eigen::Vector2d(t >= 20.0 ? 0.5 * u(0) : u(0), u(1)); };
+  bool ambiguous_seen = false;
+  OpenLoop(0.0, 1300, x, command, loe1, [&](double t, const Eigen::VectorXd& xk, const Eigen::VectorXd& u_prev) {
+    fdi.Observe(t, xk, u_prev);
+    const auto& st = fdi.status()[0];
+    if (t < 40.0 && st.state != ChannelState::kHealthy) {
+      EXPECT_TRUE(st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) << ToString(st.state);
+      EXPECT_FALSE(fdi.Update().has_value()) << "a class was reported at t = " << t;
+      if (st.state == ChannelState::kAmbiguous && t > 25.0) {
+        ambiguous_seen = true;
+        const auto open = [&](ChannelState s) { return std::find(st.open.begin(), st.open.end(), s) != st.open.end(); };
+        EXPECT_TRUE(open(ChannelState::kLoe));
+        EXPECT_TRUE(open(ChannelState::kStuck));
+        EXPECT_FALSE(open(ChannelState::kHealthy));
+      }
+    }
+  });
+  EXPECT_TRUE(ambiguous_seen);
+  EXPECT_EQ(fdi.status()[0].state, ChannelState::kLoe);
+  EXPECT_NEAR(fdi.status()[0].effectiveness, 0.5, fdi.status()[0].bound);
+  EXPECT_EQ(fdi.status()[1].state, ChannelState::kHealthy);
 }
 
 TEST(ZeroOrderHold, MatchesTheDoubleIntegratorClosedForm) {
