@@ -1,4 +1,4 @@
-// The oracle FDI of the thesis' tables (ch3.md §9): it reports the true fault
+// The oracle FDI of the thesis' tables (docs/design/ch3.md §9): it reports the true fault
 // Δ seconds after it began, with a prescribed relative severity error.
 //
 // It is the stand-in for a real estimator when reproducing Tables 3.1/3.2,
@@ -20,7 +20,7 @@ namespace fdi {
 struct TrueFault {
   double t = 0.0;
   int actuator = 1;  // 1-based
-  enum class Type { kLoe, kOutage, kStuck, kClear } type = Type::kLoe;
+  fdir::supervisor_free::FaultType type = fdir::supervisor_free::FaultType::kLoe;  // kNone: the channel was cleared
   double effectiveness = 1.0;  // kLoe
   double stuck_value = 0.0;    // kStuck: the frozen command
   std::optional<double> delay; // this fault's report delay, when it differs from the oracle's Δ
