@@ -20,8 +20,9 @@
 //   nominal_k(u^k) + beta_k + [t >= t_end - detection_post] c_k, where nominal_k is channel k's
 //   model in force (u healthy, Gamma_hat u LOE, 0 outage, u_bar stuck). Channel k is detected
 //   ("suspected") when |c_k| / sigma(c_k) > detection_threshold. sigma comes from the stated
-//   measurement noise, so the threshold is a false-alarm rate: the default 6.5 sigma keeps the
-//   healthy rate far below 1 per 1000 s (measured: bench/fdi_bench, 0 in 10 h per noise level).
+//   measurement noise, so the threshold is a false-alarm rate: at the default 5.5 sigma (two-sided
+//   P = 4e-8 per look) the largest healthy statistic in 2.2 h was 4.5 sigma at either noise level,
+//   and bench/fdi_bench counts the alarms in 10 h per level.
 //   A second, gain detector fits nominal_k(u^k) + beta_k + d_k u^k over the last `gain_window`
 //   seconds (same threshold on |d_k| / sigma(d_k)): a change proportional to the command (an LOE at
 //   a command that moves but never steps, the clear of an LOE or of an outage) is not a step and
@@ -30,38 +31,70 @@
 // * Episode. On a detection the change time tau is estimated (least-squares change point over the
 //   last `change_search` seconds, coarse grid every half knot then every sample around the best:
 //   a slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
-//   seconds after it began, and a tau clipped to the last few seconds would model faulty data as
-//   healthy and bias or misplace the isolation), and one growing regression starts `pre_window` seconds before
-//   tau: before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
-//   (+ beta_k) with a_k, c_k free on every channel. Each step:
-//   - isolation: channel k changed <=> Wald statistic of (a_k, c_k) against its nominal > isolation_threshold;
-//   - classification of an isolated channel, by (a, c) and their covariance:
-//       lost (|a| + class_z sigma_a <= lost_max): outage if c ~ 0, stuck at u_bar = c otherwise;
-//       LOE 0 < a < 1, c ~ 0 (Gamma_hat = a given c = 0); healthy a ~ 1, c ~ 0 (a fault cleared,
-//       or a false detection). "~" means within class_z standard deviations; stuck needs
-//       |u_bar| > stuck_min too; LOE and healthy need sigma_a <= excitation_sigma_max.
+//   seconds after it began), and one growing regression starts `pre_window` seconds before tau:
+//   before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
+//   (+ beta_k) with a_k, c_k free on every channel (with a weak N(0, 10^2) prior, so that an exactly
+//   constant command leaves the normal matrix regular). tau is refined (+-3 samples, least squares)
+//   on the first isolation and 1 s later, with the post-change data then available. Each step:
+//   - isolation: channel k changed <=> Wald chi^2 of (a_k, c_k) against its nominal >
+//     isolation_threshold for decision_persistence seconds in a row (unflagged_persistence for a
+//     channel the detector did not flag: a misplaced tau leaks a large fault's misfit into the
+//     other channel's parameters for a moment);
+//   - classification of an isolated channel: a bank of hypothesis tests (GLR) on (a, c). The
+//     regression is linear and Gaussian, so the profile likelihood of a class region R is the
+//     Mahalanobis distance D_R = min over (a', c') in R of |(a, c) - (a', c')|^2 in the metric
+//     (class_inflation^2 cov)^-1 (the nearest point of a segment on a = 0 or c = 0 is the
+//     conditional estimate, clipped). The regions:
+//       healthy (1, 0); LOE {(g, 0): lost_max <= g <= 1 - loe_min};
+//       outage {(0, u): |u| < stuck_min}; stuck {(0, u): |u| >= stuck_min}.
+//     A region is rejected when D_R > class_chi2; the channel is classified when exactly one region
+//     is left, for decision_persistence seconds and at least class_min_time after tau. Under the
+//     model the true region's D is at most a chi^2 with 2 dof, so the chance to reject the truth at
+//     one look is exp(-class_chi2 / 2) (3.4e-4 at 16); a wrong class needs that and the data inside
+//     another region besides. Between LOE, healthy and outage lie indifference zones (gamma in
+//     (0, lost_max) or (1 - loe_min, 1)): a truth there may stay ambiguous. The stuck / outage
+//     border is shared: a value frozen near stuck_min can leave both open; at the episode's end a
+//     channel with only those two open (it is lost for sure) is reported stuck at its estimate if
+//     that is class_z sigma away from 0, else outage.
+//   - the estimates: Gamma_hat = a given c = 0, u_bar = c given a = 0 (conditional estimates).
 //   - LOE bound: xi_M = xi_inflation * xi_z * sigma(Gamma_hat) + xi_floor; when that exceeds
 //     Gamma_hat / 2 it is clipped to Gamma_hat / 2 (the designer needs Gamma_hat - 2 xi_M >= 0)
 //     and the confidence is scaled by the clipped fraction.
-//   The episode ends `refine_window` seconds after tau; until then estimates are refined and a new
-//   report is issued when they moved by more than half their bound (or the stuck value by stuck_min).
+//   A channel flagged by the detector but never isolated is released (back to its model in force)
+//   after isolation_time. The episode ends `refine_window` seconds after tau; until then estimates
+//   are refined (a class is revised if the data leave only another one) and a new report is
+//   issued when they moved by more than half their bound (or the stuck value by stuck_min).
 //
 // LOW EXCITATION (the decision). A constant command cannot tell LOE from stuck: a and c are then
-// collinear. The FDI never guesses: an isolated channel stays `kAmbiguous` until sigma(a) <=
-// excitation_sigma_max (the excitation measure of the window), and is only then classified. An
-// outage with u ~ 0 is invisible and harmless; it is detected when the command moves. To shorten
-// the ambiguous phase the agent MAY add ProbingSignal(t) to its command: a deterministic zero-mean
-// square wave of probe_amplitude (default 0.02 rad), non-zero only on channels that are suspected
-// or ambiguous, and only for probe_max_time seconds after their detection. The agent must pass the
-// command it actually sent (dither included) as u_commanded_prev. Without probing the FDI still
-// classifies, from the closed loop's own reaction to the fault.
+// collinear and both regions stay open. The FDI never guesses: the channel stays `kAmbiguous`,
+// with ChannelStatus::open listing the classes not yet rejected, until one class is left (or the
+// episode ends: the model in force is kept). An outage with u ~ 0 is invisible and harmless; it is
+// detected when the command moves. To separate the hypotheses the agent MAY add ProbingSignal(t)
+// to its command: a deterministic zero-mean square wave (period probe_period on channel 1,
+// 1.5 probe_period on channel 2, ...), non-zero only on channels that are suspected or ambiguous,
+// and only for probe_max_time seconds after their detection; it stops as soon as the channel is
+// classified. Its amplitude is designed from the noise: probe_snr times the channel's one-sample
+// input resolution 1 / sqrt(Bd_k' W Bd_k), so that the information on (a, c) per second, and the
+// time to a decision, do not depend on the noise level (ch3 model: 0.053 / 0.043 rad at the
+// default noise, 0.15 rad, the bound probe_amplitude_max, at 3x). What it cost is reported:
+// probe_energy() = integral of |d|^2 dt (its direct share of the LQR cost with R = I) and
+// probe_time(). The agent must pass the command it actually sent (dither included) as
+// u_commanded_prev. Without probing the FDI still classifies, from the closed loop's own
+// reaction to the fault.
 //
-// Confidence of a classification: 2 Phi(z) - 1 where z is the smallest standardised margin of the
-// decision (e.g. for LOE min(a / sigma_a, (1 - a) / sigma_a)), scaled down when xi_M was clipped.
+// Confidence of a classification: 2 Phi(z) - 1 where z is the square root of the smallest D of
+// the rejected classes, scaled down when xi_M was clipped.
+//
+// Data gaps. A non-finite measurement or command, or an interval between samples longer than
+// max_sample_interval dt, is a data gap: no exception, the gap is reported (TakeDataGaps, in_gap,
+// current_gap), an open episode ends as at its refine window (decided classes stand, undecided
+// channels keep the model in force), and every window restarts at the first good sample after
+// it, so nothing is concluded from the gap; detection resumes detection_window seconds later.
 //
 // Deterministic: no clock, no random numbers; the same inputs give bit-identical outputs.
-// Bad input (wrong dimension, non-finite value, time not increasing) throws std::invalid_argument
-// naming the argument; nothing is changed by a rejected call.
+// Bad input (wrong dimension, time not increasing, a configuration field out of range or
+// inconsistent with another: ValidateConfig) throws std::invalid_argument naming the argument or
+// field and its value; nothing is changed by a rejected call.
 #pragma once
 
 #include <deque>
