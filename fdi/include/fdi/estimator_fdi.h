@@ -75,8 +75,8 @@
 // and only for probe_max_time seconds after their detection; it stops as soon as the channel is
 // classified. Its amplitude is designed from the noise: probe_snr times the channel's one-sample
 // input resolution 1 / sqrt(Bd_k' W Bd_k), so that the information on (a, c) per second, and the
-// time to a decision, do not depend on the noise level (ch3 model: 0.053 / 0.043 rad at the
-// default noise, 0.15 rad, the bound probe_amplitude_max, at 3x). What it cost is reported:
+// time to a decision, do not depend on the noise level (ch3 model, channels 1 / 2: 0.056 / 0.045
+// rad at the default noise, 0.15 (the bound probe_amplitude_max) / 0.135 rad at 3x). What it cost is reported:
 // probe_energy() = integral of |d|^2 dt (its direct share of the LQR cost with R = I) and
 // probe_time(). The agent must pass the command it actually sent (dither included) as
 // u_commanded_prev. Without probing the FDI still classifies, from the closed loop's own
