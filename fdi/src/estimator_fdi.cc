@@ -214,14 +214,16 @@ bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
   if (gain_len_ <= 0 || last - first_ < gain_len_) return false;
   const int start = last - gain_len_, pf = static_cast<int>(gain_FF_inv_.rows());
   const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
-  Eigen::VectorXd xk = y_[Index(start)], known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
+  Eigen::VectorXd xk = y_[Index(start)], next(n_), known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
   Eigen::MatrixXd sd = Eigen::MatrixXd::Zero(n_, m_), Wsd(n_, m_), tmp(n_, m_);
   Eigen::VectorXd rF = Eigen::VectorXd::Zero(pf), rD = Eigen::VectorXd::Zero(m_);
   Eigen::MatrixXd NFD = Eigen::MatrixXd::Zero(pf, m_), NDD = Eigen::MatrixXd::Zero(m_, m_);
   for (int j = 0; j < gain_len_; ++j) {
     const Eigen::VectorXd& u = u_[Index(start + j)];
     for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
-    xk = Ad_ * xk + Bd_ * known;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
     tmp.noalias() = Ad_ * sd;
     for (int k = 0; k < m_; ++k) sd.col(k) = tmp.col(k) + Bd_.col(k) * u(k);
     We = W.cwiseProduct(y_[Index(start + j + 1)] - xk);
@@ -418,14 +420,16 @@ void EstimatorFdi::Detect(double t) {
   // theta = N^-1 sum S_j' W (y_j - xk_j), xk the nominal-input prediction from y at the window's start.
   const int start = last - det_len_;
   const Eigen::VectorXd w = noise_std_.array().square().inverse().matrix();
-  Eigen::VectorXd xk = y_[Index(start)];
+  Eigen::VectorXd xk = y_[Index(start)], next(n_);
   Eigen::VectorXd rhs = det_S_[0].transpose() * (w.asDiagonal() * (y_[Index(start)] - xk));
   Eigen::VectorXd known(m_ + q_);
   known.setZero();
   for (int j = 0; j < det_len_; ++j) {
     const Eigen::VectorXd& u = u_[Index(start + j)];
     for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
-    xk = Ad_ * xk + Bd_ * known;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
     rhs.noalias() += det_S_[j + 1].transpose() * (w.asDiagonal() * (y_[Index(start + j + 1)] - xk));
   }
   const Eigen::VectorXd c = det_c_rows_ * rhs;
