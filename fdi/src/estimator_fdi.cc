@@ -2,6 +2,7 @@
 #include "fdi/zero_order_hold.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,12 @@ using fdir::supervisor_free::ActuatorFault;
 using fdir::supervisor_free::FaultType;
 
 namespace {
+
+// The classes an isolated channel is tested against, in the order of Classify's distances.
+constexpr int kClasses = 4;
+constexpr int kLoeClass = 1, kOutageClass = 2, kStuckClass = 3;
+constexpr std::array<ChannelState, kClasses> kClassStates = {ChannelState::kHealthy, ChannelState::kLoe, ChannelState::kOutage,
+                                                             ChannelState::kStuck};
 
 double TwoSidedConfidence(double z) { return std::clamp(std::erf(std::max(0.0, z) / std::sqrt(2.0)), 0.0, 1.0); }
 
@@ -24,6 +31,57 @@ std::string Size(const char* name, Eigen::Index got, Eigen::Index want) {
 }
 
 }  // namespace
+
+void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
+  Require(std::isfinite(dt) && dt > 0, "dt = " + std::to_string(dt) + " must be finite and > 0");
+  // Every field: finite and inside [lo, hi]; the consistency between fields after.
+  auto field = [&](const char* name, double v, double lo, double hi, const std::string& why) {
+    Require(std::isfinite(v) && v >= lo && v <= hi, "config." + std::string(name) + " = " + std::to_string(v) +
+                                                        " is outside its valid range [" + std::to_string(lo) + ", " +
+                                                        std::to_string(hi) + "]" + (why.empty() ? "" : ": " + why));
+  };
+  auto consistent = [&](bool ok, const char* name, double v, const std::string& why) {
+    Require(ok, "config." + std::string(name) + " = " + std::to_string(v) + " is inconsistent: " + why);
+  };
+  const std::string one_sample = "at least one sample (dt = " + std::to_string(dt) + " s)";
+  field("detection_window", c.detection_window, 2 * dt, 600, "two samples to 10 min");
+  field("detection_post", c.detection_post, dt, 600, one_sample);
+  consistent(c.detection_post < c.detection_window, "detection_post", c.detection_post, "must be < detection_window");
+  field("detection_threshold", c.detection_threshold, 3, 100, "below 3 sigma the healthy false-alarm rate is several per minute");
+  field("change_search", c.change_search, dt, 600, one_sample);
+  field("pre_window", c.pre_window, dt, 600, one_sample);
+  field("isolation_threshold", c.isolation_threshold, 9, 1e4, "a chi^2 (2 dof); below 9 a healthy channel is isolated 1 time in 90");
+  field("class_chi2", c.class_chi2, 4, 1e4, "a chi^2 (2 dof); below 4 the true class is rejected 1 time in 7");
+  field("class_inflation", c.class_inflation, 1, 10, "");
+  field("class_z", c.class_z, 1, 20, "");
+  field("loe_min", c.loe_min, 1e-3, 0.5, "");
+  field("lost_max", c.lost_max, 0, 1, "");
+  consistent(c.lost_max < 1 - c.loe_min, "lost_max", c.lost_max, "the LOE region [lost_max, 1 - loe_min] must not be empty");
+  field("stuck_min", c.stuck_min, 0, 10, "rad");
+  field("decision_persistence", c.decision_persistence, 0, 10, "");
+  field("unflagged_persistence", c.unflagged_persistence, 0, 60, "");
+  consistent(c.unflagged_persistence >= c.decision_persistence, "unflagged_persistence", c.unflagged_persistence,
+             "must be >= decision_persistence");
+  field("class_min_time", c.class_min_time, 0, 60, "");
+  field("xi_z", c.xi_z, 0.5, 20, "");
+  field("xi_inflation", c.xi_inflation, 1, 10, "");
+  field("xi_floor", c.xi_floor, 0, 0.5, "");
+  field("refine_window", c.refine_window, dt, 600, one_sample);
+  consistent(c.refine_window > c.change_search, "refine_window", c.refine_window, "must be > change_search");
+  field("current_intensity", c.current_intensity, 1e-12, 1e3, "must be > 0: a current that never moves would make every drift a fault");
+  field("current_knot", c.current_knot, dt, 60, one_sample);
+  consistent(c.current_knot <= c.detection_window, "current_knot", c.current_knot, "must be <= detection_window");
+  field("probe_snr", c.probe_snr, 0, 100, "");
+  field("probe_amplitude_max", c.probe_amplitude_max, 0, 1, "rad");
+  field("probe_period", c.probe_period, 2 * dt, 600, "at least two samples");
+  field("probe_max_time", c.probe_max_time, 0, 600, "");
+  field("gain_window", c.gain_window, 0, 600, "0 switches the gain detector off");
+  consistent(c.gain_window == 0 || c.gain_window >= c.detection_window, "gain_window", c.gain_window,
+             "must be 0 or >= detection_window");
+  field("isolation_time", c.isolation_time, dt, 600, one_sample);
+  consistent(c.isolation_time < c.refine_window, "isolation_time", c.isolation_time, "must be < refine_window");
+  field("max_sample_interval", c.max_sample_interval, 1, 100, "in dt");
+}
 
 Eigen::VectorXd DefaultNoiseStd() { return (Eigen::VectorXd(4) << 0.005, 0.0005, 0.01, 0.001).finished(); }
 Eigen::VectorXd HighNoiseStd() { return 3.0 * DefaultNoiseStd(); }
@@ -57,17 +115,12 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   Require(B.rows() == A.rows() && B.cols() > 0, "B must be n x m with m > 0");
   Require(Bw.size() == 0 || Bw.rows() == A.rows(), "Bw must be n x q (or empty)");
   Require(A.allFinite() && B.allFinite() && Bw.allFinite(), "A, B, Bw must be finite");
-  Require(std::isfinite(dt) && dt > 0, "dt must be finite and > 0");
   Require(noise_std.size() == A.rows(), Size("noise_std", noise_std.size(), A.rows()));
-  Require(noise_std.allFinite() && noise_std.minCoeff() > 0, "noise_std must be finite and > 0");
+  for (Eigen::Index i = 0; i < noise_std.size(); ++i)
+    Require(std::isfinite(noise_std(i)) && noise_std(i) > 0,
+            "noise_std(" + std::to_string(i) + ") = " + std::to_string(noise_std(i)) + " must be finite and > 0");
+  ValidateConfig(config, dt);
   const auto& c = config;
-  Require(c.detection_window > c.detection_post && c.detection_post > 0, "config: need detection_window > detection_post > 0");
-  Require(c.detection_threshold > 0 && c.isolation_threshold > 0 && c.class_z > 0, "config: thresholds must be > 0");
-  Require(c.change_search > 0 && c.pre_window > 0 && c.refine_window > c.change_search, "config: need change_search, pre_window > 0 and refine_window > change_search");
-  Require(c.excitation_sigma_max > 0 && c.stuck_min >= 0 && c.xi_z > 0 && c.xi_inflation >= 1 && c.xi_floor >= 0, "config: bad classification constants");
-  Require(c.current_intensity > 0 && c.current_knot > 0, "config: current_intensity and current_knot must be > 0");
-  Require(c.probe_amplitude >= 0 && c.probe_period > 0 && c.probe_max_time >= 0, "config: bad probing constants");
-  Require(c.gain_window >= 0 && c.isolation_time > 0, "config: need gain_window >= 0 and isolation_time > 0");
 
   // Exact ZOH of [B Bw] (commands and the current held over a period).
   const int q = static_cast<int>(Bw.cols());
@@ -100,6 +153,10 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   refine_len_ = steps(c.refine_window);
   gain_len_ = c.gain_window > 0 ? steps(c.gain_window) : 0;
   isolation_len_ = steps(c.isolation_time);
+  persistence_len_ = steps(c.decision_persistence);
+  steps_per_s_ = steps(1.0);
+  unflagged_len_ = steps(c.unflagged_persistence);
+  class_min_len_ = steps(c.class_min_time);
   buffer_len_ = std::max({det_len_, gain_len_, search_len_ + pre_len_ + steps(c.current_knot)}) + 2;
   knot_len_ = steps(c.current_knot);
   nominal_.assign(m_, Nominal{});
@@ -107,6 +164,15 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   in_force_.assign(m_, std::nullopt);
   in_force_confidence_.assign(m_, 0.0);
   probe_until_.assign(m_, -1.0);
+  // The probe's amplitude per channel: probe_snr times the input resolution of one sample, the
+  // standard deviation of a one-step input estimate from the stated noise, 1 / sqrt(Bd_k' W Bd_k).
+  // The information on (a, c) per second then does not depend on the noise level, nor the time to
+  // a decision; probe_amplitude_max bounds it.
+  probe_amplitude_.resize(m_);
+  for (int k = 0; k < m_; ++k) {
+    const double info = Bd_.col(k).cwiseQuotient(noise_std_).squaredNorm();
+    probe_amplitude_(k) = std::min(c.probe_amplitude_max, c.probe_snr / std::sqrt(info));
+  }
   isolated_.assign(m_, false);
   PrecomputeDetector();
   if (gain_len_ > 0) PrecomputeGainDetector();
@@ -148,14 +214,16 @@ bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
   if (gain_len_ <= 0 || last - first_ < gain_len_) return false;
   const int start = last - gain_len_, pf = static_cast<int>(gain_FF_inv_.rows());
   const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
-  Eigen::VectorXd xk = y_[Index(start)], known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
+  Eigen::VectorXd xk = y_[Index(start)], next(n_), known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
   Eigen::MatrixXd sd = Eigen::MatrixXd::Zero(n_, m_), Wsd(n_, m_), tmp(n_, m_);
   Eigen::VectorXd rF = Eigen::VectorXd::Zero(pf), rD = Eigen::VectorXd::Zero(m_);
   Eigen::MatrixXd NFD = Eigen::MatrixXd::Zero(pf, m_), NDD = Eigen::MatrixXd::Zero(m_, m_);
   for (int j = 0; j < gain_len_; ++j) {
     const Eigen::VectorXd& u = u_[Index(start + j)];
     for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
-    xk = Ad_ * xk + Bd_ * known;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
     tmp.noalias() = Ad_ * sd;
     for (int k = 0; k < m_; ++k) sd.col(k) = tmp.col(k) + Bd_.col(k) * u(k);
     We = W.cwiseProduct(y_[Index(start + j + 1)] - xk);
@@ -218,15 +286,46 @@ void EstimatorFdi::PrecomputeDetector() {
 }
 
 void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, const Eigen::VectorXd& u_commanded_prev) {
-  Require(std::isfinite(t_k), "Observe: t_k must be finite");
-  Require(t_.empty() || t_k > t_.back(), "Observe: t_k must increase");
+  Require(std::isfinite(t_k), "Observe: t_k = " + std::to_string(t_k) + " must be finite");
+  Require(!last_t_ || t_k > *last_t_, "Observe: t_k = " + std::to_string(t_k) + " must increase (last " +
+                                          std::to_string(last_t_.value_or(0.0)) + ")");
   Require(x_measured_k.size() == n_, "Observe: " + Size("x_measured_k", x_measured_k.size(), n_));
-  Require(x_measured_k.allFinite(), "Observe: x_measured_k must be finite");
-  if (!t_.empty()) {
+  const bool have_previous = !t_.empty();
+  if (have_previous && !gap_)
     Require(u_commanded_prev.size() == m_, "Observe: " + Size("u_commanded_prev", u_commanded_prev.size(), m_));
-    Require(u_commanded_prev.allFinite(), "Observe: u_commanded_prev must be finite");
+  last_t_ = t_k;
+  // A sample that cannot be used (a non-finite measurement or command) or a missing stretch of
+  // samples is a data gap: it is reported, and the windows restart after it, so that no window ever
+  // spans it and nothing is concluded from it.
+  const char* reason = nullptr;
+  if (!x_measured_k.allFinite()) {
+    reason = "x_measured_k not finite";
+  } else if (have_previous && !gap_ && !u_commanded_prev.allFinite()) {
+    reason = "u_commanded_prev not finite";
+  } else if (have_previous && !gap_ && t_k - t_.back() > config_.max_sample_interval * dt_) {
+    reason = "samples missing";
+  }
+  if (reason) {
+    if (!gap_) {
+      gap_ = DataGap{have_previous ? t_.back() : t_k, t_k, reason};
+      Restart(t_k);
+    }
+    gap_->t_end = t_k;
+    CheckReport();
+    return;
+  }
+  if (gap_) {  // the first good sample after a gap: the gap is over, the windows start here
+    gap_->t_end = t_k;
+    gaps_.push_back(*gap_);
+    gap_.reset();
+  } else if (have_previous) {
+    // The dither the agent was told to add over [t_{k-1}, t_k) (the status it depends on only changes here).
+    const Eigen::VectorXd probe = ProbingSignal(t_.back());
+    probe_energy_ += probe.squaredNorm() * (t_k - t_.back());
+    if (probe.squaredNorm() > 0) probe_time_ += t_k - t_.back();
     u_.back() = u_commanded_prev;
   }
+  ++accepted_;
   t_.push_back(t_k);
   y_.push_back(x_measured_k);
   u_.push_back(Eigen::VectorXd::Zero(m_));
@@ -243,6 +342,22 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
     Detect(t_k);
   }
   CheckReport();
+}
+
+void EstimatorFdi::Restart(double t) {
+  // An open episode ends as if its refine window had run out: decided channels keep their class,
+  // undecided ones the model in force. Then the sample buffer is emptied.
+  if (episode_) CloseEpisode(t);
+  first_ += static_cast<int>(t_.size());
+  t_.clear();
+  y_.clear();
+  u_.clear();
+}
+
+std::vector<DataGap> EstimatorFdi::TakeDataGaps() {
+  std::vector<DataGap> out;
+  out.swap(gaps_);
+  return out;
 }
 
 void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, const std::vector<Nominal>& pre,
@@ -289,6 +404,12 @@ OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::v
   OutputErrorRegression r(Ad_, Bd_, noise_std_, Params(w));
   r.Start(y_[Index(w.start)]);
   ForEachKnotPrior(w, [&](int a, int b, double var) { r.AddPrior(a, b, var); });
+  if (w.model == Model::kEpisode) {
+    // A weak prior on every (a, c) (sigma 10, i.e. uninformative for any real fault): an exactly
+    // constant command makes a and c collinear; the prior keeps the normal matrix regular, so the
+    // well-determined combination a u + c is still tested and the covariance shows the rest is open.
+    for (int i = 0; i < 2 * m_; ++i) r.AddPrior(n_ + m_ + i, -1, 100.0);
+  }
   for (int j = w.start; j < end; ++j) AddStep(r, w, j, pre);
   return r;
 }
@@ -299,14 +420,16 @@ void EstimatorFdi::Detect(double t) {
   // theta = N^-1 sum S_j' W (y_j - xk_j), xk the nominal-input prediction from y at the window's start.
   const int start = last - det_len_;
   const Eigen::VectorXd w = noise_std_.array().square().inverse().matrix();
-  Eigen::VectorXd xk = y_[Index(start)];
+  Eigen::VectorXd xk = y_[Index(start)], next(n_);
   Eigen::VectorXd rhs = det_S_[0].transpose() * (w.asDiagonal() * (y_[Index(start)] - xk));
   Eigen::VectorXd known(m_ + q_);
   known.setZero();
   for (int j = 0; j < det_len_; ++j) {
     const Eigen::VectorXd& u = u_[Index(start + j)];
     for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
-    xk = Ad_ * xk + Bd_ * known;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
     rhs.noalias() += det_S_[j + 1].transpose() * (w.asDiagonal() * (y_[Index(start + j + 1)] - xk));
   }
   const Eigen::VectorXd c = det_c_rows_ * rhs;
@@ -343,6 +466,28 @@ int EstimatorFdi::EstimateChangeTime() const {
   return best;
 }
 
+void EstimatorFdi::RefineChangeTime() {
+  Episode& e = *episode_;
+  const int radius = 3;  // samples either side
+  int best = e.tau;
+  double best_rss = INFINITY;
+  std::optional<OutputErrorRegression> best_r;
+  for (int tau = std::max(e.start + 1, e.tau - radius); tau <= std::min(Last() - 1, e.tau + radius); ++tau) {
+    OutputErrorRegression r = Build({Model::kEpisode, e.start, tau, e.knots}, Last(), e.pre);
+    const auto s = r.Solve();
+    if (s.ok && s.rss < best_rss) {
+      best_rss = s.rss;
+      best = tau;
+      best_r = std::move(r);
+    }
+  }
+  if (best == e.tau || !best_r) return;
+  e.tau = best;
+  e.regression = std::move(*best_r);
+  for (int k = 0; k < m_; ++k)
+    if (isolated_[k] || status_[k].state == ChannelState::kSuspected) status_[k].t_fault_start = t_[Index(best)];
+}
+
 void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   for (int k = 0; k < m_; ++k) {
     if (!detected[k]) continue;
@@ -356,8 +501,11 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   const int tau = EstimateChangeTime();
   const int start = std::max(first_, tau - pre_len_);
   const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
-  episode_ = Episode{tau, start, Last(), w.knots, nominal_, Build(w, Last(), nominal_)};
+  episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_)};
   isolated_.assign(m_, false);
+  isolation_run_.assign(m_, 0);
+  class_run_.assign(m_, 0);
+  class_candidate_.assign(m_, -1);
   for (int k = 0; k < m_; ++k)
     if (detected[k]) status_[k].t_fault_start = t_[Index(tau)];
   StepEpisode(t);
@@ -377,7 +525,13 @@ void EstimatorFdi::StepEpisode(double t) {
       cov << s.covariance(ia, ia), s.covariance(ia, ic), s.covariance(ic, ia), s.covariance(ic, ic);
       const Eigen::Vector2d change(a - e.pre[k].gain, c - e.pre[k].offset);
       const double wald = change.dot(cov.ldlt().solve(change));
-      if (!isolated_[k] && wald > config_.isolation_threshold) {
+      // Isolation and class decisions must hold for decision_persistence: right after tau the
+      // few post samples and a slightly misplaced tau make transient excursions of the estimates.
+      isolation_run_[k] = wald > config_.isolation_threshold ? isolation_run_[k] + 1 : 0;
+      // A channel the detector did not flag is isolated only on longer evidence: right after tau the
+      // misfit of a slightly misplaced tau on the faulty channel leaks into the others' parameters.
+      const bool flagged = status_[k].state == ChannelState::kSuspected;
+      if (!isolated_[k] && isolation_run_[k] >= (flagged ? persistence_len_ : unflagged_len_)) {
         isolated_[k] = true;
         if (status_[k].state != ChannelState::kSuspected) {  // isolated without having been detected
           status_[k].t_detected = t;
@@ -390,26 +544,45 @@ void EstimatorFdi::StepEpisode(double t) {
         status_[k].confidence = TwoSidedConfidence(std::sqrt(wald) - std::sqrt(config_.isolation_threshold) + 2.0);
         Emit(FdiEvent::Kind::kIsolated, k, t);
       }
-      if (isolated_[k]) Classify(k, t, a, c, cov, final_call);
+      if (isolated_[k]) {
+        Classify(k, t, a, c, cov, final_call);
+      } else if (status_[k].state == ChannelState::kSuspected && post >= isolation_len_ &&
+                 Last() - e.opened >= unflagged_len_ + steps_per_s_) {
+        // Flagged by the detector, never isolated: not this channel. Back to its model in force (and no more probing).
+        RestoreInForce(k, t);
+      }
     }
+  }
+  // tau was estimated from the data up to the detection; a sample off leaks a large fault's misfit
+  // into the other channels and biases (a, c). It is refined on the first isolation and 1 s later.
+  const bool any_isolated = std::any_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
+  if (any_isolated && (e.refine_at < 0 || Last() == e.refine_at)) {
+    if (e.refine_at < 0) e.refine_at = Last() + steps_per_s_;
+    RefineChangeTime();
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
-  if (final_call || (none_isolated && post >= isolation_len_)) CloseEpisode(t);
+  // (A slow onset has its tau far back: an isolation still gets its persistence and a second after the detection.)
+  const bool unexplained = none_isolated && post >= isolation_len_ && Last() - e.opened >= persistence_len_ + steps_per_s_;
+  if (final_call || unexplained) CloseEpisode(t);
+}
+
+void EstimatorFdi::RestoreInForce(int k, double t) {
+  ChannelStatus& st = status_[k];
+  const auto& f = in_force_[k];
+  st.state = !f ? ChannelState::kHealthy
+                : f->type == FaultType::kLoe ? ChannelState::kLoe
+                : f->type == FaultType::kOutage ? ChannelState::kOutage : ChannelState::kStuck;
+  st.confidence = f ? in_force_confidence_[k] : 0.5;
+  st.open.clear();
+  Emit(FdiEvent::Kind::kCleared, k, t);
 }
 
 void EstimatorFdi::CloseEpisode(double t) {
   for (int k = 0; k < m_; ++k) {
     ChannelStatus& st = status_[k];
-    if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) {
-      // Still undecided (no excitation in refine_window): keep the model in force.
-      const auto& f = in_force_[k];
-      st.state = !f ? ChannelState::kHealthy
-                    : f->type == FaultType::kLoe ? ChannelState::kLoe
-                    : f->type == FaultType::kOutage ? ChannelState::kOutage : ChannelState::kStuck;
-      st.confidence = f ? in_force_confidence_[k] : 0.5;
-      Emit(FdiEvent::Kind::kCleared, k, t);
-    }
+    // Still undecided (no excitation in refine_window): keep the model in force.
+    if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) RestoreInForce(k, t);
     const auto& f = in_force_[k];
     nominal_[k] = !f ? Nominal{}
                      : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
@@ -421,35 +594,76 @@ void EstimatorFdi::CloseEpisode(double t) {
 
 void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call) {
   const auto& cf = config_;
-  const double sa = std::sqrt(cov(0, 0)), sc = std::sqrt(cov(1, 1));
-  // Conditional estimates: c given a = 0 (stuck / outage), a given c = 0 (LOE, healthy).
-  const double c0 = c - cov(1, 0) / cov(0, 0) * a, sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
-  const double a0 = a - cov(0, 1) / cov(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
-  const double z = cf.class_z;
-  const double c_small = std::max(z * sc, cf.stuck_min);
-  const bool excited = sa <= cf.excitation_sigma_max;
-  if (std::fabs(a) + z * sa <= cf.lost_max) {  // the actuator produces (almost) nothing proportional to its command
-    const double lost = (1.0 - std::fabs(a)) / sa;
-    if (std::fabs(c0) > std::max(z * sc0, cf.stuck_min)) {
-      Decide(k, t, ChannelState::kStuck, TwoSidedConfidence(std::min(lost, std::fabs(c0) / sc0)), 0.0, 0.0, c0);
-    } else {
-      Decide(k, t, ChannelState::kOutage, TwoSidedConfidence(lost), 0.0, 0.0, 0.0);
+  // The class decision is a set of GLR tests on (a, c): the regression is linear and Gaussian, so
+  // the profile likelihood of a hypothesis region R is the Mahalanobis distance D_R of (a, c) to
+  // R under cov (inflated for the unmodelled). R is rejected when D_R > class_chi2; the channel is
+  // classified when exactly one region is left, and stays ambiguous (with the regions still open)
+  // otherwise. Regions: healthy (1, 0); LOE {(g, 0): lost_max <= g <= 1 - loe_min}; outage
+  // {(0, u): |u| < stuck_min} (nothing useful, at most a small frozen value); stuck {(0, u): |u| >=
+  // stuck_min}. The gaps between LOE, healthy and outage are indifference zones.
+  const Eigen::Matrix2d S = cf.class_inflation * cf.class_inflation * cov;
+  const Eigen::Matrix2d Si = S.inverse();
+  auto dist = [&](double ha, double hc) {
+    const Eigen::Vector2d e(a - ha, c - hc);
+    return e.dot(Si * e);
+  };
+  // Nearest point of a segment on the line a = 0 (stuck) or c = 0 (LOE): the conditional estimate, clipped.
+  const double c0 = c - S(1, 0) / S(0, 0) * a;
+  const double a0 = a - S(0, 1) / S(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
+  const double stuck_c = std::fabs(c0) >= cf.stuck_min ? c0 : (c0 >= 0 ? cf.stuck_min : -cf.stuck_min);
+  const double outage_c = std::clamp(c0, -cf.stuck_min, cf.stuck_min);
+  const double loe_a = std::clamp(a0, cf.lost_max, 1.0 - cf.loe_min);
+  const std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(0.0, stuck_c)};
+  int open = 0, last_open = -1;
+  ChannelStatus& st = status_[k];
+  st.open.clear();
+  for (int i = 0; i < kClasses; ++i)
+    if (d2[i] <= cf.class_chi2) ++open, last_open = i, st.open.push_back(kClassStates[i]);
+  // Confidence of the decided class: the weakest rejection of the others, as a two-sided z.
+  auto confidence = [&](int chosen) {
+    double zmin = INFINITY;
+    for (int i = 0; i < kClasses; ++i)
+      if (i != chosen) zmin = std::min(zmin, std::sqrt(d2[i]));
+    return TwoSidedConfidence(zmin);
+  };
+  const bool undecided = st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous;
+  const int candidate = open == 1 ? last_open : -1;
+  class_run_[k] = candidate == class_candidate_[k] ? class_run_[k] + 1 : 1;
+  class_candidate_[k] = candidate;
+  // At the episode's end a channel known to be lost (LOE and healthy rejected) whose frozen value
+  // sits near stuck_min (outage and stuck both open) is not left undecided: it is reported as stuck
+  // at its estimate when that differs from 0 by class_z standard deviations, else as an outage.
+  const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
+  if (final_call && lost_only && undecided) {
+    const double sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
+    const bool stuck = std::fabs(c0) > cf.class_z * cf.class_inflation * sc0;
+    Decide(k, t, stuck ? ChannelState::kStuck : ChannelState::kOutage,
+           TwoSidedConfidence(stuck ? std::fabs(c0) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? c0 : 0.0);
+    return;
+  }
+  if (open != 1 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {
+    // Nothing, or more than one class, explains the data: no decision (a class already decided stands).
+    if (undecided) st.state = ChannelState::kAmbiguous;
+    return;
+  }
+  // The one class left; a decided class is revised when the data leave only another one.
+  const ChannelState state = kClassStates[last_open];
+  switch (state) {
+    case ChannelState::kHealthy:
+      Decide(k, t, state, confidence(last_open), 1.0, 0.0, 0.0);
+      break;
+    case ChannelState::kOutage:
+      Decide(k, t, state, confidence(last_open), 0.0, 0.0, 0.0);
+      break;
+    case ChannelState::kStuck:
+      Decide(k, t, state, confidence(last_open), 0.0, 0.0, c0);
+      break;
+    default: {  // LOE: Gamma_hat = a given c = 0, bound from its standard deviation
+      const double gamma = std::clamp(a0, 1e-3, 1.0);
+      const double xi = cf.xi_inflation * cf.xi_z * sa0 + cf.xi_floor;
+      const double bound = std::min(xi, 0.5 * gamma);
+      Decide(k, t, ChannelState::kLoe, confidence(last_open) * (bound / xi), gamma, bound, 0.0);
     }
-  } else if (excited && a0 >= 1.0 - z * sa0 && std::fabs(c) <= c_small) {
-    Decide(k, t, ChannelState::kHealthy, TwoSidedConfidence(a0 / sa0 - z), 1.0, 0.0, 0.0);
-  } else if (excited && (std::fabs(c) <= c_small || final_call)) {
-    if (std::fabs(c) > c_small && std::fabs(c0) / sc0 > a0 / sa0) {  // offset dominates: stuck, a best guess
-      Decide(k, t, ChannelState::kStuck, 0.5 * TwoSidedConfidence(std::fabs(c0) / sc0 - z), 0.0, 0.0, c0);
-      return;
-    }
-    const double gamma = std::clamp(a0, 1e-3, 1.0);
-    const double xi = cf.xi_inflation * cf.xi_z * sa0 + cf.xi_floor;
-    const double bound = std::min(xi, 0.5 * gamma);
-    double conf = TwoSidedConfidence(std::min(a0, 1.0 - a0) / sa0) * (bound / xi);
-    if (std::fabs(c) > c_small) conf *= 0.5;
-    Decide(k, t, ChannelState::kLoe, conf, gamma, bound, 0.0);
-  } else if (status_[k].state == ChannelState::kSuspected) {
-    status_[k].state = ChannelState::kAmbiguous;  // isolated, class not decidable yet (low excitation)
   }
 }
 
@@ -482,7 +696,7 @@ void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_bac
 
 FaultReport EstimatorFdi::CurrentEstimate() const {
   FaultReport r;
-  r.t_reported = t_.empty() ? 0.0 : t_.back();
+  r.t_reported = last_t_.value_or(0.0);
   for (int k = 0; k < m_; ++k) {
     if (!in_force_[k]) continue;
     r.faults.push_back(*in_force_[k]);
@@ -536,7 +750,7 @@ Eigen::VectorXd EstimatorFdi::ProbingSignal(double t) const {
     if ((s != ChannelState::kSuspected && s != ChannelState::kAmbiguous) || t > probe_until_[k]) continue;
     const double period = config_.probe_period * (1.0 + 0.5 * k);  // distinct periods: channels separable
     const double phase = std::fmod(t - status_[k].t_detected, period);
-    d(k) = phase < 0.5 * period ? config_.probe_amplitude : -config_.probe_amplitude;
+    d(k) = phase < 0.5 * period ? probe_amplitude_(k) : -probe_amplitude_(k);
   }
   return d;
 }

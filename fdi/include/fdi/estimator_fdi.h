@@ -20,8 +20,9 @@
 //   nominal_k(u^k) + beta_k + [t >= t_end - detection_post] c_k, where nominal_k is channel k's
 //   model in force (u healthy, Gamma_hat u LOE, 0 outage, u_bar stuck). Channel k is detected
 //   ("suspected") when |c_k| / sigma(c_k) > detection_threshold. sigma comes from the stated
-//   measurement noise, so the threshold is a false-alarm rate: the default 6.5 sigma keeps the
-//   healthy rate far below 1 per 1000 s (measured: bench/fdi_bench, 0 in 10 h per noise level).
+//   measurement noise, so the threshold is a false-alarm rate: at the default 5.5 sigma (two-sided
+//   P = 4e-8 per look) the largest healthy statistic in 2.2 h was 4.5 sigma at either noise level,
+//   and bench/fdi_bench counts the alarms in 10 h per level.
 //   A second, gain detector fits nominal_k(u^k) + beta_k + d_k u^k over the last `gain_window`
 //   seconds (same threshold on |d_k| / sigma(d_k)): a change proportional to the command (an LOE at
 //   a command that moves but never steps, the clear of an LOE or of an outage) is not a step and
@@ -30,38 +31,70 @@
 // * Episode. On a detection the change time tau is estimated (least-squares change point over the
 //   last `change_search` seconds, coarse grid every half knot then every sample around the best:
 //   a slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
-//   seconds after it began, and a tau clipped to the last few seconds would model faulty data as
-//   healthy and bias or misplace the isolation), and one growing regression starts `pre_window` seconds before
-//   tau: before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
-//   (+ beta_k) with a_k, c_k free on every channel. Each step:
-//   - isolation: channel k changed <=> Wald statistic of (a_k, c_k) against its nominal > isolation_threshold;
-//   - classification of an isolated channel, by (a, c) and their covariance:
-//       lost (|a| + class_z sigma_a <= lost_max): outage if c ~ 0, stuck at u_bar = c otherwise;
-//       LOE 0 < a < 1, c ~ 0 (Gamma_hat = a given c = 0); healthy a ~ 1, c ~ 0 (a fault cleared,
-//       or a false detection). "~" means within class_z standard deviations; stuck needs
-//       |u_bar| > stuck_min too; LOE and healthy need sigma_a <= excitation_sigma_max.
+//   seconds after it began), and one growing regression starts `pre_window` seconds before tau:
+//   before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
+//   (+ beta_k) with a_k, c_k free on every channel (with a weak N(0, 10^2) prior, so that an exactly
+//   constant command leaves the normal matrix regular). tau is refined (+-3 samples, least squares)
+//   on the first isolation and 1 s later, with the post-change data then available. Each step:
+//   - isolation: channel k changed <=> Wald chi^2 of (a_k, c_k) against its nominal >
+//     isolation_threshold for decision_persistence seconds in a row (unflagged_persistence for a
+//     channel the detector did not flag: a misplaced tau leaks a large fault's misfit into the
+//     other channel's parameters for a moment);
+//   - classification of an isolated channel: a bank of hypothesis tests (GLR) on (a, c). The
+//     regression is linear and Gaussian, so the profile likelihood of a class region R is the
+//     Mahalanobis distance D_R = min over (a', c') in R of |(a, c) - (a', c')|^2 in the metric
+//     (class_inflation^2 cov)^-1 (the nearest point of a segment on a = 0 or c = 0 is the
+//     conditional estimate, clipped). The regions:
+//       healthy (1, 0); LOE {(g, 0): lost_max <= g <= 1 - loe_min};
+//       outage {(0, u): |u| < stuck_min}; stuck {(0, u): |u| >= stuck_min}.
+//     A region is rejected when D_R > class_chi2; the channel is classified when exactly one region
+//     is left, for decision_persistence seconds and at least class_min_time after tau. Under the
+//     model the true region's D is at most a chi^2 with 2 dof, so the chance to reject the truth at
+//     one look is exp(-class_chi2 / 2) (3.4e-4 at 16); a wrong class needs that and the data inside
+//     another region besides. Between LOE, healthy and outage lie indifference zones (gamma in
+//     (0, lost_max) or (1 - loe_min, 1)): a truth there may stay ambiguous. The stuck / outage
+//     border is shared: a value frozen near stuck_min can leave both open; at the episode's end a
+//     channel with only those two open (it is lost for sure) is reported stuck at its estimate if
+//     that is class_z sigma away from 0, else outage.
+//   - the estimates: Gamma_hat = a given c = 0, u_bar = c given a = 0 (conditional estimates).
 //   - LOE bound: xi_M = xi_inflation * xi_z * sigma(Gamma_hat) + xi_floor; when that exceeds
 //     Gamma_hat / 2 it is clipped to Gamma_hat / 2 (the designer needs Gamma_hat - 2 xi_M >= 0)
 //     and the confidence is scaled by the clipped fraction.
-//   The episode ends `refine_window` seconds after tau; until then estimates are refined and a new
-//   report is issued when they moved by more than half their bound (or the stuck value by stuck_min).
+//   A channel flagged by the detector but never isolated is released (back to its model in force)
+//   after isolation_time. The episode ends `refine_window` seconds after tau; until then estimates
+//   are refined (a class is revised if the data leave only another one) and a new report is
+//   issued when they moved by more than half their bound (or the stuck value by stuck_min).
 //
 // LOW EXCITATION (the decision). A constant command cannot tell LOE from stuck: a and c are then
-// collinear. The FDI never guesses: an isolated channel stays `kAmbiguous` until sigma(a) <=
-// excitation_sigma_max (the excitation measure of the window), and is only then classified. An
-// outage with u ~ 0 is invisible and harmless; it is detected when the command moves. To shorten
-// the ambiguous phase the agent MAY add ProbingSignal(t) to its command: a deterministic zero-mean
-// square wave of probe_amplitude (default 0.02 rad), non-zero only on channels that are suspected
-// or ambiguous, and only for probe_max_time seconds after their detection. The agent must pass the
-// command it actually sent (dither included) as u_commanded_prev. Without probing the FDI still
-// classifies, from the closed loop's own reaction to the fault.
+// collinear and both regions stay open. The FDI never guesses: the channel stays `kAmbiguous`,
+// with ChannelStatus::open listing the classes not yet rejected, until one class is left (or the
+// episode ends: the model in force is kept). An outage with u ~ 0 is invisible and harmless; it is
+// detected when the command moves. To separate the hypotheses the agent MAY add ProbingSignal(t)
+// to its command: a deterministic zero-mean square wave (period probe_period on channel 1,
+// 1.5 probe_period on channel 2, ...), non-zero only on channels that are suspected or ambiguous,
+// and only for probe_max_time seconds after their detection; it stops as soon as the channel is
+// classified. Its amplitude is designed from the noise: probe_snr times the channel's one-sample
+// input resolution 1 / sqrt(Bd_k' W Bd_k), so that the information on (a, c) per second, and the
+// time to a decision, do not depend on the noise level (ch3 model, channels 1 / 2: 0.056 / 0.045
+// rad at the default noise, 0.15 (the bound probe_amplitude_max) / 0.135 rad at 3x). What it cost is reported:
+// probe_energy() = integral of |d|^2 dt (its direct share of the LQR cost with R = I) and
+// probe_time(). The agent must pass the command it actually sent (dither included) as
+// u_commanded_prev. Without probing the FDI still classifies, from the closed loop's own
+// reaction to the fault.
 //
-// Confidence of a classification: 2 Phi(z) - 1 where z is the smallest standardised margin of the
-// decision (e.g. for LOE min(a / sigma_a, (1 - a) / sigma_a)), scaled down when xi_M was clipped.
+// Confidence of a classification: 2 Phi(z) - 1 where z is the square root of the smallest D of
+// the rejected classes, scaled down when xi_M was clipped.
+//
+// Data gaps. A non-finite measurement or command, or an interval between samples longer than
+// max_sample_interval dt, is a data gap: no exception, the gap is reported (TakeDataGaps, in_gap,
+// current_gap), an open episode ends as at its refine window (decided classes stand, undecided
+// channels keep the model in force), and every window restarts at the first good sample after
+// it, so nothing is concluded from the gap; detection resumes detection_window seconds later.
 //
 // Deterministic: no clock, no random numbers; the same inputs give bit-identical outputs.
-// Bad input (wrong dimension, non-finite value, time not increasing) throws std::invalid_argument
-// naming the argument; nothing is changed by a rejected call.
+// Bad input (wrong dimension, time not increasing, a configuration field out of range or
+// inconsistent with another: ValidateConfig) throws std::invalid_argument naming the argument or
+// field and its value; nothing is changed by a rejected call.
 #pragma once
 
 #include <deque>
@@ -86,26 +119,37 @@ Eigen::VectorXd HighNoiseStd();
 struct EstimatorFdiConfig {
   double detection_window = 5.0;      ///< s, sliding window of the detector
   double detection_post = 1.0;        ///< s, recent part of it tested for an input change
-  double detection_threshold = 6.5;   ///< |c| / sigma(c) that raises a detection
+  double detection_threshold = 5.5;   ///< |c| / sigma(c) that raises a detection
   double change_search = 15.0;        ///< s before the detection scanned for the change time tau (coarse-to-fine)
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
-  double excitation_sigma_max = 0.05; ///< sigma(a) below which LOE and healthy can be told apart
   double lost_max = 0.25;             ///< outage / stuck when |a| + class_z sigma(a) <= this (gamma < 0.25 counts as lost)
   double class_z = 3.0;               ///< z of the class decisions
-  double stuck_min = 0.02;            ///< rad: a frozen value |u_bar| below this is reported as outage
+  double class_chi2 = 16.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
+  double class_inflation = 1.0;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
+  double decision_persistence = 0.25; ///< s an isolation or a class must hold before it is declared
+  double unflagged_persistence = 1.0; ///< s: the same for isolating a channel the detector did not flag
+  double class_min_time = 0.5;        ///< s after tau before any class decision
+  double loe_min = 0.05;              ///< LOE means gamma <= 1 - loe_min (the gap to healthy is an indifference zone)
+  double stuck_min = 0.05;            ///< rad: a frozen value |u_bar| below this is reported as outage
   double xi_z = 3.0;                  ///< LOE bound xi_M = xi_inflation xi_z sigma + xi_floor
   double xi_inflation = 1.5;          ///< margin for the unmodelled (closed-loop correlation, current drift)
   double xi_floor = 0.02;
   double refine_window = 30.0;        ///< s after tau: the episode closes, estimates freeze
   double current_intensity = 4e-4;    ///< (units of w)^2 / s per Bw column: the random-walk prior (ch5 scenario value)
   double current_knot = 1.0;          ///< s between the knots of the piecewise-linear current estimate
-  double probe_amplitude = 0.02;      ///< rad, ProbingSignal amplitude
+  double probe_snr = 0.7;             ///< ProbingSignal amplitude per channel in units of its one-sample input resolution
+  double probe_amplitude_max = 0.15;  ///< rad, bound on the ProbingSignal amplitude
   double probe_period = 2.0;          ///< s, square-wave period on channel 1 (channel k: k * period / 2 + period / 2)
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
   double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
   double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
+  double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
 };
+
+/// Refuses a configuration with a field out of its valid range or inconsistent with another (or a
+/// bad dt): std::invalid_argument naming the field and its value. The constructor calls it.
+void ValidateConfig(const EstimatorFdiConfig& config, double dt);
 
 enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
 const char* ToString(ChannelState state);
@@ -119,6 +163,9 @@ struct ChannelStatus {
   double effectiveness = 1.0;  ///< Gamma_hat (kLoe), a estimate otherwise while in an episode
   double bound = 0.0;          ///< xi_M (kLoe)
   double stuck_value = 0.0;    ///< u_bar estimate (kStuck)
+  /// While isolated: the classes the data do not reject yet (kAmbiguous with two or more: undecidable
+  /// so far; empty: none explains the data yet). Of kHealthy, kLoe, kOutage, kStuck.
+  std::vector<ChannelState> open;
 };
 
 struct FdiEvent {
@@ -128,6 +175,15 @@ struct FdiEvent {
   ChannelStatus status;
 };
 const char* ToString(FdiEvent::Kind kind);
+
+/// A stretch of the sensor stream the FDI could not use (a non-finite measurement or command, or
+/// samples missing): from the last good sample before it to the newest sample of it (or, once it is
+/// over, the first good sample after it). Nothing is concluded from it: the windows restart after it.
+struct DataGap {
+  double t_begin = 0.0;
+  double t_end = 0.0;
+  std::string reason;
+};
 
 class EstimatorFdi {
  public:
@@ -147,14 +203,26 @@ class EstimatorFdi {
   /// Events since the last call (detected, isolated, classified, cleared), in time order.
   std::vector<FdiEvent> TakeEvents();
 
+  /// Data gaps that ended since the last call, in time order.
+  std::vector<DataGap> TakeDataGaps();
+  /// True while the newest sample was unusable (inside a data gap); current_gap() is that gap so far.
+  bool in_gap() const { return gap_.has_value(); }
+  const std::optional<DataGap>& current_gap() const { return gap_; }
+
   /// Dither (m) to add to the command at time t: non-zero only on suspected / ambiguous channels.
   Eigen::VectorXd ProbingSignal(double t) const;
 
   const std::vector<ChannelStatus>& status() const { return status_; }
   /// The faults in force now (classified channels), by actuator.
   FaultReport CurrentEstimate() const;
-  /// Observe calls accepted so far.
-  int steps() const { return first_ + static_cast<int>(t_.size()); }
+  /// The ProbingSignal amplitude per channel (rad, m): designed from the noise, see probe_snr.
+  const Eigen::VectorXd& probe_amplitude() const { return probe_amplitude_; }
+  /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
+  /// direct share of the LQR cost J) and the time during which it was non-zero (s).
+  double probe_energy() const { return probe_energy_; }
+  double probe_time() const { return probe_time_; }
+  /// Samples used so far (Observe calls that were neither rejected nor inside a data gap).
+  int steps() const { return accepted_; }
 
  private:
   struct Nominal {  // a channel's model in force: u_applied = gain u + offset
@@ -163,14 +231,16 @@ class EstimatorFdi {
   struct Episode {
     int tau = 0;                 // sample index (absolute) of the first affected command
     int start = 0;               // sample index of y0
+    int opened = 0;              // absolute index of the sample that opened it (the detection)
     int added = 0;               // absolute index of the last sample added
     int knots = 0;
+    int refine_at = -1;          // absolute index of the second tau refinement (-1: none isolated yet)
     std::vector<Nominal> pre;    // nominal models before tau
     OutputErrorRegression regression;
   };
   enum class Model { kDetector, kEpisode, kGain };
   int Index(int absolute) const { return absolute - first_; }
-  int Last() const { return steps() - 1; }
+  int Last() const { return first_ + static_cast<int>(t_.size()) - 1; }
   struct Window {  // a regression's layout: samples from `start`, input change at `tau`, `knots` current knots
     Model model;
     int start, tau, knots;
@@ -197,14 +267,17 @@ class EstimatorFdi {
   /// Regression over samples [w.start, end] (absolute).
   OutputErrorRegression Build(const Window& w, int end, const std::vector<Nominal>& pre) const;
   void AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const;
+  void Restart(double t);
   void PrecomputeDetector();
   void PrecomputeGainDetector();
   bool GainDetect(std::vector<bool>& detected) const;
   void Detect(double t);
   int EstimateChangeTime() const;
+  void RefineChangeTime();
   void StartEpisode(double t, const std::vector<bool>& detected);
   void StepEpisode(double t);
   void CloseEpisode(double t);
+  void RestoreInForce(int k, double t);  // an undecided channel back to its model in force ("cleared")
   void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call);
   void Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck);
   void Emit(FdiEvent::Kind kind, int k, double t);
@@ -225,20 +298,28 @@ class EstimatorFdi {
   double dt_;
   Eigen::VectorXd noise_std_;
   EstimatorFdiConfig config_;
-  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_;
+  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 
   // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
   std::deque<double> t_;
   std::deque<Eigen::VectorXd> y_, u_;
   int first_ = 0;  // absolute index of t_[0] (old samples are dropped)
+  int accepted_ = 0;
+  std::optional<double> last_t_;   // newest Observe time, usable or not
+  std::optional<DataGap> gap_;     // the gap in progress
+  std::vector<DataGap> gaps_;      // ended, not yet taken
 
   std::vector<Nominal> nominal_;                  // per channel, the model the detector assumes
   std::vector<ChannelStatus> status_;
   std::vector<std::optional<fdir::supervisor_free::ActuatorFault>> in_force_;  // classified, per channel
   std::vector<double> in_force_confidence_;
   std::vector<double> probe_until_;
+  Eigen::VectorXd probe_amplitude_;               // m, rad
+  double probe_energy_ = 0.0, probe_time_ = 0.0;
   std::optional<Episode> episode_;
   std::vector<bool> isolated_;                    // in the open episode
+  std::vector<int> isolation_run_;                // per channel: consecutive steps with the Wald statistic above threshold
+  std::vector<int> class_run_, class_candidate_;  // per channel: consecutive steps with the same single class left (-1: none)
   std::vector<FdiEvent> events_;
   FaultReport reported_;                          // what the last report said
   std::optional<FaultReport> pending_report_;

@@ -61,6 +61,8 @@ struct SimRecord {
   double max_abs_command = 0.0;
   double mean_abs_command = 0.0;
   double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
+  double probe_energy = 0.0;        // EstimatorFdi::probe_energy at the end (rad^2 s)
+  double probe_time = 0.0;          // EstimatorFdi::probe_time at the end (s)
   int steps = 0;
 };
 
@@ -69,7 +71,8 @@ double DepthReference(double t);
 
 SimRecord RunClosedLoop(const SimConfig& config, const EstimatorFdiConfig& fdi_config = {});
 
-/// What happened to one injected fault (from the events and reports after it began).
+/// What happened to one injected fault (from the events and reports after it began, until the next
+/// fault on the same actuator).
 struct FaultOutcome {
   std::optional<double> detection_delay;  // s, first "detected" event on its actuator
   std::optional<double> visible_delay;    // s, the same counted from when the fault became visible (visible_at)
