@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -9,6 +10,7 @@
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/transport/topics.h"
 #include "supervisor_free/graph.h"
 
@@ -29,7 +31,24 @@ InboxSources SourcesOf(const scenario::Scenario& scenario, const NeighbourhoodVi
       if (j != view.leader) sources.fdir.push_back(j);
   sources.fault_log = fault_log;
   sources.neighbour_sets = !leader && scenario.topology.Switching();
+  if (view.leader && !leader) sources.always.push_back(*view.leader);
   return sources;
+}
+
+/// Switching topology, from the scenario's schedule alone (what every process knows before the
+/// run): the in-neighbours of `vehicle` in the graph scheduled at step 0 and in every graph
+/// scheduled to act at steps 1..lead - 1.
+std::vector<int> InitialInNeighbours(const scenario::Scenario& scenario, int vehicle, long lead) {
+  std::vector<int> out;
+  for (const auto& entry : scenario.Switches(scenario.timing.duration)) {
+    if (scenario.timing.StepAt(entry.t) >= lead) continue;
+    const auto graph = scenario.GraphNamed(scenario.topology.graphs[static_cast<size_t>(entry.graph)].name);
+    const auto in = supervisor_free::InNeighbours(graph, vehicle);
+    out.insert(out.end(), in.begin(), in.end());
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 std::string List(const std::vector<int>& ids) {
@@ -54,11 +73,15 @@ NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicl
   view.pinned = rows.pinning > 0;
   view.in_neighbours = rows.neighbours;
   if (scenario.topology.Switching()) {
-    // Any follower may become an in-neighbour: listen to all, use those of the set in force.
-    for (int other : scenario.FollowerIds())
-      if (other != vehicle_id) view.sources.push_back(other);
+    // Step 0's subscriptions; later ones follow the NeighbourSets (AgentNode::UpdateSubscriptions).
+    const long lead = scenario::SubscriptionLeadSteps(scenario.timing.control_period);
+    view.sources = InitialInNeighbours(scenario, vehicle_id, lead);
     if (view.leader) view.sources.insert(view.sources.begin(), *view.leader);
-    view.listeners = static_cast<int>(scenario.FollowerIds().size()) - 1;
+    for (int other : scenario.FollowerIds()) {
+      if (other == vehicle_id) continue;
+      const auto others_in = InitialInNeighbours(scenario, other, lead);
+      if (std::find(others_in.begin(), others_in.end(), vehicle_id) != others_in.end()) ++view.listeners;
+    }
     return view;
   }
   view.sources = view.in_neighbours;
@@ -82,7 +105,8 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       law_(MakeVehicleLaw(scenario, vehicle_id)),
       fault_monitor_(law_->Reconfigurable() ? MakeFaultMonitor(scenario, vehicle_id) : nullptr),
       inbox_(vehicle_id, SourcesOf(scenario, view_, !law_->Reconfigurable(), fault_monitor_ && fault_monitor_->NeedsFaultLog()),
-             Neighbourhood{0, view_.pinned, view_.in_neighbours}) {
+             Neighbourhood{0, view_.pinned, view_.in_neighbours}),
+      lead_steps_(scenario::SubscriptionLeadSteps(scenario.timing.control_period)) {
   spdlog::info("vehicle {}{}: {}; pinned {}, {} in-neighbours, {} listeners", id_, law_->Reconfigurable() ? "" : " (leader)",
                law_->Describe(), view_.pinned, view_.in_neighbours.size(), view_.listeners);
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
@@ -94,10 +118,12 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   // The oracle reads the plant's fault log, so faults injected with fault_inject reach it too.
   if (fault_monitor_ && fault_monitor_->NeedsFaultLog())
     fault_log_reader_ = participant_->CreateReader<transport::FaultApplied>(transport::kFaultAppliedTopic);
-  if (view_.listeners > 0) state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
+  // Under switching a follower may gain listeners at any switch.
+  if (view_.listeners > 0 || (scenario.topology.Switching() && fault_monitor_))
+    state_writer_ = participant_->CreateWriter<transport::VehicleState>(transport::StateTopic(id_));
   if (fault_monitor_) {
     fdir_writer_ = participant_->CreateWriter<transport::FdirStatus>(transport::FdirStatusTopic(id_));
-    // Every follower it may hear (under switching: all), for its later designs (docs/design/ch3.md §7).
+    // The followers it hears (under switching: those of step 0; then UpdateSubscriptions).
     for (int j : view_.sources)
       if (j != view_.leader)
         fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
@@ -110,7 +136,10 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
 void AgentNode::Drain() {
   transport::VehicleState s;
   for (auto& [source, reader] : state_readers_)
-    while (reader->Take(&s)) inbox_.AddState(source, s);
+    while (reader->Take(&s)) {
+      Audit(source, s);
+      inbox_.AddState(source, s);
+    }
   transport::FdirStatus f;
   for (auto& [source, reader] : fdir_readers_)
     while (reader->Take(&f)) inbox_.AddFdir(source, f, scenario_.ModelOf(source).m());
@@ -139,6 +168,84 @@ bool AgentNode::Ready() const {
          status_writer_->MatchedReaders() >= 1;
 }
 
+std::vector<int> AgentNode::NeededAround(long step, long lead) const {
+  // Before the first NeighbourSet: step 0's subscriptions from the scenario's schedule.
+  if (inbox_.tracker().size() == 0) return view_.sources;
+  std::vector<int> needed = inbox_.tracker().InNeighboursAround(step, lead);
+  if (view_.leader && std::find(needed.begin(), needed.end(), *view_.leader) == needed.end())
+    needed.insert(needed.begin(), *view_.leader);
+  return needed;
+}
+
+void AgentNode::Audit(int source, const transport::VehicleState& s) {
+  if (!neighbour_set_reader_) return;
+  ++states_received_;
+  if (s.vehicle != source) {
+    ++foreign_states_;
+    return;
+  }
+  const std::vector<int> allowed = NeededAround(s.step, lead_steps_);
+  if (std::find(allowed.begin(), allowed.end(), source) == allowed.end()) {
+    ++foreign_states_;
+    spdlog::warn("vehicle {}: state of step {} received from vehicle {}, not an in-neighbour (current or announced)", id_,
+                 s.step, source);
+  }
+}
+
+void AgentNode::UpdateSubscriptions(long step) {
+  if (!neighbour_set_reader_ || inbox_.tracker().size() == 0) return;
+  const std::vector<int> needed = NeededAround(step, lead_steps_ - 1);
+  auto wanted = [&](int j) { return std::find(needed.begin(), needed.end(), j) != needed.end(); };
+  bool changed = false;
+  for (auto it = state_readers_.begin(); it != state_readers_.end();) {
+    if (wanted(it->first)) {
+      ++it;
+      continue;
+    }
+    transport::VehicleState s;
+    while (it->second->Take(&s)) Audit(it->first, s);  // what reached this process is counted
+    fdir_readers_.erase(it->first);  // reports of a vehicle no longer heard are not applied
+    it = state_readers_.erase(it);
+    ++readers_removed_;
+    changed = true;
+  }
+  for (int j : needed) {
+    if (state_readers_.count(j)) continue;
+    state_readers_[j] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(j));
+    if (j != view_.leader) fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
+    ++readers_created_;
+    changed = true;
+  }
+  if (!changed) return;
+  std::vector<int> fdir;
+  for (int j : needed)
+    if (j != view_.leader) fdir.push_back(j);
+  inbox_.SetHeard(needed, fdir);
+  spdlog::debug("vehicle {}: from step {} subscribed to{}", id_, step, List(needed));
+}
+
+void AgentNode::AwaitMatched(long step) {
+  if (!neighbour_set_reader_ || !lockstep_) return;
+  const std::vector<int> needed = NeededAround(step, 0);  // the graph in force at `step`
+  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout / 2.0);
+  auto unmatched = [&] {
+    for (int j : needed) {
+      const auto reader = state_readers_.find(j);
+      if (reader != state_readers_.end() && reader->second->MatchedWriters() < 1) return true;
+      const auto fdir = fdir_readers_.find(j);
+      if (fdir != fdir_readers_.end() && fdir->second->MatchedWriters() < 1) return true;
+    }
+    return false;
+  };
+  while (unmatched()) {
+    if (Clock::now() > deadline || runtime::ShutdownRequested()) {
+      spdlog::warn("vehicle {}: readers for step {} not matched within {:.2f} s", id_, step, scenario_.timing.lost_timeout / 2.0);
+      return;
+    }
+    std::this_thread::sleep_for(200us);
+  }
+}
+
 bool AgentNode::Handshake() {
   auto next_announce = Clock::now();
   while (!runtime::ShutdownRequested()) {
@@ -148,6 +255,7 @@ bool AgentNode::Handshake() {
       if (run.state == transport::kAborted || run.state == transport::kFinished) return false;
     }
     Drain();  // a fast neighbour may already be at step 0
+    UpdateSubscriptions(0);  // the schedule arrives before the run starts
     if (Clock::now() >= next_announce && Ready()) {
       transport::ParticipantStatus status;
       status.vehicle = id_;
@@ -254,6 +362,9 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
     out.u_feedback += probe;
     fault_monitor_->CommandSent(out.u);
   }
+  // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
+  UpdateSubscriptions(m.step + 1);
+  AwaitMatched(m.step + 1);
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
@@ -337,6 +448,10 @@ int AgentNode::Run() {
   if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
+  if (neighbour_set_reader_)
+    spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
+                 "readers created {}, removed {}",
+                 id_, states_received_, foreign_states_, readers_created_, readers_removed_);
   spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
                exit_code_ == 0 ? "finished" : "aborted",
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,

@@ -1,5 +1,6 @@
 #include "fdir/agent/neighbour_set_tracker.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "fdir/scenario/graph_in_force.h"
@@ -36,6 +37,18 @@ const NeighbourSet* NeighbourSetTracker::InForce() const {
   if (!in_force_) return nullptr;
   const auto it = sets_.find(*in_force_);
   return it == sets_.end() ? nullptr : &it->second;
+}
+
+std::vector<int> NeighbourSetTracker::InNeighboursAround(long step, long lead) const {
+  std::vector<int> out;
+  const auto in_force =
+      scenario::GraphInForce(sets_.begin(), sets_.end(), step, [](const auto& entry) { return Key(entry.second); });
+  for (auto it = sets_.begin(); it != sets_.end(); ++it)
+    if (it == in_force || (it->second.step_from > step && it->second.step_from <= step + lead))
+      out.insert(out.end(), it->second.in_neighbours.begin(), it->second.in_neighbours.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace fdir::agent

@@ -19,9 +19,51 @@ bool StepInbox::AddState(int source, const transport::VehicleState& state) {
   return true;
 }
 
+bool StepInbox::IsWaited(int source) const {
+  if (!sources_.neighbour_sets) return true;
+  const auto& always = sources_.always;
+  const auto& in = neighbourhood_.in_neighbours;
+  return std::find(always.begin(), always.end(), source) != always.end() || std::find(in.begin(), in.end(), source) != in.end();
+}
+
+std::vector<int> StepInbox::Waited() const {
+  std::vector<int> out;
+  for (int source : sources_.states)
+    if (IsWaited(source)) out.push_back(source);
+  return out;
+}
+
+void StepInbox::SetHeard(std::vector<int> states, std::vector<int> fdir) {
+  auto kept = [](const std::vector<int>& list, int source) { return std::find(list.begin(), list.end(), source) != list.end(); };
+  for (int source : sources_.states)
+    if (!kept(states, source)) {
+      states_.erase(source);
+      newest_.erase(source);
+    }
+  for (int source : sources_.fdir)
+    if (!kept(fdir, source)) {
+      fdir_pending_.erase(source);
+      fdir_taken_.erase(source);
+      fdir_from_.erase(source);
+    }
+  sources_.states = std::move(states);
+  sources_.fdir = std::move(fdir);
+}
+
+void StepInbox::StartFdirCount(int source, long step) {
+  if (!sources_.neighbour_sets || fdir_from_.count(source)) return;
+  const transport::VehicleState* state = StateAt(source, step);
+  if (!state) return;
+  fdir_from_[source] = {step, std::max<int32_t>(state->fdir_reports, 0)};
+  auto& box = fdir_pending_[source];
+  box.erase(std::remove_if(box.begin(), box.end(), [&](const transport::FdirStatus& f) { return f.step < step; }), box.end());
+  fdir_taken_[source] = 0;
+}
+
 bool StepInbox::AddFdir(int source, const transport::FdirStatus& status, int inputs) {
   if (status.vehicle != source || status.n <= 0 || status.n > transport::kMaxStates || status.m != inputs) return false;
   if (std::find(sources_.fdir.begin(), sources_.fdir.end(), source) == sources_.fdir.end()) return false;
+  if (const auto from = fdir_from_.find(source); from != fdir_from_.end() && status.step < from->second.first) return false;
   fdir_pending_[source].push_back(status);
   return true;
 }
@@ -56,18 +98,22 @@ StepGaps StepInbox::Gaps(const transport::Measurement& m) {
     }
   }
   for (int source : sources_.states) {
-    if (dropped(source)) continue;
+    if (dropped(source) || !IsWaited(source)) continue;
     const auto box = states_.find(source);
     if (box == states_.end() || !box->second.count(m.step)) gaps.states.push_back(source);
   }
   for (int source : sources_.fdir) {
+    if (!IsWaited(source)) continue;
     const transport::VehicleState* state = StateAt(source, m.step);
     if (!state) continue;  // dropped, or no state yet (counted in gaps.states)
+    StartFdirCount(source, m.step);
+    const auto from = fdir_from_.find(source);
+    const int32_t base = from == fdir_from_.end() ? 0 : from->second.second;
     const auto pending = fdir_pending_.find(source);
     const auto taken = fdir_taken_.find(source);
     const size_t have = (taken == fdir_taken_.end() ? 0 : static_cast<size_t>(taken->second)) +
                         (pending == fdir_pending_.end() ? 0 : pending->second.size());
-    if (have < static_cast<size_t>(std::max<int32_t>(state->fdir_reports, 0))) gaps.fdir.push_back(source);
+    if (have < static_cast<size_t>(std::max<int32_t>(state->fdir_reports - base, 0))) gaps.fdir.push_back(source);
   }
   gaps.fault_log = sources_.fault_log && fault_log_taken_ + static_cast<int32_t>(fault_log_.size()) < m.faults_applied;
   return gaps;
@@ -76,7 +122,7 @@ StepGaps StepInbox::Gaps(const transport::Measurement& m) {
 std::vector<int> StepInbox::DropMissing(long step) {
   std::vector<int> newly;
   for (int source : sources_.states) {
-    if (dropped(source)) continue;
+    if (dropped(source) || !IsWaited(source)) continue;
     const auto box = states_.find(source);
     if (box == states_.end() || !box->second.count(step)) {
       dropped_.insert(source);
@@ -105,11 +151,16 @@ const transport::VehicleState* StepInbox::Newest(int source) const {
 std::vector<transport::FdirStatus> StepInbox::TakeFdir(std::optional<long> step) {
   std::vector<transport::FdirStatus> out;
   for (auto& [source, box] : fdir_pending_) {
+    // Lockstep, switching: a source not waited for at this step (heard for the next graph only)
+    // keeps its reports until it is; its state of this step may or may not have arrived.
+    if (step && sources_.neighbour_sets && (!IsWaited(source) || !fdir_from_.count(source))) continue;
     int32_t& taken = fdir_taken_[source];
     size_t count = box.size();
+    const auto from = fdir_from_.find(source);
+    const int32_t base = from == fdir_from_.end() ? 0 : from->second.second;
     if (step)
       if (const transport::VehicleState* state = StateAt(source, *step))
-        count = std::min(count, static_cast<size_t>(std::max<int32_t>(state->fdir_reports - taken, 0)));
+        count = std::min(count, static_cast<size_t>(std::max<int32_t>(state->fdir_reports - base - taken, 0)));
     out.insert(out.end(), box.begin(), box.begin() + static_cast<std::ptrdiff_t>(count));
     box.erase(box.begin(), box.begin() + static_cast<std::ptrdiff_t>(count));
     taken += static_cast<int32_t>(count);

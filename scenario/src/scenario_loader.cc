@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 
 namespace fdir::scenario {
@@ -333,9 +334,13 @@ void ParseSchedule(const YAML::Node& node, Scenario* s) {
       throw ScenarioError(field + "[1]", "graph '" + name + "' is unchecked (no spanning-tree check) and cannot be scheduled");
     entry.graph = *index;
     if (i == 0 && entry.t != 0.0) throw ScenarioError(field + "[0]", "the schedule starts at t = 0, got " + node[i][0].Scalar());
-    if (i > 0 && entry.t - topo.schedule.back().t < h - 1e-9)
-      throw ScenarioError(field + "[0]", "times must increase by at least one control period (" + std::to_string(h) +
-                                             " s): " + node[i][0].Scalar() + " follows " + std::to_string(topo.schedule.back().t));
+    // Vehicles subscribe to the next graph's in-neighbours kSubscriptionLead ahead of a switch: a
+    // closer switch would leave them no time to match (docs/architecture.md).
+    const double min_gap = static_cast<double>(SubscriptionLeadSteps(h)) * h;
+    if (i > 0 && entry.t - topo.schedule.back().t < min_gap - 1e-9)
+      throw ScenarioError(field + "[0]", "a switch must follow the previous one by at least the subscription lead time (" +
+                                             std::to_string(min_gap) + " s, time to subscribe to the new in-neighbours): " +
+                                             node[i][0].Scalar() + " follows " + std::to_string(topo.schedule.back().t));
     topo.schedule.push_back(entry);
   }
 }
@@ -360,9 +365,10 @@ void ParseTopology(const YAML::Node& node, Scenario* s) {
   ParseSchedule(node["schedule"], s);
   if (node["period"]) {
     topo.period = ReadNumber(node["period"], "topology.period");
-    if (*topo.period - topo.schedule.back().t < s->timing.control_period - 1e-9)
+    if (*topo.period - topo.schedule.back().t <
+        static_cast<double>(SubscriptionLeadSteps(s->timing.control_period)) * s->timing.control_period - 1e-9)
       throw ScenarioError("topology.period", "must exceed the last schedule time " + std::to_string(topo.schedule.back().t) +
-                                                 " by at least one control period, got " + node["period"].Scalar());
+                                                 " by at least the subscription lead time (" + std::to_string(kSubscriptionLead) + " s), got " + node["period"].Scalar());
   }
   const size_t switches = topo.Switches(s->timing.duration).size();
   if (switches > kMaxSwitches)

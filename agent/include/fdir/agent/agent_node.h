@@ -33,16 +33,17 @@
 namespace fdir::agent {
 
 /// What the agent knows of the graph at start: whom it listens to and who listens to it.
-/// Under a switching topology (topology.graphs) it subscribes to every other vehicle, since any
-/// may become an in-neighbour, and takes its in-neighbours and pinning from the graph_switcher's
-/// NeighbourSet each step.
+/// Under a switching topology (topology.graphs) these are for step 0: the in-neighbours of the
+/// first graph and of any graph scheduled within the subscription lead
+/// (scenario::kSubscriptionLead); afterwards the agent follows the graph_switcher's NeighbourSets
+/// (see AgentNode::UpdateSubscriptions).
 struct NeighbourhoodView {
   int self = 0;
   std::optional<int> leader;        // LF only
   bool pinned = false;              // receives x_0 from the leader
   std::vector<int> in_neighbours;   // followers it receives states from (N_i)
   std::vector<int> sources;         // every vehicle it subscribes to: N_i, plus the leader in LF (for u_0)
-  int listeners = 0;                // vehicles subscribed to its state
+  int listeners = 0;                // vehicles subscribed to its state (at step 0)
 };
 NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicle_id);
 
@@ -67,6 +68,21 @@ class AgentNode {
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
   LawInput InputFor(const transport::Measurement& m, const Eigen::VectorXd& x) const;
+  /// Switching topology: makes the readers (states and FDIR reports) those of the vehicles needed
+  /// from step `step` on: the leader, the in-neighbours of the graph in force at `step` and of the
+  /// graphs announced to act within the next lead - 1 steps. Readers of the others are drained
+  /// (their samples audited) and destroyed. Called before Command(step - 1) is published, so no
+  /// dropped vehicle's state of `step` can reach a reader of this process.
+  void UpdateSubscriptions(long step);
+  /// Lockstep, switching: waits (bounded) until every reader of a vehicle the inbox will wait
+  /// for at `step` is matched with its writer; the plant cannot start `step` before this
+  /// vehicle's Command(step - 1), so a new in-neighbour's state of `step` finds a matched reader.
+  void AwaitMatched(long step);
+  /// Audit of one state sample from `source`: counts it as foreign when `source` is neither the
+  /// leader nor an in-neighbour of the graph in force at the sample's step or of one announced
+  /// to act within the lead after it.
+  void Audit(int source, const transport::VehicleState& s);
+  std::vector<int> NeededAround(long step, long lead) const;
 
   const scenario::Scenario& scenario_;
   const int id_;
@@ -97,6 +113,9 @@ class AgentNode {
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0};  // benchmark figures
   long steps_computed_ = 0;
+  const long lead_steps_;                   // scenario::SubscriptionLeadSteps
+  long states_received_ = 0, foreign_states_ = 0;  // audit (switching)
+  long readers_created_ = 0, readers_removed_ = 0;
 };
 
 }  // namespace fdir::agent

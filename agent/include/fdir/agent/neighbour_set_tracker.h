@@ -47,6 +47,11 @@ class NeighbourSetTracker {
   const NeighbourSet* InForce() const;
   size_t size() const { return sets_.size(); }
 
+  /// The followers this vehicle needs around `step` (ascending, no duplicates): the in-neighbours
+  /// of the stored set in force at `step` by the graph-in-force rule, and of every stored set with
+  /// step < step_from <= step + lead (announced next). Empty when no set is stored.
+  std::vector<int> InNeighboursAround(long step, long lead) const;
+
  private:
   int vehicle_;
   std::map<int, NeighbourSet> sets_;  // by seq

@@ -5,9 +5,18 @@
 // Step k may be computed when (docs/architecture.md, "The lockstep step"):
 //   * the neighbour set stamped on Measurement(k) (graph_seq) has arrived
 //     (switching topologies only), and is then in force;
-//   * every source not dropped has sent its VehicleState of step k;
-//   * for every follower whose FDIR reports it applies, the reports announced by
-//     that follower's state of step k (VehicleState.fdir_reports) have arrived;
+//   * every source waited for at step k and not dropped has sent its VehicleState
+//     of step k. Fixed graph: every source. Switching topology: the `always`
+//     sources (the leader) and the in-neighbours of the set in force at step k;
+//     a source heard only because it is an in-neighbour of the next graph
+//     (subscription lead) is not waited for;
+//   * for every waited follower whose FDIR reports it applies, the reports
+//     announced by that follower's state of step k (VehicleState.fdir_reports)
+//     have arrived. Under a switching topology a follower may be heard only from
+//     some step on (its readers are created late): its reports count from the
+//     first step s it is waited for, i.e. the reports of steps >= s, which are
+//     fdir_reports(k) - fdir_reports(s) at step k; earlier ones are discarded.
+//     The same in every process, whatever the timing of discovery;
 //   * oracle FDI: the plant's fault-log records of this vehicle up to step k
 //     (Measurement.faults_applied) have arrived.
 // A source is dropped when the plant declares it lost (Measurement.lost_mask)
@@ -32,6 +41,7 @@ namespace fdir::agent {
 struct InboxSources {
   std::vector<int> states;      ///< vehicles whose VehicleState it receives (N_i and, LF, the leader)
   std::vector<int> fdir;        ///< followers whose FdirStatus reports it applies
+  std::vector<int> always;      ///< switching: sources waited for whatever the graph (the leader)
   bool fault_log = false;       ///< oracle FDI: waits for the plant's fault log of this vehicle
   bool neighbour_sets = false;  ///< switching topology: waits for the NeighbourSet of each step's graph
 };
@@ -69,6 +79,14 @@ class StepInbox {
   bool AddFaultRecord(const transport::FaultApplied& record);
   /// A neighbour set from the graph switcher (NeighbourSetTracker::Add).
   bool AddNeighbourSet(const transport::NeighbourSet& set);
+  /// Switching topology: the vehicles now heard (their readers exist) and the followers among
+  /// them whose FDIR reports it applies. A source no longer heard is forgotten (states, reports,
+  /// report count); one heard again counts its reports afresh from the step it is first waited for.
+  void SetHeard(std::vector<int> states, std::vector<int> fdir);
+  const std::vector<int>& heard() const { return sources_.states; }
+  /// The sources step `m.step` waits for, given the set in force (call after Gaps for that step).
+  std::vector<int> Waited() const;
+  const NeighbourSetTracker& tracker() const { return tracker_; }
 
   // --- the barrier -----------------------------------------------------------
   /// Drops the sources the plant declares lost; returns those newly dropped.
@@ -106,6 +124,9 @@ class StepInbox {
 
  private:
   bool Hears(int source) const;
+  bool IsWaited(int source) const;
+  /// Switching: starts counting `source`'s reports at `step` (first step waited) if not yet.
+  void StartFdirCount(int source, long step);
 
   int self_;
   InboxSources sources_;
@@ -118,6 +139,7 @@ class StepInbox {
   long pruned_before_ = 0;                                          // steps below this are computed
   std::map<int, std::deque<transport::FdirStatus>> fdir_pending_;  // per source, not yet applied
   std::map<int, int32_t> fdir_taken_;                               // per source, applied so far
+  std::map<int, std::pair<long, int32_t>> fdir_from_;               // switching: (first step, fdir_reports then)
   std::deque<transport::FaultApplied> fault_log_;                  // received, not yet taken
   int32_t fault_log_taken_ = 0;
 };

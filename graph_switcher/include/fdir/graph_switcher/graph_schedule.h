@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/messages.h"
 
@@ -40,7 +41,12 @@ inline constexpr int32_t kGraphSwitcherId = -2;
 
 /// Simulated seconds between the switcher's current step and the earliest
 /// step an operator switch acts from (time for the GraphState to reach the plant).
+/// At least the subscription lead: every vehicle then learns of the switch early enough to
+/// subscribe to its new in-neighbours, and in lockstep it does not compute the step before the
+/// switch until those readers are matched (docs/architecture.md), so the step_from of the
+/// acknowledgement is met by every process.
 inline constexpr double kOperatorLead = 0.5;
+static_assert(kOperatorLead >= scenario::kSubscriptionLead, "operator switches must leave the subscription lead");
 
 /// One graph change: GraphState.seq `seq` puts graph `graph` (index in topology.graphs) in force
 /// from step `step_from` (time t_switch) on.

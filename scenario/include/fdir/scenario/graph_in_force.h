@@ -9,10 +9,24 @@
 // whose key is below the one in force can never come back into force.
 #pragma once
 
+#include <cmath>
 #include <compare>
 #include <cstdint>
 
 namespace fdir::scenario {
+
+/// Subscription lead time (simulated seconds): a vehicle subscribes to the in-neighbours of the
+/// next graph this long before the switch acts, so that the new readers are matched (discovery on
+/// loopback takes milliseconds, docs/architecture.md "Subscriptions follow the graph") before the
+/// first state it needs from them is published. Scheduled switches must be at least this far apart
+/// (the scenario loader refuses closer ones); operator switches act at least this far ahead.
+inline constexpr double kSubscriptionLead = 0.5;
+
+/// kSubscriptionLead in control steps of period `h` (at least 1).
+inline long SubscriptionLeadSteps(double h) {
+  const long steps = static_cast<long>(std::ceil(kSubscriptionLead / h - 1e-9));
+  return steps < 1 ? 1 : steps;
+}
 
 struct GraphChangeKey {
   long step_from = 0;
