@@ -86,5 +86,19 @@ TEST(NeighbourSetTracker, IgnoresOtherVehiclesAndMalformedSets) {
   EXPECT_EQ(t.InForce(), nullptr);
 }
 
+TEST(NeighbourSetTracker, InNeighboursAroundAStepIncludeTheGraphsAnnouncedWithinTheLead) {
+  NeighbourSetTracker t(2);
+  EXPECT_TRUE(t.InNeighboursAround(0, 9).empty());
+  t.Add(Message(2, 0, 0, false, {1}));
+  t.Add(Message(2, 1, 100, false, {3, 4}));
+  t.Add(Message(2, 2, 200, true, {1, 5}));
+  EXPECT_EQ(t.InNeighboursAround(0, 9), std::vector<int>{1});
+  EXPECT_EQ(t.InNeighboursAround(90, 9), std::vector<int>{1});          // 100 is 10 steps ahead
+  EXPECT_EQ(t.InNeighboursAround(91, 9), (std::vector<int>{1, 3, 4}));  // within the lead
+  EXPECT_EQ(t.InNeighboursAround(100, 9), (std::vector<int>{3, 4}));    // 1 is dropped at the switch
+  EXPECT_EQ(t.InNeighboursAround(195, 9), (std::vector<int>{1, 3, 4, 5}));
+  EXPECT_EQ(t.InNeighboursAround(200, 0), (std::vector<int>{1, 5}));
+}
+
 }  // namespace
 }  // namespace fdir::agent

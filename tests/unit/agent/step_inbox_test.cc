@@ -199,5 +199,87 @@ TEST(StepInbox, NeighbourSetArrivingMidStepCompletesItAndChangesTheNeighbours) {
   EXPECT_FALSE(inbox.AddNeighbourSet(Set(0, 0, {1}, false)));
 }
 
+// Switching: vehicle 2 hears the leader 0 (always waited) and followers 1 and 3; graph 0 gives
+// it in-neighbour 1, graph 1 (from step 10) in-neighbour 3.
+InboxSources SwitchingSources() {
+  InboxSources s;
+  s.states = {0, 1, 3};
+  s.fdir = {1, 3};
+  s.always = {0};
+  s.neighbour_sets = true;
+  return s;
+}
+
+transport::FdirStatus ReportAt(int vehicle, long step) {
+  transport::FdirStatus s = Report(vehicle, transport::kFdirDetected);
+  s.step = step;
+  return s;
+}
+
+TEST(StepInbox, SwitchingWaitsOnlyForTheLeaderAndTheInNeighboursInForce) {
+  StepInbox inbox(2, SwitchingSources(), {0, false, {1}});
+  inbox.AddNeighbourSet(Set(0, 0, {1}, false));
+  inbox.AddNeighbourSet(Set(1, 10, {3}, false));
+  inbox.AddState(1, State(1, 9));
+  EXPECT_EQ(inbox.Gaps(Step(9, 0, 0)).states, std::vector<int>{0});  // 3 is heard, not waited for
+  inbox.AddState(0, State(0, 9));
+  EXPECT_TRUE(inbox.Gaps(Step(9, 0, 0)).complete());
+  EXPECT_EQ(inbox.Waited(), (std::vector<int>{0, 1}));
+  inbox.Prune(9);
+  inbox.AddState(0, State(0, 10));
+  inbox.AddState(1, State(1, 10));
+  EXPECT_EQ(inbox.Gaps(Step(10, 0, 1)).states, std::vector<int>{3});
+  EXPECT_EQ(inbox.Waited(), (std::vector<int>{0, 3}));
+  // Only a waited source can be dropped for silence.
+  EXPECT_EQ(inbox.DropMissing(10), std::vector<int>{3});
+  EXPECT_FALSE(inbox.dropped(1));
+}
+
+TEST(StepInbox, LateHeardFollowerCountsOnlyReportsFromTheFirstStepItIsWaitedFor) {
+  InboxSources sources = SwitchingSources();
+  sources.states = {0, 1};
+  sources.fdir = {1};
+  StepInbox inbox(2, sources, {0, false, {1}});
+  inbox.AddNeighbourSet(Set(0, 0, {1}, false));
+  inbox.AddNeighbourSet(Set(1, 10, {3}, false));
+  // Heard from step 1 on (the subscription lead): 3 published 5 reports before that; the
+  // reader got the last one only, depending on discovery timing.
+  inbox.SetHeard({0, 1, 3}, {1, 3});
+  EXPECT_TRUE(inbox.AddFdir(3, ReportAt(3, 0), 2));
+  inbox.AddState(3, State(3, 9, 5));
+  inbox.AddState(0, State(0, 9));
+  inbox.AddState(1, State(1, 9));
+  ASSERT_TRUE(inbox.Gaps(Step(9, 0, 0)).complete());
+  EXPECT_TRUE(inbox.TakeFdir(9).empty());  // 3 is not waited for at step 9: its reports wait
+  inbox.Prune(9);
+  inbox.AddState(0, State(0, 10));
+  inbox.AddState(3, State(3, 10, 5));
+  // From step 10 (first waited) its count starts at the 5 its state announces: nothing to wait for.
+  ASSERT_TRUE(inbox.Gaps(Step(10, 0, 1)).complete());
+  EXPECT_TRUE(inbox.TakeFdir(10).empty());  // the step-0 report predates the count: discarded
+  EXPECT_FALSE(inbox.AddFdir(3, ReportAt(3, 9), 2));  // a report of before step 10 arriving late
+  inbox.Prune(10);
+  inbox.AddState(0, State(0, 11));
+  inbox.AddState(3, State(3, 11, 6));  // one report published during step 10
+  EXPECT_EQ(inbox.Gaps(Step(11, 0, 1)).fdir, std::vector<int>{3});
+  EXPECT_TRUE(inbox.AddFdir(3, ReportAt(3, 10), 2));
+  ASSERT_TRUE(inbox.Gaps(Step(11, 0, 1)).complete());
+  const auto taken = inbox.TakeFdir(11);
+  ASSERT_EQ(taken.size(), 1u);
+  EXPECT_EQ(taken[0].step, 10);
+}
+
+TEST(StepInbox, SourceNoLongerHeardIsForgotten) {
+  StepInbox inbox(2, SwitchingSources(), {0, false, {1}});
+  inbox.AddState(1, State(1, 5));
+  inbox.AddFdir(1, ReportAt(1, 4), 2);
+  inbox.SetHeard({0, 3}, {3});
+  EXPECT_EQ(inbox.StateAt(1, 5), nullptr);
+  EXPECT_FALSE(inbox.AddState(1, State(1, 6)));
+  EXPECT_FALSE(inbox.AddFdir(1, ReportAt(1, 5), 2));
+  EXPECT_TRUE(inbox.TakeFdir(std::nullopt).empty());
+  EXPECT_EQ(inbox.heard(), (std::vector<int>{0, 3}));
+}
+
 }  // namespace
 }  // namespace fdir::agent
