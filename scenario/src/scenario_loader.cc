@@ -337,6 +337,9 @@ void ParseSchedule(const YAML::Node& node, Scenario* s) {
     // Vehicles subscribe to the next graph's in-neighbours kSubscriptionLead ahead of a switch: a
     // closer switch would leave them no time to match (docs/architecture.md).
     const double min_gap = static_cast<double>(SubscriptionLeadSteps(h)) * h;
+    if (i > 0 && entry.t <= topo.schedule.back().t)
+      throw ScenarioError(field + "[0]", "times must increase: " + node[i][0].Scalar() + " follows " +
+                                             std::to_string(topo.schedule.back().t));
     if (i > 0 && entry.t - topo.schedule.back().t < min_gap - 1e-9)
       throw ScenarioError(field + "[0]", "a switch must follow the previous one by at least the subscription lead time (" +
                                              std::to_string(min_gap) + " s, time to subscribe to the new in-neighbours): " +

@@ -125,10 +125,18 @@ TEST(SwitchingTopology, ValidationNamesTheField) {
   ExpectError(Edited("[[0, G1], [100, G3]", "[[0, G1], [100, G7]"), "topology.schedule[1][1]", "unknown graph 'G7'");
   ExpectError(Edited("[[0, G1], [100, G3]", "[[5, G1], [100, G3]"), "topology.schedule[0][0]", "starts at t = 0");
   ExpectError(Edited("[200, G2], [300, G3]", "[200, G2], [150, G3]"), "topology.schedule[3][0]", "must increase");
-  ExpectError(Edited("[200, G2], [300, G3]", "[200, G2], [200.01, G3]"), "topology.schedule[3][0]", "one control period");
+  ExpectError(Edited("[200, G2], [300, G3]", "[200, G2], [200.01, G3]"), "topology.schedule[3][0]", "subscription lead time");
+  // 0.45 s < kSubscriptionLead: no time to subscribe to the next graph's in-neighbours.
+  ExpectError(Edited("[200, G2], [300, G3]", "[200, G2], [200.45, G3]"), "topology.schedule[3][0]", "subscription lead time (0.5");
+  ExpectError(Edited("period: 400", "period: 300.2"), "topology.period", "subscription lead time");
   ExpectError(Edited("period: 400", "period: 300"), "topology.period", "must exceed the last schedule time");
   ExpectError(Edited("period: 400", "period: 0.001"), "topology.period", "must exceed");
   ExpectError(Edited("  period: 400\n", "  period: 400\n  perod: 3\n"), "topology.perod", "unknown field");
+}
+
+TEST(SwitchingTopology, ASwitchExactlyTheLeadAfterThePreviousIsAccepted) {
+  const Scenario s = ParseScenario(Edited("[200, G2], [300, G3]", "[200, G2], [200.5, G3]"));
+  EXPECT_EQ(s.topology.schedule.size(), 4u);
 }
 
 TEST(SwitchingTopology, MoreValidation) {
