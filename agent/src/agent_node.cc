@@ -136,10 +136,8 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
 void AgentNode::Drain() {
   transport::VehicleState s;
   for (auto& [source, reader] : state_readers_)
-    while (reader->Take(&s)) {
-      Audit(source, s);
-      inbox_.AddState(source, s);
-    }
+    while (reader->Take(&s))
+      if (Audit(source, s)) inbox_.AddState(source, s);
   transport::FdirStatus f;
   for (auto& [source, reader] : fdir_readers_)
     while (reader->Take(&f)) inbox_.AddFdir(source, f, scenario_.ModelOf(source).m());
@@ -177,19 +175,24 @@ std::vector<int> AgentNode::NeededAround(long step, long lead) const {
   return needed;
 }
 
-void AgentNode::Audit(int source, const transport::VehicleState& s) {
-  if (!neighbour_set_reader_) return;
-  ++states_received_;
-  if (s.vehicle != source) {
-    ++foreign_states_;
-    return;
+bool AgentNode::Audit(int source, const transport::VehicleState& s) {
+  if (!neighbour_set_reader_) return true;
+  // Lockstep: a reader created before Command(k) cannot have been written to, after it existed,
+  // with a state of a step before k: such a sample is the writer's history, retransmitted to the
+  // new (volatile) reader; it is not used.
+  if (const auto from = reader_from_step_.find(source);
+      lockstep_ && from != reader_from_step_.end() && s.step < from->second - 1) {
+    ++historical_states_;
+    return false;
   }
+  ++states_received_;
   const std::vector<int> allowed = NeededAround(s.step, lead_steps_);
-  if (std::find(allowed.begin(), allowed.end(), source) == allowed.end()) {
+  if (s.vehicle != source || std::find(allowed.begin(), allowed.end(), source) == allowed.end()) {
     ++foreign_states_;
     spdlog::warn("vehicle {}: state of step {} received from vehicle {}, not an in-neighbour (current or announced)", id_,
                  s.step, source);
   }
+  return true;
 }
 
 void AgentNode::UpdateSubscriptions(long step) {
@@ -205,6 +208,7 @@ void AgentNode::UpdateSubscriptions(long step) {
     transport::VehicleState s;
     while (it->second->Take(&s)) Audit(it->first, s);  // what reached this process is counted
     fdir_readers_.erase(it->first);  // reports of a vehicle no longer heard are not applied
+    reader_from_step_.erase(it->first);
     it = state_readers_.erase(it);
     ++readers_removed_;
     changed = true;
@@ -212,6 +216,7 @@ void AgentNode::UpdateSubscriptions(long step) {
   for (int j : needed) {
     if (state_readers_.count(j)) continue;
     state_readers_[j] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(j));
+    reader_from_step_[j] = step;
     if (j != view_.leader) fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
     ++readers_created_;
     changed = true;
@@ -450,8 +455,8 @@ int AgentNode::Run() {
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
   if (neighbour_set_reader_)
     spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
-                 "readers created {}, removed {}",
-                 id_, states_received_, foreign_states_, readers_created_, readers_removed_);
+                 "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
+                 id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
   spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
                exit_code_ == 0 ? "finished" : "aborted",
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,

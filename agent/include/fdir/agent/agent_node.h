@@ -78,10 +78,13 @@ class AgentNode {
   /// for at `step` is matched with its writer; the plant cannot start `step` before this
   /// vehicle's Command(step - 1), so a new in-neighbour's state of `step` finds a matched reader.
   void AwaitMatched(long step);
-  /// Audit of one state sample from `source`: counts it as foreign when `source` is neither the
-  /// leader nor an in-neighbour of the graph in force at the sample's step or of one announced
-  /// to act within the lead after it.
-  void Audit(int source, const transport::VehicleState& s);
+  /// Audit of one state sample from `source`; false: not to be used. Lockstep: a state of a step
+  /// before the one its reader was created for, less one, was written before the reader existed
+  /// (a writer's history retransmitted to a new volatile reader: Cyclone writers do so for Fast
+  /// DDS readers); it is counted apart and discarded. Any other is counted as foreign when
+  /// `source` is neither the leader nor an in-neighbour of the graph in force at the sample's step
+  /// or of one announced to act within the lead after it.
+  bool Audit(int source, const transport::VehicleState& s);
   std::vector<int> NeededAround(long step, long lead) const;
 
   const scenario::Scenario& scenario_;
@@ -114,7 +117,8 @@ class AgentNode {
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0};  // benchmark figures
   long steps_computed_ = 0;
   const long lead_steps_;                   // scenario::SubscriptionLeadSteps
-  long states_received_ = 0, foreign_states_ = 0;  // audit (switching)
+  long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
+  std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for
   long readers_created_ = 0, readers_removed_ = 0;
 };
 

@@ -1,0 +1,142 @@
+// Subscriptions that follow the graph (issue 17), two figures:
+//  1. Discovery: how long a reader created at run time takes to be matched with an existing
+//     writer on loopback, both sides (reader->MatchedWriters and writer->MatchedReaders), for
+//     Cyclone -> Cyclone, Fast -> Fast and the two mixed pairs; and how long the writer takes to
+//     see a destroyed reader go. This is what the subscription lead (scenario::kSubscriptionLead)
+//     must cover.
+//  2. Traffic: state samples delivered per control step under the subscription rule the agents
+//     apply (leader + NeighbourSetTracker::InNeighboursAround(k, lead - 1) of every follower), for
+//     a switching scenario and a generated 32-vehicle switching team, against the graph's edge
+//     count and the all-to-all subscription every follower had before (leader + every follower).
+//
+// Usage: subscription_bench [SCENARIO.yaml] [--domain N] [--repeats R]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fdir/agent/neighbour_set_tracker.h"
+#include "fdir/graph_switcher/graph_schedule.h"
+#include "fdir/scenario/graph_in_force.h"
+#include "fdir/scenario/scenario.h"
+#include "fdir/transport/participant.h"
+#include "fdir/transport/topics.h"
+
+namespace {
+using namespace fdir;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+void MatchLatency(transport::Backend writer_backend, transport::Backend reader_backend, int domain, int repeats) {
+  auto wp = transport::CreateParticipant({.backend = writer_backend, .domain_id = domain});
+  auto rp = transport::CreateParticipant({.backend = reader_backend, .domain_id = domain});
+  auto writer = wp->CreateWriter<transport::VehicleState>(transport::StateTopic(1));
+  std::vector<double> match, unmatch;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    auto reader = rp->CreateReader<transport::VehicleState>(transport::StateTopic(1));
+    while (reader->MatchedWriters() < 1 || writer->MatchedReaders() < 1) {
+      if (Clock::now() - start > std::chrono::seconds(10)) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+    match.push_back(Ms(Clock::now() - start));
+    const auto gone = Clock::now();
+    reader.reset();
+    while (writer->MatchedReaders() > 0 && Clock::now() - gone < std::chrono::seconds(10))
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    unmatch.push_back(Ms(Clock::now() - gone));
+  }
+  auto report = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return std::make_pair(v[v.size() / 2], v.back());
+  };
+  const auto [m_med, m_max] = report(match);
+  const auto [u_med, u_max] = report(unmatch);
+  std::printf("  writer %-7s reader %-7s  new reader matched (both sides): median %6.2f ms, max %6.2f ms;"
+              "  destroyed reader unmatched at the writer: median %6.2f ms, max %6.2f ms  (%d repeats)\n",
+              transport::BackendName(writer_backend).c_str(), transport::BackendName(reader_backend).c_str(), m_med,
+              m_max, u_med, u_max, repeats);
+}
+
+void Traffic(const scenario::Scenario& s, const std::string& label) {
+  const auto switches = graph_switcher::ScheduledSwitches(s);
+  const auto followers = s.FollowerIds();
+  const long lead = scenario::SubscriptionLeadSteps(s.timing.control_period);
+  std::vector<agent::NeighbourSetTracker> trackers;
+  for (int id : followers) trackers.emplace_back(id);
+  for (const auto& change : switches) {
+    const auto sets = graph_switcher::MakeNeighbourSets(s, change);
+    for (size_t i = 0; i < sets.size(); ++i) trackers[i].Add(sets[i]);
+  }
+  const long steps = s.timing.Steps() + 1;
+  const double leader = s.LeaderId() ? 1.0 : 0.0;
+  double delivered = 0.0, edges = 0.0;
+  for (long k = 0; k < steps; ++k) {
+    for (const auto& t : trackers) delivered += leader + static_cast<double>(t.InNeighboursAround(k, lead - 1).size());
+    const auto in_force = graph_switcher::InForce(switches, k);
+    edges += static_cast<double>(s.topology.graphs[static_cast<size_t>(switches[static_cast<size_t>(*in_force)].graph)].edges.size());
+  }
+  const double n = static_cast<double>(followers.size());
+  std::printf("  %-34s %3zu vehicles, %5ld steps: %7.2f state samples per step (edges of the graph in force: %6.2f); "
+              "all-to-all before: %6.0f\n",
+              label.c_str(), followers.size() + (s.LeaderId() ? 1 : 0), steps, delivered / static_cast<double>(steps),
+              edges / static_cast<double>(steps), n * (n - 1.0 + leader));
+}
+
+/// A leader and 31 followers (the chapter-5 model), three directed graphs switched every 100 s:
+/// each follower listens to the two before it on a ring (stride 1, 2 or 3), the leader pins one.
+std::string Team32(const std::string& ch5_text) {
+  std::ostringstream y;
+  const std::string head = ch5_text.substr(0, ch5_text.find("vehicles:"));
+  y << head << "vehicles:\n  - {id: 0, role: leader, model: sentry_diving_ch5, x0: [0, 0, 0, 0]}\n";
+  for (int i = 1; i <= 31; ++i) y << "  - {id: " << i << ", model: sentry_diving_ch5, x0: [0, 0, " << (i % 7) - 3 << ", 0]}\n";
+  const std::string rest = ch5_text.substr(ch5_text.find("leader:\n"));
+  y << rest.substr(0, rest.find("topology:")) << "topology:\n  directed: true\n  graphs:\n";
+  for (int g = 1; g <= 3; ++g) {
+    y << "    G" << g << ": {edges: [[0, " << g << "]";
+    for (int i = 1; i <= 31; ++i)
+      for (int back : {g, 2 * g}) {
+        const int from = ((i - 1 - back) % 31 + 31) % 31 + 1;
+        y << ", [" << from << ", " << i << "]";
+      }
+    y << "]}\n";
+  }
+  y << "  schedule: [[0, G1], [100, G2], [200, G3]]\n  period: 300\n";
+  const std::string design = rest.substr(rest.find("design:"));
+  y << design;
+  return y.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path = std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml";
+  int domain = 90, repeats = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
+    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else path = a;
+  }
+  std::printf("subscription lead: %.3f s\n1. discovery of a reader created at run time, loopback, domain %d:\n",
+              fdir::scenario::kSubscriptionLead, domain);
+  using fdir::transport::Backend;
+  for (auto [w, r] : {std::pair{Backend::kCyclone, Backend::kCyclone}, {Backend::kFastDds, Backend::kFastDds},
+                      {Backend::kCyclone, Backend::kFastDds}, {Backend::kFastDds, Backend::kCyclone}})
+    MatchLatency(w, r, domain, repeats);
+  std::printf("2. state samples per step under the subscription rule:\n");
+  const auto shipped = fdir::scenario::LoadScenario(path);
+  Traffic(shipped, shipped.name);
+  std::ifstream f(std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml");
+  std::stringstream text;
+  text << f.rdbuf();
+  const auto team = fdir::scenario::ParseScenario(Team32(text.str()), "32-vehicle team");
+  Traffic(team, "32-vehicle switching team (generated)");
+  return 0;
+}
