@@ -14,6 +14,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -33,35 +36,93 @@ using Clock = std::chrono::steady_clock;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-void MatchLatency(transport::Backend writer_backend, transport::Backend reader_backend, int domain, int repeats) {
+std::pair<double, double> MedianMax(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v.back()};
+}
+
+/// The writer side of a cross-process measurement: a participant with one VehicleState writer,
+/// alive until its parent closes stdin.
+int WriterProcess(transport::Backend backend, int domain) {
+  auto p = transport::CreateParticipant({.backend = backend, .domain_id = domain});
+  auto writer = p->CreateWriter<transport::VehicleState>(transport::StateTopic(2));
+  char c;
+  while (read(STDIN_FILENO, &c, 1) > 0) {
+  }
+  return 0;
+}
+
+/// Another process holds the writer (as between two vehicles): time from CreateReader to the
+/// reader's MatchedWriters() >= 1, which is what AgentNode::AwaitMatched waits for.
+void CrossProcessMatch(const char* self, transport::Backend writer_backend, transport::Backend reader_backend, int domain,
+                       int repeats) {
+  int fds[2];
+  if (pipe(fds) != 0) return;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  const std::string backend = transport::BackendName(writer_backend), dom = std::to_string(domain);
+  std::vector<char*> args = {const_cast<char*>(self), const_cast<char*>("--writer"), const_cast<char*>(backend.c_str()),
+                             const_cast<char*>("--domain"), const_cast<char*>(dom.c_str()), nullptr};
+  pid_t child = 0;
+  if (posix_spawn(&child, self, &actions, nullptr, args.data(), environ) != 0) return;
+  close(fds[0]);
+  {
+    auto rp = transport::CreateParticipant({.backend = reader_backend, .domain_id = domain});
+    {  // first discovery of the other participant (once per pair of vehicles, before the run)
+      auto warm = rp->CreateReader<transport::VehicleState>(transport::StateTopic(2));
+      const auto start = Clock::now();
+      while (warm->MatchedWriters() < 1 && Clock::now() - start < std::chrono::seconds(20))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    std::vector<double> match;
+    for (int r = 0; r < repeats; ++r) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto start = Clock::now();
+      auto reader = rp->CreateReader<transport::VehicleState>(transport::StateTopic(2));
+      while (reader->MatchedWriters() < 1 && Clock::now() - start < std::chrono::seconds(10))
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+      match.push_back(Ms(Clock::now() - start));
+    }
+    const auto [med, max] = MedianMax(match);
+    std::printf("  writer %-7s reader %-7s (two processes)  new reader matched: median %6.2f ms, max %6.2f ms (%d repeats)\n",
+                backend.c_str(), transport::BackendName(reader_backend).c_str(), med, max, repeats);
+  }
+  close(fds[1]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  posix_spawn_file_actions_destroy(&actions);
+}
+
+/// One process, two participants: both sides of the match, and whether the writer sees a
+/// destroyed reader go (within 2 s).
+void InProcessMatch(transport::Backend writer_backend, transport::Backend reader_backend, int domain, int repeats) {
   auto wp = transport::CreateParticipant({.backend = writer_backend, .domain_id = domain});
   auto rp = transport::CreateParticipant({.backend = reader_backend, .domain_id = domain});
   auto writer = wp->CreateWriter<transport::VehicleState>(transport::StateTopic(1));
-  std::vector<double> match, unmatch;
+  std::vector<double> match;
+  int stale = 0;
   for (int r = 0; r < repeats; ++r) {
+    const int before = writer->MatchedReaders();
     const auto start = Clock::now();
     auto reader = rp->CreateReader<transport::VehicleState>(transport::StateTopic(1));
-    while (reader->MatchedWriters() < 1 || writer->MatchedReaders() < 1) {
+    while (reader->MatchedWriters() < 1 || writer->MatchedReaders() <= before) {
       if (Clock::now() - start > std::chrono::seconds(10)) break;
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
     match.push_back(Ms(Clock::now() - start));
-    const auto gone = Clock::now();
     reader.reset();
-    while (writer->MatchedReaders() > 0 && Clock::now() - gone < std::chrono::seconds(10))
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
-    unmatch.push_back(Ms(Clock::now() - gone));
+    const auto gone = Clock::now();
+    while (writer->MatchedReaders() > before && Clock::now() - gone < std::chrono::seconds(2))
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (writer->MatchedReaders() > before) ++stale;
   }
-  auto report = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return std::make_pair(v[v.size() / 2], v.back());
-  };
-  const auto [m_med, m_max] = report(match);
-  const auto [u_med, u_max] = report(unmatch);
-  std::printf("  writer %-7s reader %-7s  new reader matched (both sides): median %6.2f ms, max %6.2f ms;"
-              "  destroyed reader unmatched at the writer: median %6.2f ms, max %6.2f ms  (%d repeats)\n",
-              transport::BackendName(writer_backend).c_str(), transport::BackendName(reader_backend).c_str(), m_med,
-              m_max, u_med, u_max, repeats);
+  const auto [med, max] = MedianMax(match);
+  std::printf("  writer %-7s reader %-7s (one process)    new reader matched, both sides: median %6.2f ms, max %6.2f ms; "
+              "destroyed readers the writer still counts after 2 s: %d of %d\n",
+              transport::BackendName(writer_backend).c_str(), transport::BackendName(reader_backend).c_str(), med, max,
+              stale, repeats);
 }
 
 void Traffic(const scenario::Scenario& s, const std::string& label) {
@@ -118,18 +179,22 @@ std::string Team32(const std::string& ch5_text) {
 int main(int argc, char** argv) {
   std::string path = std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml";
   int domain = 90, repeats = 20;
+  std::string writer;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--writer" && i + 1 < argc) writer = argv[++i];
     else path = a;
   }
+  if (!writer.empty()) return WriterProcess(fdir::transport::ParseBackend(writer), domain);
   std::printf("subscription lead: %.3f s\n1. discovery of a reader created at run time, loopback, domain %d:\n",
               fdir::scenario::kSubscriptionLead, domain);
   using fdir::transport::Backend;
-  for (auto [w, r] : {std::pair{Backend::kCyclone, Backend::kCyclone}, {Backend::kFastDds, Backend::kFastDds},
-                      {Backend::kCyclone, Backend::kFastDds}, {Backend::kFastDds, Backend::kCyclone}})
-    MatchLatency(w, r, domain, repeats);
+  const std::vector<std::pair<Backend, Backend>> pairs = {{Backend::kCyclone, Backend::kCyclone}, {Backend::kFastDds, Backend::kFastDds},
+                                                          {Backend::kCyclone, Backend::kFastDds}, {Backend::kFastDds, Backend::kCyclone}};
+  for (auto [w, r] : pairs) CrossProcessMatch("/proc/self/exe", w, r, domain, repeats);
+  for (auto [w, r] : pairs) InProcessMatch(w, r, domain, repeats);
   std::printf("2. state samples per step under the subscription rule:\n");
   const auto shipped = fdir::scenario::LoadScenario(path);
   Traffic(shipped, shipped.name);
