@@ -1,4 +1,4 @@
-# supervisor_free: the math of the supervisor-free (distributed) reconfiguration of docs/design/ch3.md.
+# supervisor_free: the math of the supervisor-free (distributed) reconfiguration (docs/design/ch3.md, ch5.md, ch6.md).
 # Pure library: Eigen + CSDP (Debian libsdp-dev) + LAPACK/BLAS; no I/O, no DDS, no global state.
 # Users include "supervisor_free/<name>.h" (include root: supervisor_free/include).
 
@@ -29,6 +29,8 @@ add_library(fdir_supervisor_free STATIC
   src/hinf_consensus.cc
   src/hinf_reconfiguration.cc
   src/hinf_analysis.cc
+  src/output_regulation.cc
+  src/output_regulation_loop.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

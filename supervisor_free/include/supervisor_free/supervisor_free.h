@@ -20,6 +20,8 @@
 //   hinf_consensus.h      healthy design H1-H8, auxiliary law, sampled-data check
 //   hinf_reconfiguration.h  on-line reconfiguration R1-R10 (V*, K1r, K2r, u^C, regularised LMI)
 //   hinf_analysis.h       Cases I-V and the Gamma-hat sweep
+// Chapter 6 (docs/design/ch6.md, heterogeneous output regulation):
+//   output_regulation.h   regulator equations, P1, P2, certificate, bound (6.38), sampled controller
 #pragma once
 
 #include "supervisor_free/certification.h"
@@ -33,6 +35,7 @@
 #include "supervisor_free/hinf_consensus.h"
 #include "supervisor_free/hinf_reconfiguration.h"
 #include "supervisor_free/local_redesign.h"
+#include "supervisor_free/output_regulation.h"
 #include "supervisor_free/quadratic_switching.h"
 #include "supervisor_free/reconfiguration.h"
 #include "supervisor_free/reconfiguration_lmi.h"

@@ -256,6 +256,9 @@ std::string Usage() {
          "  the FDI reports them, design.ch4.estimates applied) and with --analyse the Cases I-V: recovery\n"
          "  rate, matching, stuck/estimate offset, max tolerable LOE error (sigma_max), max recovery delay\n"
          "  (design.ch4.envelope), and the stable range of Gamma_hat from a sweep 0.05..1.\n"
+         "design.method ch6_output_regulation: without --fault the healthy team design (P1, P2, mu, team\n"
+         "  certificate, sampled loop at timing.control_period); with --vehicle ID --fault SPEC... the\n"
+         "  vehicle's on-line re-design, certified with its neighbours (no --mode).\n"
          "Exit status: 0 certified, 1 design error, 2 bad arguments or scenario, 3 uncertified.\n";
 }
 
