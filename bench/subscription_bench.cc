@@ -25,6 +25,7 @@
 
 #include "fdir/agent/neighbour_set_tracker.h"
 #include "fdir/graph_switcher/graph_schedule.h"
+#include "fdir/runtime/cli.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
@@ -177,16 +178,17 @@ std::string Team32(const std::string& ch5_text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"subscription_bench: match latency of a reader created at run time, and state samples per step under a "
+               "switching topology"};
+  fdir::runtime::ConfigureApp(app, "subscription_bench");
   std::string path = std::string(FDIR_SCENARIO_DIR) + "/ch5_switching.yaml";
   int domain = 90, repeats = 20;
   std::string writer;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--writer" && i + 1 < argc) writer = argv[++i];
-    else path = a;
-  }
+  app.add_option("scenario", path, "switching scenario to count (default scenarios/ch5_switching.yaml)");
+  fdir::runtime::AddIntFlag(app, "--domain", &domain, 0, 232, "DDS domain id (default 90)");
+  fdir::runtime::AddIntFlag(app, "--repeats", &repeats, 1, 1000, "readers created per vendor pair (default 20)");
+  fdir::runtime::AddChoiceFlag(app, "--writer", &writer, {"fast", "cyclone"}, "internal: the writer process of a pair");
+  if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
   if (!writer.empty()) return WriterProcess(fdir::transport::ParseBackend(writer), domain);
   std::printf("subscription lead: %.3f s\n1. discovery of a reader created at run time, loopback, domain %d:\n",
               fdir::scenario::kSubscriptionLead, domain);

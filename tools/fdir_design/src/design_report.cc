@@ -133,7 +133,7 @@ DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s
     j["theorem31_certificate"] = h["theorem31_certificate"];
     j["sdp_status"] = h["sdp_status"];
     j["solve_ms"] = Number(healthy.solve_ms);
-    report.exit_code = healthy.certificate.certified ? kExitOk : kExitUncertified;
+    report.exit_code = healthy.certificate.certified ? exit_code::kOk : exit_code::kUncertified;
     return report;
   }
 
@@ -179,7 +179,7 @@ DesignReport RunDesign(const DesignRequest& request, const scenario::Scenario& s
   j["neighbours"] = ctx.rows.neighbours;
   j["team_certificate"] = Number(team.margin);
   j["healthy"] = HealthyJson(healthy);
-  report.exit_code = certified ? kExitOk : kExitUncertified;
+  report.exit_code = certified ? exit_code::kOk : exit_code::kUncertified;
   return report;
 }
 
@@ -230,7 +230,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
     inputs = design_store::Ch5InputsOf(s);
   } catch (const std::exception& e) {
     err << "fdir_design: --ch5-offline: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   const std::string path = request.out_path.empty() ? design_store::Ch5DesignPath(s) : request.out_path;
   design_store::StoredCh5Design design;
@@ -250,7 +250,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
     }
   } catch (const std::exception& e) {
     err << "fdir_design: chapter-5 design failed: " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   }
   nlohmann::json j = {{"file", path},
                       {"method", design.method},
@@ -293,7 +293,7 @@ int RunCh5Offline(const DesignRequest& request, const scenario::Scenario& s, std
         << ") in " << design.solve_ms << " ms, " << (design.certificate.certified ? "certified" : "NOT certified")
         << " for every graph; bound " << design.bound << "; stored in " << path << " (hash " << design.input_hash << ")\n";
   }
-  return design.certificate.certified ? kExitOk : kExitUncertified;
+  return design.certificate.certified ? exit_code::kOk : exit_code::kUncertified;
 }
 
 }  // namespace
@@ -302,20 +302,24 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
   DesignRequest request;
   try {
     request = ParseDesignArgs(args);
-  } catch (const RequestError& e) {
+  } catch (const runtime::UsageError& e) {
     err << "fdir_design: " << e.what() << "\n" << Usage();
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   if (request.help) {
     out << Usage();
-    return kExitOk;
+    return exit_code::kOk;
+  }
+  if (request.version) {
+    out << runtime::VersionLine("fdir_design") << "\n";
+    return exit_code::kOk;
   }
   scenario::Scenario s;
   try {
     s = scenario::LoadScenario(request.scenario_path);
   } catch (const scenario::ScenarioError& e) {
     err << "fdir_design: invalid scenario: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   if (request.ch5_offline) return RunCh5Offline(request, s, out, err);
   if (!request.mode_given)
@@ -324,14 +328,14 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
                        : supervisor_free::ReconfigurationMode::kLocal;
   try {
     ValidateRequest(request, s);
-  } catch (const RequestError& e) {
+  } catch (const runtime::UsageError& e) {
     err << "fdir_design: " << e.what() << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   if (request.analyse && s.design.method != "ch4_hinf") {
     err << "fdir_design: --analyse: the Cases I-V are the chapter-4 analysis; scenario '" << s.name << "' has design.method "
         << s.design.method << "\n";
-    return kExitUsage;
+    return exit_code::kBadInput;
   }
   // Chapter 6 (heterogeneous output regulation) has its own design and report (ch6_design.h).
   const bool ch6 = s.design.ch6.has_value();
@@ -345,10 +349,10 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     report = ch6 ? RunCh6Design(request, s) : ch4 ? RunCh4Design(request, s) : RunDesign(request, s);
   } catch (const supervisor_free::DesignError& e) {
     err << "fdir_design: design failed: " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   } catch (const std::exception& e) {
     err << "fdir_design: design failed (unexpected error): " << e.what() << "\n";
-    return kExitDesignError;
+    return exit_code::kFailed;
   }
   if (request.json) {
     out << report.json.dump() << "\n";
@@ -359,7 +363,7 @@ int RunDesignTool(const std::vector<std::string>& args, std::ostream& out, std::
     err << "fdir_design: " << report.json["status"].get<std::string>() << ": " << report.json["reason"].get<std::string>() << "\n";
     return report.exit_code;
   }
-  if (report.exit_code == kExitUncertified)
+  if (report.exit_code == exit_code::kUncertified)
     err << "fdir_design: not certified"
         << (report.json.contains("vehicle") ? " (vehicle " + std::to_string(report.json["vehicle"].get<int>()) + ")" : "")
         << ": " << report.json.value("message", report.json.value("note", "")) << "\n";
