@@ -16,6 +16,7 @@ add_library(fdir_agent STATIC
   src/laws/leader_law.cc
   src/laws/ch3_follower_law.cc
   src/laws/ch4_follower_law.cc
+  src/laws/ch4_leader_law.cc
   src/laws/ch5_follower_law.cc)
 target_include_directories(fdir_agent PUBLIC include)
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_messages fdir_scenario fdir_supervisor_free fdir_fdi fdir_wire

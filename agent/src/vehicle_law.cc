@@ -4,14 +4,18 @@
 
 #include "fdir/agent/laws/ch3_follower_law.h"
 #include "fdir/agent/laws/ch4_follower_law.h"
+#include "fdir/agent/laws/ch4_leader_law.h"
 #include "fdir/agent/laws/ch5_follower_law.h"
 #include "fdir/agent/laws/leader_law.h"
 
 namespace fdir::agent {
 
 std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, int vehicle_id) {
-  if (scenario.LeaderId() == vehicle_id) return std::make_unique<LeaderLaw>(scenario, vehicle_id);
   const std::string& method = scenario.design.method;
+  if (scenario.LeaderId() == vehicle_id) {
+    if (method == "ch4_hinf") return std::make_unique<Ch4LeaderLaw>(scenario, vehicle_id);
+    return std::make_unique<LeaderLaw>(scenario, vehicle_id);
+  }
   if (method == "ch3_cost") return std::make_unique<Ch3FollowerLaw>(scenario, vehicle_id);
   if (method == "ch4_hinf") return std::make_unique<Ch4FollowerLaw>(scenario, vehicle_id);
   if (method == "ch5_switched") return std::make_unique<Ch5FollowerLaw>(scenario, vehicle_id);

@@ -45,7 +45,7 @@ ControlOutput Ch4FollowerLaw::Step(const LawInput& in) {
   const Eigen::VectorXd u_a = sf::AuxiliaryInput(law_.gains, e_a);
   const Eigen::VectorXd xi = in.x - x_a_;
   ControlOutput out;
-  out.e = e_a;
+  out.e = xi;  // telemetry: the tracking error, the part a fault perturbs (e^a never sees one)
   out.u = law_.Command(xi, u_a);
   out.u_feedback = out.u - (law_.reconfigured ? law_.Command(Eigen::VectorXd::Zero(xi.size()), u_a) : u_a);
   x_a_ = zoh_.Ad * x_a_ + zoh_.Bd * u_a;

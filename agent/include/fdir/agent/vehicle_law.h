@@ -6,6 +6,8 @@
 //
 //   leader     LeaderLaw          u_0 = K_L (x_0 - x_ref(t))        shares x_0 and u_0
 //   ch3_cost   Ch3FollowerLaw     u_i = K_i e_i + u_0 (+ ubar_i)     shares x_i
+//   ch4_hinf   Ch4LeaderLaw       u_0 = K_1 x_0 + F_0 r(t)          shares x_0 and u_0
+//              Ch4FollowerLaw     auxiliary system + tracking        shares x_i^a
 //   ch5_switched Ch5FollowerLaw   virtual system + local layer        shares xbar_i
 //
 // Per step k the agent calls Share (before it waits for its neighbours: its

@@ -27,7 +27,8 @@ class Ch4FollowerLaw final : public VehicleLaw {
   std::string Describe() const override { return description_; }
   /// x_i^a of step k (the real state never leaves the vehicle).
   SharedState Share(const Eigen::VectorXd& x, double t) const override;
-  /// Telemetry carries the auxiliary consensus error e_i^a; u_feedback is the tracking part K1 xi.
+  /// Telemetry carries the tracking error xi_i = x_i - x_i^a (the auxiliary consensus error e_i^a
+  /// never sees a fault); u_feedback is the tracking part K1 xi.
   ControlOutput Step(const LawInput& in) override;
   supervisor_free::ReconfigurationResult Reconfigure(const fdi::FaultReport& report) override;
   /// K1 (healthy) or K1r on the working rows (zero rows on O and S); P of the healthy design.
