@@ -46,8 +46,14 @@ NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicl
   view.leader = scenario.LeaderId();
   const supervisor_free::Graph graph = scenario::GraphOf(scenario);
   if (view.leader && vehicle_id == *view.leader) {
-    // The leader listens to no one; every follower takes its u_0 (k_i0 u_0, docs/design/ch3.md §2).
-    view.listeners = static_cast<int>(scenario.FollowerIds().size());
+    // The leader listens to no one; every follower takes its u_0 (k_i0 u_0, docs/design/ch3.md §2),
+    // except in chapter 4, where only the pinned followers get x_0 (docs/design/ch4.md §1).
+    if (LeaderStateToEveryFollower(scenario)) {
+      view.listeners = static_cast<int>(scenario.FollowerIds().size());
+    } else {
+      for (int other : scenario.FollowerIds())
+        if (supervisor_free::LocalRowsOf(graph, other).pinning > 0) ++view.listeners;
+    }
     return view;
   }
   const supervisor_free::LocalRows rows = supervisor_free::LocalRowsOf(graph, vehicle_id);
@@ -62,7 +68,8 @@ NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicl
     return view;
   }
   view.sources = view.in_neighbours;
-  if (view.leader) view.sources.insert(view.sources.begin(), *view.leader);
+  if (view.leader && (view.pinned || LeaderStateToEveryFollower(scenario)))
+    view.sources.insert(view.sources.begin(), *view.leader);
   for (int other : scenario.FollowerIds()) {
     if (other == vehicle_id) continue;
     const auto others_in = supervisor_free::InNeighbours(graph, other);

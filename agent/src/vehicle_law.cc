@@ -10,6 +10,8 @@
 
 namespace fdir::agent {
 
+bool LeaderStateToEveryFollower(const scenario::Scenario& scenario) { return scenario.design.method != "ch4_hinf"; }
+
 std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, int vehicle_id) {
   const std::string& method = scenario.design.method;
   if (scenario.LeaderId() == vehicle_id) {

@@ -25,6 +25,11 @@ def xi_norm(rows, vid, t):
 
 
 def test(domain, tmp):
+    # A control period beyond the sampled-data limit of the design (0.0153 s) is refused before start.
+    bad = harness.write_scenario(tmp, harness.scenario_text("ch4/s2_reconfiguration.yaml", control_period="0.02"), "bad.yaml")
+    rc, _, log = harness.run(bad, tmp + "/bad", domain)
+    harness.check(rc == 2 and "too long" in log and "0.0152" in log, "h = 0.02 s was not refused with its reason (exit %d):\n%s" % (rc, log))
+    harness.check(not harness.processes_of_domain(domain), "processes started for a refused design")
     s2 = harness.write_scenario(tmp, harness.scenario_text("ch4/s2_reconfiguration.yaml", duration="60.0"), "s2.yaml")
     rc, summary, log = harness.run(s2, tmp + "/s2", domain, dds="mixed")
     harness.check(rc == 0, "scenario 2 exited %d:\n%s" % (rc, log))

@@ -74,6 +74,11 @@ class VehicleLaw {
   }
 };
 
+/// True when every follower takes the leader's shared state (x_0, u_0: the feed-forward k_i0 u_0 of
+/// chapters 3 and 5); false for ch4_hinf, whose followers exchange only auxiliary states and where
+/// only the pinned followers receive the leader's x_0 (docs/design/ch4.md §1).
+bool LeaderStateToEveryFollower(const scenario::Scenario& scenario);
+
 /// The law of vehicle `vehicle_id` for the scenario's role and design.method.
 /// @throws std::invalid_argument naming an unknown design method; the law's own design errors.
 std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, int vehicle_id);
