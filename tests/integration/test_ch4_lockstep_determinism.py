@@ -18,6 +18,11 @@ def test(domain, tmp):
     harness.check(results[0] == results[1], "two lockstep runs differ:\n%s\n%s" % (results[0], results[1]))
     harness.check(results[0] == results[2], "Cyclone and Fast DDS differ:\n%s\n%s" % (results[0], results[2]))
     harness.check(trajectories[0] == trajectories[1] == trajectories[2], "trajectory.csv differs between the runs")
+    # Only the pinned followers (1, 2) hear the leader's real state; follower 3 hears 1 and 4 only.
+    leader_log = open("%s/run0/logs/auv_agent_0.log" % tmp).read()
+    harness.check("2 listeners" in leader_log, "the leader does not have exactly the 2 pinned listeners:\n%s" % leader_log)
+    log3 = open("%s/run0/logs/auv_agent_3.log" % tmp).read()
+    harness.check("pinned false, 2 in-neighbours" in log3, "follower 3's neighbourhood:\n%s" % log3)
     print("identical figures on both backends: J = %r" % results[0]["J"])
 
 

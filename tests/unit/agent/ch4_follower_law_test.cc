@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fdir/agent/laws/ch4_follower_law.h"
+#include "fdir/agent/laws/ch4_leader_law.h"
 #include "fdir/agent/vehicle_law.h"
 #include "fdir/scenario/ch4_inputs.h"
 #include "fdir/scenario/graph_checks.h"
@@ -45,8 +46,7 @@ TeamRun RunTeam(const scenario::Scenario& s) {
     if (v.id != leader) laws[v.id] = MakeVehicleLaw(s, v.id);
     x[v.id] = v.x0;
   }
-  const sf::HinfHealthyDesign healthy = scenario::Ch4HealthyDesign(s);
-  const sf::LeaderLaw leader_law = sf::MakeLeaderLaw(scenario::Ch4Model(s), healthy.K1);
+  const std::unique_ptr<VehicleLaw> leader_law = MakeVehicleLaw(s, leader);  // Ch4LeaderLaw
   TeamRun run;
   const long steps = s.timing.Steps();
   for (long k = 0; k < steps; ++k) {
@@ -70,7 +70,12 @@ TeamRun RunTeam(const scenario::Scenario& s) {
         run.reconfigured += laws[id]->Reconfigure(report).status == sf::DesignStatus::kCertified;
       }
     std::map<int, VectorXd> u;
-    u[leader] = leader_law.K0 * x[leader] + leader_law.F0 * s.reference->Evaluate(t);
+    {
+      LawInput in;
+      in.t = t;
+      in.x = x[leader];
+      u[leader] = leader_law->Step(in).u;
+    }
     for (const auto& [id, law] : laws) {
       LawInput in;
       in.t = t;
@@ -109,6 +114,35 @@ TEST(Ch4FollowerLaw, SharesItsAuxiliaryStateAndDescribesTheDesign) {
   EXPECT_NE(law.Describe().find("chapter-4"), std::string::npos);
   EXPECT_LT(law.certificate(), 0.0);
   EXPECT_EQ(law.Loop().K.rows(), 4);
+}
+
+TEST(Ch4LeaderLaw, ChosenForCh4HinfAndHoldsPiRAsAnEquilibrium) {
+  const scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
+  const std::unique_ptr<VehicleLaw> law = MakeVehicleLaw(s, 0);
+  const auto* ch4 = dynamic_cast<const Ch4LeaderLaw*>(law.get());
+  ASSERT_NE(ch4, nullptr) << law->Describe();
+  EXPECT_FALSE(law->Reconfigurable());
+  EXPECT_LT(law->certificate(), 0.0);  // A + B K0 Hurwitz
+  const auto& m = s.ModelOf(0);
+  // At t = 40 s the reference is 1 m/s: x = Pi r must be an equilibrium, A x + B u0 = 0.
+  LawInput in;
+  in.t = 40.0;
+  in.x = ch4->law().Pi * s.reference->Evaluate(40.0);
+  EXPECT_NEAR(in.x(0), 1.0, 1e-12);
+  const ControlOutput out = law->Step(in);
+  EXPECT_LT((m.A * in.x + m.B * out.u).norm(), 1e-9);
+  EXPECT_LT(out.e.norm(), 1e-12);  // on the reference: no tracking error
+  // The leader shares its real state and its input.
+  const SharedState shared = law->Share(in.x, 40.0);
+  EXPECT_EQ(shared.x, in.x);
+  ASSERT_TRUE(shared.u0.has_value());
+  EXPECT_LT((*shared.u0 - out.u).norm(), 1e-12);
+  // Another method keeps the project's leader-tracking law.
+  scenario::Scenario other = s;
+  other.design.method = "ch3_cost";
+  EXPECT_EQ(dynamic_cast<const Ch4LeaderLaw*>(MakeVehicleLaw(other, 0).get()), nullptr);
+  EXPECT_FALSE(LeaderStateToEveryFollower(s));
+  EXPECT_TRUE(LeaderStateToEveryFollower(other));
 }
 
 TEST(Ch4FollowerLaw, RefusesAControlPeriodBeyondTheSampledDataLimit) {
