@@ -9,3 +9,8 @@ add_executable(ch4_follower_law_test ch4_follower_law_test.cc)
 target_link_libraries(ch4_follower_law_test PRIVATE fdir_agent GTest::gtest_main)
 target_compile_definitions(ch4_follower_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(ch4_follower_law_test)
+# The chapter-6 vehicle law through the VehicleLaw interface (no DDS).
+add_executable(ch6_regulation_law_test ch6_regulation_law_test.cc)
+target_link_libraries(ch6_regulation_law_test PRIVATE fdir_agent GTest::gtest_main)
+target_compile_definitions(ch6_regulation_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch6_regulation_law_test)

@@ -14,3 +14,8 @@ add_executable(ch4_scenario_test ch4_scenario_test.cc)
 target_link_libraries(ch4_scenario_test PRIVATE fdir_scenario GTest::gtest_main)
 target_compile_definitions(ch4_scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(ch4_scenario_test)
+# Chapter-6 scenarios (exo-system, heterogeneous vehicles, design.ch6).
+add_executable(ch6_scenario_test ch6_scenario_test.cc)
+target_link_libraries(ch6_scenario_test PRIVATE fdir_scenario GTest::gtest_main)
+target_compile_definitions(ch6_scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch6_scenario_test)

@@ -32,3 +32,7 @@ add_executable(supervisor_free_ch4_tests
 )
 target_link_libraries(supervisor_free_ch4_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
 gtest_discover_tests(supervisor_free_ch4_tests DISCOVERY_TIMEOUT 60)
+# Chapter 6 (output regulation of a heterogeneous team): its own binary.
+add_executable(output_regulation_tests output_regulation_test.cc ch6_closed_loop_test.cc case_study_ch6.h)
+target_link_libraries(output_regulation_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+gtest_discover_tests(output_regulation_tests DISCOVERY_TIMEOUT 60)
