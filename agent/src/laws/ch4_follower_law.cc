@@ -13,6 +13,12 @@ namespace fdir::agent {
 namespace sf = supervisor_free;
 
 Ch4FollowerLaw::Ch4FollowerLaw(const scenario::Scenario& scenario, int vehicle_id) : scenario_(scenario), id_(vehicle_id) {
+  // The project's estimator names single channels; on a model with identical columns of B (the
+  // section-4.3 thrusters 1 = 3 and 2 = 4) it must report the set it cannot separate, which it does
+  // not do yet (docs/design/ch4.md §10): refuse rather than re-design on a guessed thruster.
+  if (scenario.fdi.mode == scenario::FdiMode::kEstimator)
+    throw std::runtime_error("fdi.mode: estimator is not supported with design.method ch4_hinf (the estimator cannot yet "
+                             "report a set of indistinguishable actuators); use fdi.mode: oracle");
   model_ = scenario::Ch4Model(scenario);
   const sf::HinfHealthyDesign healthy = scenario::Ch4HealthyDesign(scenario);
   if (!healthy.ok())

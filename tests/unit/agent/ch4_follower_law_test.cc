@@ -156,6 +156,17 @@ TEST(Ch4FollowerLaw, RefusesAControlPeriodBeyondTheSampledDataLimit) {
   }
 }
 
+TEST(Ch4FollowerLaw, RefusesTheEstimatorFdiThatCannotReportIndistinguishableSets) {
+  scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
+  s.fdi.mode = scenario::FdiMode::kEstimator;
+  try {
+    Ch4FollowerLaw law(s, 2);
+    ADD_FAILURE() << "accepted fdi.mode estimator";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fdi.mode"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Ch4FollowerLaw, Scenario2RecoversAndScenario1DoesNot) {
   const TeamRun s2 = RunTeam(scenario::LoadScenario(kDir + "s2_reconfiguration.yaml"));
   EXPECT_EQ(s2.reconfigured, 2);

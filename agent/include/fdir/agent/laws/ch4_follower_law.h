@@ -21,7 +21,8 @@ namespace fdir::agent {
 class Ch4FollowerLaw final : public VehicleLaw {
  public:
   /// @throws std::runtime_error naming the reason when the healthy design is not certified or the
-  /// control period exceeds the sampled-data limit of the design (docs/design/ch4.md §5).
+  /// control period exceeds the sampled-data limit of the design (docs/design/ch4.md §5), or when
+  /// fdi.mode is estimator (it cannot yet report indistinguishable actuator sets, §10).
   Ch4FollowerLaw(const scenario::Scenario& scenario, int vehicle_id);
 
   std::string Describe() const override { return description_; }
