@@ -20,7 +20,7 @@ with open(os.path.join(REPO, "VERSION")) as f:
 # The programs a full build puts in build/bin (a missing one is a failure: the test would not see it).
 PROGRAMS = ["sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fault_inject", "graph_switch", "fdir_design",
             "scenario_check", "hls_baseline", "design_bench", "fdi_bench", "transport_echo", "transport_discovery_check"]
-SCRIPTS = ["launch_scripts/run_scenario", "launch_scripts/reproduce_ch3", "launch_scripts/reproduce_ch5",
+SCRIPTS = ["launch_scripts/run_scenario", "launch_scripts/reproduce_ch3", "launch_scripts/reproduce_ch4", "launch_scripts/reproduce_ch5",
            "bench/run_benchmarks", "launch_scripts/build", "launch_scripts/install_deps"]
 
 # For each program taking numbers: a command line that is valid but for the flag under test
@@ -36,6 +36,7 @@ BASE = {
     "transport_discovery_check": [],
     "launch_scripts/run_scenario": [SCENARIO, "--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch3": ["--out", "/nonexistent-out"],
+    "launch_scripts/reproduce_ch4": ["--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch5": ["--out", "/nonexistent-out"],
     "bench/run_benchmarks": [],
 }
@@ -59,7 +60,7 @@ def check(condition, message):
 
 def run(argv):
     """(exit status, stdout, stderr) of argv, which must end within 30 s."""
-    cmd = ([sys.executable] if argv[0].endswith(("run_scenario", "reproduce_ch3", "reproduce_ch5", "run_benchmarks"))
+    cmd = ([sys.executable] if argv[0].endswith(("run_scenario", "reproduce_ch3", "reproduce_ch4", "reproduce_ch5", "run_benchmarks"))
            else []) + argv
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
