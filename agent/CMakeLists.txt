@@ -16,6 +16,7 @@ add_library(fdir_agent STATIC
   src/laws/leader_law.cc
   src/laws/ch3_follower_law.cc
   src/laws/ch4_follower_law.cc
+  src/laws/ch4_leader_law.cc
   src/laws/ch5_follower_law.cc
   src/laws/ch6_regulation_law.cc)
 target_include_directories(fdir_agent PUBLIC include)

@@ -13,6 +13,12 @@ namespace fdir::agent {
 namespace sf = supervisor_free;
 
 Ch4FollowerLaw::Ch4FollowerLaw(const scenario::Scenario& scenario, int vehicle_id) : scenario_(scenario), id_(vehicle_id) {
+  // The project's estimator names single channels; on a model with identical columns of B (the
+  // section-4.3 thrusters 1 = 3 and 2 = 4) it must report the set it cannot separate, which it does
+  // not do yet (docs/design/ch4.md §10): refuse rather than re-design on a guessed thruster.
+  if (scenario.fdi.mode == scenario::FdiMode::kEstimator)
+    throw std::runtime_error("fdi.mode: estimator is not supported with design.method ch4_hinf (the estimator cannot yet "
+                             "report a set of indistinguishable actuators); use fdi.mode: oracle");
   model_ = scenario::Ch4Model(scenario);
   const sf::HinfHealthyDesign healthy = scenario::Ch4HealthyDesign(scenario);
   if (!healthy.ok())
@@ -45,7 +51,7 @@ ControlOutput Ch4FollowerLaw::Step(const LawInput& in) {
   const Eigen::VectorXd u_a = sf::AuxiliaryInput(law_.gains, e_a);
   const Eigen::VectorXd xi = in.x - x_a_;
   ControlOutput out;
-  out.e = e_a;
+  out.e = xi;  // telemetry: the tracking error, the part a fault perturbs (e^a never sees one)
   out.u = law_.Command(xi, u_a);
   out.u_feedback = out.u - (law_.reconfigured ? law_.Command(Eigen::VectorXd::Zero(xi.size()), u_a) : u_a);
   x_a_ = zoh_.Ad * x_a_ + zoh_.Bd * u_a;
