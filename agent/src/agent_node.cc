@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <spdlog/spdlog.h>
 
@@ -168,7 +170,7 @@ void AgentNode::PublishState(const transport::Measurement& m) {
   s.vehicle = id_;
   s.step = m.step;
   s.t = m.t;
-  s.n = n_;
+  s.n = static_cast<int32_t>(shared.x.size());  // the method's shared vector: x_i, xbar_i or [y_i; yhat_i]
   CopyTo(shared.x, &s.x);
   if (shared.u0) {
     s.m = m_;
@@ -203,6 +205,14 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
   WriteFdir(s);
 }
 
+Eigen::VectorXd AgentNode::SharedOf(const transport::VehicleState& s) const {
+  if (s.n < 0 || static_cast<size_t>(s.n) > s.x.size())
+    throw std::invalid_argument("vehicle " + std::to_string(id_) + ": the state shared by vehicle " +
+                                std::to_string(s.vehicle) + " has n = " + std::to_string(s.n) + " (0 to " +
+                                std::to_string(s.x.size()) + ")");
+  return ToVector(s.x, static_cast<int>(s.n));
+}
+
 LawInput AgentNode::InputFor(const transport::Measurement& m, const Eigen::VectorXd& x) const {
   // The state of step k of each source (lockstep) or the newest one (realtime).
   auto state_of = [&](int source) { return lockstep_ ? inbox_.StateAt(source, m.step) : inbox_.Newest(source); };
@@ -212,12 +222,13 @@ LawInput AgentNode::InputFor(const transport::Measurement& m, const Eigen::Vecto
   const Neighbourhood& hood = inbox_.neighbourhood();
   if (view_.leader && *view_.leader != id_) {
     if (const transport::VehicleState* s = state_of(*view_.leader)) {
-      if (hood.pinned) in.x_leader = ToVector(s->x, n_);
+      if (hood.pinned) in.x_leader = SharedOf(*s);
       in.u0 = ToVector(s->u0, m_);
     }
   }
+  // Each sender's vector has the size its own model and method give it (heterogeneous teams).
   for (int j : hood.in_neighbours)
-    if (const transport::VehicleState* s = state_of(j)) in.neighbours.push_back(ToVector(s->x, n_));
+    if (const transport::VehicleState* s = state_of(j)) in.neighbours.push_back(SharedOf(*s));
   return in;
 }
 
@@ -264,7 +275,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.vehicle = id_;
   t.step = m.step;
   t.t = m.t;
-  t.n = n_;
+  t.n = static_cast<int32_t>(out.e.size());  // the method's error: n (consensus) or the output's size (ch6)
   CopyTo(out.e, &t.e);
   t.m = m_;
   CopyTo(out.u, &t.u);

@@ -5,6 +5,7 @@
 #include "fdir/agent/laws/ch3_follower_law.h"
 #include "fdir/agent/laws/ch4_follower_law.h"
 #include "fdir/agent/laws/ch5_follower_law.h"
+#include "fdir/agent/laws/ch6_regulation_law.h"
 #include "fdir/agent/laws/leader_law.h"
 
 namespace fdir::agent {
@@ -15,7 +16,9 @@ std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, i
   if (method == "ch3_cost") return std::make_unique<Ch3FollowerLaw>(scenario, vehicle_id);
   if (method == "ch4_hinf") return std::make_unique<Ch4FollowerLaw>(scenario, vehicle_id);
   if (method == "ch5_switched") return std::make_unique<Ch5FollowerLaw>(scenario, vehicle_id);
-  throw std::invalid_argument("design.method: '" + method + "' has no vehicle law (known: ch3_cost, ch4_hinf, ch5_switched)");
+  if (method == "ch6_output_regulation") return std::make_unique<Ch6RegulationLaw>(scenario, vehicle_id);
+  throw std::invalid_argument("design.method: '" + method +
+                              "' has no vehicle law (known: ch3_cost, ch4_hinf, ch5_switched, ch6_output_regulation)");
 }
 
 }  // namespace fdir::agent

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "fdir/runtime/wire_codec.h"
 
@@ -113,22 +114,30 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
 
 void WriteTrajectory(const RunRecord& record, const std::string& path) {
   const auto& s = record.scenario();
-  const int n = s.models.begin()->second.n(), m = s.models.begin()->second.m();
+  // Columns for the largest model of the team; a smaller vehicle leaves its extra columns empty.
+  int n = 0, m = 0, ne = 0;
+  for (int id : s.VehicleIds()) {
+    n = std::max(n, s.ModelOf(id).n());
+    m = std::max(m, s.ModelOf(id).m());
+    ne = std::max(ne, ErrorSizeOf(s, id));
+  }
   auto out = OpenOrThrow(path);
   out << "t,id";
   for (int i = 1; i <= n; ++i) out << ",x" << i;
   for (int i = 1; i <= m; ++i) out << ",u" << i;
-  for (int i = 1; i <= n; ++i) out << ",e" << i;
+  for (int i = 1; i <= ne; ++i) out << ",e" << i;
   out << "\n";
   const long steps = record.steps_recorded();
   for (long k = 0; k < steps; ++k) {
     for (int id : s.VehicleIds()) {
       const StepRecord& r = record.steps(id)[static_cast<size_t>(k)];
+      const int ni = s.ModelOf(id).n(), mi = s.ModelOf(id).m(), ei = ErrorSizeOf(s, id);
       out << r.truth.t << ',' << id;
-      for (int i = 0; i < n; ++i) out << ',' << r.truth.x[static_cast<size_t>(i)];
-      for (int i = 0; i < m; ++i) out << ',' << r.truth.u_commanded[static_cast<size_t>(i)];
+      for (int i = 0; i < n; ++i) i < ni ? out << ',' << r.truth.x[static_cast<size_t>(i)] : out << ',';
+      for (int i = 0; i < m; ++i) i < mi ? out << ',' << r.truth.u_commanded[static_cast<size_t>(i)] : out << ',';
       // e is what the agent reported; nan once its agent is gone.
-      for (int i = 0; i < n; ++i) out << ',' << (r.has_telemetry ? r.telemetry.e[static_cast<size_t>(i)] : NAN);
+      for (int i = 0; i < ne; ++i)
+        i < ei ? out << ',' << (r.has_telemetry ? r.telemetry.e[static_cast<size_t>(i)] : NAN) : out << ',';
       out << "\n";
     }
   }
@@ -136,8 +145,6 @@ void WriteTrajectory(const RunRecord& record, const std::string& path) {
 
 void WritePlots(const RunRecord& record, const std::string& out_dir) {
   const auto& s = record.scenario();
-  const auto& model = s.models.begin()->second;
-  const int n = model.n();
   const auto leader = s.LeaderId();
   const long steps = record.steps_recorded();
   const long stride = std::max<long>(1, steps / 4000);  // a few thousand points per curve is plenty for a PNG
@@ -149,9 +156,10 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
     const bool is_leader = leader && id == *leader;
     outputs_plot << (outputs_plot.tellp() > 0 ? ", " : "") << "'-' using 1:2 with lines lw " << (is_leader ? 3 : 1.5)
                  << " title '" << (is_leader ? "leader " : "vehicle ") << id << "'";
+    const scenario::Model& model = s.ModelOf(id);  // each vehicle's own output map
     for (long k = 0; k < steps; k += stride) {
       const auto& r = record.steps(id)[static_cast<size_t>(k)];
-      const Eigen::Map<const Eigen::VectorXd> x(r.truth.x.data(), n);
+      const Eigen::Map<const Eigen::VectorXd> x(r.truth.x.data(), model.n());
       outputs_data << r.truth.t << ' ' << (model.C.row(0) * x) << '\n';
     }
     outputs_data << "e\n";
@@ -160,10 +168,19 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
     for (long k = 0; k < steps; k += stride) {
       const auto& r = record.steps(id)[static_cast<size_t>(k)];
       if (!r.has_telemetry) continue;
-      const double norm = Eigen::Map<const Eigen::VectorXd>(r.telemetry.e.data(), n).norm();
+      const double norm = Eigen::Map<const Eigen::VectorXd>(r.telemetry.e.data(), ErrorSizeOf(s, id)).norm();
       errors_data << r.truth.t << ' ' << std::max(norm, 1e-16) << '\n';  // log scale: no zeros
     }
     errors_data << "e\n";
+  }
+  if (s.exo) {
+    // Chapter 6: the exo-system's reference v(t) = R e^{S t} w0, first output.
+    outputs_plot << ", '-' using 1:2 with lines dt 2 lw 1.5 lc rgb 'black' title 'exo reference'";
+    for (long k = 0; k < steps; k += stride) {
+      const double t = static_cast<double>(k) * s.timing.control_period;
+      outputs_data << t << ' ' << (s.exo->R * (s.exo->S * t).exp() * s.exo->w0)(0) << '\n';
+    }
+    outputs_data << "e\n";
   }
   if (leader && s.reference) {
     outputs_plot << ", '-' using 1:2 with lines dt 2 lw 1.5 lc rgb 'black' title 'reference'";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "supervisor_free/team_cost.h"
@@ -133,6 +135,15 @@ class TrueConsensusError {
 
 }  // namespace
 
+int ErrorSizeOf(const scenario::Scenario& s, int id) {
+  const scenario::Model& model = s.ModelOf(id);
+  return s.design.ch6 ? model.p() : model.n();
+}
+
+const Eigen::MatrixXd& InputWeightOf(const scenario::Scenario& s, int id) {
+  return s.design.ch6 ? s.design.ch6->R.at(id) : s.design.R;
+}
+
 TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
   const auto& s = record.scenario();
   TeamFigures figures;
@@ -144,7 +155,8 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
   const auto leader = s.LeaderId();
   for (int id : s.FollowerIds()) {
     const auto& steps = record.steps(id);
-    const int n = s.ModelOf(id).n(), m = s.ModelOf(id).m();
+    const int n = ErrorSizeOf(s, id), m = s.ModelOf(id).m();
+    const Eigen::MatrixXd& R = InputWeightOf(s, id);
     // Stage cost from the agent's own report of e and of its feedback command.
     std::vector<double> stage;
     for (long k = 0; k <= last; ++k) {
@@ -156,7 +168,7 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
       if (!r.has_telemetry) break;
       const Eigen::Map<const Eigen::VectorXd> e(r.telemetry.e.data(), n);
       const Eigen::Map<const Eigen::VectorXd> u(r.telemetry.u_feedback.data(), m);
-      stage.push_back(supervisor_free::StageCost(e, u, s.design.Q, s.design.R));
+      stage.push_back(supervisor_free::StageCost(e, u, s.design.Q, R));
     }
     figures.J_per_vehicle[id] = supervisor_free::TrapezoidIntegral(stage, dt);
     figures.J += figures.J_per_vehicle[id];
@@ -176,7 +188,11 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
       return Eigen::VectorXd(s.ModelOf(id).C * Eigen::Map<const Eigen::VectorXd>(r.truth.x.data(), n));
     };
     Eigen::VectorXd target;
-    if (leader) {
+    if (s.exo) {
+      // Chapter 6: against the exo-system's reference v(T) = R e^{S T} w0.
+      const double T = record.steps(s.vehicles.front().id)[static_cast<size_t>(last)].truth.t;
+      target = s.exo->R * (s.exo->S * T).exp() * s.exo->w0;
+    } else if (leader) {
       target = output(*leader);
     } else {
       target = Eigen::VectorXd::Zero(s.ModelOf(s.vehicles.front().id).p());

@@ -67,6 +67,8 @@ class AgentNode {
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
   LawInput InputFor(const transport::Measurement& m, const Eigen::VectorXd& x) const;
+  /// The vector a sender shared, sized by its own n (checked against the message array).
+  Eigen::VectorXd SharedOf(const transport::VehicleState& s) const;
 
   const scenario::Scenario& scenario_;
   const int id_;

@@ -60,9 +60,15 @@ class RunRecord {
   long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
 };
 
+/// Size of the error e_i vehicle `id` reports in its telemetry: its output dimension under
+/// ch6_output_regulation (the regulation error), its own state dimension n_i otherwise.
+int ErrorSizeOf(const scenario::Scenario& s, int id);
+/// The input weight of vehicle `id`'s stage cost: its own R_i under ch6_output_regulation, design.R otherwise.
+const Eigen::MatrixXd& InputWeightOf(const scenario::Scenario& s, int id);
+
 /// Per-vehicle figures of the results contract.
 struct TeamFigures {
-  std::map<int, double> J_per_vehicle;  // followers: 1/2 int (e'Qe + u_fb'R u_fb) dt, trapezoid
+  std::map<int, double> J_per_vehicle;  // followers: 1/2 int (e'Qe + u_fb'R_i u_fb) dt, trapezoid, e of ErrorSizeOf
   double J = 0.0;
   double final_consensus_error = 0.0;   // max over live followers of |e_i(T)|
   double final_output_error = 0.0;      // max over live followers of |y_i(T) - y_0(T)| (LF) / - mean y (LL)
