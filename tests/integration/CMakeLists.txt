@@ -6,7 +6,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_domain 40)
 foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_vehicle leaderless_consensus
              realtime_mode bad_input online_reconfiguration fault_commands graph_switching graph_switch_reject
-             estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure)
+             estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure ch6_regulation)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
   set_tests_properties(integration.${name} PROPERTIES
