@@ -2,9 +2,9 @@
 Sentry model sets) regulates its depth to the exo-system's ramp, which only vehicle 1 hears.
 Vehicle 2 loses actuator 2 and vehicle 5 both at reduced effectiveness at t = 50 s; the oracle
 reports them 3 s later and each faulty agent re-designs and certifies its own controller on line.
-On a mixed Fast DDS / Cyclone DDS team the outputs recover; on Cyclone alone the lockstep run gives
-the same numbers and the same trajectory; with the report withheld (the oracle's delay outlasts
-the mission) the team diverges, so the test discriminates."""
+On a mixed Fast DDS / Cyclone DDS team the outputs recover; on Cyclone alone and on Fast DDS
+alone the lockstep run gives the same numbers and the same trajectory; with the report withheld
+(the oracle's delay outlasts the mission) the team diverges, so the test discriminates."""
 import math
 import os
 
@@ -33,12 +33,13 @@ def test(domain, tmp):
     recovered = final_error(mixed)
     harness.check(recovered < 0.05, "after re-design an output is %.3g m off the exo reference" % recovered)
 
-    rc, cyclone, log = harness.run(reported, tmp + "/cyclone", domain, dds="cyclone")
-    harness.check(rc == 0, "cyclone run exited %d:\n%s" % (rc, log))
-    harness.check(harness.figures(cyclone) == harness.figures(mixed),
-                  "lockstep figures differ: cyclone %s, mixed %s" % (harness.figures(cyclone), harness.figures(mixed)))
-    with open(tmp + "/cyclone/trajectory.csv") as a, open(tmp + "/mixed/trajectory.csv") as b:
-        harness.check(a.read() == b.read(), "lockstep trajectories differ between cyclone and mixed")
+    for dds in ("cyclone", "fast"):
+        rc, single, log = harness.run(reported, tmp + "/" + dds, domain, dds=dds)
+        harness.check(rc == 0, "%s run exited %d:\n%s" % (dds, rc, log))
+        harness.check(harness.figures(single) == harness.figures(mixed),
+                      "lockstep figures differ: %s %s, mixed %s" % (dds, harness.figures(single), harness.figures(mixed)))
+        with open(tmp + "/" + dds + "/trajectory.csv") as a, open(tmp + "/mixed/trajectory.csv") as b:
+            harness.check(a.read() == b.read(), "lockstep trajectories differ between %s and mixed" % dds)
 
     withheld = harness.write_scenario(tmp, text.replace("  delay: 3\n", "  delay: 5000\n"), "withheld.yaml")
     rc, summary, log = harness.run(withheld, tmp + "/withheld", domain)
