@@ -1,5 +1,9 @@
 // Scenario validation: every bad input gives one error naming the field.
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +46,69 @@ TEST(Scenario, UnknownFieldIsNamed) {
   ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  contrl_period: 0.05"), "timing.contrl_period",
               "unknown field");
   ExpectError(Edited("name: ch3-leader-follower", "name: x\nnmae: y"), "nmae", "unknown field");
+}
+
+// The name reaches plot titles and file names: anything outside [A-Za-z0-9_.-] is refused, naming the field.
+TEST(Scenario, NameIsRestrictedToASafeCharacterSet) {
+  for (const std::string& bad : std::vector<std::string>{"\"a';x=system('id>PWNED_BY_SCENARIO');#\"", "\"a b\"", "\"a/b\"", "\"..\"", "\".hidden\"",
+                                "\"a`id`\"", "\"a@b\"", "\"a$(id)\"", "\"a\\nb\"", "\"\"", std::string(65, 'x')})
+    ExpectError(Edited("name: ch3-leader-follower", "name: " + bad), "name", "[A-Za-z0-9_.-]");
+  EXPECT_NO_THROW(ParseScenario(testing::ReadFile(kDefault)));
+  const std::string ok = "A-z_0.9" + std::string(57, 'x');
+  EXPECT_EQ(ParseScenario(testing::EditedFile(kDefault, "name: ch3-leader-follower", "name: " + ok)).name, ok);
+}
+
+// Issue 13: a design file stays inside the scenario's folder.
+TEST(Scenario, DesignFileStaysInsideTheScenarioFolder) {
+  const std::string ch5 = std::string(FDIR_SCENARIO_DIR) + "/ch5/ch5_A.yaml";
+  const std::string from = "design_file: ch5.hull.design.json";
+  for (const std::string bad : {"/etc/passwd", "../x.json", "a/../../x.json", "..", ".", "./", "a/.."})
+    ExpectError(testing::EditedFile(ch5, from, "design_file: '" + bad + "'"), "design.ch5.design_file", "'" + bad + "'");
+  EXPECT_EQ(ParseScenario(testing::EditedFile(ch5, from, "design_file: sub/../d.json")).design.ch5->design_file, "d.json");
+  EXPECT_EQ(LoadScenario(ch5).design.ch5->design_file, std::string(FDIR_SCENARIO_DIR) + "/ch5/ch5.hull.design.json");
+}
+
+TEST(Scenario, ResolveInsideRefusesLinksOutOfTheFolder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "resolve_inside_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "in");
+  fs::create_symlink(fs::temp_directory_path(), dir / "in" / "out_link");
+  EXPECT_EQ(ResolveInside((dir / "in").string(), "a/b.json", "f"), (dir / "in" / "a" / "b.json").string());
+  try {
+    ResolveInside((dir / "in").string(), "out_link/x.json", "security.folder");
+    ADD_FAILURE() << "followed a link out of the folder";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "security.folder");
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ResolveInside((dir / "in").string(), "../in2/x", "f"), ScenarioError);
+  fs::remove_all(dir);
+}
+
+// Found by fuzz_graph_switch: a time from a message (NaN, infinite, huge) maps to a step without UB.
+TEST(Scenario, StepAtSaturatesTimesFromMessages) {
+  Timing timing;
+  timing.control_period = 0.05;
+  EXPECT_EQ(timing.StepAt(100.0), 2000);
+  EXPECT_EQ(timing.StepAt(-3.0), 0);
+  EXPECT_EQ(timing.StepAt(std::nan("")), 0);
+  EXPECT_EQ(timing.StepAt(-INFINITY), 0);
+  EXPECT_EQ(timing.StepAt(INFINITY), std::numeric_limits<long>::max() / 2);
+  EXPECT_EQ(timing.StepAt(1e300), std::numeric_limits<long>::max() / 2);
+}
+
+// Found by fuzz_scenario: a key holding a NUL byte is refused with a ScenarioError naming it (the
+// re-thrown error used to cut what() at the NUL and throw std::out_of_range).
+TEST(Scenario, FieldNamesWithNulBytesAreReported) {
+  const std::string key("ab\0cd", 5);
+  try {
+    ParseScenario(Edited("  control_period: 0.05", "  control_period: 0.05\n  \"ab\\0cd\": 1"), "test.yaml");
+    ADD_FAILURE() << "accepted an unknown field";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "test.yaml: timing." + key);
+    EXPECT_NE(e.problem().find("unknown field"), std::string::npos) << e.problem();
+  }
 }
 
 TEST(Scenario, MissingRequiredField) {
