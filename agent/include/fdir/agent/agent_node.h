@@ -86,6 +86,8 @@ class AgentNode {
   /// or of one announced to act within the lead after it.
   bool Audit(int source, const transport::VehicleState& s);
   std::vector<int> NeededAround(long step, long lead) const;
+  /// The vector a sender shared, sized by its own n (checked against the message array).
+  Eigen::VectorXd SharedOf(const transport::VehicleState& s) const;
 
   const scenario::Scenario& scenario_;
   const int id_;
