@@ -1,6 +1,7 @@
 // Fuzz target: fdir_design's command line: a --fault SPEC (ParseFaultSpec), then the whole argument
 // list (bytes split at NUL) through ParseDesignArgs and ValidateRequest against the default scenario.
-// Anything must parse or be refused with a RequestError.
+// Anything must parse or be refused with a runtime::UsageError (RequestError, or a number flag's
+// error from the shared parser: both reach the user as exit 2 with the field named).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -15,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     (void)fdir::design_tool::ParseFaultSpec(text);
-  } catch (const fdir::design_tool::RequestError&) {
+  } catch (const fdir::runtime::UsageError&) {
   }
   std::vector<std::string> args;
   size_t start = 0;
@@ -27,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const fdir::design_tool::DesignRequest request = fdir::design_tool::ParseDesignArgs(args);
     fdir::design_tool::ValidateRequest(request, scenario);
-  } catch (const fdir::design_tool::RequestError&) {
+  } catch (const fdir::runtime::UsageError&) {
   }
   return 0;
 }

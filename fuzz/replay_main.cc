@@ -9,9 +9,22 @@
 #include <string>
 #include <vector>
 
+#include "fdir/runtime/cli.h"
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
 int main(int argc, char** argv) {
+  const std::string name = std::filesystem::path(argv[0]).filename().string();
+  if (argc == 2 && std::string(argv[1]) == "--help") {
+    std::printf("%s: replays fuzz inputs through the target without libFuzzer\nusage: %s FILE|DIR...\n"
+                "Exit status: 0 every input ran, 2 no input or a path that does not exist; a crash aborts.\n",
+                name.c_str(), name.c_str());
+    return 0;
+  }
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::printf("%s\n", fdir::runtime::VersionLine(name).c_str());
+    return 0;
+  }
   std::vector<std::filesystem::path> files;
   for (int i = 1; i < argc; ++i) {
     const std::filesystem::path p(argv[i]);

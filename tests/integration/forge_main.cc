@@ -23,10 +23,14 @@ int main(int argc, char** argv) {
   std::string what;
   int vehicle = 0;
   double seconds = 4.0;
-  runtime::AddChoiceFlag(app, "--what", &what, {"run_status", "vehicle_state"}, "what to forge")->required();
+  runtime::AddChoiceFlag(app, "--what", &what, {"run_status", "vehicle_state"}, "what to forge (required)");
   runtime::AddIntFlag(app, "--vehicle", &vehicle, 0, transport::kMaxVehicles - 1, "vehicle_state: whose state");
   runtime::AddNumberFlag(app, "--seconds", &seconds, runtime::NumberRule::kPositive, "how long to publish (default 4)");
   if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
+  if (what.empty()) {
+    std::cerr << "fdir_forge: --what is required (run_status or vehicle_state)\n";
+    return exit_code::kBadInput;
+  }
   try {
     auto participant = transport::CreateParticipant(options.participant);
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);

@@ -51,7 +51,7 @@ sed 's/control_period: 0.05/control_period: -1/' "$dir/ch3_leader_follower.yaml"
 expect 2 "timing.control_period" -- --scenario "$tmp/bad.yaml" --out "$tmp/bad"
 expect 2 "no_such_scenario.yaml" -- --scenario "$dir/no_such_scenario.yaml" --out "$tmp/missing"
 expect 2 "required" -- --scenario "$dir/ch3_leader_follower.yaml"
-expect 2 "unknown" -- --scenario "$dir/ch3_leader_follower.yaml" --out "$tmp/x" --bogus
+expect 2 "not expected" -- --scenario "$dir/ch3_leader_follower.yaml" --out "$tmp/x" --bogus
 expect 0 "" -- --help
 [ -e "$tmp/bad" ] && { echo "FAIL: an output folder was created for an invalid scenario"; fail=1; }
 exit $fail

@@ -113,7 +113,7 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
         case InjectedFault::Type::kLoe: gain(a) = f.effectiveness, offset(a) = 0; break;
         case InjectedFault::Type::kOutage: gain(a) = 0, offset(a) = 0; break;
         case InjectedFault::Type::kStuck: gain(a) = 0, offset(a) = f.stuck_value.value_or(u_applied_prev(a)); break;
-        case InjectedFault::Type::kClear: gain(a) = 1, offset(a) = 0; break;
+        case InjectedFault::Type::kNone: gain(a) = 1, offset(a) = 0; break;
       }
       if (f.type == InjectedFault::Type::kStuck) rec.held_values[next_fault] = offset(a);
       latest[a] = static_cast<int>(next_fault);
@@ -161,11 +161,11 @@ FaultOutcome Evaluate(const SimRecord& record, const SimConfig& config, int faul
     std::optional<fdir::supervisor_free::ActuatorFault> mine;
     for (const auto& a : r.report.faults)
       if (a.actuator == f.actuator) mine = a;
-    if (mine && mine->type == want && f.type != InjectedFault::Type::kClear && !o.report_delay) o.report_delay = r.t - f.t;
-    if (!mine && f.type == InjectedFault::Type::kClear && !o.report_delay) o.report_delay = r.t - f.t;
+    if (mine && mine->type == want && f.type != InjectedFault::Type::kNone && !o.report_delay) o.report_delay = r.t - f.t;
+    if (!mine && f.type == InjectedFault::Type::kNone && !o.report_delay) o.report_delay = r.t - f.t;
     o.final_estimate = mine;
   }
-  if (f.type == InjectedFault::Type::kClear) {
+  if (f.type == InjectedFault::Type::kNone) {
     o.classified_right = o.report_delay.has_value() && !o.final_estimate;
     return o;
   }

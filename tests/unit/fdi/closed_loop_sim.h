@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include "supervisor_free/faults.h"
+
 #include "fdi/estimator_fdi.h"
 
 namespace fdi::sim {
@@ -25,7 +27,7 @@ VehicleModel Ch3Model();
 VehicleModel Ch5Model();
 
 struct InjectedFault {
-  enum class Type { kLoe, kOutage, kStuck, kClear };
+  using Type = fdir::supervisor_free::FaultType;  // the project's one fault vocabulary (kNone: cleared)
   double t = 0.0;
   int actuator = 1;  // 1-based
   Type type = Type::kLoe;

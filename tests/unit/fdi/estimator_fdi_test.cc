@@ -142,7 +142,7 @@ TEST(EstimatorFdi, SubsequentFaultAndClear) {
   sim::SimConfig config;
   config.duration = 150.0;
   config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage), Fault(170.0, 1, InjectedFault::Type::kLoe, 0.5),
-                   Fault(210.0, 1, InjectedFault::Type::kClear)};
+                   Fault(210.0, 1, InjectedFault::Type::kNone)};
   const auto record = sim::RunClosedLoop(config);
   ExpectReportsValid(record);
   const auto outage = sim::Evaluate(record, config, 0);
