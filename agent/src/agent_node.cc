@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/conversions.h"
+#include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
@@ -410,16 +411,16 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
 int AgentNode::Run() {
   if (!Handshake()) {
     spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
-    return 1;
+    return exit_code::kFailed;
   }
   const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout / 2.0)
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
-    if (runtime::ShutdownRequested()) return 1;
+    if (runtime::ShutdownRequested()) return exit_code::kFailed;
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
-      if (run.state == transport::kFinished) exit_code_ = 0;
-      if (run.state == transport::kAborted) exit_code_ = 1;
+      if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
+      if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
     }
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) pending_.push_back(m);
@@ -429,7 +430,7 @@ int AgentNode::Run() {
       const transport::Measurement& current = pending_.front();
       if (current.lost_mask & (uint64_t{1} << id_)) {
         spdlog::error("vehicle {}: the plant declared this vehicle lost; stopping", id_);
-        return 4;
+        return exit_code::kDeclaredLost;
       }
       for (int source : inbox_.DropLost(current.lost_mask))
         spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant; dropped", id_, source);
@@ -476,7 +477,7 @@ int AgentNode::Run() {
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
   spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
-               exit_code_ == 0 ? "finished" : "aborted",
+               exit_code_ == exit_code::kOk ? "finished" : "aborted",
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps);
   return exit_code_;

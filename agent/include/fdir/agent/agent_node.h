@@ -53,8 +53,8 @@ class AgentNode {
   /// @throws what MakeVehicleLaw throws (design failures), before any endpoint exists.
   AgentNode(const scenario::Scenario& scenario, int vehicle_id, transport::Participant* participant);
 
-  /// Returns 0 when the run finished, 1 when it was aborted or the agent failed,
-  /// 4 when the plant declared this vehicle lost.
+  /// exit_code::kOk when the run finished, kFailed when it was aborted or the agent failed,
+  /// kDeclaredLost when the plant declared this vehicle lost.
   int Run();
 
  private:

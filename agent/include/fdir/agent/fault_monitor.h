@@ -42,7 +42,7 @@ class FaultMonitor {
   virtual FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
                                      const std::vector<transport::FaultApplied>& records) = 0;
   /// The dither to add to step k's command (m entries; zero unless a channel is being probed).
-  virtual Eigen::VectorXd Probe(double t, int inputs) const { return Eigen::VectorXd::Zero(inputs); }
+  virtual Eigen::VectorXd Probe(double /*t*/, int inputs) const { return Eigen::VectorXd::Zero(inputs); }
   /// The command actually sent for step k, dither included.
   virtual void CommandSent(const Eigen::VectorXd& u) { (void)u; }
 };
