@@ -32,8 +32,16 @@
 #include "fdir/transport/topics.h"
 
 namespace {
+
 using namespace fdir;
 using Clock = std::chrono::steady_clock;
+
+transport::ParticipantOptions OptionsFor(transport::Backend backend, int domain) {
+  transport::ParticipantOptions options;  // loopback, no security: the defaults
+  options.backend = backend;
+  options.domain_id = domain;
+  return options;
+}
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -45,7 +53,7 @@ std::pair<double, double> MedianMax(std::vector<double> v) {
 /// The writer side of a cross-process measurement: a participant with one VehicleState writer,
 /// alive until its parent closes stdin.
 int WriterProcess(transport::Backend backend, int domain) {
-  auto p = transport::CreateParticipant({.backend = backend, .domain_id = domain});
+  auto p = transport::CreateParticipant(OptionsFor(backend, domain));
   auto writer = p->CreateWriter<transport::VehicleState>(transport::StateTopic(2));
   char c;
   while (read(STDIN_FILENO, &c, 1) > 0) {
@@ -70,7 +78,7 @@ void CrossProcessMatch(const char* self, transport::Backend writer_backend, tran
   if (posix_spawn(&child, self, &actions, nullptr, args.data(), environ) != 0) return;
   close(fds[0]);
   {
-    auto rp = transport::CreateParticipant({.backend = reader_backend, .domain_id = domain});
+    auto rp = transport::CreateParticipant(OptionsFor(reader_backend, domain));
     {  // first discovery of the other participant (once per pair of vehicles, before the run)
       auto warm = rp->CreateReader<transport::VehicleState>(transport::StateTopic(2));
       const auto start = Clock::now();
@@ -99,8 +107,8 @@ void CrossProcessMatch(const char* self, transport::Backend writer_backend, tran
 /// One process, two participants: both sides of the match, and whether the writer sees a
 /// destroyed reader go (within 2 s).
 void InProcessMatch(transport::Backend writer_backend, transport::Backend reader_backend, int domain, int repeats) {
-  auto wp = transport::CreateParticipant({.backend = writer_backend, .domain_id = domain});
-  auto rp = transport::CreateParticipant({.backend = reader_backend, .domain_id = domain});
+  auto wp = transport::CreateParticipant(OptionsFor(writer_backend, domain));
+  auto rp = transport::CreateParticipant(OptionsFor(reader_backend, domain));
   auto writer = wp->CreateWriter<transport::VehicleState>(transport::StateTopic(1));
   std::vector<double> match;
   int stale = 0;
