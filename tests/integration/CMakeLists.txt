@@ -1,9 +1,12 @@
 # Distributed integration tests: real processes on loopback through
 # launch_scripts/run_scenario. Each test gets its own DDS domain id (the second
-# argument) so that tests running in parallel never hear each other.
+# argument) so that tests running in parallel never hear each other. Two build
+# trees testing on one machine at once need disjoint ranges: give each its own
+# FDIR_TEST_DOMAIN_BASE (the ids run upward from it, one per test).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-set(_domain 40)
+set(FDIR_TEST_DOMAIN_BASE 40 CACHE STRING "first DDS domain id of the integration tests")
+set(_domain ${FDIR_TEST_DOMAIN_BASE})
 foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_vehicle leaderless_consensus
              realtime_mode bad_input online_reconfiguration fault_commands graph_switching graph_switch_reject
              estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure scenario_injection
