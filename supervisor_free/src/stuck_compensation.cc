@@ -45,29 +45,44 @@ StuckCompensation DesignStuckCompensation(const Eigen::Ref<const Eigen::MatrixXd
   if (r_ls.norm() <= 1e-10 * std::max(1.0, c.norm())) {
     out.method = StuckMethod::kExact;
   } else {
-    // B-2: y = (v, t); rows: t - (BS v + c) >= 0 and t + (BS v + c) >= 0.
+    // B-2: y = (v, t); rows: t - (BS v + c) >= 0 and t + (BS v + c) >= 0, over the rows `rows` of
+    // BS v + c.
     out.method = StuckMethod::kL1;
-    const int nv = static_cast<int>(s), nt = static_cast<int>(n);
-    SdpProblem lp(nv + nt);
-    const int blk = lp.AddLinearBlock(2 * nt);
-    MatrixXd g0(2 * nt, 1);
-    g0 << -c, c;
-    lp.SetConstant(blk, g0);
-    for (int j = 0; j < nv; ++j) {
-      MatrixXd gj(2 * nt, 1);
-      gj << -BS.col(j), BS.col(j);
-      lp.SetCoefficient(blk, j, gj);
+    const int nv = static_cast<int>(s);
+    auto solve_l1 = [&](const std::vector<Eigen::Index>& rows) {
+      const int nt = static_cast<int>(rows.size());
+      SdpProblem lp(nv + nt);
+      const int blk = lp.AddLinearBlock(2 * nt);
+      MatrixXd g0(2 * nt, 1);
+      for (int r = 0; r < nt; ++r) g0(r, 0) = -c(rows[r]), g0(nt + r, 0) = c(rows[r]);
+      lp.SetConstant(blk, g0);
+      for (int j = 0; j < nv; ++j) {
+        MatrixXd gj(2 * nt, 1);
+        for (int r = 0; r < nt; ++r) gj(r, 0) = -BS(rows[r], j), gj(nt + r, 0) = BS(rows[r], j);
+        lp.SetCoefficient(blk, j, gj);
+      }
+      for (int r = 0; r < nt; ++r) {
+        MatrixXd gt = MatrixXd::Zero(2 * nt, 1);
+        gt(r, 0) = 1.0;
+        gt(nt + r, 0) = 1.0;
+        lp.SetCoefficient(blk, nv + r, gt);
+      }
+      VectorXd obj = VectorXd::Zero(nv + nt);
+      obj.tail(nt).setOnes();
+      lp.SetObjective(obj);
+      return lp.Solve();
+    };
+    std::vector<Eigen::Index> all(static_cast<size_t>(n)), nonzero;
+    for (Eigen::Index r = 0; r < n; ++r) {
+      all[static_cast<size_t>(r)] = r;
+      if (c(r) != 0.0 || BS.row(r).cwiseAbs().maxCoeff() != 0.0) nonzero.push_back(r);
     }
-    for (int r = 0; r < nt; ++r) {
-      MatrixXd gt = MatrixXd::Zero(2 * nt, 1);
-      gt(r, 0) = 1.0;
-      gt(nt + r, 0) = 1.0;
-      lp.SetCoefficient(blk, nv + r, gt);
-    }
-    VectorXd obj = VectorXd::Zero(nv + nt);
-    obj.tail(nt).setOnes();
-    lp.SetObjective(obj);
-    out.lp = lp.Solve();
+    out.lp = solve_l1(all);
+    // A row where BS and c are both zero (an unactuated state, e.g. depth and pitch of the Sentry
+    // models) has t_r = 0 at the optimum and only makes the LP degenerate: CSDP then fails for some
+    // stuck values (about 3 % of them on the ch3 model, "stuck at the edge of primal feasibility").
+    // Solved again without those rows; a solve that succeeds first is kept as it is.
+    if (!out.lp.ok() && !nonzero.empty() && nonzero.size() < all.size()) out.lp = solve_l1(nonzero);
     if (!out.lp.ok())
       throw DesignError("DesignStuckCompensation: the l1 LP of Theorem 3.3 B-2 failed: " + out.lp.message);
     v = out.lp.y.head(nv);

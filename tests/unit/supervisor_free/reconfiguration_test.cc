@@ -178,6 +178,26 @@ TEST(Reconfiguration, StuckExactCancellationWhenInRange) {
   EXPECT_EQ(s.ubar(2), 0.0);
 }
 
+TEST(Reconfiguration, StuckL1CompensationForEveryStuckValue) {
+  // The B-2 LP carries a row per state; depth and pitch are unactuated (zero rows of B and c), which
+  // makes it degenerate, and CSDP stopped at "the edge of primal feasibility" for about 3 % of the
+  // stuck values (1.0000138112652657 on actuator 2: the estimator FDI's report in scenario
+  // ch3/lf_D_d10, which left the vehicle on its healthy gain). Every value must give a compensation.
+  const MatrixXd B = testing::CaseB();
+  std::vector<double> values = {1.0000138112652657};
+  for (double v = 0.05; v <= 1.5; v += 0.0137) values.push_back(v);
+  for (int actuator : {1, 2})
+    for (double v : values) {
+      const ChannelSets ch = AnalyseFaults(2, {{actuator, FaultType::kStuck, 1.0, 0.0, v}});
+      StuckCompensation s;
+      ASSERT_NO_THROW(s = DesignStuckCompensation(B, ch)) << "actuator " << actuator << ", stuck at " << v;
+      EXPECT_EQ(s.method, StuckMethod::kL1);
+      // The optimum: the healthy channel cancels the stuck one's effect on the rows it can reach
+      // best in l1; what is left is no larger than with no compensation at all.
+      EXPECT_LE(s.residual_l1, (B.col(actuator - 1) * v).lpNorm<1>() + 1e-9);
+    }
+}
+
 TEST(Reconfiguration, StuckSteadyStateError) {
   const Team t = MakeTeam(true);
   const AgentDesignContext c = Context(t, 3);
