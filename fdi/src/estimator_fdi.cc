@@ -456,13 +456,21 @@ int EstimatorFdi::EstimateChangeTime() const {
       best = tau;
     }
   };
-  // Coarse grid (every knot) over the whole search, then every sample around the best: a slow
-  // onset (stuck at the held value, an LOE at a small command) is detected late, its tau is far back.
+  // Every sample of the detector's recent part first: an abrupt change is detected within it, and
+  // there the rss is not smooth in tau (a sample off on a large step is a large misfit, and with
+  // little or no sensor noise nothing else is), so a grid would step over the minimum and settle on
+  // a wrong tau far back. Then a coarse grid (every half knot) over the rest of the search and every
+  // sample around its best: a slow onset (stuck at the held value, an LOE at a small command) is
+  // detected late, its tau is far back, and its rss is smooth.
   const int lo = std::max(start + 1, last - search_len_), step = std::max(1, knot_len_ / 2);
-  for (int tau = last - 1; tau >= lo; tau -= step) consider(tau);
+  const int dense_lo = std::max(lo, last - det_post_ - 1);
+  for (int tau = last - 1; tau >= dense_lo; --tau) consider(tau);
+  const int dense_best = best;
+  for (int tau = dense_lo - 1; tau >= lo; tau -= step) consider(tau);
   const int coarse = best;
-  for (int tau = std::max(lo, coarse - step + 1); tau < std::min(last, coarse + step); ++tau)
-    if (tau != coarse) consider(tau);
+  if (coarse != dense_best)
+    for (int tau = std::max(lo, coarse - step + 1); tau < std::min(dense_lo, coarse + step); ++tau)
+      if (tau != coarse) consider(tau);
   return best;
 }
 
@@ -627,13 +635,21 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
     return TwoSidedConfidence(zmin);
   };
   const bool undecided = st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous;
-  const int candidate = open == 1 ? last_open : -1;
+  int candidate = open == 1 ? last_open : -1;
+  // A channel known to be lost (healthy and LOE rejected) whose frozen value sits near stuck_min
+  // (outage and stuck both open): the outage proper is the point (0, 0), "nothing applied". When
+  // the data reject that point too, by the same GLR test (P = exp(-class_chi2 / 2) for an outage),
+  // the channel is frozen at a value that is not 0: stuck at c0, whose own error (sigma) the
+  // designer gets as it is. So a value frozen just above or below stuck_min is decided as soon as
+  // it is a few sigma from 0, not at the episode's end.
+  const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
+  const double d2_zero = dist(0.0, 0.0);
+  if (lost_only && d2_zero > cf.class_chi2) candidate = kStuckClass;
   class_run_[k] = candidate == class_candidate_[k] ? class_run_[k] + 1 : 1;
   class_candidate_[k] = candidate;
-  // At the episode's end a channel known to be lost (LOE and healthy rejected) whose frozen value
-  // sits near stuck_min (outage and stuck both open) is not left undecided: it is reported as stuck
-  // at its estimate when that differs from 0 by class_z standard deviations, else as an outage.
-  const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
+  // At the episode's end a lost channel with both lost classes still open is not left undecided:
+  // it is reported as stuck at its estimate when that differs from 0 by class_z standard
+  // deviations, else as an outage.
   if (final_call && lost_only && undecided) {
     const double sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
     const bool stuck = std::fabs(c0) > cf.class_z * cf.class_inflation * sc0;
@@ -641,22 +657,25 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
            TwoSidedConfidence(stuck ? std::fabs(c0) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? c0 : 0.0);
     return;
   }
-  if (open != 1 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {
+  if (candidate < 0 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {
     // Nothing, or more than one class, explains the data: no decision (a class already decided stands).
     if (undecided) st.state = ChannelState::kAmbiguous;
     return;
   }
   // The one class left; a decided class is revised when the data leave only another one.
-  const ChannelState state = kClassStates[last_open];
+  const ChannelState state = kClassStates[candidate];
   switch (state) {
     case ChannelState::kHealthy:
-      Decide(k, t, state, confidence(last_open), 1.0, 0.0, 0.0);
+      Decide(k, t, state, confidence(candidate), 1.0, 0.0, 0.0);
       break;
     case ChannelState::kOutage:
-      Decide(k, t, state, confidence(last_open), 0.0, 0.0, 0.0);
+      Decide(k, t, state, confidence(candidate), 0.0, 0.0, 0.0);
       break;
     case ChannelState::kStuck:
-      Decide(k, t, state, confidence(last_open), 0.0, 0.0, c0);
+      // (With the outage region still open, the weakest of the rejections of healthy, LOE and the point 0.)
+      Decide(k, t, state,
+             open == 1 ? confidence(candidate) : TwoSidedConfidence(std::sqrt(std::min({d2[0], d2[kLoeClass], d2_zero}))), 0.0,
+             0.0, c0);
       break;
     default: {  // LOE: Gamma_hat = a given c = 0, bound from its standard deviation
       const double gamma = std::clamp(a0, 1e-3, 1.0);

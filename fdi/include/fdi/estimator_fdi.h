@@ -29,8 +29,10 @@
 //   would escape the step detector. Its data-independent regressors are precomputed (Schur
 //   complement on d), so it costs O(gain_window / dt) per step.
 // * Episode. On a detection the change time tau is estimated (least-squares change point over the
-//   last `change_search` seconds, coarse grid every half knot then every sample around the best:
-//   a slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
+//   last `change_search` seconds: every sample of the detector's recent detection_post, where an
+//   abrupt change lies and the rss is sharp in tau (with exact measurements a grid steps over its
+//   minimum), then a coarse grid every half knot over the rest and every sample around its best: a
+//   slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
 //   seconds after it began), and one growing regression starts `pre_window` seconds before tau:
 //   before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
 //   (+ beta_k) with a_k, c_k free on every channel (with a weak N(0, 10^2) prior, so that an exactly
@@ -53,9 +55,11 @@
 //     one look is exp(-class_chi2 / 2) (3.4e-4 at 16); a wrong class needs that and the data inside
 //     another region besides. Between LOE, healthy and outage lie indifference zones (gamma in
 //     (0, lost_max) or (1 - loe_min, 1)): a truth there may stay ambiguous. The stuck / outage
-//     border is shared: a value frozen near stuck_min can leave both open; at the episode's end a
-//     channel with only those two open (it is lost for sure) is reported stuck at its estimate if
-//     that is class_z sigma away from 0, else outage.
+//     border is shared: a value frozen near stuck_min can leave both open. Such a channel is lost
+//     for sure; when the data also reject the outage proper, the point (0, 0), by the same test
+//     (D > class_chi2), it is stuck at its estimate (decided with the same persistence); at the
+//     episode's end one with only those two open is reported stuck at its estimate if that is
+//     class_z sigma away from 0, else outage.
 //   - the estimates: Gamma_hat = a given c = 0, u_bar = c given a = 0 (conditional estimates).
 //   - LOE bound: xi_M = xi_inflation * xi_z * sigma(Gamma_hat) + xi_floor; when that exceeds
 //     Gamma_hat / 2 it is clipped to Gamma_hat / 2 (the designer needs Gamma_hat - 2 xi_M >= 0)
