@@ -62,7 +62,8 @@ int TrueCol(InjectedFault::Type t) {
 
 struct Accumulator {
   int runs = 0, visible = 0, detected = 0, right = 0, wrong = 0, in_time = 0;
-  std::vector<double> det, iso, rep, err, bound, probe_j, probe_t;
+  int identifiable = 0, identifiable_in_time = 0;  // identifiable by the target (ideal test), and of those in time
+  std::vector<double> ideal, det, iso, rep, err, bound, probe_j, probe_t;
 };
 
 // Target of issue 18 for the classified report (s after the fault, or after it became visible).
@@ -108,17 +109,21 @@ int main(int argc, char** argv) {
               "near-zero command is not, and cannot be detected). correct: the last report gives the actuator the "
               "right class (a stuck fault frozen below stuck_min = %.2f rad may be reported as an outage, the FDI's "
               "indifference zone), wrong: another class, or another actuator isolated. in time: correct with the classified "
-              "report within the issue-18 target (3 s outage / stuck, 6 s LOE at default noise, 10 s at 3x). Severity "
+              "report within the issue-18 target (3 s outage / stuck, 6 s LOE at default noise, 10 s at 3x) and, for an LOE, "
+              "the truth inside the reported bound. ideal: when the ideal test (known plant, fault start and signature, "
+              "no current to estimate) reaches z = 5.5, the FDI's detection threshold: no detector at that false-alarm "
+              "rate can see the fault sooner; identifiable: visible faults the ideal test detects within the target, and "
+              "of those in time. Severity "
               "error |gamma - Gamma_hat| (LOE) or |u_bar - u_hat| (stuck), mean / max; xi_M the reported LOE bound. "
               "probe: the dither's energy int |d|^2 dt (rad^2 s, its direct share of J with R = I) and duration (s).\n\n",
               fdi_config.stuck_min);
-  std::printf("| fault | act | phase | noise | visible | detected | detection | isolation | classified report | correct | wrong | in time | severity error | bound xi_M | probe J / s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| fault | act | phase | noise | visible | ideal | detected | detection | isolation | classified report | correct | wrong | in time | identifiable: in time | severity error | bound xi_M | probe J / s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   double observe_s = 0;
   long steps = 0;
   std::map<std::string, std::vector<std::vector<int>>> confusion;  // per noise: [true][reported]
   for (const auto& noise : noises) confusion[noise.name].assign(kCols, std::vector<int>(kCols, 0));
-  struct Summary { int visible = 0, right = 0, wrong = 0, in_time = 0; };
+  struct Summary { int visible = 0, right = 0, wrong = 0, in_time = 0, identifiable = 0, identifiable_in_time = 0; };
   std::map<std::string, Summary> summary;
 
   auto run_case = [&](const char* label, const char* act_label, const Phase& phase, const auto& noise,
@@ -147,6 +152,11 @@ int main(int argc, char** argv) {
         const double shift = held && visible ? r.visible_at[i] - f.t : 0.0;
         if (!visible) continue;
         ++acc.visible;
+        // The ideal test (closed_loop_sim.h: known plant, start and signature) could detect it from here on.
+        const double ideal = r.identifiable_at[i] - f.t - shift;
+        if (!std::isnan(ideal)) acc.ideal.push_back(ideal);
+        const bool identifiable = !std::isnan(ideal) && ideal <= Target(f.type, noise.high);
+        acc.identifiable += identifiable;
         if (o.detection_delay) {
           ++acc.detected;
           acc.det.push_back(held ? o.visible_delay.value_or(NAN) : *o.detection_delay);
@@ -176,7 +186,13 @@ int main(int argc, char** argv) {
         acc.right += right;
         acc.wrong += !right && got != kNone;
         acc.wrong += wrong_channel && got == kNone;
-        if (right && report && *report <= Target(f.type, noise.high)) ++acc.in_time;
+        // In time: the right class within the target and, for an LOE, the truth inside the reported bound.
+        const bool severity_ok = f.type != InjectedFault::Type::kLoe ||
+                                 (o.final_estimate && std::fabs(f.effectiveness - o.final_estimate->effectiveness) <= o.final_estimate->bound);
+        if (right && report && *report <= Target(f.type, noise.high) && severity_ok) {
+          ++acc.in_time;
+          acc.identifiable_in_time += identifiable;
+        }
         if (right && o.final_estimate && f.type == InjectedFault::Type::kLoe) {
           acc.err.push_back(std::fabs(f.effectiveness - o.final_estimate->effectiveness));
           acc.bound.push_back(o.final_estimate->bound);
@@ -188,12 +204,14 @@ int main(int argc, char** argv) {
     char probe[64];
     std::snprintf(probe, sizeof probe, "%.3f / %.1f", [&] { double s = 0; for (double x : acc.probe_j) s += x; return s / acc.probe_j.size(); }(),
                   [&] { double s = 0; for (double x : acc.probe_t) s += x; return s / acc.probe_t.size(); }());
-    std::printf("| %s | %s | %s | %s | %d/%d | %d/%d | %s | %s | %s | %d/%d | %d | %d/%d | %s | %s | %s |\n", label, act_label,
-                phase.name, noise.name, acc.visible, acc.runs, acc.detected, acc.visible, Stat(acc.det).c_str(),
-                Stat(acc.iso).c_str(), Stat(acc.rep).c_str(), acc.right, acc.visible, acc.wrong, acc.in_time, acc.visible,
-                Stat(acc.err).c_str(), Stat(acc.bound).c_str(), probe);
+    std::printf("| %s | %s | %s | %s | %d/%d | %s | %d/%d | %s | %s | %s | %d/%d | %d | %d/%d | %d/%d | %s | %s | %s |\n", label,
+                act_label, phase.name, noise.name, acc.visible, acc.runs, Stat(acc.ideal).c_str(), acc.detected, acc.visible,
+                Stat(acc.det).c_str(), Stat(acc.iso).c_str(), Stat(acc.rep).c_str(), acc.right, acc.visible, acc.wrong,
+                acc.in_time, acc.visible, acc.identifiable_in_time, acc.identifiable, Stat(acc.err).c_str(),
+                Stat(acc.bound).c_str(), probe);
     Summary& sum = summary[noise.name];
     sum.visible += acc.visible, sum.right += acc.right, sum.wrong += acc.wrong, sum.in_time += acc.in_time;
+    sum.identifiable += acc.identifiable, sum.identifiable_in_time += acc.identifiable_in_time;
   };
 
   for (const auto& noise : noises)
@@ -227,6 +245,17 @@ int main(int argc, char** argv) {
     const Summary& s = summary[noise.name];
     std::printf("| %s | %d | %d (%.1f %%) | %d | %d (%.1f %%) |\n", noise.name, s.visible, s.right,
                 100.0 * s.right / std::max(1, s.visible), s.wrong, s.in_time, 100.0 * s.in_time / std::max(1, s.visible));
+  }
+  // The timing target split by what the data allow: a fault the ideal test cannot detect within the
+  // target (an LOE at a small command) is counted on its own row, not hidden among the others.
+  std::printf("\n### In time, split by what is identifiable within the target (ideal test, z = 5.5)\n\n"
+              "| noise | faults | identifiable within the target | of those in time | not identifiable within the target | of those in time |\n"
+              "|---|---|---|---|---|---|\n");
+  for (const auto& noise : noises) {
+    const Summary& s = summary[noise.name];
+    const int rest = s.visible - s.identifiable, rest_in_time = s.in_time - s.identifiable_in_time;
+    std::printf("| %s | %d | %d | %d (%.1f %%) | %d | %d |\n", noise.name, s.visible, s.identifiable, s.identifiable_in_time,
+                100.0 * s.identifiable_in_time / std::max(1, s.identifiable), rest, rest_in_time);
   }
   std::printf("\n### Confusion matrix (visible faults; rows: injected, columns: the last report for that actuator)\n\n");
   for (const auto& noise : noises) {

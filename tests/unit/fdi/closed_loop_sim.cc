@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 
+#include "fdi/output_error_regression.h"
 #include "fdi/zero_order_hold.h"
 
 namespace fdi::sim {
@@ -73,6 +75,35 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
   SimRecord rec;
   rec.held_values.assign(c.faults.size(), 0.0);
   rec.visible_at.assign(c.faults.size(), NAN);
+  rec.identifiable_at.assign(c.faults.size(), NAN);
+  // Per fault, the ideal test (SimRecord::identifiable_at): an output-error regression of the
+  // fault's known signature e_j (amplitude theta, truly 1) against the nuisance the FDI must also
+  // estimate, an input bias and the random-walk current (knots every second, the same prior), over
+  // ideal_pre s before the fault and up to ideal_max s after it. Only its covariance is needed
+  // (the regressors do not depend on the data), so the measurements passed are zeros.
+  constexpr double ideal_pre = 4.0, ideal_max = 40.0;
+  const int knot_len = static_cast<int>(std::lround(1.0 / c.dt)), pre_len = static_cast<int>(std::lround(ideal_pre / c.dt));
+  const int knots = static_cast<int>(std::lround((ideal_pre + ideal_max) / 1.0)) + 2, theta_col = static_cast<int>(m);
+  Eigen::MatrixXd Bd_ext(n, m + q);
+  Bd_ext << plant.Bd, current.Bd;
+  struct Ideal {
+    OutputErrorRegression regression;
+    int samples = 0;
+  };
+  std::vector<std::optional<Ideal>> ideal(c.faults.size());
+  auto ideal_step = [&](Ideal& id, int actuator, double e) {  // one step with input error e on the actuator (0-based)
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m + q, m + 1 + knots * q);
+    P.topLeftCorner(m, m).setIdentity();
+    P(actuator, theta_col) = e;
+    const int knot = id.samples / knot_len;
+    const double f = static_cast<double>(id.samples - knot * knot_len) / knot_len;
+    for (Eigen::Index i = 0; i < q; ++i) {
+      if (knot >= 1 && knot <= knots) P(m + i, m + 1 + (knot - 1) * q + i) += 1.0 - f;
+      if (knot + 1 <= knots) P(m + i, m + 1 + knot * q + i) += f;
+    }
+    id.regression.Add(Eigen::VectorXd::Zero(m + q), P, Eigen::VectorXd::Zero(n));
+    ++id.samples;
+  };
   std::vector<int> latest(m, -1);  // per actuator, the newest injected fault
   // Per channel the applied-input model: u_applied = gain u + offset.
   Eigen::VectorXd gain = Eigen::VectorXd::Ones(m), offset = Eigen::VectorXd::Zero(m);
@@ -122,6 +153,25 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
     const Eigen::VectorXd applied = gain.cwiseProduct(u) + offset;
     for (Eigen::Index a = 0; a < m; ++a)
       if (latest[a] >= 0 && std::isnan(rec.visible_at[latest[a]]) && std::fabs(applied(a) - u(a)) >= 0.05) rec.visible_at[latest[a]] = t;
+    for (std::size_t i = 0; i < next_fault; ++i) {  // the ideal test of every fault begun (on its newest stretch)
+      const int a = c.faults[i].actuator - 1;
+      if (c.faults[i].type == InjectedFault::Type::kNone || latest[a] != static_cast<int>(i) ||
+          !std::isnan(rec.identifiable_at[i]) || t > c.faults[i].t + ideal_max)
+        continue;
+      if (!ideal[i]) {
+        ideal[i] = Ideal{OutputErrorRegression(plant.Ad, Bd_ext, c.noise_std, static_cast<int>(m + 1 + knots * q))};
+        ideal[i]->regression.Start(Eigen::VectorXd::Zero(n));
+        for (int j = 0; j < knots * q; ++j) {  // the current's random-walk prior, as the FDI's
+          const int col = static_cast<int>(n + m + 1) + j;
+          ideal[i]->regression.AddPrior(col, j >= q ? col - static_cast<int>(q) : -1, c.current_intensity * 1.0);
+        }
+        for (int j = 0; j < pre_len; ++j) ideal_step(*ideal[i], a, 0.0);
+      }
+      ideal_step(*ideal[i], a, applied(a) - u(a));
+      const auto sol = ideal[i]->regression.Solve();
+      const double var = sol.ok ? sol.covariance(n + theta_col, n + theta_col) : INFINITY;
+      if (var > 0 && 1.0 / std::sqrt(var) >= c.ideal_z) rec.identifiable_at[i] = t + c.dt;  // seen in the sample at t + dt
+    }
     x = plant.Ad * x + plant.Bd * applied + current.Bd * w;
     for (Eigen::Index i = 0; i < q; ++i) w(i) += std::sqrt(c.current_intensity * c.dt) * normal(rng);
     u_prev = u;

@@ -47,6 +47,7 @@ struct SimConfig {
   std::vector<InjectedFault> faults;  // time order
   bool probing = true;      // add EstimatorFdi::ProbingSignal to the command
   double state_weight = 1.0;  // LQR Q = state_weight I, R = I
+  double ideal_z = 5.5;       // SimRecord::identifiable_at: the ideal test's threshold (the FDI's detection_threshold)
   bool reconfigure = true;    // on every FDI report, redesign the LQR for B diag(Gamma_hat) (0 on lost channels)
 };
 
@@ -60,6 +61,14 @@ struct SimRecord {
   std::vector<FdiEvent> events;
   std::vector<double> visible_at;   // per injected fault: first time |applied - commanded| >= 0.05 rad on its actuator (NaN: never)
   std::vector<double> held_values;  // per injected fault: the command held when it began (the stuck value if none given)
+  /// Per injected fault: the first time the ideal test could detect it (NaN: not within 40 s). The
+  /// ideal test knows the plant, the fault's start and its exact signature (the applied-minus-
+  /// commanded input it caused, e_j, amplitude theta = 1) and estimates only what the FDI must
+  /// also estimate besides: an input bias and the random-walk current (knots every second, the
+  /// same prior), from 4 s before the fault on. Its statistic theta_hat / sigma(theta) has mean
+  /// z = 1 / sigma(theta); identifiable_at is the first t with z >= ideal_z. No detector at that
+  /// false-alarm rate sees the fault sooner (the FDI also has to find tau, the class and the size).
+  std::vector<double> identifiable_at;
   double max_abs_command = 0.0;
   double mean_abs_command = 0.0;
   double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
