@@ -30,7 +30,13 @@ int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::fu
     const scenario::Scenario scenario = LoadScenarioWithOverrides(options);
     auto participant = transport::CreateParticipant(options.participant);
     InstallShutdownHandlers(participant.get());
-    return body({options, scenario, *participant});
+    if (participant->run_id() != transport::kNoRun)
+      spdlog::debug("run {} on DDS domain {}", transport::RunIdText(participant->run_id()), options.participant.domain_id);
+    const int status = body({options, scenario, *participant});
+    // Another team on the domain is harmless (its samples never reach this process), but it is said.
+    if (const int64_t foreign = participant->ForeignSamples())
+      spdlog::warn("ignored {} samples of another run on DDS domain {}", foreign, options.participant.domain_id);
+    return status;
   } catch (const std::exception& e) {
     const int status = ExitStatusOf(e);
     const bool says_why = status == exit_code::kBadInput || dynamic_cast<const StartupFailure*>(&e);

@@ -35,6 +35,17 @@ void AddSharedFlags(CLI::App& app, ProcessOptions* o, unsigned groups) {
         ->type_name("fast|cyclone");
     AddIntFlag(app, "--domain", &o->participant.domain_id, 0, 232, "DDS domain id (default 0)");
     app.add_option_function<std::string>(
+           "--run-id",
+           [o](const std::string& text) {
+             try {
+               o->participant.run_id = transport::ParseRunId(text);
+             } catch (const std::invalid_argument& e) {
+               throw UsageError(std::string("--run-id: ") + e.what());
+             }
+           },
+           "identity of the run (run_scenario chooses one per launch); samples of other runs are ignored")
+        ->type_name("HEX");
+    app.add_option_function<std::string>(
            "--dds-interface",
            [o](const std::string& text) { o->participant.network.interface_address = HostFlag("--dds-interface", text); },
            "interface address for DDS (default 127.0.0.1: loopback only)")

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     transport::FaultCommand command = tools::MakeFaultCommand(flags);
     command.request_id = runtime::NewRequestId();
     auto participant = transport::CreateParticipant(options.participant);
+    if (options.participant.run_id == transport::kNoRun)
+      runtime::JoinTheRunOfDomain(*participant, options.participant.domain_id, std::chrono::duration<double>(timeout_s));
     const runtime::RequestTiming timing{std::chrono::duration<double>(timeout_s), std::chrono::seconds(2),
                                         std::chrono::duration<double>(timeout_s)};
     transport::FaultAck ack;

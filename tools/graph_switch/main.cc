@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
     }
     command.request_id = runtime::NewRequestId();
     auto participant = transport::CreateParticipant(options.participant);
+    if (options.participant.run_id == transport::kNoRun)
+      runtime::JoinTheRunOfDomain(*participant, options.participant.domain_id, std::chrono::duration<double>(timeout_s));
     const runtime::RequestTiming timing{std::chrono::duration<double>(timeout_s), std::chrono::seconds(1), std::chrono::seconds(3)};
     transport::GraphSwitchAck ack;
     switch (runtime::SendRequest(*participant, transport::kGraphSwitchCommandTopic, transport::kGraphSwitchAckTopic, command,

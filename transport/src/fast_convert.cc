@@ -43,6 +43,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.lost_mask, fast.lost_mask());
   visit(plain.faults_applied, fast.faults_applied());
   visit(plain.graph_seq, fast.graph_seq());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -56,6 +57,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u0, fast.u0());
   visit(plain.fdir_reports, fast.fdir_reports());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -65,6 +67,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.step, fast.step());
   visit(plain.m, fast.m());
   visit(plain.u, fast.u());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -78,6 +81,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u_commanded, fast.u_commanded());
   visit(plain.u_applied, fast.u_applied());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -91,6 +95,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u, fast.u());
   visit(plain.u_feedback, fast.u_feedback());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -100,6 +105,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.state, fast.state());
   visit(plain.certificate, fast.certificate());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -112,6 +118,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.lost_mask, fast.lost_mask());
   visit(plain.deadline_misses, fast.deadline_misses());
   visit(plain.wall_seconds, fast.wall_seconds());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -138,6 +145,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.certificate, fast.certificate());
   visit(plain.design_mode, fast.design_mode());
   visit(plain.certified, fast.certified());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -152,6 +160,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.value, fast.value());
   visit(plain.apply_now, fast.apply_now());
   visit(plain.t_apply, fast.t_apply());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -161,6 +170,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.accepted, fast.accepted());
   visit(plain.t_apply, fast.t_apply());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -175,6 +185,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.stuck_value, fast.stuck_value());
   visit(plain.request_id, fast.request_id());
   visit(plain.scenario_index, fast.scenario_index());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -189,6 +200,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.edge_count, fast.edge_count());
   visit(plain.edge_from, fast.edge_from());
   visit(plain.edge_to, fast.edge_to());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -201,6 +213,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.pinned, fast.pinned());
   visit(plain.count, fast.count());
   visit(plain.in_neighbours, fast.in_neighbours());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -210,6 +223,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.graph, fast.graph());
   visit(plain.apply_now, fast.apply_now());
   visit(plain.t_apply, fast.t_apply());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -220,6 +234,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.t_apply, fast.t_apply());
   visit(plain.seq, fast.seq());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 // `auto& fast`: a generated accessor that returned a copy would not compile here, not write into a temporary.

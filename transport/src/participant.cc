@@ -48,6 +48,22 @@ void ValidateOptions(const ParticipantOptions& options) {
 
 }  // namespace
 
+std::string RunIdText(RunId id) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string text(16, '0');
+  for (int i = 15; i >= 0; --i, id >>= 4) text[static_cast<size_t>(i)] = kHex[id & 0xf];
+  return text;
+}
+
+RunId ParseRunId(const std::string& text) {
+  if (text.empty() || text.size() > 16 || text.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+    throw std::invalid_argument("run id '" + text + "': expected 1..16 hex digits");
+  const RunId id = std::stoull(text, nullptr, 16);
+  if (id == kNoRun || id == kAnyRun)
+    throw std::invalid_argument("run id '" + text + "' is reserved (0: no run identity, ffffffffffffffff: any run)");
+  return id;
+}
+
 SecurityOptions SecurityFiles(const std::string& folder, const std::string& identity) {
   if (identity.empty() || identity.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
     throw std::invalid_argument("security identity '" + identity + "': expected [a-z0-9_]+ (plant, vehicle_3, operator...)");
@@ -71,9 +87,14 @@ SecurityOptions SecurityFiles(const std::string& folder, const std::string& iden
 
 std::unique_ptr<Participant> CreateParticipant(const ParticipantOptions& options) {
   ValidateOptions(options);
+  std::unique_ptr<Participant> participant;
   switch (options.backend) {
-    case Backend::kFastDds: return internal::CreateFastParticipant(options);
-    case Backend::kCyclone: return internal::CreateCycloneParticipant(options);
+    case Backend::kFastDds: participant = internal::CreateFastParticipant(options); break;
+    case Backend::kCyclone: participant = internal::CreateCycloneParticipant(options); break;
+  }
+  if (participant) {
+    participant->SetRunId(options.run_id);
+    return participant;
   }
   throw std::invalid_argument("unknown DDS backend " + BackendName(options.backend));
 }
@@ -84,8 +105,13 @@ template <typename T>
 std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
   class TypedWriter final : public Writer<T> {
    public:
-    explicit TypedWriter(std::unique_ptr<ErasedWriter> impl) : impl_(std::move(impl)) {}
-    void Write(const T& sample) override { impl_->Write(&sample); }
+    TypedWriter(std::unique_ptr<ErasedWriter> impl, std::shared_ptr<RunFilter> run)
+        : impl_(std::move(impl)), run_(std::move(run)) {}
+    void Write(const T& sample) override {
+      T stamped = sample;
+      stamped.run_id = run_->id.load();
+      impl_->Write(&stamped);
+    }
     int MatchedReaders() const override { return impl_->MatchedReaders(); }
     bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
       return impl_->WaitForAcknowledgments(timeout);
@@ -93,22 +119,33 @@ std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
 
    private:
     std::unique_ptr<ErasedWriter> impl_;
+    std::shared_ptr<RunFilter> run_;
   };
-  return std::make_unique<TypedWriter>(CreateErasedWriter(MessageTypeOf<T>::value, topic));
+  return std::make_unique<TypedWriter>(CreateErasedWriter(MessageTypeOf<T>::value, topic), run_);
 }
 
 template <typename T>
 std::unique_ptr<Reader<T>> Participant::CreateReader(const std::string& topic) {
   class TypedReader final : public Reader<T> {
    public:
-    explicit TypedReader(std::unique_ptr<ErasedReader> impl) : impl_(std::move(impl)) {}
-    bool Take(T* sample) override { return impl_->Take(sample); }
+    TypedReader(std::unique_ptr<ErasedReader> impl, std::shared_ptr<RunFilter> run)
+        : impl_(std::move(impl)), run_(std::move(run)) {}
+    // Another run's samples are dropped here, below every process: no node ever sees them.
+    bool Take(T* sample) override {
+      while (impl_->Take(sample)) {
+        const RunId mine = run_->id.load();
+        if (mine == kAnyRun || sample->run_id == mine) return true;
+        run_->foreign.fetch_add(1);
+      }
+      return false;
+    }
     int MatchedWriters() const override { return impl_->MatchedWriters(); }
 
    private:
     std::unique_ptr<ErasedReader> impl_;
+    std::shared_ptr<RunFilter> run_;
   };
-  return std::make_unique<TypedReader>(CreateErasedReader(MessageTypeOf<T>::value, topic));
+  return std::make_unique<TypedReader>(CreateErasedReader(MessageTypeOf<T>::value, topic), run_);
 }
 
 #define FDIR_TRANSPORT_INSTANTIATE(T)                                                        \

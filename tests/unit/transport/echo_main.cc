@@ -16,6 +16,7 @@
 #include "fdir/runtime/cli.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/transport/participant.h"
+#include "message_samples.h"
 
 namespace fdir::transport {
 namespace {
@@ -40,6 +41,7 @@ int Run(Backend backend, int domain_id) {
   ParticipantOptions options;
   options.backend = backend;
   options.domain_id = domain_id;
+  options.run_id = testing::kSampleRun;
   auto participant = CreateParticipant(options);
   std::tuple channels{
       Channel<Measurement>(*participant, "measurement"),

@@ -64,6 +64,7 @@ Measurement MakeMeasurement(int seed) {
   s.lost_mask = Mask(seed);
   s.faults_applied = Int32(seed, 5);
   s.graph_seq = Int32(seed, 6);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -77,6 +78,7 @@ VehicleState MakeVehicleState(int seed) {
   s.m = Int32(seed, 5);
   s.u0 = Array<kMaxInputs>(seed, 6);
   s.fdir_reports = Int32(seed, 7);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -86,6 +88,7 @@ Command MakeCommand(int seed) {
   s.step = Int64(seed, 1);
   s.m = Int32(seed, 2);
   s.u = Array<kMaxInputs>(seed, 3);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -99,6 +102,7 @@ PlantTruth MakePlantTruth(int seed) {
   s.m = Int32(seed, 5);
   s.u_commanded = Array<kMaxInputs>(seed, 6);
   s.u_applied = Array<kMaxInputs>(seed, 7);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -112,6 +116,7 @@ Telemetry MakeTelemetry(int seed) {
   s.m = Int32(seed, 5);
   s.u = Array<kMaxInputs>(seed, 6);
   s.u_feedback = Array<kMaxInputs>(seed, 7);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -121,6 +126,7 @@ ParticipantStatus MakeParticipantStatus(int seed) {
   s.state = Int32(seed, 1);
   s.certificate = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -133,6 +139,7 @@ RunStatus MakeRunStatus(int seed) {
   s.lost_mask = Mask(seed);
   s.deadline_misses = Int64(seed, 5);
   s.wall_seconds = Real(seed, 6);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -159,6 +166,7 @@ FdirStatus MakeFdirStatus(int seed) {
   s.certificate = Real(seed, 18);
   s.design_mode = Int32(seed, 19);
   s.certified = Int32(seed, 20);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -173,6 +181,7 @@ FaultCommand MakeFaultCommand(int seed) {
   s.value = Real(seed, 6);
   s.apply_now = Int32(seed, 7);
   s.t_apply = Real(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -182,6 +191,7 @@ FaultAck MakeFaultAck(int seed) {
   s.accepted = Int32(seed, 1);
   s.t_apply = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -196,6 +206,7 @@ FaultApplied MakeFaultApplied(int seed) {
   s.stuck_value = Real(seed, 6);
   s.request_id = Int64(seed, 7);
   s.scenario_index = Int32(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -210,6 +221,7 @@ GraphState MakeGraphState(int seed) {
   s.edge_count = Int32(seed, 6);
   s.edge_from = IntArray<kMaxGraphEdges>(seed, 7);
   s.edge_to = IntArray<kMaxGraphEdges>(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -222,6 +234,7 @@ NeighbourSet MakeNeighbourSet(int seed) {
   s.pinned = Int32(seed, 4);
   s.count = Int32(seed, 5);
   s.in_neighbours = IntArray<kMaxVehicles>(seed, 6);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -231,6 +244,7 @@ GraphSwitchCommand MakeGraphSwitchCommand(int seed) {
   s.graph = Text<kGraphNameLength>(seed + 1);
   s.apply_now = Int32(seed, 2);
   s.t_apply = Real(seed, 3);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -241,6 +255,7 @@ GraphSwitchAck MakeGraphSwitchAck(int seed) {
   s.t_apply = Real(seed, 2);
   s.seq = Int32(seed, 3);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -269,6 +284,7 @@ void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.faults_applied, actual.faults_applied);
   EXPECT_EQ(expected.graph_seq, actual.graph_seq);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
@@ -280,6 +296,7 @@ void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u0, actual.u0);
   EXPECT_EQ(expected.fdir_reports, actual.fdir_reports);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const Command& expected, const Command& actual) {
@@ -287,6 +304,7 @@ void ExpectSame(const Command& expected, const Command& actual) {
   EXPECT_EQ(expected.step, actual.step);
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u, actual.u);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
@@ -298,6 +316,7 @@ void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u_commanded, actual.u_commanded);
   EXPECT_EQ(expected.u_applied, actual.u_applied);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
@@ -309,6 +328,7 @@ void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u, actual.u);
   EXPECT_EQ(expected.u_feedback, actual.u_feedback);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual) {
@@ -316,6 +336,7 @@ void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actu
   EXPECT_EQ(expected.state, actual.state);
   EXPECT_EQ(expected.certificate, actual.certificate);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
@@ -326,6 +347,7 @@ void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.deadline_misses, actual.deadline_misses);
   EXPECT_EQ(expected.wall_seconds, actual.wall_seconds);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
@@ -350,6 +372,7 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(Bits(expected.certificate), Bits(actual.certificate));
   EXPECT_EQ(expected.design_mode, actual.design_mode);
   EXPECT_EQ(expected.certified, actual.certified);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultCommand& expected, const FaultCommand& actual) {
@@ -362,6 +385,7 @@ void ExpectSame(const FaultCommand& expected, const FaultCommand& actual) {
   EXPECT_EQ(Bits(expected.value), Bits(actual.value));
   EXPECT_EQ(expected.apply_now, actual.apply_now);
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
@@ -374,6 +398,7 @@ void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
   };
   EXPECT_EQ(text(expected), text(actual));
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultApplied& expected, const FaultApplied& actual) {
@@ -386,6 +411,7 @@ void ExpectSame(const FaultApplied& expected, const FaultApplied& actual) {
   EXPECT_EQ(Bits(expected.stuck_value), Bits(actual.stuck_value));
   EXPECT_EQ(expected.request_id, actual.request_id);
   EXPECT_EQ(expected.scenario_index, actual.scenario_index);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphState& expected, const GraphState& actual) {
@@ -398,6 +424,7 @@ void ExpectSame(const GraphState& expected, const GraphState& actual) {
   EXPECT_EQ(expected.edge_count, actual.edge_count);
   EXPECT_EQ(expected.edge_from, actual.edge_from);
   EXPECT_EQ(expected.edge_to, actual.edge_to);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual) {
@@ -408,6 +435,7 @@ void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual) {
   EXPECT_EQ(expected.pinned, actual.pinned);
   EXPECT_EQ(expected.count, actual.count);
   EXPECT_EQ(expected.in_neighbours, actual.in_neighbours);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& actual) {
@@ -415,6 +443,7 @@ void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& ac
   EXPECT_EQ(expected.graph, actual.graph);
   EXPECT_EQ(expected.apply_now, actual.apply_now);
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
@@ -423,6 +452,7 @@ void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
   EXPECT_EQ(expected.seq, actual.seq);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 }  // namespace fdir::transport::testing

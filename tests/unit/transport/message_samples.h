@@ -4,8 +4,13 @@
 #pragma once
 
 #include "fdir/transport/messages.h"
+#include "fdir/transport/participant.h"
 
 namespace fdir::transport::testing {
+
+// The run every test participant belongs to (MakeParticipant, transport_echo): the writers stamp
+// it, so a sample comes back with this run_id, which Make<T> also sets.
+inline constexpr RunId kSampleRun = 0x8a5c'19e0'77d3'4b21ULL;
 
 // `seed` varies every field; equal seeds give equal samples.
 Measurement MakeMeasurement(int seed);

@@ -84,6 +84,41 @@ TEST_P(RoundTripTest, BurstArrivesCompleteAndInOrder) {
   EXPECT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
 }
 
+// Two teams on one domain: a reader keeps only its own run's samples and counts the others; the
+// writer stamps its run whatever the sample said; an operator's kAnyRun reader hears both.
+TEST_P(RoundTripTest, AnotherRunsSamplesAreDroppedAndCounted) {
+  Connect(domains::kRunFilter);
+  constexpr RunId kOtherRun = 0x77;
+  auto other_side = MakeParticipant(GetParam().second, domains::kRunFilter + GetParam().index);
+  other_side->SetRunId(kOtherRun);
+  auto any_side = MakeParticipant(GetParam().second, domains::kRunFilter + GetParam().index);
+  any_side->SetRunId(kAnyRun);
+  auto writer = writer_side_->CreateWriter<Command>("run_filter");
+  auto mine = reader_side_->CreateReader<Command>("run_filter");
+  auto other = other_side->CreateReader<Command>("run_filter");
+  auto any = any_side->CreateReader<Command>("run_filter");
+  ASSERT_TRUE(WaitForMatch(*writer, *mine, 3));
+  ASSERT_TRUE(WaitForMatch(*writer, *other, 3));
+  ASSERT_TRUE(WaitForMatch(*writer, *any, 3));
+  for (int seed = 1; seed <= 3; ++seed) {
+    Command c = Make<Command>(seed);
+    c.run_id = kOtherRun;  // a forged stamp is overwritten by the writer's run
+    writer->Write(c);
+  }
+  for (int seed = 1; seed <= 3; ++seed) {
+    Command received{};
+    ASSERT_TRUE(ReceiveOne(*reader_side_, *mine, &received)) << "sample " << seed;
+    ExpectSame(Make<Command>(seed), received);
+    ASSERT_TRUE(ReceiveOne(*any_side, *any, &received)) << "sample " << seed;
+    EXPECT_EQ(received.run_id, kSampleRun);
+  }
+  EXPECT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
+  Command none{};
+  EXPECT_FALSE(other->Take(&none));
+  EXPECT_EQ(other_side->ForeignSamples(), 3);
+  EXPECT_EQ(reader_side_->ForeignSamples(), 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Pairs, RoundTripTest, ::testing::ValuesIn(kAllPairs),
                          [](const ::testing::TestParamInfo<BackendPair>& info) {
                            return PairName(info.param.first, info.param.second);

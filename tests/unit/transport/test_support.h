@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fdir/transport/participant.h"
+#include "message_samples.h"
 
 namespace fdir::transport::testing {
 
@@ -27,7 +28,8 @@ inline constexpr int kSharedDomain = 174;
 inline constexpr int kDiscoveryCheck = 175;  // ctest run of transport_discovery_check (in CMakeLists.txt)
 inline constexpr int kHostNamePeers = 176;   // + backend index
 inline constexpr int kUnreadSamples = 178;   // + backend index
-// 180..199: by-hand runs (40-participant discovery check, latency).
+inline constexpr int kRunFilter = 180;       // + pair index (4 pairs)
+// 184..199: by-hand runs (40-participant discovery check, latency).
 }  // namespace domains
 
 inline int BackendIndex(Backend backend) { return backend == Backend::kFastDds ? 0 : 1; }
@@ -36,6 +38,7 @@ inline std::unique_ptr<Participant> MakeParticipant(Backend backend, int domain_
   ParticipantOptions options;
   options.backend = backend;
   options.domain_id = domain_id;
+  options.run_id = kSampleRun;
   return CreateParticipant(options);
 }
 

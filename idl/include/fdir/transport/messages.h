@@ -34,6 +34,7 @@ struct Measurement {
   // Graphs in force so far (GraphState.seq of the current one; 0: the scenario's
   // first): a vehicle applies NeighbourSet seq before it acts on step k.
   int32_t graph_seq = 0;
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Agent i -> the agents that listen to it (topic StateTopic(i)): its shared state at step k.
@@ -49,6 +50,7 @@ struct VehicleState {
   // FdirStatus reports the sender has published before this state: a listener
   // applies them all before it computes this step (deterministic lockstep).
   int32_t fdir_reports = 0;
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Agent i -> plant (topic CommandTopic(i)): actuator command for step k, held over [t_k, t_k+1).
@@ -57,6 +59,7 @@ struct Command {
   int64_t step = 0;
   int32_t m = 0;
   InputArray u{};
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Plant -> monitor (topic kPlantTruthTopic): ground truth, never read by agents.
@@ -69,6 +72,7 @@ struct PlantTruth {
   int32_t m = 0;
   InputArray u_commanded{};  // the command the plant held over step k
   InputArray u_applied{};    // what the actuators produced (after faults)
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Agent i -> monitor (topic kTelemetryTopic): what the controller computed at step k.
@@ -81,6 +85,7 @@ struct Telemetry {
   int32_t m = 0;
   InputArray u{};            // full command
   InputArray u_feedback{};   // feedback part K e (the part the team cost weighs)
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake.
@@ -89,6 +94,7 @@ struct ParticipantStatus {
   int32_t state = 0;         // ParticipantState
   double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
   std::array<char, 160> reason{};  // kFailed: why the process could not start, NUL-terminated
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 inline constexpr int32_t kMonitorId = -1;
 enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3 };
@@ -102,6 +108,7 @@ struct RunStatus {
   uint64_t lost_mask = 0;
   int64_t deadline_misses = 0;
   double wall_seconds = 0.0; // wall time from start to finish of the stepping
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
 
@@ -134,6 +141,7 @@ struct FdirStatus {
   double certificate = 0.0;    // max Re eig of the certified local closed loop
   int32_t design_mode = 0;     // DesignModeId of the gain in force
   int32_t certified = 0;       // 1: the gain in force was certified for this report
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 enum FdirEvent : int32_t { kFdirDetected = 1, kFdirIsolated = 2, kFdirReconfigured = 3, kFdirUncertified = 4, kFdirCleared = 5 };
 enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutage = 2, kChannelStuck = 3, kChannelAmbiguous = 4 };
@@ -152,6 +160,7 @@ struct FaultCommand {
   double value = 0.0;
   int32_t apply_now = 1;       // 1: at the next step; 0: at t_apply
   double t_apply = 0.0;        // simulated time, s
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 enum FaultCommandType : int32_t { kFaultLoe = 1, kFaultOutage = 2, kFaultStuck = 3, kFaultClear = 4 };
 
@@ -161,6 +170,7 @@ struct FaultAck {
   int32_t accepted = 0;        // 1 accepted, 0 rejected (nothing changed)
   double t_apply = 0.0;        // when it will act (accepted)
   std::array<char, 160> reason{};  // rejected: why, NUL-terminated
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Plant -> everyone (topic kFaultAppliedTopic): a fault the plant applied at
@@ -176,6 +186,7 @@ struct FaultApplied {
   double stuck_value = 0.0;    // stuck: the frozen applied value
   int64_t request_id = -1;     // FaultCommand.request_id; -1 for a scenario fault
   int32_t scenario_index = -1; // index in the scenario's faults; -1 for a commanded fault
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 inline constexpr int kMaxGraphEdges = 128;
@@ -194,6 +205,7 @@ struct GraphState {
   int32_t edge_count = 0;
   std::array<int32_t, kMaxGraphEdges> edge_from{};  // edge k: edge_to[k] receives from edge_from[k]
   std::array<int32_t, kMaxGraphEdges> edge_to{};
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Switcher -> vehicle i (topic NeighbourSetTopic(i)): its in-neighbours in graph seq.
@@ -205,6 +217,7 @@ struct NeighbourSet {
   int32_t pinned = 0;          // 1: receives the leader
   int32_t count = 0;           // follower in-neighbours (leader excluded)
   std::array<int32_t, kMaxVehicles> in_neighbours{};
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Operator (graph_switch) -> switcher (topic kGraphSwitchCommandTopic).
@@ -213,6 +226,7 @@ struct GraphSwitchCommand {
   GraphName graph{};           // a name of the scenario's topology.graphs, NUL-terminated
   int32_t apply_now = 1;       // 1: as soon as possible; 0: at t_apply
   double t_apply = 0.0;
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 /// Switcher -> everyone (topic kGraphSwitchAckTopic): the answer to one GraphSwitchCommand.
@@ -222,6 +236,7 @@ struct GraphSwitchAck {
   double t_apply = 0.0;        // accepted: when it acts
   int32_t seq = 0;             // accepted: GraphState.seq of the new graph
   std::array<char, 160> reason{};  // rejected: why, NUL-terminated
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
 }  // namespace fdir::transport

@@ -8,14 +8,19 @@
 // so that the request is on record in the run's results.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <unistd.h>
 
+#include "fdir/runtime/cli.h"
 #include "fdir/transport/participant.h"
+#include "fdir/transport/topics.h"
 
 namespace fdir::runtime {
 
@@ -30,6 +35,42 @@ struct RequestTiming {
 /// Unique enough across operators on one host: process id and clock.
 inline int64_t NewRequestId() {
   return (static_cast<int64_t>(getpid()) << 32) ^ std::chrono::steady_clock::now().time_since_epoch().count();
+}
+
+/// The runs whose plant announces itself on the participant's domain (RunStatus, every 100-200 ms
+/// from start-up to the end): the first heard within `find`, and any other heard `listen` longer.
+/// The participant keeps every run's samples meanwhile and gets its own run id back afterwards.
+inline std::vector<transport::RunId> RunsOnDomain(transport::Participant& participant, std::chrono::duration<double> find,
+                                                  std::chrono::duration<double> listen = std::chrono::milliseconds(500)) {
+  using Clock = std::chrono::steady_clock;
+  const transport::RunId own = participant.run_id();
+  participant.SetRunId(transport::kAnyRun);
+  auto reader = participant.CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  std::vector<transport::RunId> runs;
+  auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(find);
+  while (Clock::now() < until) {
+    participant.WaitForData(std::chrono::milliseconds(50));
+    transport::RunStatus status;
+    while (reader->Take(&status)) {
+      if (std::find(runs.begin(), runs.end(), status.run_id) != runs.end()) continue;
+      if (runs.empty()) until = std::min(until, Clock::now() + std::chrono::duration_cast<Clock::duration>(listen));
+      runs.push_back(status.run_id);
+    }
+  }
+  participant.SetRunId(own);
+  return runs;
+}
+
+/// An operator tool without --run-id joins the one run on its domain (none heard: it keeps its own,
+/// and finds no server). @throws UsageError naming the run ids when several teams share the domain.
+inline void JoinTheRunOfDomain(transport::Participant& participant, int domain, std::chrono::duration<double> find) {
+  const auto runs = RunsOnDomain(participant, find);
+  if (runs.size() == 1) participant.SetRunId(runs.front());
+  if (runs.size() <= 1) return;
+  std::string list;
+  for (const auto id : runs) list += (list.empty() ? "" : ", ") + transport::RunIdText(id);
+  throw UsageError("DDS domain " + std::to_string(domain) + " has " + std::to_string(runs.size()) +
+                           " runs (" + list + "): say which with --run-id");
 }
 
 /// Sends `request` (its request_id already set) and fills `reply` with the answer.

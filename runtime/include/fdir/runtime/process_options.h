@@ -17,7 +17,7 @@ namespace fdir::runtime {
 
 struct ProcessOptions {
   std::string scenario_path;                    // --scenario
-  transport::ParticipantOptions participant;    // --dds, --domain, --dds-interface, --dds-peer, --security + --identity
+  transport::ParticipantOptions participant;    // --dds, --domain, --run-id, --dds-interface, --dds-peer, --security + --identity
   std::optional<scenario::TimeMode> mode;       // --mode overrides timing.mode
   std::optional<double> warp;                   // --warp overrides timing.warp
   std::optional<double> max_warp;               // --max-warp overrides timing.max_warp
@@ -27,7 +27,7 @@ struct ProcessOptions {
 /// Groups of shared flags; a binary takes the groups it uses (combine with |) and refuses the rest.
 enum SharedFlagGroup : unsigned {
   kScenarioFlag = 1u << 0,      ///< --scenario FILE
-  kParticipantFlags = 1u << 1,  ///< --dds, --domain, --dds-interface, --dds-peer: how to join the DDS team
+  kParticipantFlags = 1u << 1,  ///< --dds, --domain, --run-id, --dds-interface, --dds-peer: how to join the DDS team
   kTimingFlags = 1u << 2,       ///< --mode, --warp, --max-warp: overrides of the scenario's timing
   kLogFlag = 1u << 3,           ///< --log-level
   kProcessFlags = kScenarioFlag | kParticipantFlags | kTimingFlags | kLogFlag,  ///< a process of the run

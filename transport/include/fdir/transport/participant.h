@@ -12,7 +12,9 @@
 // 127.0.0.1 only unless NetworkOptions opens other interfaces.
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,9 +57,23 @@ struct SecurityOptions {
 /// permissions.p7s. @throws std::invalid_argument naming a missing file or a bad identity name.
 SecurityOptions SecurityFiles(const std::string& folder, const std::string& identity);
 
+/// The identity of one run of a team (run_id of every message): chosen at launch by run_scenario,
+/// shared by every process of the run. 0 is "no identity" (processes started by hand without
+/// --run-id, which hear each other and nobody else); kAnyRun is only a reader's wildcard.
+using RunId = uint64_t;
+inline constexpr RunId kNoRun = 0;
+inline constexpr RunId kAnyRun = ~RunId{0};
+/// A run id as the command lines and logs write it: 16 lower-case hex digits.
+std::string RunIdText(RunId id);
+/// 1..16 hex digits, not 0 and not kAnyRun. @throws std::invalid_argument naming the text.
+RunId ParseRunId(const std::string& text);
+
 struct ParticipantOptions {
   Backend backend = Backend::kCyclone;
   int domain_id = 0;  // 0..232 (RTPS port formula)
+  // Every sample written is stamped with run_id; every sample of another run is dropped by the
+  // readers, and counted (Participant::ForeignSamples): two teams can share a domain.
+  RunId run_id = kNoRun;
   NetworkOptions network;
   SecurityOptions security;  // plain DDS unless enabled()
 };
@@ -124,6 +140,15 @@ class Participant {
   /// Makes a pending or the next WaitForData return true (e.g. from a signal handler thread).
   virtual void Wake() = 0;
 
+  /// The run this participant belongs to (ParticipantOptions::run_id).
+  RunId run_id() const { return run_->id.load(); }
+  /// Joins another run from now on: later writes carry `id`, readers keep only its samples.
+  /// kAnyRun makes the readers keep every run's samples (an operator tool finding the run of a
+  /// domain, runtime/operator_request.h); a writer then stamps kAnyRun, which no run accepts.
+  void SetRunId(RunId id) { run_->id.store(id); }
+  /// Samples of another run this participant's readers have dropped so far.
+  int64_t ForeignSamples() const { return run_->foreign.load(); }
+
  protected:
   // Type-erased hooks each backend implements; `sample` points to the plain struct.
   class ErasedWriter {
@@ -141,6 +166,14 @@ class Participant {
   };
   virtual std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type, const std::string& topic) = 0;
   virtual std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type, const std::string& topic) = 0;
+
+ private:
+  // Shared with the typed writers and readers, which may outlive a moved-from handle.
+  struct RunFilter {
+    std::atomic<RunId> id{kNoRun};
+    std::atomic<int64_t> foreign{0};
+  };
+  std::shared_ptr<RunFilter> run_ = std::make_shared<RunFilter>();
 };
 
 /// @throws std::runtime_error naming the backend, domain and cause when DDS refuses.
