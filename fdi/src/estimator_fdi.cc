@@ -384,11 +384,17 @@ void EstimatorFdi::InputModel(const Window& w, int j, const Eigen::VectorXd& u, 
     } else if (w.model == Model::kGain) {
       known(k) = nom.gain * u(k) + nom.offset;
       P(k, m_ + k) = u(k);           // d_k: the gain differs from the model in force
-    } else if (!post) {
-      known(k) = nom.gain * u(k) + nom.offset;
     } else {
-      P(k, m_ + k) = u(k);           // a_k
-      P(k, 2 * m_ + k) = 1.0;        // c_k
+      // The episode: the model in force, and from tau on a change of it (a_k - gain, c_k - offset).
+      // The residuals are taken against the model in force, not against no input: the sums of
+      // squares then stay the size of the misfit, and rss = yy - theta' rhs keeps its precision
+      // for a tau far back (against no input, yy grows with the drift over the whole post part,
+      // and on exact measurements the cancellation made rss negative by 1e4 for such a tau).
+      known(k) = nom.gain * u(k) + nom.offset;
+      if (post) {
+        P(k, m_ + k) = u(k);         // a_k - gain
+        P(k, 2 * m_ + k) = 1.0;      // c_k - offset
+      }
     }
   }
 }
@@ -408,7 +414,11 @@ OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::v
     // A weak prior on every (a, c) (sigma 10, i.e. uninformative for any real fault): an exactly
     // constant command makes a and c collinear; the prior keeps the normal matrix regular, so the
     // well-determined combination a u + c is still tested and the covariance shows the rest is open.
-    for (int i = 0; i < 2 * m_; ++i) r.AddPrior(n_ + m_ + i, -1, 100.0);
+    // (The parameters are the change from the model in force: the prior stays centred on (a, c) = 0.)
+    for (int k = 0; k < m_; ++k) {
+      r.AddPrior(n_ + m_ + k, -1, 100.0, -pre[k].gain);
+      r.AddPrior(n_ + 2 * m_ + k, -1, 100.0, -pre[k].offset);
+    }
   }
   for (int j = w.start; j < end; ++j) AddStep(r, w, j, pre);
   return r;
@@ -474,8 +484,27 @@ int EstimatorFdi::EstimateChangeTime() const {
   return best;
 }
 
-void EstimatorFdi::RefineChangeTime() {
+void EstimatorFdi::RefineChangeTime(bool full) {
   Episode& e = *episode_;
+  if (full) {
+    // The whole change-time search again, now with the post-change samples up to the isolation.
+    // A detection one to three samples after the change, after a constant command, leaves every
+    // tau of the constant stretch explaining those few samples (with exact data, to the rounding
+    // of the normal equations): the data could not tell them apart yet, and tau +- a few samples
+    // of an arbitrary one need not reach the true change.
+    const int tau = EstimateChangeTime();
+    if (tau != e.tau) {
+      const int start = std::max(first_, tau - pre_len_);
+      const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
+      e.tau = tau;
+      e.start = start;
+      e.knots = w.knots;
+      e.regression = Build(w, Last(), e.pre);
+      for (int k = 0; k < m_; ++k)
+        if (isolated_[k] || status_[k].state == ChannelState::kSuspected) status_[k].t_fault_start = t_[Index(tau)];
+    }
+    return;
+  }
   const int radius = 3;  // samples either side
   int best = e.tau;
   double best_rss = INFINITY;
@@ -528,10 +557,10 @@ void EstimatorFdi::StepEpisode(double t) {
   if (s.ok && post >= 2) {
     for (int k = 0; k < m_; ++k) {
       const int ia = n_ + m_ + k, ic = n_ + 2 * m_ + k;
-      const double a = s.theta(ia), c = s.theta(ic);
+      const Eigen::Vector2d change(s.theta(ia), s.theta(ic));  // from the model in force
+      const double a = e.pre[k].gain + change(0), c = e.pre[k].offset + change(1);
       Eigen::Matrix2d cov;
       cov << s.covariance(ia, ia), s.covariance(ia, ic), s.covariance(ic, ia), s.covariance(ic, ic);
-      const Eigen::Vector2d change(a - e.pre[k].gain, c - e.pre[k].offset);
       const double wald = change.dot(cov.ldlt().solve(change));
       // Isolation and class decisions must hold for decision_persistence: right after tau the
       // few post samples and a slightly misplaced tau make transient excursions of the estimates.
@@ -562,11 +591,13 @@ void EstimatorFdi::StepEpisode(double t) {
     }
   }
   // tau was estimated from the data up to the detection; a sample off leaks a large fault's misfit
-  // into the other channels and biases (a, c). It is refined on the first isolation and 1 s later.
+  // into the other channels and biases (a, c). It is searched again in full on the first isolation
+  // (RefineChangeTime) and refined by +-3 samples 1 s later.
   const bool any_isolated = std::any_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
   if (any_isolated && (e.refine_at < 0 || Last() == e.refine_at)) {
-    if (e.refine_at < 0) e.refine_at = Last() + steps_per_s_;
-    RefineChangeTime();
+    const bool first = e.refine_at < 0;
+    if (first) e.refine_at = Last() + steps_per_s_;
+    RefineChangeTime(first);
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });

@@ -34,13 +34,18 @@ void OutputErrorRegression::Accumulate(const Eigen::VectorXd& y) {
   ++samples_;
 }
 
-void OutputErrorRegression::AddPrior(int i, int j, double variance) {
+void OutputErrorRegression::AddPrior(int i, int j, double variance, double mean) {
   const double w = 1.0 / variance;
   normal_(i, i) += w;
   if (j >= 0) {
     normal_(j, j) += w;
     normal_(i, j) -= w;
     normal_(j, i) -= w;
+  }
+  if (mean != 0.0) {  // (a zero mean adds nothing: the sums stay bit for bit those without it)
+    rhs_(i) += w * mean;
+    if (j >= 0) rhs_(j) -= w * mean;
+    yy_ += w * mean * mean;
   }
 }
 

@@ -36,8 +36,11 @@
 //   seconds after it began), and one growing regression starts `pre_window` seconds before tau:
 //   before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
 //   (+ beta_k) with a_k, c_k free on every channel (with a weak N(0, 10^2) prior, so that an exactly
-//   constant command leaves the normal matrix regular). tau is refined (+-3 samples, least squares)
-//   on the first isolation and 1 s later, with the post-change data then available. Each step:
+//   constant command leaves the normal matrix regular; a_k, c_k are parametrized as their change
+//   from the model in force, whose residuals the regression fits, so its rss keeps its precision).
+//   On the first isolation tau is searched again in full, with the post-change data then available
+//   (a detection a sample or two after the change cannot yet tell the taus of a constant command
+//   apart); 1 s later it is refined by +-3 samples (least squares). Each step:
 //   - isolation: channel k changed <=> Wald chi^2 of (a_k, c_k) against its nominal >
 //     isolation_threshold for decision_persistence seconds in a row (unflagged_persistence for a
 //     channel the detector did not flag: a misplaced tau leaks a large fault's misfit into the
@@ -277,7 +280,8 @@ class EstimatorFdi {
   bool GainDetect(std::vector<bool>& detected) const;
   void Detect(double t);
   int EstimateChangeTime() const;
-  void RefineChangeTime();
+  /// tau again: the full search (EstimateChangeTime) when `full` (the first isolation), else +-3 samples.
+  void RefineChangeTime(bool full);
   void StartEpisode(double t, const std::vector<bool>& detected);
   void StepEpisode(double t);
   void CloseEpisode(double t);

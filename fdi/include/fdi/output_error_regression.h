@@ -32,9 +32,9 @@ class OutputErrorRegression {
   void Start(const Eigen::VectorXd& y0);  // (clears any prior: add priors after Start)
   /// The step [t_j, t_{j+1}): applied input known + P theta_in, then the measurement y (n) at t_{j+1}.
   void Add(const Eigen::VectorXd& known, const Eigen::MatrixXd& P, const Eigen::VectorXd& y);
-  /// A Gaussian prior theta_i - theta_j ~ N(0, variance) (j < 0: theta_i ~ N(0, variance)), indices
-  /// into theta = [dx0; theta_in]: a random-walk parameter sequence is a chain of these.
-  void AddPrior(int i, int j, double variance);
+  /// A Gaussian prior theta_i - theta_j ~ N(mean, variance) (j < 0: theta_i ~ N(mean, variance)),
+  /// indices into theta = [dx0; theta_in]: a random-walk parameter sequence is a chain of these.
+  void AddPrior(int i, int j, double variance, double mean = 0.0);
   int samples() const { return samples_; }
   Solution Solve() const;
 
