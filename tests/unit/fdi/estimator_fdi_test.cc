@@ -387,6 +387,52 @@ TEST(EstimatorFdi, NeverGuessesWithoutExcitationAndListsTheOpenClasses) {
   EXPECT_EQ(fdi.status()[1].state, ChannelState::kHealthy);
 }
 
+// ch3/lf_E_d50_100 in estimator mode, open loop: exact measurements (no sensor noise, no current),
+// a command held constant up to the fault, and a controller that reacts once the state leaves its
+// healthy course. The fault is detected one to three samples after it begins, when every tau of the
+// constant stretch still explains those few samples; the change time must be found again once the
+// post-fault samples separate them, and the fault classified right with its start.
+void ExpectFoundAfterAConstantCommand(InjectedFault::Type type, double effectiveness) {
+  const auto m = sim::Ch3Model();
+  const auto zoh = DiscretizeZeroOrderHold(m.A, m.B, 0.05);
+  EstimatorFdi fdi(m.A, m.B, Eigen::MatrixXd(4, 0), 0.05, DefaultNoiseStd());
+  Eigen::VectorXd x = (Eigen::VectorXd(4) << 0.1, -0.05, 500, 0.2).finished(), healthy = x;
+  const Eigen::Vector2d held(0.2, 0.5);
+  const Eigen::MatrixXd react = (Eigen::MatrixXd(2, 4) << 2, 1, 0, 0, 1, 3, 0, 0).finished();
+  const double t_fault = 20.0;
+  Eigen::VectorXd u_prev(0);
+  std::optional<FaultReport> report;
+  for (int k = 0; k <= 30 * 20 && !report; ++k) {
+    const double t = 0.05 * k;
+    fdi.Observe(t, x, u_prev);
+    if (auto r = fdi.Update()) report = r;
+    const Eigen::Vector2d u = held - react * (x - healthy);  // exactly `held` until the fault shows
+    Eigen::Vector2d applied = u;
+    if (t >= t_fault - 1e-9) applied(1) = type == InjectedFault::Type::kOutage ? 0.0 : effectiveness * u(1);
+    x = zoh.Ad * x + zoh.Bd * applied;
+    healthy = zoh.Ad * healthy + zoh.Bd * held;
+    u_prev = u;
+  }
+  ASSERT_TRUE(report) << ToString(fdi.status()[1].state);
+  EXPECT_LE(report->t_reported, t_fault + 3.0);
+  EXPECT_NEAR(report->t_fault, t_fault, 0.051);
+  ASSERT_EQ(report->faults.size(), 1u);
+  EXPECT_EQ(report->faults[0].actuator, 2);
+  EXPECT_EQ(report->faults[0].type, type);
+  if (type == InjectedFault::Type::kLoe) {
+    EXPECT_NEAR(report->faults[0].effectiveness, effectiveness, report->faults[0].bound);
+  }
+  EXPECT_EQ(fdi.status()[0].state, ChannelState::kHealthy);
+}
+
+TEST(EstimatorFdi, OutageDetectedAtOnceAfterAConstantCommandOnExactMeasurements) {
+  ExpectFoundAfterAConstantCommand(InjectedFault::Type::kOutage, 0.0);
+}
+
+TEST(EstimatorFdi, LoeDetectedAtOnceAfterAConstantCommandOnExactMeasurements) {
+  ExpectFoundAfterAConstantCommand(InjectedFault::Type::kLoe, 0.5);
+}
+
 TEST(ZeroOrderHold, MatchesTheDoubleIntegratorClosedForm) {
   const Eigen::MatrixXd A = (Eigen::MatrixXd(2, 2) << 0, 1, 0, 0).finished();
   const Eigen::MatrixXd B = (Eigen::MatrixXd(2, 1) << 0, 1).finished();
