@@ -36,3 +36,8 @@ gtest_discover_tests(supervisor_free_ch4_tests DISCOVERY_TIMEOUT 60)
 add_executable(output_regulation_tests output_regulation_test.cc ch6_closed_loop_test.cc case_study_ch6.h)
 target_link_libraries(output_regulation_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
 gtest_discover_tests(output_regulation_tests DISCOVERY_TIMEOUT 60)
+
+# Issue 14: the team certificate computed by the team (distributed Arnoldi, propose/verify/commit).
+add_executable(team_certificate_tests team_certificate_test.cc case_study.h)
+target_link_libraries(team_certificate_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
+gtest_discover_tests(team_certificate_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,270 @@
+// Distributed team certificate (issue 14, docs/design/ch3.md §12): the team itself computes the spectral
+// abscissa of its closed loop with a proposed gain, by messages between neighbours only.
+//
+// Matrix. The team error obeys e' = M e (certification.h, docs/design/ch3.md §8 V) with
+//   M = I_N (x) A + (L_alpha (x) I_n) blkdiag(D_1, ..., D_N),   D_j = B_j^eff K_j   (Nn x Nn),
+// L_alpha = L22 (LF) or L (LL). Block row i of M v is
+//   (M v)_i = A v_i + l_ii D_i v_i + sum_{j in N_i} l_ij D_j v_j,
+// so vehicle i needs only y_j = D_j v_j (n numbers) from its in-neighbours j per product: it holds
+// its own block row (A, l_ii, l_ij, D_i) and nothing else of the team. In LL the certificate is the
+// spectrum of M on the invariant subspace range(L (x) I_n) (the consensus mode is excluded), as in
+// CertifyTeam.
+//
+// Method: Arnoldi with distributed inner products, run to an invariant Krylov subspace.
+//   v_0 = z (LF) or (L (x) I) z (LL; one extra neighbour exchange puts v_0 in range(L (x) I)),
+//   z_i a fixed pseudo-random vector seeded by vehicle id (never orthogonal to an eigenvector
+//   except on a null set). Step k: w = M q_k (one neighbour exchange of y_j), then classical
+//   Gram-Schmidt twice (CGS2): h1 = Q' w, w -= Q h1; h2 = Q' w, w -= Q h2; H(:, k) = h1 + h2,
+//   beta = H(k+1, k) = sqrt(max(0, |w|^2 - |h2|^2)) (exact for orthonormal Q), q_{k+1} = w / beta.
+//   Each Q' w with |w|^2 is one global sum: a convergecast up a BFS spanning tree rooted at the
+//   proposer, the total broadcast back down. Every vehicle then holds the same H (the totals are
+//   the same numbers at every vehicle), so every vehicle computes the same eigenvalues of H.
+// Convergence test (finite, no Ritz heuristics: the abscissa of a non-normal matrix is not a
+//   quantity Ritz values approach monotonically): the run stops at the first step k with
+//   beta <= krylov_tol * max_k' |M q_k'| (breakdown: span(Q) is invariant under M, so eig(H_k) are
+//   eigenvalues of M; with a generic start vector they are all its distinct eigenvalues, as the
+//   Krylov space has the dimension of the minimal polynomial), or when k + 1 reaches the dimension
+//   bound (N n in LF, (N - 1) n in LL, N counted in the first convergecast): Q is then a basis of the
+//   whole space (LL: of range(L (x) I)) and H = Q' M Q has the spectrum CertifyTeam checks. Near
+//   breakdown |w|^2 - |h2|^2 cancels to sqrt(eps) accuracy, so every vehicle (the test is on
+//   replicated totals) then asks for one more sum, |w|^2 itself. With a step budget max_steps below
+//   the bound, reaching it without breakdown means the round has NOT converged and certifies
+//   nothing; so does any non-finite total.
+//   margin = max Re eig(H_k); certified iff converged and margin < -min_decay.
+// Cost per step: one neighbour exchange (n doubles per link and direction) and two (near breakdown
+//   three) convergecasts of k + 2 doubles, each 2 depth(tree) rounds.
+//
+// Propose / verify / commit. The proposer (the faulty vehicle) floods a proposal (id, commit step,
+// the loops it proposes: its own and possibly re-tuned neighbours') over the links; the first link
+// a vehicle hears it from (lowest id on a tie) becomes its tree parent. After the Arnoldi run each
+// vehicle computes the margin itself and votes (ok = converged, certified, commit step still
+// ahead); the votes are summed up the tree and the proposer broadcasts commit or reject. A vehicle
+// applies the proposed loop from the commit step (LoopAt) only after it received "commit"; on
+// reject, abort or timeout it keeps the loop in force. Links are used both ways for the tree
+// (a directed team needs its communication links to be bidirectional for the certificate even
+// if the control uses only in-edges).
+//
+// Bad input: a proposal whose commit step is not after the current step (late), a vehicle silent
+// for timeout_rounds rounds during a session (lost), a round that does not converge: the session
+// ends Dropped or Rejected with the reason, the abort is flooded, the gain in force is kept.
+//
+// Execution model: synchronous rounds; Round() consumes the messages delivered this round and
+// returns those to send (delivered next round). TeamCertNetwork runs N nodes in one process
+// (unit tests, bench); the agent maps the same messages onto a topic. Pure: no I/O, no clocks.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "supervisor_free/certification.h"
+#include "supervisor_free/graph.h"
+
+namespace fdir::supervisor_free {
+
+enum class TeamCertKind : int {
+  kTree = 0,      ///< proposal flood / tree construction; data = encoded proposal loops
+  kJoin = 1,      ///< "you are my parent"
+  kNotChild = 2,  ///< reply to a kTree from a non-parent
+  kSeed = 3,      ///< LL: z_j for v_0 = (L (x) I) z; data = z_j (n)
+  kProduct = 4,   ///< y_j = D_j q_k,j (n), step = k
+  kUp = 5,        ///< partial sums towards the root
+  kDown = 6,      ///< totals from the root
+  kAbort = 7,     ///< flooded: the session is dropped
+};
+
+enum class TeamCertPhase : int { kNone = 0, kNorm = 1, kOrth1 = 2, kOrth2 = 3, kOrth3 = 6, kVote = 4, kDecision = 5 };
+
+struct TeamCertMessage {
+  long session = 0;   ///< proposal id
+  int from = 0;
+  int to = 0;
+  TeamCertKind kind = TeamCertKind::kTree;
+  TeamCertPhase phase = TeamCertPhase::kNone;
+  int step = 0;       ///< Arnoldi step of kProduct / kUp / kDown
+  long commit_step = 0;
+  int proposer = 0;
+  std::vector<double> data;
+};
+
+struct TeamCertOptions {
+  double min_decay = kDefaultMinDecay;
+  double krylov_tol = 1e-9;  ///< breakdown: beta <= krylov_tol * max |M q|
+  int max_steps = 0;         ///< 0: the dimension bound (N n LF, (N-1) n LL)
+  int timeout_rounds = 64;   ///< rounds without any message in a running session -> dropped
+};
+
+/// What vehicle i holds: its block row of M and its links.
+struct TeamCertNodeConfig {
+  int id = 0;
+  Eigen::MatrixXd A;                         ///< n x n
+  double l_self = 0.0;                       ///< l_ii of L_alpha
+  std::vector<std::pair<int, double>> in_weights;  ///< (j, l_ij != 0), j an in-neighbour
+  std::vector<int> links;                    ///< communication neighbours (both directions), ascending
+  AgentLoop loop;                            ///< the loop in force (B_eff n x m, K m x n)
+  bool leader_follower = true;
+  TeamCertOptions options;
+};
+
+/// A proposal: the loops that change (the proposer's own, and re-tuned neighbours').
+struct TeamProposal {
+  long id = 0;
+  int proposer = 0;
+  long commit_step = 0;  ///< the first step the new loops act; must be > the current step
+  std::map<int, AgentLoop> loops;
+};
+
+enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped };
+const char* ToString(TeamCertState state);
+
+/// Outcome of the last session at one vehicle.
+struct TeamCertOutcome {
+  TeamCertState state = TeamCertState::kIdle;
+  long session = 0;
+  int proposer = -1;
+  long commit_step = 0;
+  double margin = 0.0;      ///< max Re eig(H) (meaningful when converged)
+  bool converged = false;
+  bool certified = false;   ///< converged && margin < -min_decay
+  int krylov_dim = 0;       ///< size of H
+  int team_size = 0;        ///< N from the first convergecast
+  int rounds = 0;           ///< rounds from the proposal to the end of the session at this vehicle
+  long messages_sent = 0;   ///< by this vehicle in this session
+  std::string reason;       ///< why rejected / dropped (empty when committed)
+};
+
+class TeamCertNode {
+ public:
+  /// @throws DesignError on inconsistent dimensions, non-finite entries or an unsorted/duplicate
+  /// link list (naming the field and the value).
+  explicit TeamCertNode(TeamCertNodeConfig config);
+
+  int id() const { return cfg_.id; }
+
+  /// Starts a session rooted here (this vehicle is the proposer). Returns the first messages.
+  /// Ignored (outcome Dropped, reason given) if a session is running or the commit step is past.
+  std::vector<TeamCertMessage> Propose(const TeamProposal& proposal, long now_step);
+
+  /// One synchronous round at control step now_step: consumes the delivered messages, returns the
+  /// messages to send. Messages of other sessions than the running one are dropped (a late kTree
+  /// of an already ended session is ignored).
+  std::vector<TeamCertMessage> Round(const std::vector<TeamCertMessage>& inbox, long now_step);
+
+  bool Running() const { return outcome_.state == TeamCertState::kRunning; }
+  const TeamCertOutcome& outcome() const { return outcome_; }
+
+  /// The loop this vehicle applies at `step`: the committed proposal's from its commit step on,
+  /// the loop in force before.
+  const AgentLoop& LoopAt(long step) const;
+
+ private:
+  void Drop(const std::string& reason, std::vector<TeamCertMessage>& out);
+  void Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind kind, TeamCertPhase phase, int step,
+            std::vector<double> data);
+  void JoinSession(const TeamCertMessage& tree_msg, long now_step, const std::vector<int>& skip,
+                   std::vector<TeamCertMessage>& out);
+  void Advance(long now_step, std::vector<TeamCertMessage>& out);
+  void StartProduct(std::vector<TeamCertMessage>& out);
+  void EndStep(int step, double beta, std::vector<TeamCertMessage>& out);
+  bool ReducedUp(TeamCertPhase phase, int step, const Eigen::VectorXd& own, std::vector<TeamCertMessage>& out);
+  void OnTotal(TeamCertPhase phase, int step, const Eigen::VectorXd& total, long now_step,
+               std::vector<TeamCertMessage>& out);
+
+  TeamCertNodeConfig cfg_;
+  Eigen::Index n_ = 0;
+  AgentLoop committed_;           // the loop applied from commit_from_
+  long commit_from_ = -1;         // -1: nothing committed pending/applied
+  TeamCertOutcome outcome_;
+
+  // Session state.
+  AgentLoop candidate_;           // this vehicle's loop in the proposal (or its loop in force)
+  Eigen::MatrixXd D_;             // B_eff K of candidate_
+  int parent_ = -1;               // -1 at the root
+  std::vector<int> pending_replies_;  // links that have not answered our kTree
+  std::vector<int> children_;
+  bool tree_ready_ = false;
+  int idle_rounds_ = 0;
+  std::map<std::pair<int, int>, Eigen::VectorXd> products_;  // (step, from) -> y
+  std::map<int, Eigen::VectorXd> seeds_;                      // from -> z (LL)
+  std::map<std::pair<int, int>, std::map<int, Eigen::VectorXd>> ups_;  // (phase, step) -> child -> partial
+  std::map<std::pair<int, int>, Eigen::VectorXd> own_partial_;       // waiting for the tree / children
+  std::vector<Eigen::VectorXd> Q_;  // this vehicle's slices of q_0..q_k
+  Eigen::VectorXd w_;               // slice of the current w
+  Eigen::VectorXd z_;               // seed
+  Eigen::MatrixXd H_;               // (max_steps + 1) x max_steps
+  int step_ = -1;                   // Arnoldi step in progress (-1: before the norm phase)
+  int max_steps_ = 0;
+  int bound_ = 0;                   // the dimension bound N n (LF), (N - 1) n (LL)
+  double s1_ = 0.0, norm_max_ = 0.0;
+  bool seeded_ = false;
+  bool voted_ = false;
+};
+
+/// Node configurations of every follower (LF) / agent (LL) of `graph` from their own rows
+/// (LocalRowsOf): l_ii, in-neighbour weights, links = in- and out-neighbours.
+/// @param loops one per FollowerIds(graph), same order. @throws DesignError on a count mismatch.
+std::vector<TeamCertNodeConfig> MakeTeamCertConfigs(const Eigen::Ref<const Eigen::MatrixXd>& A, const Graph& graph,
+                                                    const std::vector<AgentLoop>& loops,
+                                                    const TeamCertOptions& options = {});
+
+/// The team in one process: delivers each round's messages in the next round (lossless, in
+/// order), with optional faults for tests. Counts rounds and messages.
+class TeamCertNetwork {
+ public:
+  explicit TeamCertNetwork(const std::vector<TeamCertNodeConfig>& configs);
+
+  TeamCertNode& node(int id);
+  const TeamCertNode& node(int id) const;
+  const std::vector<int>& ids() const { return ids_; }
+
+  /// From `round` on, vehicle `id` neither runs nor receives (a vehicle lost mid-session).
+  void LoseVehicle(int id, int round) { lost_[id] = round; }
+
+  struct Run {
+    int rounds = 0;
+    long messages = 0;
+    long doubles = 0;  ///< payload sent, in doubles
+  };
+  /// Proposal at its proposer, then rounds until no node is running (or max_rounds). The step
+  /// advances by one every rounds_per_step rounds (0: never), starting at now_step.
+  Run Certify(const TeamProposal& proposal, long now_step, int rounds_per_step = 0, int max_rounds = 100000);
+
+ private:
+  std::vector<int> ids_;
+  std::map<int, TeamCertNode> nodes_;
+  std::map<int, int> lost_;
+  int round_ = 0;
+};
+
+/// Bounded search for a team-certified gain of one vehicle (issue 14 item 2): pattern search over
+/// the entries of the rows `rows` of K (others fixed, e.g. zero rows of lost channels), each entry
+/// within [-bound, bound], minimising the team margin given by `certify` (in the agent: one
+/// distributed round per evaluation). Starts from every given start gain (best first), polls
+/// +-step along each coordinate, halves the step when no poll improves, stops when the step falls
+/// below min_step or max_evaluations is used. Deterministic.
+struct TeamGainSearchOptions {
+  double bound = 0.0;         ///< > 0 required: |K_ab| <= bound on the searched rows
+  double initial_step = 0.0;  ///< 0: bound / 4
+  double min_step = 1e-3;
+  int max_evaluations = 400;
+  double target_margin = -std::numeric_limits<double>::infinity();  ///< stop once reached
+};
+struct TeamGainSearchResult {
+  Eigen::MatrixXd K;          ///< best gain found
+  double margin = 0.0;        ///< its team margin (+inf if none converged)
+  bool certified = false;     ///< margin < -min_decay of the certificate
+  int evaluations = 0;
+  std::string message;
+};
+/// @param certify K -> certificate of the team with this vehicle on K. @throws DesignError on an
+/// empty start list, a row outside K, or bound <= 0.
+TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen::MatrixXd&)>& certify,
+                                    const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
+                                    const TeamGainSearchOptions& options);
+
+}  // namespace fdir::supervisor_free

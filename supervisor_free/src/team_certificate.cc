@@ -1,0 +1,669 @@
+#include "supervisor_free/team_certificate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+
+#include "linalg.h"
+#include "supervisor_free/design_error.h"
+
+namespace fdir::supervisor_free {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Abort codes carried by kAbort (data = [origin, code]) and the decision (data = [commit, code, margin, ok, N]).
+enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertified = 4, kRefused = 5, kBadProposal = 6 };
+
+std::string CodeText(int code) {
+  switch (code) {
+    case kLate: return "the proposal arrived for a step already past";
+    case kSilent: return "no message within the timeout (a vehicle lost during the round)";
+    case kNotConverged: return "the certificate round did not converge";
+    case kNotCertified: return "the team margin is not below -min_decay";
+    case kRefused: return "a vehicle refused the commit (its commit step had passed)";
+    case kBadProposal: return "the proposal's loops do not match the vehicle's dimensions";
+    default: return "unknown";
+  }
+}
+
+// splitmix64: a fixed start vector per vehicle, identical on every machine.
+double SeedEntry(int id, Eigen::Index k) {
+  std::uint64_t x = static_cast<std::uint64_t>(id) * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(k) + 1;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+}
+
+std::vector<double> EncodeLoops(const std::map<int, AgentLoop>& loops) {
+  std::vector<double> d{static_cast<double>(loops.size())};
+  for (const auto& [id, l] : loops) {
+    d.push_back(id);
+    d.push_back(static_cast<double>(l.K.rows()));
+    d.insert(d.end(), l.B_eff.data(), l.B_eff.data() + l.B_eff.size());
+    d.insert(d.end(), l.K.data(), l.K.data() + l.K.size());
+  }
+  return d;
+}
+
+// The loop of vehicle `id` in an encoded proposal; nullopt if not listed; throws on a malformed payload.
+std::optional<AgentLoop> DecodeLoop(const std::vector<double>& d, int id, Eigen::Index n) {
+  size_t p = 0;
+  auto take = [&]() {
+    if (p >= d.size()) throw DesignError("TeamCertNode: truncated proposal");
+    return d[p++];
+  };
+  const double count = take();
+  if (!(count >= 0) || count > 1e6) throw DesignError("TeamCertNode: proposal loop count " + std::to_string(count));
+  for (int c = 0; c < static_cast<int>(count); ++c) {
+    const double vid = take(), m = take();
+    if (!(m >= 1) || m > 1e4 || m != std::floor(m)) throw DesignError("TeamCertNode: proposal m " + std::to_string(m));
+    const Eigen::Index mi = static_cast<Eigen::Index>(m);
+    if (p + static_cast<size_t>(2 * n * mi) > d.size()) throw DesignError("TeamCertNode: truncated proposal");
+    if (static_cast<int>(vid) == id) {
+      AgentLoop l;
+      l.B_eff = Eigen::Map<const MatrixXd>(d.data() + p, n, mi);
+      l.K = Eigen::Map<const MatrixXd>(d.data() + p + n * mi, mi, n);
+      if (!l.B_eff.allFinite() || !l.K.allFinite()) throw DesignError("TeamCertNode: non-finite proposed loop");
+      return l;
+    }
+    p += static_cast<size_t>(2 * n * mi);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+const char* ToString(TeamCertState state) {
+  switch (state) {
+    case TeamCertState::kIdle: return "idle";
+    case TeamCertState::kRunning: return "running";
+    case TeamCertState::kCommitted: return "committed";
+    case TeamCertState::kRejected: return "rejected";
+    case TeamCertState::kDropped: return "dropped";
+  }
+  return "unknown";
+}
+
+TeamCertNode::TeamCertNode(TeamCertNodeConfig config) : cfg_(std::move(config)) {
+  const std::string where = "TeamCertNode(vehicle " + std::to_string(cfg_.id) + ")";
+  internal::RequireSquare(cfg_.A, where, "A");
+  internal::RequireFinite(cfg_.A, where, "A");
+  n_ = cfg_.A.rows();
+  if (n_ == 0) throw DesignError(where + ": A is empty");
+  if (cfg_.loop.B_eff.rows() != n_ || cfg_.loop.K.cols() != n_ || cfg_.loop.B_eff.cols() != cfg_.loop.K.rows())
+    throw DesignError(where + ": loop has B_eff " + std::to_string(cfg_.loop.B_eff.rows()) + " x " +
+                      std::to_string(cfg_.loop.B_eff.cols()) + " and K " + std::to_string(cfg_.loop.K.rows()) +
+                      " x " + std::to_string(cfg_.loop.K.cols()) + ", expected n x m and m x n with n = " +
+                      std::to_string(n_));
+  internal::RequireFinite(cfg_.loop.B_eff, where, "loop.B_eff");
+  internal::RequireFinite(cfg_.loop.K, where, "loop.K");
+  if (!std::isfinite(cfg_.l_self)) throw DesignError(where + ": l_self is " + std::to_string(cfg_.l_self));
+  for (size_t k = 0; k < cfg_.links.size(); ++k) {
+    if (cfg_.links[k] == cfg_.id) throw DesignError(where + ": links lists the vehicle itself");
+    if (k > 0 && cfg_.links[k] <= cfg_.links[k - 1])
+      throw DesignError(where + ": links not ascending or duplicated at " + std::to_string(cfg_.links[k]));
+  }
+  for (const auto& [j, l] : cfg_.in_weights) {
+    if (!std::binary_search(cfg_.links.begin(), cfg_.links.end(), j))
+      throw DesignError(where + ": in-neighbour " + std::to_string(j) + " is not in links");
+    if (!std::isfinite(l)) throw DesignError(where + ": in_weights of " + std::to_string(j) + " is " + std::to_string(l));
+  }
+  const TeamCertOptions& o = cfg_.options;
+  if (!(o.krylov_tol > 0 && o.krylov_tol < 1)) throw DesignError(where + ": krylov_tol " + std::to_string(o.krylov_tol));
+  if (o.max_steps < 0) throw DesignError(where + ": max_steps " + std::to_string(o.max_steps));
+  if (o.timeout_rounds < 1) throw DesignError(where + ": timeout_rounds " + std::to_string(o.timeout_rounds));
+  committed_ = cfg_.loop;
+}
+
+const AgentLoop& TeamCertNode::LoopAt(long step) const {
+  return (commit_from_ >= 0 && step >= commit_from_) ? committed_ : cfg_.loop;
+}
+
+void TeamCertNode::Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind kind, TeamCertPhase phase, int step,
+                        std::vector<double> data) {
+  TeamCertMessage m;
+  m.session = outcome_.session;
+  m.from = cfg_.id;
+  m.to = to;
+  m.kind = kind;
+  m.phase = phase;
+  m.step = step;
+  m.commit_step = outcome_.commit_step;
+  m.proposer = outcome_.proposer;
+  m.data = std::move(data);
+  out.push_back(std::move(m));
+  ++outcome_.messages_sent;
+}
+
+void TeamCertNode::Drop(const std::string& reason, std::vector<TeamCertMessage>& out) {
+  outcome_.state = TeamCertState::kDropped;
+  outcome_.reason = reason;
+  for (int l : cfg_.links) Send(out, l, TeamCertKind::kAbort, TeamCertPhase::kNone, 0, {static_cast<double>(cfg_.id)});
+}
+
+std::vector<TeamCertMessage> TeamCertNode::Propose(const TeamProposal& proposal, long now_step) {
+  std::vector<TeamCertMessage> out;
+  if (Running()) {
+    outcome_.reason = "proposal " + std::to_string(proposal.id) + " ignored: session " +
+                      std::to_string(outcome_.session) + " is running";
+    return out;
+  }
+  TeamCertMessage root;
+  root.session = proposal.id;
+  root.from = cfg_.id;
+  root.to = cfg_.id;
+  root.commit_step = proposal.commit_step;
+  root.proposer = cfg_.id;
+  root.data = EncodeLoops(proposal.loops);
+  JoinSession(root, now_step, {}, out);
+  if (Running()) Advance(now_step, out);
+  return out;
+}
+
+void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const std::vector<int>& skip,
+                               std::vector<TeamCertMessage>& out) {
+  outcome_ = TeamCertOutcome{};
+  outcome_.state = TeamCertState::kRunning;
+  outcome_.session = tree.session;
+  outcome_.proposer = tree.proposer;
+  outcome_.commit_step = tree.commit_step;
+  parent_ = tree.from == cfg_.id ? -1 : tree.from;
+  children_.clear();
+  pending_replies_.clear();
+  products_.clear();
+  seeds_.clear();
+  ups_.clear();
+  own_partial_.clear();
+  Q_.clear();
+  step_ = -1;
+  seeded_ = voted_ = tree_ready_ = false;
+  s1_ = norm_max_ = 0.0;
+  idle_rounds_ = 0;
+  if (parent_ >= 0) Send(out, parent_, TeamCertKind::kJoin, TeamCertPhase::kNone, 0, {});
+  for (int l : cfg_.links)
+    if (l != parent_ && std::find(skip.begin(), skip.end(), l) == skip.end()) {
+      Send(out, l, TeamCertKind::kTree, TeamCertPhase::kNone, 0, tree.data);
+      pending_replies_.push_back(l);
+    }
+  tree_ready_ = pending_replies_.empty();
+  if (tree.commit_step <= now_step) {
+    Drop("proposal " + std::to_string(tree.session) + " for step " + std::to_string(tree.commit_step) +
+             " arrived at step " + std::to_string(now_step) + ": " + CodeText(kLate),
+         out);
+    return;
+  }
+  try {
+    const std::optional<AgentLoop> mine = DecodeLoop(tree.data, cfg_.id, n_);
+    candidate_ = mine ? *mine : LoopAt(now_step);
+  } catch (const DesignError& e) {
+    Drop(std::string(CodeText(kBadProposal)) + ": " + e.what(), out);
+    return;
+  }
+  if (candidate_.B_eff.rows() != n_ || candidate_.K.cols() != n_ || candidate_.B_eff.cols() != candidate_.K.rows()) {
+    Drop(CodeText(kBadProposal), out);
+    return;
+  }
+  D_ = candidate_.B_eff * candidate_.K;
+  z_.resize(n_);
+  for (Eigen::Index k = 0; k < n_; ++k) z_(k) = SeedEntry(cfg_.id, k);
+  if (!cfg_.leader_follower)
+    for (int l : cfg_.links) Send(out, l, TeamCertKind::kSeed, TeamCertPhase::kNone, 0, {z_.data(), z_.data() + n_});
+}
+
+bool TeamCertNode::ReducedUp(TeamCertPhase phase, int step, const VectorXd& own, std::vector<TeamCertMessage>& out) {
+  const auto key = std::make_pair(static_cast<int>(phase), step);
+  own_partial_[key] = own;
+  if (!tree_ready_) return false;
+  auto& got = ups_[key];
+  for (int c : children_)
+    if (!got.count(c)) return false;
+  VectorXd total = own;
+  for (int c : children_) {  // ascending: the same sum order in every run
+    if (got[c].size() != total.size()) {
+      Drop("partial sum of vehicle " + std::to_string(c) + " has " + std::to_string(got[c].size()) +
+               " entries, expected " + std::to_string(total.size()),
+           out);
+      return false;
+    }
+    total += got[c];
+  }
+  own_partial_.erase(key);
+  ups_.erase(key);
+  if (parent_ >= 0) {
+    Send(out, parent_, TeamCertKind::kUp, phase, step, {total.data(), total.data() + total.size()});
+  } else {
+    OnTotal(phase, step, total, /*now_step=*/-1, out);
+  }
+  return true;
+}
+
+void TeamCertNode::StartProduct(std::vector<TeamCertMessage>& out) {
+  const VectorXd y = D_ * Q_.back();
+  products_[{step_, cfg_.id}] = y;
+  for (int l : cfg_.links) Send(out, l, TeamCertKind::kProduct, TeamCertPhase::kNone, step_, {y.data(), y.data() + n_});
+}
+
+void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_in, long now_step,
+                           std::vector<TeamCertMessage>& out) {
+  VectorXd total = total_in;
+  if (phase == TeamCertPhase::kVote && parent_ < 0) {
+    // The root decides and broadcasts; data = [commit, code, margin, ok, N].
+    const int ok = static_cast<int>(total(0)), n = static_cast<int>(total(1));
+    int code = kOk;
+    if (!outcome_.converged) code = kNotConverged;
+    else if (!outcome_.certified) code = kNotCertified;
+    else if (ok != n || n != outcome_.team_size) code = kRefused;
+    total = VectorXd(5);
+    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n;
+    phase = TeamCertPhase::kDecision;
+  }
+  if (!total.allFinite() && phase != TeamCertPhase::kDecision) {
+    outcome_.converged = false;
+    Drop(std::string(CodeText(kNotConverged)) + ": a non-finite global sum", out);
+    return;
+  }
+  for (int c : children_) Send(out, c, TeamCertKind::kDown, phase, step, {total.data(), total.data() + total.size()});
+  (void)now_step;
+  const TeamCertOptions& o = cfg_.options;
+  switch (phase) {
+    case TeamCertPhase::kNorm: {
+      const double norm = std::sqrt(total(0));
+      const int N = static_cast<int>(total(1));
+      outcome_.team_size = N;
+      bound_ = static_cast<int>(n_) * (cfg_.leader_follower ? N : N - 1);
+      max_steps_ = o.max_steps > 0 ? std::min(o.max_steps, bound_) : bound_;
+      if (!(norm > 0) || max_steps_ < 1) {
+        outcome_.converged = false;
+        outcome_.krylov_dim = 0;
+        outcome_.reason = "empty or zero start vector";
+        outcome_.margin = std::numeric_limits<double>::quiet_NaN();
+        step_ = -2;  // finished
+        return;
+      }
+      H_ = MatrixXd::Zero(max_steps_ + 1, max_steps_);
+      Q_.push_back(w_ / norm);
+      step_ = 0;
+      StartProduct(out);
+      return;
+    }
+    case TeamCertPhase::kOrth1: {
+      const VectorXd h1 = total.head(step + 1);
+      s1_ = total(step + 1);
+      norm_max_ = std::max(norm_max_, std::sqrt(s1_));
+      for (int k = 0; k <= step; ++k) w_ -= h1(k) * Q_[static_cast<size_t>(k)];
+      H_.col(step).head(step + 1) = h1;
+      VectorXd part(step + 2);
+      for (int k = 0; k <= step; ++k) part(k) = Q_[static_cast<size_t>(k)].dot(w_);
+      part(step + 1) = w_.squaredNorm();
+      ReducedUp(TeamCertPhase::kOrth2, step, part, out);
+      return;
+    }
+    case TeamCertPhase::kOrth2: {
+      const VectorXd h2 = total.head(step + 1);
+      const double s2 = total(step + 1);
+      for (int k = 0; k <= step; ++k) w_ -= h2(k) * Q_[static_cast<size_t>(k)];
+      H_.col(step).head(step + 1) += h2;
+      const double diff = s2 - h2.squaredNorm();
+      if (diff < 1e-4 * s2) {
+        // Near breakdown |w|^2 - |h2|^2 cancels (sqrt(eps) accuracy): one more sum for |w|^2.
+        VectorXd part(1);
+        part << w_.squaredNorm();
+        ReducedUp(TeamCertPhase::kOrth3, step, part, out);
+        return;
+      }
+      EndStep(step, std::sqrt(diff), out);
+      return;
+    }
+    case TeamCertPhase::kOrth3:
+      EndStep(step, std::sqrt(total(0)), out);
+      return;
+    case TeamCertPhase::kDecision: {
+      const bool commit = total(0) == 1.0;
+      const int code = static_cast<int>(total(1));
+      outcome_.margin = total(2);
+      if (commit) {
+        if (commit_from_ >= 0) cfg_.loop = committed_;  // the previous commit is the loop in force now
+        committed_ = candidate_;
+        commit_from_ = outcome_.commit_step;
+        outcome_.state = TeamCertState::kCommitted;
+        outcome_.reason.clear();
+      } else {
+        outcome_.state = TeamCertState::kRejected;
+        std::string why = CodeText(code);
+        if (code == kNotCertified) why += " (margin " + std::to_string(outcome_.margin) + ")";
+        if (code == kRefused)
+          why += " (" + std::to_string(static_cast<int>(total(3))) + " of " + std::to_string(static_cast<int>(total(4))) +
+                 " agreed)";
+        if (code == kNotConverged && !outcome_.reason.empty()) why += " (" + outcome_.reason + ")";
+        outcome_.reason = why;
+      }
+      return;
+    }
+    default: return;
+  }
+}
+
+void TeamCertNode::EndStep(int step, double beta, std::vector<TeamCertMessage>& out) {
+  const TeamCertOptions& o = cfg_.options;
+  if (beta <= o.krylov_tol * norm_max_ || step + 1 >= bound_) {
+    // Breakdown (span(Q) invariant) or the space exhausted (Q a basis of R^{Nn}, LL: of range(L (x) I)).
+    outcome_.converged = true;
+    outcome_.krylov_dim = step + 1;
+  } else if (step + 1 >= max_steps_) {
+    outcome_.converged = false;
+    outcome_.krylov_dim = step + 1;
+    outcome_.reason = "step budget " + std::to_string(max_steps_) + " of dimension " + std::to_string(bound_) +
+                      " used, residual " + std::to_string(beta / norm_max_) + " x |M|";
+  } else {
+    H_(step + 1, step) = beta;
+    Q_.push_back(w_ / beta);
+    step_ = step + 1;
+    StartProduct(out);
+    return;
+  }
+  step_ = -2;  // finished at this vehicle: its own margin, then its vote (Advance)
+  if (outcome_.converged) {
+    outcome_.margin = internal::MaxRealEig(MatrixXd(H_.topLeftCorner(outcome_.krylov_dim, outcome_.krylov_dim)));
+    outcome_.certified = outcome_.margin < -o.min_decay;
+  } else {
+    outcome_.margin = std::numeric_limits<double>::quiet_NaN();
+    outcome_.certified = false;
+  }
+}
+
+void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
+  // Re-check everything that may have become complete this round (cheap: a few maps).
+  for (bool progress = true; progress && Running();) {
+    progress = false;
+    if (!tree_ready_) break;
+    // Pending own partials whose children have now all reported.
+    for (auto it = own_partial_.begin(); it != own_partial_.end();) {
+      const auto [phase, step] = it->first;
+      const VectorXd own = it->second;
+      ++it;
+      if (ReducedUp(static_cast<TeamCertPhase>(phase), step, own, out)) {
+        progress = true;
+        break;  // the map changed
+      }
+    }
+    if (progress || !Running()) continue;
+    if (!seeded_) {
+      // v_0: z (LF) or (L (x) I) z (LL, needs the in-neighbours' seeds).
+      if (cfg_.leader_follower) {
+        w_ = z_;
+      } else {
+        bool all = true;
+        for (const auto& [j, l] : cfg_.in_weights) all = all && seeds_.count(j);
+        if (!all) break;
+        w_ = cfg_.l_self * z_;
+        for (const auto& [j, l] : cfg_.in_weights) w_ += l * seeds_[j];
+      }
+      seeded_ = true;
+      VectorXd part(2);
+      part << w_.squaredNorm(), 1.0;
+      ReducedUp(TeamCertPhase::kNorm, -1, part, out);
+      progress = true;
+      continue;
+    }
+    if (step_ >= 0 && !own_partial_.count({static_cast<int>(TeamCertPhase::kOrth1), step_}) &&
+        products_.count({step_, cfg_.id})) {
+      bool all = true;
+      for (const auto& [j, l] : cfg_.in_weights) all = all && products_.count({step_, j});
+      if (all) {
+        const VectorXd& y_self = products_[{step_, cfg_.id}];
+        w_ = cfg_.A * Q_.back() + cfg_.l_self * y_self;
+        for (const auto& [j, l] : cfg_.in_weights) w_ += l * products_[{step_, j}];
+        for (const auto& [j, l] : cfg_.in_weights) products_.erase({step_, j});
+        products_.erase({step_, cfg_.id});
+        VectorXd part(step_ + 2);
+        for (int k = 0; k <= step_; ++k) part(k) = Q_[static_cast<size_t>(k)].dot(w_);
+        part(step_ + 1) = w_.squaredNorm();
+        ReducedUp(TeamCertPhase::kOrth1, step_, part, out);
+        progress = true;
+        continue;
+      }
+    }
+    if (step_ == -2 && !voted_) {
+      voted_ = true;
+      VectorXd part(2);
+      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step) ? 1.0 : 0.0), 1.0;
+      ReducedUp(TeamCertPhase::kVote, 0, part, out);
+      progress = true;
+    }
+  }
+}
+
+std::vector<TeamCertMessage> TeamCertNode::Round(const std::vector<TeamCertMessage>& inbox, long now_step) {
+  std::vector<TeamCertMessage> out;
+  // A new session: the newest session's kTree (newer than the last one here), lowest sender id first.
+  bool joined = false;
+  if (!Running()) {
+    const TeamCertMessage* first = nullptr;
+    for (const auto& m : inbox)
+      if (m.kind == TeamCertKind::kTree && m.session > outcome_.session &&
+          (!first || m.session > first->session || (m.session == first->session && m.from < first->from)))
+        first = &m;
+    if (first) {
+      const TeamCertMessage tree = *first;
+      std::vector<int> senders;  // they are in the tree already: no kTree back, a kNotChild instead
+      for (const auto& m : inbox)
+        if (m.kind == TeamCertKind::kTree && m.session == tree.session && m.from != tree.from) senders.push_back(m.from);
+      JoinSession(tree, now_step, senders, out);
+      joined = true;
+      for (int f : senders) Send(out, f, TeamCertKind::kNotChild, TeamCertPhase::kNone, 0, {});
+    }
+  }
+  bool heard = false;
+  for (const auto& m : inbox) {
+    if (!Running() || m.session != outcome_.session) {
+      // Late tree messages of a session that ended here still get an answer, so the sender's tree completes.
+      if (m.kind == TeamCertKind::kTree && m.session == outcome_.session && outcome_.state != TeamCertState::kRunning)
+        Send(out, m.from, TeamCertKind::kNotChild, TeamCertPhase::kNone, 0, {});
+      continue;
+    }
+    heard = true;
+    switch (m.kind) {
+      case TeamCertKind::kTree:
+        if (!joined) Send(out, m.from, TeamCertKind::kNotChild, TeamCertPhase::kNone, 0, {});
+        break;
+      case TeamCertKind::kJoin:
+      case TeamCertKind::kNotChild: {
+        auto it = std::find(pending_replies_.begin(), pending_replies_.end(), m.from);
+        if (it != pending_replies_.end()) {
+          pending_replies_.erase(it);
+          if (m.kind == TeamCertKind::kJoin) children_.insert(std::upper_bound(children_.begin(), children_.end(), m.from), m.from);
+        }
+        tree_ready_ = pending_replies_.empty();
+        break;
+      }
+      case TeamCertKind::kSeed:
+        if (static_cast<Eigen::Index>(m.data.size()) == n_) seeds_[m.from] = Eigen::Map<const VectorXd>(m.data.data(), n_);
+        break;
+      case TeamCertKind::kProduct:
+        if (static_cast<Eigen::Index>(m.data.size()) == n_)
+          products_[{m.step, m.from}] = Eigen::Map<const VectorXd>(m.data.data(), n_);
+        break;
+      case TeamCertKind::kUp:
+        ups_[{static_cast<int>(m.phase), m.step}][m.from] =
+            Eigen::Map<const VectorXd>(m.data.data(), static_cast<Eigen::Index>(m.data.size()));
+        break;
+      case TeamCertKind::kDown:
+        if (m.from == parent_)
+          OnTotal(m.phase, m.step, Eigen::Map<const VectorXd>(m.data.data(), static_cast<Eigen::Index>(m.data.size())),
+                  now_step, out);
+        break;
+      case TeamCertKind::kAbort:
+        Drop("session aborted by vehicle " + std::to_string(m.data.empty() ? m.from : static_cast<int>(m.data[0])) +
+                 " (" + CodeText(kSilent) + " or a late proposal)",
+             out);
+        break;
+    }
+  }
+  if (Running()) Advance(now_step, out);
+  if (Running()) {
+    ++outcome_.rounds;
+    idle_rounds_ = (heard || !out.empty()) ? 0 : idle_rounds_ + 1;
+    if (idle_rounds_ > cfg_.options.timeout_rounds)
+      Drop("no message for " + std::to_string(idle_rounds_) + " rounds: " + CodeText(kSilent), out);
+  }
+  return out;
+}
+
+std::vector<TeamCertNodeConfig> MakeTeamCertConfigs(const Eigen::Ref<const Eigen::MatrixXd>& A, const Graph& graph,
+                                                    const std::vector<AgentLoop>& loops,
+                                                    const TeamCertOptions& options) {
+  const std::vector<int> ids = FollowerIds(graph);
+  if (loops.size() != ids.size())
+    throw DesignError("MakeTeamCertConfigs: " + std::to_string(loops.size()) + " loops for " +
+                      std::to_string(ids.size()) + " vehicles");
+  std::map<int, std::set<int>> links;
+  for (int id : ids)
+    for (int j : InNeighbours(graph, id)) {
+      links[id].insert(j);
+      links[j].insert(id);
+    }
+  std::vector<TeamCertNodeConfig> out;
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const LocalRows rows = LocalRowsOf(graph, ids[k]);
+    TeamCertNodeConfig c;
+    c.id = ids[k];
+    c.A = A;
+    c.l_self = rows.degree;
+    for (int j : rows.neighbours) {
+      const auto col = std::find(rows.columns.begin() + (rows.leader_follower ? 1 : 0), rows.columns.end(), j) -
+                       rows.columns.begin();
+      c.in_weights.emplace_back(j, rows.rows(0, col));
+    }
+    c.links.assign(links[ids[k]].begin(), links[ids[k]].end());
+    c.loop = loops[k];
+    c.leader_follower = rows.leader_follower;
+    c.options = options;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+TeamCertNetwork::TeamCertNetwork(const std::vector<TeamCertNodeConfig>& configs) {
+  for (const auto& c : configs) {
+    if (nodes_.count(c.id)) throw DesignError("TeamCertNetwork: vehicle " + std::to_string(c.id) + " given twice");
+    nodes_.emplace(c.id, TeamCertNode(c));
+    ids_.push_back(c.id);
+  }
+  std::sort(ids_.begin(), ids_.end());
+}
+
+TeamCertNode& TeamCertNetwork::node(int id) {
+  auto it = nodes_.find(id);
+  if (it == nodes_.end()) throw DesignError("TeamCertNetwork: no vehicle " + std::to_string(id));
+  return it->second;
+}
+const TeamCertNode& TeamCertNetwork::node(int id) const {
+  auto it = nodes_.find(id);
+  if (it == nodes_.end()) throw DesignError("TeamCertNetwork: no vehicle " + std::to_string(id));
+  return it->second;
+}
+
+TeamCertNetwork::Run TeamCertNetwork::Certify(const TeamProposal& proposal, long now_step, int rounds_per_step,
+                                              int max_rounds) {
+  Run run;
+  auto lost = [&](int id) {
+    auto it = lost_.find(id);
+    return it != lost_.end() && round_ >= it->second;
+  };
+  auto count = [&](const std::vector<TeamCertMessage>& msgs) {
+    run.messages += static_cast<long>(msgs.size());
+    for (const auto& m : msgs) run.doubles += static_cast<long>(m.data.size());
+  };
+  const int start_round = round_;
+  auto step_now = [&]() {
+    return now_step + (rounds_per_step > 0 ? (round_ - start_round) / rounds_per_step : 0);
+  };
+  std::vector<TeamCertMessage> flight;
+  if (!lost(proposal.proposer)) flight = node(proposal.proposer).Propose(proposal, step_now());
+  count(flight);
+  for (int r = 0; r < max_rounds; ++r) {
+    const bool running = std::any_of(ids_.begin(), ids_.end(), [&](int id) { return !lost(id) && node(id).Running(); });
+    if (!running && flight.empty()) break;
+    ++round_;
+    ++run.rounds;
+    std::map<int, std::vector<TeamCertMessage>> inbox;
+    for (auto& m : flight) inbox[m.to].push_back(std::move(m));
+    flight.clear();
+    for (int id : ids_) {
+      if (lost(id)) continue;
+      std::vector<TeamCertMessage> sent = node(id).Round(inbox[id], step_now());
+      count(sent);
+      flight.insert(flight.end(), std::make_move_iterator(sent.begin()), std::make_move_iterator(sent.end()));
+    }
+  }
+  return run;
+}
+
+TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen::MatrixXd&)>& certify,
+                                    const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
+                                    const TeamGainSearchOptions& options) {
+  if (starts.empty()) throw DesignError("SearchTeamGain: no start gain given");
+  if (!(options.bound > 0)) throw DesignError("SearchTeamGain: bound is " + std::to_string(options.bound) + ", must be > 0");
+  if (!(options.min_step > 0)) throw DesignError("SearchTeamGain: min_step is " + std::to_string(options.min_step));
+  for (int r : rows)
+    if (r < 0 || r >= starts.front().rows())
+      throw DesignError("SearchTeamGain: row " + std::to_string(r) + " outside K (" +
+                        std::to_string(starts.front().rows()) + " rows)");
+  TeamGainSearchResult best;
+  best.margin = std::numeric_limits<double>::infinity();
+  bool best_certified = false;
+  auto eval = [&](const MatrixXd& K) {
+    ++best.evaluations;
+    const Certificate c = certify(K);
+    const double m = std::isfinite(c.margin) ? c.margin : std::numeric_limits<double>::infinity();
+    if (m < best.margin) {
+      best.margin = m;
+      best.K = K;
+      best_certified = c.certified;
+    }
+    return m;
+  };
+  for (const MatrixXd& s : starts) {
+    if (s.rows() != starts.front().rows() || s.cols() != starts.front().cols())
+      throw DesignError("SearchTeamGain: start gains of different sizes");
+    MatrixXd K = s;
+    for (int r : rows) K.row(r) = K.row(r).cwiseMax(-options.bound).cwiseMin(options.bound);
+    eval(K);
+    if (best.evaluations >= options.max_evaluations) break;
+  }
+  MatrixXd K = best.K;
+  double current = best.margin;
+  double step = options.initial_step > 0 ? options.initial_step : options.bound / 4.0;
+  while (step >= options.min_step && best.evaluations < options.max_evaluations && current > options.target_margin) {
+    bool improved = false;
+    for (int r : rows) {
+      for (Eigen::Index c = 0; c < K.cols() && best.evaluations < options.max_evaluations; ++c) {
+        for (double sign : {1.0, -1.0}) {
+          MatrixXd trial = K;
+          trial(r, c) = std::clamp(trial(r, c) + sign * step, -options.bound, options.bound);
+          if (trial(r, c) == K(r, c)) continue;
+          const double m = eval(trial);
+          if (m < current) {
+            K = trial;
+            current = m;
+            improved = true;
+            break;
+          }
+          if (best.evaluations >= options.max_evaluations) break;
+        }
+      }
+    }
+    if (!improved) step /= 2.0;
+  }
+  best.certified = best_certified;
+  best.message = std::to_string(best.evaluations) + " team certificates evaluated, best margin " +
+                 std::to_string(best.margin) + (best.certified ? " (certified)" : " (not certified)");
+  return best;
+}
+
+}  // namespace fdir::supervisor_free

@@ -1,0 +1,296 @@
+#include "supervisor_free/team_certificate.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "case_study.h"
+#include "supervisor_free/design_error.h"
+#include "supervisor_free/reconfiguration.h"
+
+namespace fdir::supervisor_free {
+namespace {
+
+using Eigen::MatrixXd;
+
+const MatrixXd kI2 = MatrixXd::Identity(2, 2);
+
+// A random graph on ids 1..N (LF: leader 0 pinned to one or two followers), connected as an
+// undirected graph; directed graphs get a spanning tree from the leader / from vehicle 1.
+Graph RandomGraph(std::mt19937& rng, int N, bool lf, bool undirected) {
+  Graph g;
+  g.undirected = undirected;
+  if (lf) g.leader = 0;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 2; i <= N; ++i) {
+    const int parent = 1 + static_cast<int>(u(rng) * (i - 1));  // a tree 1 -> ... first
+    g.edges.push_back({parent, i});
+  }
+  for (int i = 1; i <= N; ++i)
+    for (int j = 1; j <= N; ++j)
+      if (i != j && u(rng) < 0.2) g.edges.push_back({i, j});
+  if (lf) {
+    g.edges.push_back({0, 1});
+    if (N > 2 && u(rng) < 0.5) g.edges.push_back({0, N});
+  }
+  return g;
+}
+
+struct TeamData {
+  Graph graph;
+  std::vector<AgentLoop> loops;
+  MatrixXd L;
+  bool lf = true;
+};
+
+double Centralised(const TeamData& t) { return CertifyTeam(testing::CaseA(), t.L, t.loops, t.lf).margin; }
+
+TeamCertOutcome Distributed(const TeamData& t, int proposer, const std::map<int, AgentLoop>& proposed = {},
+                            TeamCertOptions options = {}) {
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, options));
+  TeamProposal p;
+  p.id = 1;
+  p.proposer = proposer;
+  p.commit_step = 10;
+  p.loops = proposed;
+  net.Certify(p, 5);
+  return net.node(proposer).outcome();
+}
+
+// Issue 14 item 1: the team's own certificate agrees with the centralised one (to 1e-3, on the sign
+// when |margin| > 1e-3) on random graphs and gains, LF and LL, directed and undirected.
+TEST(TeamCertificate, AgreesWithCentralisedOnRandomTeams) {
+  std::mt19937 rng(20261215);
+  std::normal_distribution<double> nrm(0, 1);
+  int checked = 0, stable = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int N = 3 + trial % 6;
+    TeamData t;
+    t.lf = trial % 2 == 0;
+    const bool undirected = trial % 3 != 0;
+    t.graph = RandomGraph(rng, N, t.lf, undirected);
+    t.L = t.lf ? FollowerLaplacianOf(t.graph).L22 : LaplacianOf(t.graph);
+    // Around the healthy design (so that both signs occur), with random perturbations and lost channels.
+    const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), MatrixXd::Identity(4, 4), kI2,
+                                          t.graph);
+    for (int j = 0; j < N; ++j) {
+      MatrixXd K = h.K;
+      for (Eigen::Index a = 0; a < K.size(); ++a) K(a) += 0.6 * nrm(rng) * std::abs(K(a));
+      MatrixXd B = testing::CaseB();
+      if (nrm(rng) > 1.2) B.col(1).setZero();
+      t.loops.push_back({B, K});
+    }
+    const double c = Centralised(t);
+    const TeamCertOutcome d = Distributed(t, FollowerIds(t.graph)[static_cast<size_t>(trial % N)]);
+    ASSERT_TRUE(d.converged) << "trial " << trial << ": " << d.reason;
+    EXPECT_NEAR(d.margin, c, 1e-3) << "trial " << trial;
+    if (std::abs(c) > 1e-3) {
+      EXPECT_EQ(d.margin < 0, c < 0) << "trial " << trial;
+    }
+    EXPECT_EQ(d.state, c < -kDefaultMinDecay ? TeamCertState::kCommitted : TeamCertState::kRejected)
+        << "trial " << trial << " margin " << c;
+    EXPECT_EQ(d.team_size, N);
+    ++checked;
+    stable += c < 0;
+  }
+  EXPECT_EQ(checked, 60);
+  EXPECT_GT(stable, 5);       // both signs occurred
+  EXPECT_LT(stable, checked);
+}
+
+// Identical gains make M derogatory (repeated Laplacian eigenvalues): the Krylov space breaks down
+// early and still carries every distinct eigenvalue.
+TEST(TeamCertificate, HealthyCaseStudyTeamBreaksDownEarlyAndAgrees) {
+  for (bool lf : {true, false}) {
+    TeamData t;
+    t.lf = lf;
+    t.graph = lf ? testing::CaseGraphLF() : testing::CaseGraphLL();
+    t.L = lf ? FollowerLaplacianOf(t.graph).L22 : LaplacianOf(t.graph);
+    const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), 100 * MatrixXd::Identity(4, 4), kI2,
+                                          t.graph);
+    t.loops.assign(6, AgentLoop{testing::CaseB(), h.K});
+    const TeamCertOutcome d = Distributed(t, 3);
+    ASSERT_TRUE(d.converged) << d.reason;
+    EXPECT_NEAR(d.margin, Centralised(t), 1e-6);
+    EXPECT_LE(d.krylov_dim, lf ? 24 : 20);
+    EXPECT_EQ(d.state, TeamCertState::kCommitted);
+  }
+}
+
+struct CaseD {
+  TeamData team;        // the team with vehicle 3 on its locally certified gain
+  MatrixXd K_local;     // that gain
+  MatrixXd B_eff;       // B with the stuck stern plane's column zero
+  HealthyDesign healthy;
+};
+
+CaseD MakeCaseD() {
+  CaseD c;
+  c.team.lf = true;
+  c.team.graph = testing::CaseGraphLF();
+  c.team.L = FollowerLaplacianOf(c.team.graph).L22;
+  const MatrixXd Q = 100 * MatrixXd::Identity(4, 4);
+  c.healthy = DesignHealthy(testing::CaseA(), testing::CaseB(), Q, kI2, c.team.graph);
+  const AgentDesignContext ctx =
+      MakeHealthyContext(testing::CaseA(), testing::CaseB(), Q, kI2, c.team.graph, 3, c.healthy);
+  const ReconfigurationResult r =
+      ReconfigureAgent(ctx, {{2, FaultType::kStuck, 1.0, 0.0, 1.0}}, ReconfigurationMode::kLocal);
+  EXPECT_EQ(r.status, DesignStatus::kCertified);  // locally certified ...
+  c.K_local = r.K;
+  c.B_eff = r.B_eff;
+  for (int id : FollowerIds(c.team.graph))
+    c.team.loops.push_back(id == 3 ? AgentLoop{r.B_eff, r.K} : AgentLoop{testing::CaseB(), c.healthy.K});
+  return c;
+}
+
+// Issue 14 (scenario D): the locally certified gain leaves the team unstable; the team rejects it,
+// every vehicle keeps its loop; a bounded search over the bow-plane row finds a team-certified gain
+// that every vehicle commits at the same step.
+TEST(TeamCertificate, ScenarioDRejectsTheLocalGainAndFindsATeamStableOne) {
+  const CaseD c = MakeCaseD();
+  const double central = Centralised(c.team);
+  EXPECT_GT(central, 0.0);  // ... but the team is unstable (issue: +0.0064)
+  EXPECT_NEAR(central, 0.0064, 5e-4);
+
+  // Today's team (healthy gains) with vehicle 3 proposing its local gain.
+  TeamData before = c.team;
+  before.loops[2] = AgentLoop{c.B_eff, c.healthy.K};  // the fault acts, the old gain is in force
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
+  TeamProposal p{7, 3, 4001, {{3, AgentLoop{c.B_eff, c.K_local}}}};
+  net.Certify(p, 4000);
+  for (int id : net.ids()) {
+    const TeamCertOutcome& o = net.node(id).outcome();
+    EXPECT_EQ(o.state, TeamCertState::kRejected) << "vehicle " << id;
+    EXPECT_NEAR(o.margin, central, 1e-3);
+    EXPECT_NE(o.reason.find("not below"), std::string::npos) << o.reason;
+    EXPECT_EQ(net.node(id).LoopAt(4001).K, before.loops[static_cast<size_t>(id - 1)].K);
+  }
+
+  // The search, each evaluation one distributed round (the proposal carries the trial gain).
+  const double bound = c.healthy.K.cwiseAbs().maxCoeff();
+  int rounds = 0;
+  auto certify = [&](const MatrixXd& K) {
+    TeamCertNetwork trial(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
+    const TeamProposal q{1, 3, 4001, {{3, AgentLoop{c.B_eff, K}}}};
+    rounds += trial.Certify(q, 4000).rounds;
+    const TeamCertOutcome& o = trial.node(3).outcome();
+    Certificate cert;
+    cert.margin = o.converged ? o.margin : std::numeric_limits<double>::infinity();
+    cert.certified = o.state == TeamCertState::kCommitted;
+    return cert;
+  };
+  MatrixXd K_healthy_rows = c.healthy.K;
+  K_healthy_rows.row(1).setZero();  // the stuck stern plane's row carries nothing
+  TeamGainSearchOptions so;
+  so.bound = bound;
+  so.max_evaluations = 300;
+  const TeamGainSearchResult s = SearchTeamGain(certify, {c.K_local, K_healthy_rows}, {0}, so);
+  ASSERT_TRUE(s.certified) << s.message;
+  EXPECT_LT(s.margin, -0.1) << s.message;
+  EXPECT_EQ(s.K.row(1).norm(), 0.0);
+  EXPECT_LE(s.K.cwiseAbs().maxCoeff(), bound);
+  // The centralised check agrees with what the team found.
+  TeamData after = before;
+  after.loops[2] = AgentLoop{c.B_eff, s.K};
+  EXPECT_NEAR(Centralised(after), s.margin, 1e-3);
+  EXPECT_GT(rounds, 0);
+
+  // Commit: every vehicle switches at the same step, none before.
+  TeamCertNetwork commit(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
+  commit.Certify({8, 3, 4001, {{3, AgentLoop{c.B_eff, s.K}}}}, 4000);
+  for (int id : commit.ids()) {
+    EXPECT_EQ(commit.node(id).outcome().state, TeamCertState::kCommitted) << id;
+    EXPECT_EQ(commit.node(id).outcome().commit_step, 4001);
+  }
+  EXPECT_EQ(commit.node(3).LoopAt(4000).K, c.healthy.K);
+  EXPECT_EQ(commit.node(3).LoopAt(4001).K, s.K);
+}
+
+TeamData CaseHealthyLF() {
+  TeamData t;
+  t.graph = testing::CaseGraphLF();
+  t.L = FollowerLaplacianOf(t.graph).L22;
+  const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), 100 * MatrixXd::Identity(4, 4), kI2,
+                                        t.graph);
+  t.loops.assign(6, AgentLoop{testing::CaseB(), h.K});
+  return t;
+}
+
+// Bad input: a proposal for a step already past is dropped everywhere, the gain in force kept.
+TEST(TeamCertificate, LateProposalIsDropped) {
+  const TeamData t = CaseHealthyLF();
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  const MatrixXd K2 = 0.5 * t.loops[0].K;
+  net.Certify({3, 3, 100, {{3, AgentLoop{testing::CaseB(), K2}}}}, 100);  // commit step == now
+  for (int id : net.ids()) {
+    EXPECT_EQ(net.node(id).outcome().state, TeamCertState::kDropped) << id;
+    EXPECT_EQ(net.node(id).LoopAt(1000).K, t.loops[0].K);
+  }
+  EXPECT_NE(net.node(3).outcome().reason.find("already past"), std::string::npos) << net.node(3).outcome().reason;
+  // Also when the step passes during the round (1 round per step, commit 3 steps ahead): the
+  // proposal is still dropped, never half applied.
+  TeamCertNetwork slow(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  slow.Certify({4, 3, 103, {{3, AgentLoop{testing::CaseB(), K2}}}}, 100, /*rounds_per_step=*/1);
+  std::set<TeamCertState> states;
+  for (int id : slow.ids()) {
+    states.insert(slow.node(id).outcome().state);
+    EXPECT_EQ(slow.node(id).LoopAt(1000).K, t.loops[0].K) << id;
+  }
+  EXPECT_EQ(states.count(TeamCertState::kCommitted), 0u);
+}
+
+// Bad input: a vehicle lost during the round: every other vehicle drops the proposal.
+TEST(TeamCertificate, VehicleLostMidRoundDropsTheProposal) {
+  const TeamData t = CaseHealthyLF();
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  net.LoseVehicle(5, 20);
+  const MatrixXd K2 = 0.9 * t.loops[0].K;
+  const auto run = net.Certify({5, 3, 1000, {{3, AgentLoop{testing::CaseB(), K2}}}}, 0);
+  EXPECT_LT(run.rounds, 1000);
+  for (int id : net.ids()) {
+    if (id == 5) continue;
+    EXPECT_EQ(net.node(id).outcome().state, TeamCertState::kDropped) << id;
+    EXPECT_EQ(net.node(id).LoopAt(1000).K, t.loops[0].K);
+  }
+  EXPECT_NE(net.node(3).outcome().reason.find("lost"), std::string::npos) << net.node(3).outcome().reason;
+}
+
+// Non-convergence (a step budget below the Krylov dimension): rejected, nothing applied.
+TEST(TeamCertificate, NonConvergenceIsDetected) {
+  TeamData t = CaseHealthyLF();
+  t.loops[1].K *= 0.7;  // not identical: the Krylov space needs more than 3 steps
+  TeamCertOptions o;
+  o.max_steps = 3;
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o));
+  net.Certify({6, 2, 10, {{2, AgentLoop{testing::CaseB(), t.loops[0].K}}}}, 0);
+  for (int id : net.ids()) {
+    const TeamCertOutcome& out = net.node(id).outcome();
+    EXPECT_EQ(out.state, TeamCertState::kRejected) << id;
+    EXPECT_FALSE(out.converged);
+    EXPECT_NE(out.reason.find("did not converge"), std::string::npos) << out.reason;
+    EXPECT_EQ(net.node(id).LoopAt(10).K, t.loops[static_cast<size_t>(id - 1)].K);
+  }
+}
+
+TEST(TeamCertificate, RejectsBadConfiguration) {
+  const TeamData t = CaseHealthyLF();
+  std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops);
+  TeamCertNodeConfig bad = cfg[0];
+  bad.loop.K = MatrixXd::Zero(2, 3);
+  EXPECT_THROW(TeamCertNode{bad}, DesignError);
+  bad = cfg[0];
+  bad.links = {4, 3};
+  EXPECT_THROW(TeamCertNode{bad}, DesignError);
+  bad = cfg[0];
+  bad.in_weights.emplace_back(99, -1.0);
+  EXPECT_THROW(TeamCertNode{bad}, DesignError);
+  EXPECT_THROW(MakeTeamCertConfigs(testing::CaseA(), t.graph, {t.loops[0]}), DesignError);
+  EXPECT_THROW(SearchTeamGain([](const MatrixXd&) { return Certificate{}; }, {}, {0}, {}), DesignError);
+  TeamGainSearchOptions so;
+  so.bound = 0;
+  EXPECT_THROW(SearchTeamGain([](const MatrixXd&) { return Certificate{}; }, {t.loops[0].K}, {0}, so), DesignError);
+}
+
+}  // namespace
+}  // namespace fdir::supervisor_free
