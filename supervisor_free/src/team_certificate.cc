@@ -16,7 +16,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // Abort codes carried by kAbort (data = [origin, code]) and the decision (data = [commit, code, margin, ok, N]).
-enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertified = 4, kRefused = 5, kBadProposal = 6 };
+enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertified = 4, kRefused = 5, kBadProposal = 6, kAnswered = 7 };
 
 std::string CodeText(int code) {
   switch (code) {
@@ -26,6 +26,7 @@ std::string CodeText(int code) {
     case kNotCertified: return "the team margin is not below -min_decay";
     case kRefused: return "a vehicle refused the commit (its commit step had passed)";
     case kBadProposal: return "the proposal's loops do not match the vehicle's dimensions";
+    case kAnswered: return "steady-error query answered";
     default: return "unknown";
   }
 }
@@ -48,6 +49,32 @@ std::vector<double> EncodeLoops(const std::map<int, AgentLoop>& loops) {
     d.insert(d.end(), l.K.data(), l.K.data() + l.K.size());
   }
   return d;
+}
+
+std::vector<double> EncodeProposal(const TeamProposal& p) {
+  std::vector<double> d = EncodeLoops(p.loops);
+  d.push_back(static_cast<double>(p.residual.size()));
+  d.insert(d.end(), p.residual.data(), p.residual.data() + p.residual.size());
+  return d;
+}
+
+// The residual Pi of a query (empty for a certification), after the loops.
+VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
+  size_t p = 1;
+  const size_t count = static_cast<size_t>(d.at(0));
+  for (size_t c = 0; c < count; ++c) {
+    const size_t m = static_cast<size_t>(d.at(p + 1));
+    p += 2 + 2 * static_cast<size_t>(n) * m;
+  }
+  if (p >= d.size()) throw DesignError("TeamCertNode: truncated proposal (no residual field)");
+  const double r = d[p];
+  if (r != 0 && r != static_cast<double>(n))
+    throw DesignError("TeamCertNode: proposal residual has " + std::to_string(r) + " entries, expected 0 or " +
+                      std::to_string(n));
+  if (p + 1 + static_cast<size_t>(r) != d.size()) throw DesignError("TeamCertNode: proposal has trailing data");
+  VectorXd res = Eigen::Map<const VectorXd>(d.data() + p + 1, static_cast<Eigen::Index>(r));
+  if (!res.allFinite()) throw DesignError("TeamCertNode: non-finite proposal residual");
+  return res;
 }
 
 // The loop of vehicle `id` in an encoded proposal; nullopt if not listed; throws on a malformed payload.
@@ -85,6 +112,7 @@ const char* ToString(TeamCertState state) {
     case TeamCertState::kCommitted: return "committed";
     case TeamCertState::kRejected: return "rejected";
     case TeamCertState::kDropped: return "dropped";
+    case TeamCertState::kAnswered: return "answered";
   }
   return "unknown";
 }
@@ -113,6 +141,12 @@ TeamCertNode::TeamCertNode(TeamCertNodeConfig config) : cfg_(std::move(config)) 
       throw DesignError(where + ": in-neighbour " + std::to_string(j) + " is not in links");
     if (!std::isfinite(l)) throw DesignError(where + ": in_weights of " + std::to_string(j) + " is " + std::to_string(l));
   }
+  if (cfg_.Q.size() && (cfg_.Q.rows() != n_ || cfg_.Q.cols() != n_))
+    throw DesignError(where + ": Q is " + std::to_string(cfg_.Q.rows()) + " x " + std::to_string(cfg_.Q.cols()) +
+                      ", expected empty or n x n");
+  if (cfg_.R.size() && (cfg_.R.rows() != cfg_.loop.K.rows() || cfg_.R.cols() != cfg_.loop.K.rows()))
+    throw DesignError(where + ": R is " + std::to_string(cfg_.R.rows()) + " x " + std::to_string(cfg_.R.cols()) +
+                      ", expected empty or m x m");
   const TeamCertOptions& o = cfg_.options;
   if (!(o.krylov_tol > 0 && o.krylov_tol < 1)) throw DesignError(where + ": krylov_tol " + std::to_string(o.krylov_tol));
   if (o.max_steps < 0) throw DesignError(where + ": max_steps " + std::to_string(o.max_steps));
@@ -159,7 +193,7 @@ std::vector<TeamCertMessage> TeamCertNode::Propose(const TeamProposal& proposal,
   root.to = cfg_.id;
   root.commit_step = proposal.commit_step;
   root.proposer = cfg_.id;
-  root.data = EncodeLoops(proposal.loops);
+  root.data = EncodeProposal(proposal);
   JoinSession(root, now_step, {}, out);
   if (Running()) Advance(now_step, out);
   return out;
@@ -181,7 +215,10 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   own_partial_.clear();
   Q_.clear();
   step_ = -1;
-  seeded_ = voted_ = tree_ready_ = false;
+  seeded_ = voted_ = tree_ready_ = query_ = false;
+  rhs_.resize(0);
+  x_.resize(0);
+  norm0_ = 0.0;
   s1_ = norm_max_ = 0.0;
   idle_rounds_ = 0;
   if (parent_ >= 0) Send(out, parent_, TeamCertKind::kJoin, TeamCertPhase::kNone, 0, {});
@@ -200,6 +237,15 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   try {
     const std::optional<AgentLoop> mine = DecodeLoop(tree.data, cfg_.id, n_);
     candidate_ = mine ? *mine : LoopAt(now_step);
+    const VectorXd residual = DecodeResidual(tree.data, n_);
+    query_ = residual.size() > 0;
+    if (query_) {
+      // b = L_alpha(:, proposer) (x) Pi: this vehicle's slice is l_{i,proposer} Pi (its own row).
+      double l = tree.proposer == cfg_.id ? cfg_.l_self : 0.0;
+      for (const auto& [j, w] : cfg_.in_weights)
+        if (j == tree.proposer) l = w;
+      rhs_ = l * residual;
+    }
   } catch (const DesignError& e) {
     Drop(std::string(CodeText(kBadProposal)) + ": " + e.what(), out);
     return;
@@ -211,7 +257,7 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   D_ = candidate_.B_eff * candidate_.K;
   z_.resize(n_);
   for (Eigen::Index k = 0; k < n_; ++k) z_(k) = SeedEntry(cfg_.id, k);
-  if (!cfg_.leader_follower)
+  if (!cfg_.leader_follower && !query_)
     for (int l : cfg_.links) Send(out, l, TeamCertKind::kSeed, TeamCertPhase::kNone, 0, {z_.data(), z_.data() + n_});
 }
 
@@ -258,8 +304,10 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
     if (!outcome_.converged) code = kNotConverged;
     else if (!outcome_.certified) code = kNotCertified;
     else if (ok != n || n != outcome_.team_size) code = kRefused;
-    total = VectorXd(5);
-    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n;
+    if (query_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query changes no loop
+    const double steady2 = total(2);
+    total = VectorXd(6);
+    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2;
     phase = TeamCertPhase::kDecision;
   }
   if (!total.allFinite() && phase != TeamCertPhase::kDecision) {
@@ -277,6 +325,15 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
       outcome_.team_size = N;
       bound_ = static_cast<int>(n_) * (cfg_.leader_follower ? N : N - 1);
       max_steps_ = o.max_steps > 0 ? std::min(o.max_steps, bound_) : bound_;
+      norm0_ = norm;
+      if (query_ && norm == 0.0 && max_steps_ >= 1) {  // Pi = 0: e_s = 0
+        outcome_.converged = true;
+        outcome_.krylov_dim = 0;
+        outcome_.margin = std::numeric_limits<double>::quiet_NaN();
+        x_ = VectorXd::Zero(n_);
+        step_ = -2;
+        return;
+      }
       if (!(norm > 0) || max_steps_ < 1) {
         outcome_.converged = false;
         outcome_.krylov_dim = 0;
@@ -326,7 +383,12 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
       const bool commit = total(0) == 1.0;
       const int code = static_cast<int>(total(1));
       outcome_.margin = total(2);
-      if (commit) {
+      if (code == kAnswered) {
+        outcome_.state = TeamCertState::kAnswered;
+        outcome_.steady_cost_rate = 0.5 * total(5);
+        outcome_.steady_error = -x_;
+        outcome_.reason.clear();
+      } else if (commit) {
         if (commit_from_ >= 0) cfg_.loop = committed_;  // the previous commit is the loop in force now
         committed_ = candidate_;
         commit_from_ = outcome_.commit_step;
@@ -368,12 +430,34 @@ void TeamCertNode::EndStep(int step, double beta, std::vector<TeamCertMessage>& 
   }
   step_ = -2;  // finished at this vehicle: its own margin, then its vote (Advance)
   if (outcome_.converged) {
-    outcome_.margin = internal::MaxRealEig(MatrixXd(H_.topLeftCorner(outcome_.krylov_dim, outcome_.krylov_dim)));
+    const Eigen::Index d = outcome_.krylov_dim;
+    const MatrixXd Hd = H_.topLeftCorner(d, d);
+    outcome_.margin = internal::MaxRealEig(Hd);
     outcome_.certified = outcome_.margin < -o.min_decay;
+    if (query_) {
+      // M x = b on the invariant Krylov space of b: x = Q H^-1 (|b| e_1); e_s = -x.
+      VectorXd rhs = VectorXd::Zero(d);
+      rhs(0) = norm0_;
+      const VectorXd y = Eigen::FullPivLU<MatrixXd>(Hd).solve(rhs);
+      x_ = VectorXd::Zero(n_);
+      for (Eigen::Index k = 0; k < d; ++k) x_ += y(k) * Q_[static_cast<size_t>(k)];
+      if (!y.allFinite() || Eigen::FullPivLU<MatrixXd>(Hd).rank() < d) {
+        outcome_.converged = false;
+        outcome_.reason = "the closed loop is singular on the Krylov space of the residual";
+      }
+    }
   } else {
     outcome_.margin = std::numeric_limits<double>::quiet_NaN();
     outcome_.certified = false;
   }
+}
+
+double TeamCertNode::SteadyStage(const VectorXd& e) const {
+  // e' Q e + u' R u with u = K e, the feedback part of J (team_cost.h).
+  const double ee = cfg_.Q.size() ? e.dot(cfg_.Q * e) : e.squaredNorm();
+  if (!cfg_.R.size()) return ee;
+  const VectorXd u = candidate_.K * e;
+  return ee + u.dot(cfg_.R * u);
 }
 
 void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
@@ -393,8 +477,10 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
     }
     if (progress || !Running()) continue;
     if (!seeded_) {
-      // v_0: z (LF) or (L (x) I) z (LL, needs the in-neighbours' seeds).
-      if (cfg_.leader_follower) {
+      // v_0: z (LF) or (L (x) I) z (LL, needs the in-neighbours' seeds); b for a query.
+      if (query_) {
+        w_ = rhs_;
+      } else if (cfg_.leader_follower) {
         w_ = z_;
       } else {
         bool all = true;
@@ -430,8 +516,9 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
     }
     if (step_ == -2 && !voted_) {
       voted_ = true;
-      VectorXd part(2);
-      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step) ? 1.0 : 0.0), 1.0;
+      VectorXd part(3);
+      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step) ? 1.0 : 0.0), 1.0,
+          (query_ && x_.size() == n_) ? SteadyStage(x_) : 0.0;
       ReducedUp(TeamCertPhase::kVote, 0, part, out);
       progress = true;
     }
@@ -664,6 +751,70 @@ TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen:
   best.message = std::to_string(best.evaluations) + " team certificates evaluated, best margin " +
                  std::to_string(best.margin) + (best.certified ? " (certified)" : " (not certified)");
   return best;
+}
+
+}  // namespace fdir::supervisor_free
+
+namespace fdir::supervisor_free {
+
+StuckChoice ChooseStuckCompensation(const std::function<double(const Eigen::VectorXd&)>& steady_rate, int s,
+                                    const std::vector<Eigen::VectorXd>& candidates, double bound) {
+  if (s < 1) throw DesignError("ChooseStuckCompensation: " + std::to_string(s) + " usable channels, need >= 1");
+  if (!(bound > 0)) throw DesignError("ChooseStuckCompensation: bound is " + std::to_string(bound) + ", must be > 0");
+  for (size_t k = 0; k < candidates.size(); ++k)
+    if (candidates[k].size() != s)
+      throw DesignError("ChooseStuckCompensation: candidate " + std::to_string(k) + " has " +
+                        std::to_string(candidates[k].size()) + " entries, expected " + std::to_string(s));
+  StuckChoice out;
+  auto f = [&](const VectorXd& u) {
+    ++out.queries;
+    const double e = steady_rate(u);
+    return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+  };
+  // f(u) = u' G u + 2 g' u + f0 (f is |e_s|_Q^2 + |u_s|_R^2 up to 1/2, e_s affine in u): identify G, g, f0.
+  const VectorXd zero = VectorXd::Zero(s);
+  const double f0 = f(zero);
+  out.u = zero;
+  out.steady_rate_none = f0;
+  out.steady_rate = f0;
+  out.chosen = "none";
+  MatrixXd G(s, s);
+  VectorXd g(s);
+  for (int k = 0; k < s; ++k) {
+    const VectorXd e = VectorXd::Unit(s, k);
+    const double fp = f(e), fm = f(-e);
+    G(k, k) = (fp + fm) / 2 - f0;
+    g(k) = (fp - fm) / 4;
+  }
+  for (int k = 0; k < s; ++k)
+    for (int l = k + 1; l < s; ++l) {
+      const double fkl = f(VectorXd::Unit(s, k) + VectorXd::Unit(s, l));
+      G(k, l) = G(l, k) = (fkl - f0 - 2 * g(k) - 2 * g(l) - G(k, k) - G(l, l)) / 2;
+    }
+  std::vector<std::pair<std::string, VectorXd>> trial;
+  for (size_t k = 0; k < candidates.size(); ++k)
+    trial.emplace_back("candidate " + std::to_string(k), candidates[k].cwiseMax(-bound).cwiseMin(bound));
+  if (G.allFinite() && g.allFinite() && G.diagonal().minCoeff() > 0) {
+    // The box-constrained minimiser of the convex quadratic: projected coordinate descent (exact per
+    // coordinate; s is the number of usable channels, a handful).
+    VectorXd u = zero;
+    for (int sweep = 0; sweep < 200 * s; ++sweep)
+      for (int k = 0; k < s; ++k) {
+        const double rest = G.row(k).dot(u) - G(k, k) * u(k) + g(k);
+        u(k) = std::clamp(-rest / G(k, k), -bound, bound);
+      }
+    trial.emplace_back("minimiser", u);
+  }
+  for (const auto& [name, u] : trial) {
+    if (!u.allFinite()) continue;
+    const double e = f(u);
+    if (e < out.steady_rate) {
+      out.steady_rate = e;
+      out.u = u;
+      out.chosen = name;
+    }
+  }
+  return out;
 }
 
 }  // namespace fdir::supervisor_free

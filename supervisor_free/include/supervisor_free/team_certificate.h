@@ -34,6 +34,15 @@
 // Cost per step: one neighbour exchange (n doubles per link and direction) and two (near breakdown
 //   three) convergecasts of k + 2 doubles, each 2 depth(tree) rounds.
 //
+// Steady-error query (issue 14 item 3). With a stuck channel the proposer injects a constant residual
+// Pi and the team error settles at e_s = -M^-1 (L_alpha(:, p) (x) Pi) (stuck_compensation.h). The
+// same machinery solves it: the Arnoldi run starts from b = L_alpha(:, p) (x) Pi (vehicle i's slice
+// l_ip Pi, known from its own row), which lies in range(L (x) I) in LL; on the invariant Krylov
+// space of b, x = Q H^-1 (|b| e_1) exactly (GMRES at full dimension), each vehicle holding its
+// slice x_i, and the steady cost rate 1/2 sum_i (e_si' Q e_si + u_si' R u_si) (u_si = K_i e_si, the
+// feedback part of J, team_cost.h) is one more global sum (carried with the votes). Nothing is committed
+// (state Answered). ChooseStuckCompensation uses it.
+//
 // Propose / verify / commit. The proposer (the faulty vehicle) floods a proposal (id, commit step,
 // the loops it proposes: its own and possibly re-tuned neighbours') over the links; the first link
 // a vehicle hears it from (lowest id on a tie) becomes its tree parent. After the Arnoldi run each
@@ -107,6 +116,8 @@ struct TeamCertNodeConfig {
   std::vector<std::pair<int, double>> in_weights;  ///< (j, l_ij != 0), j an in-neighbour
   std::vector<int> links;                    ///< communication neighbours (both directions), ascending
   AgentLoop loop;                            ///< the loop in force (B_eff n x m, K m x n)
+  Eigen::MatrixXd Q;                         ///< n x n weight of e in a steady-error query (empty: I)
+  Eigen::MatrixXd R;                         ///< m x m weight of u = K e in a query (empty: no u term)
   bool leader_follower = true;
   TeamCertOptions options;
 };
@@ -117,9 +128,12 @@ struct TeamProposal {
   int proposer = 0;
   long commit_step = 0;  ///< the first step the new loops act; must be > the current step
   std::map<int, AgentLoop> loops;
+  /// Non-empty (n): a steady-error query instead of a certification (see the header comment):
+  /// the constant residual Pi the proposer injects; nothing is committed.
+  Eigen::VectorXd residual;
 };
 
-enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped };
+enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped, kAnswered };
 const char* ToString(TeamCertState state);
 
 /// Outcome of the last session at one vehicle.
@@ -136,6 +150,9 @@ struct TeamCertOutcome {
   int rounds = 0;           ///< rounds from the proposal to the end of the session at this vehicle
   long messages_sent = 0;   ///< by this vehicle in this session
   std::string reason;       ///< why rejected / dropped (empty when committed)
+  double steady_cost_rate = 0.0;   ///< query: 1/2 sum_i (e_si' Q e_si + u_si' R u_si), u_si = K_i e_si:
+                                   ///< the rate at which J grows at steady state (a global sum)
+  Eigen::VectorXd steady_error;    ///< query: this vehicle's slice of e_s (n)
 };
 
 class TeamCertNode {
@@ -170,6 +187,7 @@ class TeamCertNode {
                    std::vector<TeamCertMessage>& out);
   void Advance(long now_step, std::vector<TeamCertMessage>& out);
   void StartProduct(std::vector<TeamCertMessage>& out);
+  double SteadyStage(const Eigen::VectorXd& e) const;
   void EndStep(int step, double beta, std::vector<TeamCertMessage>& out);
   bool ReducedUp(TeamCertPhase phase, int step, const Eigen::VectorXd& own, std::vector<TeamCertMessage>& out);
   void OnTotal(TeamCertPhase phase, int step, const Eigen::VectorXd& total, long now_step,
@@ -202,6 +220,10 @@ class TeamCertNode {
   int bound_ = 0;                   // the dimension bound N n (LF), (N - 1) n (LL)
   double s1_ = 0.0, norm_max_ = 0.0;
   bool seeded_ = false;
+  bool query_ = false;              // steady-error query (proposal.residual given)
+  Eigen::VectorXd rhs_;             // query: b_i = l_{i,proposer} Pi
+  Eigen::VectorXd x_;               // query: slice of M^-1 b
+  double norm0_ = 0.0;              // |b| (query) or |v_0|
   bool voted_ = false;
 };
 
@@ -266,5 +288,25 @@ struct TeamGainSearchResult {
 TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen::MatrixXd&)>& certify,
                                     const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
                                     const TeamGainSearchOptions& options);
+
+/// Stuck compensation that minimises the team's predicted steady cost (issue 14 item 3).
+/// With Pi(u) = Bu u + c (Bu = B_S Gamma_hat_S on the usable channels, n x s; c = sum_k b^k u_hat^k
+/// of the stuck channels), e_s is affine in u, so the steady cost rate f(u) (TeamCertOutcome::
+/// steady_cost_rate) is a convex quadratic, identified exactly from 1 + 2s + s(s-1)/2 team queries
+/// (at 0, +-e_k, e_k + e_l); its minimiser over the box |u_k| <= bound (projected coordinate
+/// descent) is queried too, and the candidate with the smallest queried f among {0 (no
+/// compensation), the given candidates clipped to the box (e.g. the thesis' B-2 l1 solution), the
+/// minimiser} is returned, so the result is never worse than no compensation. `steady_rate` maps u
+/// (s) to f (in the agent: one query round; +inf if it did not converge).
+/// @throws DesignError on s = 0, bound <= 0 or a candidate of another size.
+struct StuckChoice {
+  Eigen::VectorXd u;              ///< s, the chosen compensation on the usable channels
+  double steady_rate = 0.0;       ///< its steady cost rate
+  double steady_rate_none = 0.0;  ///< without compensation (u = 0)
+  std::string chosen;             ///< "none" | "candidate k" | "minimiser"
+  int queries = 0;
+};
+StuckChoice ChooseStuckCompensation(const std::function<double(const Eigen::VectorXd&)>& steady_rate, int s,
+                                    const std::vector<Eigen::VectorXd>& candidates, double bound);
 
 }  // namespace fdir::supervisor_free

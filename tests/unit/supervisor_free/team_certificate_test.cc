@@ -8,6 +8,7 @@
 #include "case_study.h"
 #include "supervisor_free/design_error.h"
 #include "supervisor_free/reconfiguration.h"
+#include "supervisor_free/stuck_compensation.h"
 
 namespace fdir::supervisor_free {
 namespace {
@@ -157,7 +158,7 @@ TEST(TeamCertificate, ScenarioDRejectsTheLocalGainAndFindsATeamStableOne) {
   TeamData before = c.team;
   before.loops[2] = AgentLoop{c.B_eff, c.healthy.K};  // the fault acts, the old gain is in force
   TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
-  TeamProposal p{7, 3, 4001, {{3, AgentLoop{c.B_eff, c.K_local}}}};
+  TeamProposal p{7, 3, 4001, {{3, AgentLoop{c.B_eff, c.K_local}}}, {}};
   net.Certify(p, 4000);
   for (int id : net.ids()) {
     const TeamCertOutcome& o = net.node(id).outcome();
@@ -172,7 +173,7 @@ TEST(TeamCertificate, ScenarioDRejectsTheLocalGainAndFindsATeamStableOne) {
   int rounds = 0;
   auto certify = [&](const MatrixXd& K) {
     TeamCertNetwork trial(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
-    const TeamProposal q{1, 3, 4001, {{3, AgentLoop{c.B_eff, K}}}};
+    const TeamProposal q{1, 3, 4001, {{3, AgentLoop{c.B_eff, K}}}, {}};
     rounds += trial.Certify(q, 4000).rounds;
     const TeamCertOutcome& o = trial.node(3).outcome();
     Certificate cert;
@@ -198,7 +199,7 @@ TEST(TeamCertificate, ScenarioDRejectsTheLocalGainAndFindsATeamStableOne) {
 
   // Commit: every vehicle switches at the same step, none before.
   TeamCertNetwork commit(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
-  commit.Certify({8, 3, 4001, {{3, AgentLoop{c.B_eff, s.K}}}}, 4000);
+  commit.Certify({8, 3, 4001, {{3, AgentLoop{c.B_eff, s.K}}}, {}}, 4000);
   for (int id : commit.ids()) {
     EXPECT_EQ(commit.node(id).outcome().state, TeamCertState::kCommitted) << id;
     EXPECT_EQ(commit.node(id).outcome().commit_step, 4001);
@@ -222,7 +223,7 @@ TEST(TeamCertificate, LateProposalIsDropped) {
   const TeamData t = CaseHealthyLF();
   TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
   const MatrixXd K2 = 0.5 * t.loops[0].K;
-  net.Certify({3, 3, 100, {{3, AgentLoop{testing::CaseB(), K2}}}}, 100);  // commit step == now
+  net.Certify({3, 3, 100, {{3, AgentLoop{testing::CaseB(), K2}}}, {}}, 100);  // commit step == now
   for (int id : net.ids()) {
     EXPECT_EQ(net.node(id).outcome().state, TeamCertState::kDropped) << id;
     EXPECT_EQ(net.node(id).LoopAt(1000).K, t.loops[0].K);
@@ -231,7 +232,7 @@ TEST(TeamCertificate, LateProposalIsDropped) {
   // Also when the step passes during the round (1 round per step, commit 3 steps ahead): the
   // proposal is still dropped, never half applied.
   TeamCertNetwork slow(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
-  slow.Certify({4, 3, 103, {{3, AgentLoop{testing::CaseB(), K2}}}}, 100, /*rounds_per_step=*/1);
+  slow.Certify({4, 3, 103, {{3, AgentLoop{testing::CaseB(), K2}}}, {}}, 100, /*rounds_per_step=*/1);
   std::set<TeamCertState> states;
   for (int id : slow.ids()) {
     states.insert(slow.node(id).outcome().state);
@@ -246,7 +247,7 @@ TEST(TeamCertificate, VehicleLostMidRoundDropsTheProposal) {
   TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
   net.LoseVehicle(5, 20);
   const MatrixXd K2 = 0.9 * t.loops[0].K;
-  const auto run = net.Certify({5, 3, 1000, {{3, AgentLoop{testing::CaseB(), K2}}}}, 0);
+  const auto run = net.Certify({5, 3, 1000, {{3, AgentLoop{testing::CaseB(), K2}}}, {}}, 0);
   EXPECT_LT(run.rounds, 1000);
   for (int id : net.ids()) {
     if (id == 5) continue;
@@ -263,7 +264,7 @@ TEST(TeamCertificate, NonConvergenceIsDetected) {
   TeamCertOptions o;
   o.max_steps = 3;
   TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o));
-  net.Certify({6, 2, 10, {{2, AgentLoop{testing::CaseB(), t.loops[0].K}}}}, 0);
+  net.Certify({6, 2, 10, {{2, AgentLoop{testing::CaseB(), t.loops[0].K}}}, {}}, 0);
   for (int id : net.ids()) {
     const TeamCertOutcome& out = net.node(id).outcome();
     EXPECT_EQ(out.state, TeamCertState::kRejected) << id;
@@ -271,6 +272,69 @@ TEST(TeamCertificate, NonConvergenceIsDetected) {
     EXPECT_NE(out.reason.find("did not converge"), std::string::npos) << out.reason;
     EXPECT_EQ(net.node(id).LoopAt(10).K, t.loops[static_cast<size_t>(id - 1)].K);
   }
+}
+
+// Issue 14 item 3 (leaderless scenario D, vehicle 3's stern plane stuck at 1 rad): the team's own
+// steady-error query agrees with the centralised e_s, and the chosen compensation minimises the
+// predicted steady cost rate (Q = 100 I on e, R = I on u = K e), never worse than none nor than the
+// thesis' B-2 choice, within |u| <= 1 rad.
+TEST(TeamCertificate, StuckCompensationMinimisesTheTeamSteadyCost) {
+  const Graph g = testing::CaseGraphLL();
+  const MatrixXd L = LaplacianOf(g);
+  const MatrixXd Q = 100 * MatrixXd::Identity(4, 4);
+  const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), Q, kI2, g);
+  const ReconfigurationResult r =
+      ReconfigureAgent(MakeHealthyContext(testing::CaseA(), testing::CaseB(), Q, kI2, g, 3, h),
+                       {{2, FaultType::kStuck, 1.0, 0.0, 1.0}}, ReconfigurationMode::kLocal);
+  ASSERT_EQ(r.stuck_method, StuckMethod::kL1);
+  std::vector<AgentLoop> loops(6, AgentLoop{testing::CaseB(), h.K});
+  loops[2] = AgentLoop{r.B_eff, r.K};
+  ASSERT_LT(CertifyTeam(testing::CaseA(), L, loops, false).margin, 0.0);
+  const MatrixXd Bu = testing::CaseB().col(0);              // usable bow plane, Gamma_hat = 1
+  const Eigen::VectorXd c = testing::CaseB().col(1) * 1.0;  // stuck stern plane at 1 rad
+  auto central = [&](const Eigen::VectorXd& u) {
+    const Eigen::VectorXd e = SteadyStateError(testing::CaseA(), L, loops, 2, Bu * u + c, false);
+    double f = 0;
+    for (int j = 0; j < 6; ++j) {
+      const Eigen::VectorXd ej = e.segment(4 * j, 4), uj = loops[static_cast<size_t>(j)].K * ej;
+      f += 0.5 * (ej.dot(Q * ej) + uj.squaredNorm());
+    }
+    return f;
+  };
+  std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), g, loops);
+  for (auto& k : cfg) {
+    k.Q = Q;
+    k.R = kI2;
+  }
+  int queries = 0;
+  auto team = [&](const Eigen::VectorXd& u) {
+    TeamCertNetwork net(cfg);
+    net.Certify({100 + queries++, 3, 10, {}, Bu * u + c}, 0);
+    const TeamCertOutcome& o = net.node(3).outcome();
+    EXPECT_EQ(o.state, TeamCertState::kAnswered) << o.reason;
+    EXPECT_EQ(net.node(1).outcome().steady_cost_rate, o.steady_cost_rate);  // the same figure everywhere
+    EXPECT_EQ(net.node(1).LoopAt(100).K, loops[0].K);                       // a query commits nothing
+    return o.state == TeamCertState::kAnswered ? o.steady_cost_rate : std::numeric_limits<double>::infinity();
+  };
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
+  const Eigen::VectorXd b2 = r.ubar.head(1);
+  EXPECT_NEAR(team(none), central(none), 1e-6 * central(none));
+  EXPECT_NEAR(team(b2), central(b2), 1e-6 * central(b2));
+  const StuckChoice choice = ChooseStuckCompensation(team, 1, {b2}, 1.0);
+  EXPECT_LE(choice.steady_rate, choice.steady_rate_none);
+  EXPECT_LE(choice.steady_rate, central(b2) * (1 + 1e-9));
+  EXPECT_LE(choice.u.cwiseAbs().maxCoeff(), 1.0);
+  // The minimum over a fine grid of the box (centralised) is not below the choice.
+  double grid = std::numeric_limits<double>::infinity();
+  for (double u = -1; u <= 1; u += 1e-3) grid = std::min(grid, central(Eigen::VectorXd::Constant(1, u)));
+  EXPECT_LE(choice.steady_rate, grid * (1 + 1e-6));
+  RecordProperty("rate_none", std::to_string(choice.steady_rate_none));
+  RecordProperty("rate_b2", std::to_string(central(b2)));
+  RecordProperty("rate_chosen", std::to_string(choice.steady_rate));
+  RecordProperty("u_chosen", std::to_string(choice.u(0)));
+  RecordProperty("u_b2", std::to_string(b2(0)));
+  RecordProperty("chosen", choice.chosen);
+  RecordProperty("queries", std::to_string(choice.queries));
 }
 
 TEST(TeamCertificate, RejectsBadConfiguration) {
