@@ -157,6 +157,10 @@ int main(int argc, char** argv) {
                 "  (|K| <= %.2f): %s\n  K = [%.3f, %.3f, %.3f, %.3f], %d rounds, %ld messages, %.1f ms in one process\n",
                 certify(r.K).margin, so.bound, s.message.c_str(), s.K(0, 0), s.K(0, 1), s.K(0, 2), s.K(0, 3), rounds,
                 messages, ms);
+    MatrixXd K_issue = MatrixXd::Zero(2, 4);  // issue 14's example, found by a centralised search
+    K_issue.row(0) << 1.72, 9.36, 0.29, 2.61;
+    std::printf("  issue 14's K = [1.72, 9.36, 0.29, 2.61]: team margin %.4f by the team's own round; healthy K: max |K| %.2f\n",
+                certify(K_issue).margin, h.K.cwiseAbs().maxCoeff());
     ok = ok && s.certified;
   }
   return ok ? 0 : 1;
