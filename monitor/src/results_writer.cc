@@ -154,6 +154,20 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
       j["team_checks"].push_back({{"t", c.t}, {"event", c.event}, {"vehicle", c.vehicle}, {"margin", c.margin}, {"stable", c.stable}});
     j["team_margin_final"] = checks.back().margin;
   }
+  // Actuator limits (models' u_max): seconds each actuator spent at its limit (the plant clamps to it exactly).
+  for (const auto& v : s.vehicles) {
+    const scenario::Model& model = s.ModelOf(v.id);
+    if (model.u_max.size() == 0) continue;
+    if (!j.contains("saturation_seconds")) j["saturation_seconds"] = nlohmann::json::object();
+    std::vector<long> at_limit(static_cast<size_t>(model.m()), 0);
+    for (const StepRecord& r : record.steps(v.id))
+      if (r.has_truth)
+        for (int k = 0; k < model.m(); ++k)
+          if (std::abs(r.truth.u_applied[static_cast<size_t>(k)]) >= model.u_max(k)) ++at_limit[static_cast<size_t>(k)];
+    nlohmann::json per = nlohmann::json::array();
+    for (long c : at_limit) per.push_back(static_cast<double>(c) * s.timing.control_period);
+    j["saturation_seconds"][std::to_string(v.id)] = per;
+  }
   // Graph changes in the order they act (t = 0 included); seqs below the schedule's count are scheduled.
   j["graph_switches"] = nlohmann::json::array();
   const size_t scheduled = s.Switches(s.timing.duration).size();

@@ -166,7 +166,7 @@ void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
   for (const auto& item : node) {
     const std::string name = item.first.as<std::string>();
     const std::string field = "models." + name;
-    CheckKeys(item.second, field, {"A", "B", "C", "Bw"}, {"A", "B"});
+    CheckKeys(item.second, field, {"A", "B", "C", "Bw", "u_max"}, {"A", "B"});
     Model model;
     model.name = name;
     model.A = ReadMatrix(item.second["A"], field + ".A");
@@ -193,6 +193,16 @@ void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
       model.Bw = ReadMatrix(item.second["Bw"], field + ".Bw");
       if (model.Bw.rows() != n)
         throw ScenarioError(field + ".Bw", "must have n = " + std::to_string(n) + " rows, got " + std::to_string(model.Bw.rows()));
+    }
+    if (item.second["u_max"]) {
+      model.u_max = ReadVector(item.second["u_max"], field + ".u_max");
+      if (model.u_max.size() != model.m())
+        throw ScenarioError(field + ".u_max", "must have m = " + std::to_string(model.m()) + " entries, got " +
+                                                  std::to_string(model.u_max.size()));
+      for (Eigen::Index k = 0; k < model.u_max.size(); ++k)
+        if (!(model.u_max(k) > 0) || !std::isfinite(model.u_max(k)))
+          throw ScenarioError(field + ".u_max[" + std::to_string(k) + "]",
+                              "must be a finite limit > 0, got " + std::to_string(model.u_max(k)));
     }
     (*models)[name] = model;
   }

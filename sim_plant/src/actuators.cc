@@ -1,5 +1,10 @@
 #include "fdir/sim_plant/actuators.h"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 namespace fdir::sim_plant {
 
 using supervisor_free::FaultType;
@@ -27,8 +32,19 @@ Eigen::VectorXd Actuators::Apply(const Eigen::VectorXd& commanded) const {
       case FaultType::kOutage: applied(i) = 0.0; break;
       case FaultType::kStuck: applied(i) = c.stuck_value; break;
     }
+    if (u_max_.size()) applied(i) = std::clamp(applied(i), -u_max_(i), u_max_(i));
   }
   return applied;
+}
+
+void Actuators::SetLimits(const Eigen::VectorXd& u_max) {
+  if (u_max.size() != 0 && u_max.size() != size())
+    throw std::invalid_argument("Actuators::SetLimits: u_max has " + std::to_string(u_max.size()) + " entries, expected " +
+                                std::to_string(size()));
+  for (Eigen::Index k = 0; k < u_max.size(); ++k)
+    if (!(u_max(k) > 0) || !std::isfinite(u_max(k)))
+      throw std::invalid_argument("Actuators::SetLimits: u_max[" + std::to_string(k) + "] is " + std::to_string(u_max(k)));
+  u_max_ = u_max;
 }
 
 }  // namespace fdir::sim_plant

@@ -22,6 +22,7 @@ TeamPlant::TeamPlant(const scenario::Scenario& scenario)
     truth.u_commanded = Eigen::VectorXd::Zero(model.m());
     truth.u_applied = Eigen::VectorXd::Zero(model.m());
     truth.actuators = Actuators(model.m());
+    truth.actuators.SetLimits(model.u_max);
     truth.current = Eigen::VectorXd::Zero(model.Bw.cols());
     vehicles_.push_back(truth);
     // One exact discretisation of [B Bw]: the current is held over a step like the input.

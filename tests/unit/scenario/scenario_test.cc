@@ -42,6 +42,19 @@ TEST(Scenario, LeaderlessScenarioLoads) {
   EXPECT_EQ(s.FollowerIds().size(), 6u);
 }
 
+// Issue 14 item 4: actuator limits per model.
+TEST(Scenario, ActuatorLimits) {
+  EXPECT_EQ(LoadScenario(kDefault).ModelOf(3).u_max.size(), 0);  // not given: no limits
+  const Scenario s = LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_limited_planes.yaml");
+  ASSERT_EQ(s.ModelOf(3).u_max.size(), 2);
+  EXPECT_DOUBLE_EQ(s.ModelOf(3).u_max(0), 0.5);
+  EXPECT_DOUBLE_EQ(s.ModelOf(3).u_max(1), 0.5);
+  const std::string c = "    C: [[0, 0, 1, 0]]";
+  ExpectError(Edited(c, c + "\n    u_max: [0.5]"), "models.sentry_diving.u_max", "m = 2 entries");
+  ExpectError(Edited(c, c + "\n    u_max: [0.5, 0]"), "models.sentry_diving.u_max[1]", "> 0");
+  ExpectError(Edited(c, c + "\n    u_max: [-1, 1]"), "models.sentry_diving.u_max[0]", "got -1");
+}
+
 TEST(Scenario, UnknownFieldIsNamed) {
   ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  contrl_period: 0.05"), "timing.contrl_period",
               "unknown field");

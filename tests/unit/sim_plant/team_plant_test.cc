@@ -50,6 +50,40 @@ TEST(TeamPlant, FaultsActFromTheirStepChannelByChannel) {
   EXPECT_DOUBLE_EQ(applied[7](1), 12.0);       // the other channel is still stuck
 }
 
+// Issue 14 item 4: a model's u_max saturates what the actuators produce (also a stuck value), per
+// channel; without u_max nothing changes (FaultsActFromTheirStepChannelByChannel above).
+TEST(TeamPlant, ActuatorLimitsSaturateEveryChannel) {
+  const std::string text = R"(
+name: t
+timing: {control_period: 0.1, duration: 10}
+models:
+  m: {A: [[0, 1], [0, 0]], B: [[0, 0], [1, 1]], u_max: [3, 0.5]}
+vehicles:
+  - {id: 0, role: leader, model: m, x0: [0, 0]}
+  - {id: 1, model: m, x0: [1, 0]}
+leader: {reference: {points: [[0, 0, 0]]}}
+topology: {edges: [[0, 1]]}
+faults:
+  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck, value: 1.0}
+)";
+  TeamPlant plant(scenario::ParseScenario(text));
+  std::vector<Eigen::VectorXd> applied;
+  for (int k = 0; k < 5; ++k) {
+    plant.ApplyDueFaults();
+    Eigen::VectorXd u(2);
+    u << (k % 2 ? -5.0 : 2.0), 0.25;
+    plant.SetCommand(1, u);
+    applied.push_back(plant.Advance()[1].u_applied);
+  }
+  EXPECT_DOUBLE_EQ(applied[0](0), 2.0);   // inside the limit
+  EXPECT_DOUBLE_EQ(applied[1](0), -3.0);  // clamped to -u_max
+  EXPECT_DOUBLE_EQ(applied[1](1), 0.25);
+  EXPECT_DOUBLE_EQ(applied[3](1), 0.5);   // stuck at 1.0 rad, but the plane cannot pass its limit
+  Actuators a(2);
+  EXPECT_THROW(a.SetLimits(Eigen::VectorXd::Ones(3)), std::invalid_argument);
+  EXPECT_THROW(a.SetLimits(Eigen::VectorXd::Zero(2)), std::invalid_argument);
+}
+
 TEST(TeamPlant, IntegratesEveryVehicleAndHoldsZeroForLost) {
   TeamPlant plant(TwoVehicles());
   Eigen::VectorXd u(2);

@@ -64,6 +64,7 @@ struct Model {
   Eigen::MatrixXd B;   // n x m
   Eigen::MatrixXd C;   // p x n (identity when not given)
   Eigen::MatrixXd Bw;  // n x q, disturbance (ocean current) input; n x 0 when not given
+  Eigen::VectorXd u_max;  // m, actuator limits |u_k| <= u_max_k (> 0); empty when not given: no limits
   int n() const { return static_cast<int>(A.rows()); }
   int m() const { return static_cast<int>(B.cols()); }
   int p() const { return static_cast<int>(C.rows()); }

@@ -35,11 +35,17 @@ class Actuators {
   /// Channel k is healthy again.
   void Clear(int k);
 
-  /// u_applied = f(u_commanded) channel by channel. @param commanded m.
+  /// Limits |applied_k| <= u_max_k (m entries > 0; empty: none). They bound what the actuator
+  /// produces whatever its condition (a plane cannot be stuck beyond its travel).
+  void SetLimits(const Eigen::VectorXd& u_max);
+  const Eigen::VectorXd& limits() const { return u_max_; }
+
+  /// u_applied = f(u_commanded) channel by channel, then saturated. @param commanded m.
   Eigen::VectorXd Apply(const Eigen::VectorXd& commanded) const;
 
  private:
   std::vector<ActuatorCondition> channels_;
+  Eigen::VectorXd u_max_;
 };
 
 }  // namespace fdir::sim_plant
