@@ -2,6 +2,10 @@
 # vehicle limited to +-0.5 rad (issue 14 item 4): the plant saturates each plane at its limit and
 # summary.json reports the seconds each actuator spent there (saturation_seconds). The design does
 # not yet take the limits into account.
+# fdi.mode is oracle here (the team has no fault): the estimator FDI does not know the limits and
+# takes a plane held at its limit for a stuck plane (with mode estimator, vehicles 2, 3, 4 and 6
+# classify both planes as lost within seconds, and their agents stop: "AnalyseFaults: every actuator
+# is lost").
 # Thesis section 3.3.1: seven Sentry AUVs (diving plane), a leader and six
 # followers, healthy team (scenario A of Table 3.1).
 #
@@ -52,4 +56,4 @@ design:
   Q: 100
   R: identity
 fdi:
-  mode: estimator
+  mode: oracle
