@@ -8,12 +8,15 @@
 //
 // Usage: team_cert_bench [REPEATS]
 #include <algorithm>
+#include <map>
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "fdir/runtime/cli.h"
+#include "fdir/scenario/graph_checks.h"
+#include "fdir/scenario/scenario.h"
 #include "supervisor_free/certification.h"
 #include "supervisor_free/healthy_design.h"
 #include "supervisor_free/reconfiguration.h"
@@ -57,6 +60,103 @@ sf::Graph TeamGraph(int N, bool lf) {
 }
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+sf::Certificate TeamRound(const MatrixXd& A, const sf::Graph& g, const std::vector<sf::AgentLoop>& loops, int proposer,
+                          const sf::AgentLoop& proposed) {
+  sf::TeamCertNetwork net(sf::MakeTeamCertConfigs(A, g, loops));
+  net.Certify({1, proposer, 1, {{proposer, proposed}}, {}}, 0);
+  const auto& o = net.node(proposer).outcome();
+  sf::Certificate c;
+  c.margin = o.converged ? o.margin : std::numeric_limits<double>::infinity();
+  c.certified = o.state == sf::TeamCertState::kCommitted;
+  return c;
+}
+
+// Tables 3.1 / 3.2 with the oracle FDI, offline: each faulty vehicle re-designs in report order
+// (ReconfigureAgent in the scenario's mode, its neighbours' reconfigured loops known, as in the
+// agent), the team certifies the gain; when it is not team-stable the vehicle searches its usable
+// rows (SearchTeamGain, |K| <= max |K_healthy|). Margins: with Gamma_hat (what the team certifies)
+// and with the true Gamma (the monitor's check).
+bool TablesOffline() {
+  std::printf("\nTables 3.1/3.2 rows (oracle FDI, offline): local gain -> team margin; searched gain when needed\n");
+  std::printf("%-16s %8s %12s %12s %12s %12s %6s\n", "scenario", "vehicle", "team(local)", "true(local)",
+              "team(final)", "true(final)", "evals");
+  bool ok = true;
+  for (const char* name : {"lf_B_d250", "lf_C_d20", "lf_D_d10", "lf_E_d50_100", "lf_F_d0_1", "ll_B_d10", "ll_C_d10",
+                           "ll_D_d10"}) {
+    const fdir::scenario::Scenario s =
+        fdir::scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3/" + name + ".yaml");
+    const auto& model = s.ModelOf(s.FollowerIds().front());
+    const MatrixXd &A = model.A, &B = model.B, &Q = s.design.Q, &R = s.design.R;
+    const sf::Graph g = fdir::scenario::GraphOf(s);
+    const bool lf = g.leader.has_value();
+    const MatrixXd L = lf ? sf::FollowerLaplacianOf(g).L22 : sf::LaplacianOf(g);
+    const sf::HealthyDesign h = sf::DesignHealthy(A, B, Q, R, g);
+    const std::vector<int> ids = sf::FollowerIds(g);
+    std::vector<sf::AgentLoop> loops(ids.size(), sf::AgentLoop{B, h.K});
+    std::vector<Eigen::VectorXd> gamma(ids.size(), Eigen::VectorXd::Ones(B.cols()));
+    // Faults grouped per vehicle, in report order (t + delay).
+    std::map<double, std::map<int, std::vector<fdir::scenario::Fault>>> reports;
+    for (const auto& f : s.faults) reports[f.t + f.delay.value_or(s.fdi.delay)][f.vehicle].push_back(f);
+    for (const auto& [t, per] : reports)
+      for (const auto& [vid, faults] : per) {
+        const size_t i = static_cast<size_t>(std::find(ids.begin(), ids.end(), vid) - ids.begin());
+        sf::AgentDesignContext ctx = sf::MakeHealthyContext(A, B, Q, R, g, vid, h);
+        for (auto& nb : ctx.neighbours)
+          nb.loop = loops[static_cast<size_t>(std::find(ids.begin(), ids.end(), nb.id) - ids.begin())];
+        ctx.K_current = loops[i].K;
+        std::vector<sf::ActuatorFault> af;
+        for (const auto& f : faults) {
+          const double e = s.fdi.severity_error;
+          if (f.type == sf::FaultType::kLoe) {
+            const double gh = std::min(1.0, f.effectiveness * (1 + e));
+            af.push_back({f.actuator, sf::FaultType::kLoe, gh, std::abs(e) * gh, 0.0});
+            gamma[i](f.actuator - 1) = f.effectiveness;
+          } else {
+            af.push_back({f.actuator, f.type, 1.0, 0.0, f.value.value_or(0.0)});
+            gamma[i](f.actuator - 1) = 0.0;
+          }
+        }
+        const auto r = sf::ReconfigureAgent(ctx, af,
+                                            s.design.reconfiguration == fdir::scenario::ReconfigurationMode::kThesis
+                                                ? sf::ReconfigurationMode::kThesis
+                                                : sf::ReconfigurationMode::kLocal);
+        auto true_margin = [&](const MatrixXd& K) {
+          std::vector<sf::AgentLoop> t = loops;
+          for (size_t j = 0; j < ids.size(); ++j) t[j].B_eff = B * gamma[j].asDiagonal();
+          t[i].K = K;
+          for (size_t j = 0; j < ids.size(); ++j)
+            if (j != i && loops[j].K == h.K) t[j].K = h.K;
+          return sf::CertifyTeam(A, L, t, lf).margin;
+        };
+        const sf::Certificate local = TeamRound(A, g, loops, vid, sf::AgentLoop{r.B_eff, r.K});
+        MatrixXd K = r.K;
+        double team_final = local.margin;
+        int evals = 0;
+        if (!local.certified) {
+          MatrixXd Kh = h.K;
+          std::vector<int> rows;
+          for (int k = 0; k < B.cols(); ++k)
+            if (r.B_eff.col(k).norm() == 0) Kh.row(k).setZero(); else rows.push_back(k);
+          sf::TeamGainSearchOptions so;
+          so.bound = h.K.cwiseAbs().maxCoeff();
+          so.max_evaluations = 300;
+          const auto found = sf::SearchTeamGain(
+              [&](const MatrixXd& Kt) { return TeamRound(A, g, loops, vid, sf::AgentLoop{r.B_eff, Kt}); }, {r.K, Kh}, rows, so);
+          evals = found.evaluations;
+          if (found.certified) {
+            K = found.K;
+            team_final = found.margin;
+          }
+          ok = ok && found.certified;
+        }
+        std::printf("%-16s %8d %12.4f %12.4f %12.4f %12.4f %6d\n", name, vid, local.margin, true_margin(r.K), team_final,
+                    true_margin(K), evals);
+        loops[i] = sf::AgentLoop{r.B_eff, K};
+      }
+  }
+  return ok;
+}
 
 }  // namespace
 
@@ -163,5 +263,6 @@ int main(int argc, char** argv) {
                 certify(K_issue).margin, h.K.cwiseAbs().maxCoeff());
     ok = ok && s.certified;
   }
+  ok = TablesOffline() && ok;
   return ok ? 0 : 1;
 }
