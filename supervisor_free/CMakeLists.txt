@@ -31,6 +31,7 @@ add_library(fdir_supervisor_free STATIC
   src/hinf_analysis.cc
   src/output_regulation.cc
   src/output_regulation_loop.cc
+  src/output_regulation_mission.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -437,4 +437,52 @@ RegulationReconfiguration ReconfigureRegulationVehicle(const RegulationTeam& tea
                                                        const RegulationWeights& weights,
                                                        const RegulationOptions& options, double h);
 
+// ---------------------------------------------------------------------------------------------
+// The bound (6.38) along a mission (what fdir_design prints for a chapter-6 scenario).
+
+/// One fault of a mission: vehicle `index` (Laplacian order) gets `fault` at t; the FDI reports it
+/// at t_report >= t, and the vehicle then re-designs with every fault reported to it so far.
+struct RegulationFaultEvent {
+  int index = 0;
+  ActuatorFault fault;
+  double t = 0.0;
+  double t_report = 0.0;
+};
+
+/// The corrected bound (6.38), the printed one and the exact cost J^f of the continuous loop in
+/// force after the last report, from one deviation point.
+struct RegulationBoundPoint {
+  double t = 0.0;             ///< where the deviation is taken
+  double bound = 0.0;         ///< corrected (6.38)
+  double thesis_bound = 0.0;  ///< printed (6.38)
+  double exact = 0.0;         ///< J^f = int_t^inf (dy'Q dy + du'R du) of the linear loop
+};
+
+/// The mission of the continuous model: healthy team from (x0, X_c = 0, w0) at t = 0; each fault
+/// acts on the plant at its t; at each report the vehicle re-designs (ReconfigureRegulationVehicle at
+/// period h, keeping its controller state); the loop is propagated exactly (one matrix exponential
+/// per segment, w' = S w alongside). The bound is taken for the loop in force after the last report,
+/// at two points:
+///   thesis_point:  t = t_f (the first fault; 0 without faults), x(t_f) of the model, X_c(t_f) = 0
+///                  (the thesis' choice, which ignores the report delay);
+///   reached_point: t = t_r (the last report), the model's z(t_r) with its controller states: the
+///                  cost-to-go of the reconfigured loop from where the delay left it.
+/// Deviations are from the steady state of the final loop (SolveTeamRegulatorEquations).
+/// status: kOk; kBadInput (sizes, a report before its fault); kUncertified (a re-design refused, or
+/// the final Abar_1 not Hurwitz: no bound); kNoSolution (a Lyapunov/Sylvester equation failed).
+struct MissionRegulationBound {
+  RegulationStatus status = RegulationStatus::kBadInput;
+  std::string reason;
+  double t_fault = 0.0;
+  double t_reconfigured = 0.0;
+  std::vector<int> reconfigured;  ///< Laplacian indices that re-designed, in report order
+  RegulationBoundPoint thesis_point, reached_point;
+};
+/// @param x0 per vehicle (Laplacian order) the initial plant state, n_i; w0 the exo state, r.
+MissionRegulationBound MissionBound(const RegulationTeam& team, const TeamRegulationDesign& healthy,
+                                    const std::vector<RegulationFaultEvent>& events,
+                                    const std::vector<RegulationWeights>& weights, const RegulationOptions& options,
+                                    const std::vector<Eigen::VectorXd>& x0, const Eigen::Ref<const Eigen::VectorXd>& w0,
+                                    double h);
+
 }  // namespace fdir::supervisor_free

@@ -4,6 +4,7 @@
 // with their status and reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -156,6 +157,54 @@ TEST(Ch6Tool, ModeAndImpossibleFaultsAreRefused) {
   EXPECT_EQ(r.code, exit_code::kFailed);
   EXPECT_EQ(r.j["status"], "bad input");
   EXPECT_NE(r.j["reason"].get<std::string>().find("every actuator is lost"), std::string::npos) << r.j["reason"];
+}
+
+// The bound (6.38) of each scenario's mission: a bound (corrected >= exact J^f > 0) at both points;
+// the thesis' point (x(t_f), X_c(t_f) = 0) does not depend on the report delay, the state reached at
+// the report does, and its bound and cost grow with the delay; the printed matrix goes negative.
+TEST(Ch6Tool, BoundOfTheMissionHoldsAndGrowsWithTheDelay) {
+  const ToolRun a = Tool({kDir + "ch6_A.yaml", "--json"});
+  ASSERT_EQ(a.code, exit_code::kOk) << a.err;
+  const json& ba = a.j["bound"];
+  ASSERT_EQ(ba["status"], "certified") << ba["reason"];
+  EXPECT_EQ(ba["t_fault"], 0.0);
+  EXPECT_TRUE(ba["reconfigured"].empty());
+  EXPECT_EQ(ba["thesis_point"], ba["reached_point"]);  // no fault: both at t = 0 from x0, X_c = 0
+  EXPECT_GT(ba["thesis_point"]["exact"].get<double>(), 0.0);
+  EXPECT_LE(ba["thesis_point"]["exact"].get<double>(), ba["thesis_point"]["bound"].get<double>());
+  EXPECT_LT(ba["thesis_point"]["thesis_bound"].get<double>(), 0.0);
+  EXPECT_NE(Tool({kDir + "ch6_A.yaml"}).out.find("bound (6.38), corrected: certified"), std::string::npos);
+  const std::vector<std::pair<std::vector<std::string>, std::vector<int>>> groups = {
+      {{"B_d3", "B_d7", "B_d10"}, {2, 5}}, {{"C_d6", "C_d12", "C_d17"}, {4, 5}}, {{"D_d2", "D_d12", "D_d20"}, {1, 4, 6}}};
+  for (const auto& [names, ids] : groups) {
+    double last_bound = 0.0, last_exact = 0.0;
+    json first_thesis;
+    for (const std::string& name : names) {
+      const ToolRun r = Tool({kDir + "ch6_" + name + ".yaml", "--json"});
+      ASSERT_EQ(r.code, exit_code::kOk) << name << ": " << r.err;
+      const json& b = r.j["bound"];
+      ASSERT_EQ(b["status"], "certified") << name << ": " << b["reason"];
+      std::vector<int> got = b["reconfigured"].get<std::vector<int>>();
+      std::sort(got.begin(), got.end());
+      EXPECT_EQ(got, ids) << name;
+      EXPECT_EQ(b["t_fault"], 50.0) << name;
+      for (const char* point : {"thesis_point", "reached_point"}) {
+        EXPECT_GT(b[point]["exact"].get<double>(), 0.0) << name << " " << point;
+        EXPECT_LE(b[point]["exact"].get<double>(), b[point]["bound"].get<double>()) << name << " " << point;
+      }
+      if (first_thesis.is_null()) first_thesis = b["thesis_point"];
+      EXPECT_NEAR(b["thesis_point"]["bound"].get<double>(), first_thesis["bound"].get<double>(),
+                  1e-6 * first_thesis["bound"].get<double>())
+          << name;
+      EXPECT_GT(b["reached_point"]["bound"].get<double>(), last_bound) << name;
+      EXPECT_GT(b["reached_point"]["exact"].get<double>(), last_exact) << name;
+      last_bound = b["reached_point"]["bound"].get<double>();
+      last_exact = b["reached_point"]["exact"].get<double>();
+    }
+  }
+  // The printed matrix gives a negative "bound" of a non-negative cost (docs/design/ch6.md §10).
+  const ToolRun c = Tool({kDir + "ch6_C_d6.yaml", "--json"});
+  EXPECT_LT(c.j["bound"]["thesis_point"]["thesis_bound"].get<double>(), 0.0);
 }
 
 }  // namespace

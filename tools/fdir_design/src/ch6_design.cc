@@ -102,6 +102,55 @@ std::vector<sf::TruePlantInput> AssumedPlants(const sf::RegulationTeam& team,
   return plants;
 }
 
+json PointJson(const sf::RegulationBoundPoint& p) {
+  return {{"t", Number(p.t)}, {"bound", Number(p.bound)}, {"thesis_bound", Number(p.thesis_bound)},
+          {"exact", Number(p.exact)}};
+}
+
+// The bound (6.38) of the scenario's mission (MissionBound): its faults at their times, each reported
+// after its oracle delay (the fault's own delay, else fdi.delay), from the scenario's x0 and w0.
+json BoundJson(const scenario::Scenario& s, const scenario::Ch6Problem& p, const sf::TeamRegulationDesign& healthy) {
+  json j = {{"status", "not computed"}, {"reason", ""}};
+  if (!healthy.ok()) {
+    j["reason"] = "the healthy design failed";
+    return j;
+  }
+  const sf::Graph graph = scenario::GraphOf(s);
+  std::vector<sf::RegulationFaultEvent> events;
+  for (const scenario::Fault& f : s.faults) {
+    if (f.type == sf::FaultType::kNone) {
+      j["reason"] = "the scenario clears a fault (vehicle " + std::to_string(f.vehicle) +
+                    "): the bound is stated for faults that stay";
+      return j;
+    }
+    sf::RegulationFaultEvent e;
+    e.index = sf::FollowerIndex(graph, f.vehicle);
+    e.fault.actuator = f.actuator;
+    e.fault.type = f.type;
+    if (f.type == sf::FaultType::kLoe) e.fault.effectiveness = f.effectiveness;
+    if (f.type == sf::FaultType::kStuck) e.fault.stuck_value = f.value.value_or(0.0);  // Ch6ProblemOf requires a value
+    e.t = f.t;
+    e.t_report = f.t + f.delay.value_or(s.fdi.delay);
+    events.push_back(e);
+  }
+  std::vector<Eigen::VectorXd> x0;
+  for (int id : p.team.ids) x0.push_back(s.VehicleById(id).x0);
+  const sf::MissionRegulationBound b =
+      sf::MissionBound(p.team, healthy, events, p.weights, p.options, x0, s.exo->w0, p.control_period);
+  j["status"] = StatusText(b.status);
+  j["reason"] = b.reason;
+  j["t_fault"] = Number(b.t_fault);
+  j["t_reconfigured"] = Number(b.t_reconfigured);
+  json ids = json::array();
+  for (int i : b.reconfigured) ids.push_back(p.team.ids[static_cast<size_t>(i)]);
+  j["reconfigured"] = ids;
+  if (b.status == sf::RegulationStatus::kOk) {
+    j["thesis_point"] = PointJson(b.thesis_point);
+    j["reached_point"] = PointJson(b.reached_point);
+  }
+  return j;
+}
+
 }  // namespace
 
 DesignReport RunCh6Design(const DesignRequest& request, const scenario::Scenario& s) {
@@ -148,6 +197,7 @@ DesignReport RunCh6Design(const DesignRequest& request, const scenario::Scenario
                             {"holds", healthy.gershgorin[i].holds}});
     j["vehicles"] = vehicles;
     j["gershgorin"] = gershgorin;
+    j["bound"] = BoundJson(s, p, healthy);
     j["solve_ms"] = Number(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     report.exit_code = ExitCode(status);
     return report;
@@ -213,6 +263,19 @@ std::string Ch6HumanSummary(const json& j) {
   o << "\n  max Re eig(Abar_1) " << num(j["certificate"]["abar1"]) << ", max Re eig(Abar_3) " << num(j["certificate"]["abar3"])
     << ", max |eig| " << num(j["certificate"]["stiffness"]) << "; sampled at h = " << num(j["control_period"])
     << " s: spectral radius " << num(j["sampled"]["spectral_radius"]) << "; " << num(j["solve_ms"]) << " ms\n";
+  if (j.contains("bound")) {
+    const json& b = j["bound"];
+    o << "  bound (6.38), corrected: " << b["status"].get<std::string>();
+    if (!b["reason"].get<std::string>().empty()) o << ": " << b["reason"].get<std::string>();
+    if (b.contains("thesis_point"))
+      o << "\n    at t_f = " << num(b["thesis_point"]["t"]) << " s (X_c(t_f) = 0, the thesis' point): J^ub "
+        << num(b["thesis_point"]["bound"]) << ", printed (6.38) " << num(b["thesis_point"]["thesis_bound"])
+        << ", exact J^f " << num(b["thesis_point"]["exact"]) << "\n    at the last report t = "
+        << num(b["reached_point"]["t"]) << " s (state reached): J^ub " << num(b["reached_point"]["bound"])
+        << ", printed (6.38) " << num(b["reached_point"]["thesis_bound"]) << ", exact J^f "
+        << num(b["reached_point"]["exact"]);
+    o << "\n";
+  }
   for (const json& v : j["vehicles"]) {
     o << "  vehicle " << v["id"].get<int>() << ": " << v["status"].get<std::string>();
     if (v.contains("eta2"))

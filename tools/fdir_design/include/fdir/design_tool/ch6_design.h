@@ -9,7 +9,11 @@
 //   spectral_radius, certified, reason}, solve_ms, vehicles (one object per designed vehicle:
 //   id, channels, Br, ur, stuck_residual, exact_stuck_compensation, Cc1, Cc2, Bc1, Bc2, X2, eta2,
 //   P, degree, mu).
-// Healthy: also mu, kappa_min (kappa: auto), gershgorin (the literal Theorem 6.1 test, per vehicle).
+// Healthy: also mu, kappa_min (kappa: auto), gershgorin (the literal Theorem 6.1 test, per vehicle),
+//   bound: the bound (6.38), corrected, of the scenario's mission (supervisor_free::MissionBound: the
+//   scenario's faults, each reported after its oracle delay, from x0 and w0): status, reason, t_fault,
+//   t_reconfigured, reconfigured (ids), thesis_point and reached_point {t, bound (corrected),
+//   thesis_bound (the printed matrix), exact (J^f of the final linear loop from that point)}.
 // Re-design: also vehicle, faults, members (the vehicles certified together), healthy_status.
 #pragma once
 
