@@ -21,7 +21,7 @@ with open(os.path.join(REPO, "VERSION")) as f:
 PROGRAMS = ["sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fault_inject", "graph_switch", "fdir_design",
             "scenario_check", "hls_baseline", "design_bench", "fdi_bench", "transport_echo", "transport_discovery_check"]
 SCRIPTS = ["launch_scripts/run_scenario", "launch_scripts/reproduce_ch3", "launch_scripts/reproduce_ch4", "launch_scripts/reproduce_ch5",
-           "bench/run_benchmarks", "launch_scripts/build", "launch_scripts/install_deps"]
+           "bench/run_benchmarks", "launch_scripts/reproduce_ch6", "launch_scripts/build", "launch_scripts/install_deps"]
 
 # For each program taking numbers: a command line that is valid but for the flag under test
 # (so the refusal can only come from that flag). A valid run of these would start a process that
@@ -39,6 +39,7 @@ BASE = {
     "launch_scripts/reproduce_ch4": ["--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch5": ["--out", "/nonexistent-out"],
     "bench/run_benchmarks": [],
+    "launch_scripts/reproduce_ch6": ["--out", "/nonexistent-out"],
 }
 # Valid command lines of the others, for the unknown-flag check (a missing required flag would
 # otherwise be reported first).
@@ -60,7 +61,8 @@ def check(condition, message):
 
 def run(argv):
     """(exit status, stdout, stderr) of argv, which must end within 30 s."""
-    cmd = ([sys.executable] if argv[0].endswith(("run_scenario", "reproduce_ch3", "reproduce_ch4", "reproduce_ch5", "run_benchmarks"))
+    cmd = ([sys.executable] if argv[0].endswith(("run_scenario", "reproduce_ch3", "reproduce_ch4", "reproduce_ch5", "run_benchmarks",
+                                         "reproduce_ch6"))
            else []) + argv
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
