@@ -23,8 +23,16 @@ Ch6RegulationLaw::Ch6RegulationLaw(const scenario::Scenario& scenario, int vehic
   if (!team_.ok()) throw sf::DesignError("Ch6RegulationLaw: healthy design: " + team_.reason);
   sampled_ = sf::DiscretizeRegulationController(team_.controllers[static_cast<size_t>(index_)], problem_.control_period);
   if (sampled_.status != sf::RegulationStatus::kOk) throw sf::DesignError("Ch6RegulationLaw: " + sampled_.reason);
-  const sf::RegulationCertificate local = sf::CertifyRegulation(problem_.team, team_.designs,
-                                                                sf::LocalMembers(problem_.team, index_));
+  const std::vector<int> members = sf::LocalMembers(problem_.team, index_);
+  const sf::RegulationCertificate local = sf::CertifyRegulation(problem_.team, team_.designs, members);
+  // A period the sampled loop of the vehicle and its neighbours cannot take is refused before the
+  // run (run_scenario checks the whole team the same way; an agent started by hand checks here).
+  std::vector<sf::TruePlantInput> assumed;
+  for (int i = 0; i < problem_.team.size(); ++i)
+    assumed.push_back(sf::PlantAssumedBy(problem_.team.vehicles[static_cast<size_t>(i)], team_.designs[static_cast<size_t>(i)]));
+  const sf::SampledLoopCheck period =
+      sf::CheckControlPeriod(problem_.team, team_.controllers, assumed, members, problem_.control_period);
+  if (!period.certified()) throw sf::DesignError("Ch6RegulationLaw: timing.control_period: " + period.reason);
   certificate_ = local.margin;
   xc_ = Eigen::VectorXd::Zero(sampled_.Phi.rows());
   description_ = fmt::format("chapter-6 internal-model controller (P1 + P2, kappa {:.4g}, mu_i {:.4g}), local max Re eig "

@@ -14,6 +14,7 @@
 #include "fdir/agent/laws/ch6_regulation_law.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
+#include "supervisor_free/design_error.h"
 #include "supervisor_free/zero_order_hold.h"
 
 namespace fdir::agent {
@@ -112,6 +113,21 @@ TEST(Ch6RegulationLaw, SharesOutputsOnlyAndKeepsItsGainWhenItCannotReconfigure) 
   EXPECT_NE(r.message.find("every actuator is lost"), std::string::npos) << r.message;
   EXPECT_TRUE(law.Loop().K.isApprox(before.K, 0.0));
   EXPECT_NE(law.Describe().find("chapter-6"), std::string::npos);
+}
+
+TEST(Ch6RegulationLaw, RefusesAControlPeriodItsNeighbourhoodCannotTake) {
+  scenario::Scenario s = scenario::LoadScenario(kB);
+  s.timing.control_period = 1.0;
+  try {
+    Ch6RegulationLaw law(s, 2);
+    FAIL() << "a 1-s control period was accepted";
+  } catch (const sf::DesignError& e) {
+    EXPECT_NE(std::string(e.what()).find("timing.control_period: control period h = 1 s too long for vehicles {1, 2, 4}"),
+              std::string::npos)
+        << e.what();
+  }
+  s.timing.control_period = 0.02;
+  EXPECT_NO_THROW(Ch6RegulationLaw(s, 2));
 }
 
 }  // namespace
