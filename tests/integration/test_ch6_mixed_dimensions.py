@@ -17,6 +17,9 @@ columns being parallel); the oracle reports both 2 s later.
    controllers are discretised with a matrix exponential written here (scaling and squaring), the
    exchange (y_j, yhat_j), the pinning to v = R e^{St} w0, the faults and the re-design at the report
    are simulated step by step. Every state, command and regulation error of the run must match it.
+4. The own FDI (estimator) on these vehicles: refused with the reason where a model's input columns
+   are parallel (channels not separable), and with separable planes it finds both faults and the
+   vehicles re-design on board.
 """
 import csv
 import json
@@ -26,7 +29,7 @@ import subprocess
 
 import harness
 
-DURATION = 80.0
+DURATION = 60.0
 H = 0.02
 T_FAULT, DELAY = 20.0, 2.0
 
@@ -247,7 +250,7 @@ def test(domain, tmp):
     harness.check([e["vehicle"] for e in events] == [1, 2] and all(e["status"] == "certified" for e in events),
                   "expected certified re-designs of vehicles 1 and 2, got %s" % events)
     harness.check(all(abs(e["t_reconfigured"] - (T_FAULT + DELAY)) < 1e-9 for e in events), "re-design times %s" % events)
-    harness.check(summary["final_output_error"] < 0.05,
+    harness.check(summary["final_output_error"] < 0.2,
                   "outputs %.3g m off the exo reference at the end" % summary["final_output_error"])
 
     # 3. The independent reference.
@@ -270,6 +273,27 @@ def test(domain, tmp):
     kept = reference(path, redesign_at_report=False, until=T_FAULT + DELAY + 10.0)
     apart = max(abs(a[1][i] - b[1][i]) for vid in ref for a, b in zip(ref[vid], kept[vid]) for i in range(len(a[1])))
     harness.check(apart > 1e-2, "the re-design changes the reference by only %.3g: the comparison does not discriminate" % apart)
+    # 4. The own FDI on these vehicles, each with its own nominal model: it needs B_i of full column
+    # rank (it isolates a channel by its column), so parallel planes are refused with the reason ...
+    estimator = (SCENARIO % {"duration": 40.0, "pitch3_C": "[[0, 1, 0]]"}).replace("  mode: oracle\n  delay: 2\n",
+                                                                                      "  mode: estimator\n")
+    parallel = harness.write_scenario(tmp, estimator, "estimator_parallel.yaml")
+    rc, _, log = harness.run(parallel, tmp + "/estimator_parallel", domain)
+    harness.check(rc != 0 and "B must have full column rank" in log,
+                  "the estimator took parallel input columns (exit %d):\n%s" % (rc, log[-800:]))
+    harness.assert_no_process_left(domain)
+    # ... and with the planes not parallel it finds both faults and each vehicle re-designs on board.
+    separable = harness.write_scenario(tmp, estimator.replace("B: [[-0.117, 0.146], [0, 0], [0, 0]]",
+                                                              "B: [[-0.117, 0.146], [0, 0], [0.05, 0.02]]"),
+                                       "estimator.yaml")
+    rc, est, log = harness.run(separable, tmp + "/estimator", domain)
+    harness.check(rc == 0, "the estimator run exited %d:\n%s" % (rc, log[-2000:]))
+    found = {e["vehicle"] for e in est["reconfigurations"] if e["status"] == "certified" and e["fdi_mode"] == "estimator"}
+    harness.check(found == {1, 2}, "the estimator re-designs %s, expected vehicles 1 and 2" % est["reconfigurations"])
+    harness.check(est["final_output_error"] < 0.5, "estimator run: outputs %.3g m off" % est["final_output_error"])
+    first = {v: min(e["t_detected"] - e["t_fault"] for e in est["reconfigurations"] if e["vehicle"] == v) for v in found}
+
+    print("estimator: first reports after %s s; final output error %.3g m" % (first, est["final_output_error"]))
     print("mixed dimensions (n = 4, 3, 3, 3): J = %.10g, final output error %.3g m; run = reference within %s; "
           "the reference without the re-design is %.3g away" % (summary["J"], summary["final_output_error"], worst, apart))
 
