@@ -410,6 +410,65 @@ TEST(Bound, CorrectedBoundHoldsAndThePrintedOneIsNegative) {
   }
 }
 
+// The bound along a mission: a combined fault on one vehicle (LOE on the bow plane, the stern plane
+// stuck) re-designed at its report; the bound holds at both points and the thesis' point ignores the
+// delay; bad missions are refused with the reason.
+std::vector<VectorXd> X0() {
+  const double depth0[6] = {2, -1, 3, -2, 1, -3};
+  std::vector<VectorXd> x;
+  for (double z : depth0) x.push_back((VectorXd(4) << 0, 0, z, 0).finished());
+  return x;
+}
+
+TEST(Bound, MissionBoundOfACombinedFaultOnOneVehicle) {
+  const auto team = Ch6Team();
+  const auto healthy = DesignTeamRegulation(team, Healthy(), Weights(), Ch6Options(kKappa));
+  ASSERT_TRUE(healthy.ok()) << healthy.reason;
+  const VectorXd w0 = (VectorXd(2) << 0.0, 0.1).finished();
+  double last = 0.0;
+  RegulationBoundPoint thesis;
+  for (double delta : {1.0, 4.0}) {
+    const std::vector<RegulationFaultEvent> events = {{3, Loe(1, 0.6), 50.0, 50.0 + delta},
+                                                      {3, Stuck(2, 0.5), 50.0, 50.0 + delta}};
+    const auto b = MissionBound(team, healthy, events, Weights(), Ch6Options(kKappa), X0(), w0, 0.02);
+    ASSERT_EQ(b.status, RegulationStatus::kOk) << b.reason;
+    EXPECT_EQ(b.reconfigured, std::vector<int>{3});
+    EXPECT_DOUBLE_EQ(b.t_fault, 50.0);
+    EXPECT_DOUBLE_EQ(b.t_reconfigured, 50.0 + delta);
+    for (const auto& p : {b.thesis_point, b.reached_point}) {
+      EXPECT_GT(p.exact, 0.0);
+      EXPECT_LE(p.exact, p.bound);
+    }
+    if (delta == 1.0) thesis = b.thesis_point;
+    EXPECT_NEAR(b.thesis_point.bound, thesis.bound, 1e-6 * thesis.bound);
+    EXPECT_GT(b.reached_point.exact, last);  // the unreconfigured loop is unstable: a later report costs more
+    last = b.reached_point.exact;
+  }
+}
+
+TEST(Bound, MissionBoundRefusesBadMissionsWithTheReason) {
+  const auto team = Ch6Team();
+  const auto healthy = DesignTeamRegulation(team, Healthy(), Weights(), Ch6Options(kKappa));
+  ASSERT_TRUE(healthy.ok()) << healthy.reason;
+  const VectorXd w0 = (VectorXd(2) << 0.0, 0.1).finished();
+  auto bound = [&](const std::vector<RegulationFaultEvent>& e, std::vector<VectorXd> x0 = X0()) {
+    return MissionBound(team, healthy, e, Weights(), Ch6Options(kKappa), x0, w0, 0.02);
+  };
+  auto early = bound({{1, Outage(2), 50.0, 49.0}});
+  EXPECT_EQ(early.status, RegulationStatus::kBadInput);
+  EXPECT_NE(early.reason.find("0 <= t <= t_report"), std::string::npos) << early.reason;
+  auto cleared = bound({{1, ActuatorFault{2, FaultType::kNone}, 50.0, 50.0}});
+  EXPECT_NE(cleared.reason.find("cleared fault"), std::string::npos) << cleared.reason;
+  auto all_lost = bound({{1, Outage(1), 50.0, 52.0}, {1, Outage(2), 50.0, 52.0}});
+  EXPECT_EQ(all_lost.status, RegulationStatus::kBadInput);
+  EXPECT_NE(all_lost.reason.find("vehicle 2: AnalyseFaults: every actuator is lost"), std::string::npos) << all_lost.reason;
+  auto x0 = X0();
+  x0[2] = VectorXd::Zero(3);
+  auto sized = bound({}, x0);
+  EXPECT_EQ(sized.status, RegulationStatus::kBadInput);
+  EXPECT_NE(sized.reason.find("x0 of vehicle 3 must have n_i = 4"), std::string::npos) << sized.reason;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sampled controller and control period.
 
