@@ -363,28 +363,19 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
       spdlog::info("vehicle {}: neighbour {} reports a reconfigured loop (t = {:.3f} s)", id_, s.vehicle, s.t);
     }
-    const FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
-    for (const fdi::FdiEvent& event : found.news) {
-      const int32_t kind = event.kind == fdi::FdiEvent::Kind::kDetected  ? transport::kFdirDetected
-                           : event.kind == fdi::FdiEvent::Kind::kCleared ? transport::kFdirCleared
-                                                                         : transport::kFdirIsolated;
-      transport::FdirStatus s = runtime::FdirHeader(id_, m, kind, runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
-      runtime::PackChannels(found.channels, &s);
-      s.t_fault = event.status.t_fault_start;
-      s.t_detected = event.status.t_detected;
-      s.certified = 1;  // the gain in force is still the certified one
-      WriteFdir(s);
-      spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
-                   event.actuator, event.t, fdi::ToString(event.status.state), event.status.confidence);
+    if (!FdiAfterCommand()) {
+      // Lockstep: the FDI of step k, run while the neighbours' states travel (ObserveEarly), or now.
+      FaultMonitorOutput found = early_ && early_->first == m.step ? std::move(early_->second) : Observe(m, x);
+      early_.reset();
+      Act(m, found);
     }
-    if (found.report) Reconfigure(m, *found.report);
   }
   ControlOutput out = law_->Step(InputFor(m, x));
   if (fault_monitor_) {
     const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
-    fault_monitor_->CommandSent(out.u);
+    if (!FdiAfterCommand()) fault_monitor_->CommandSent(out.u);
   }
   // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
   UpdateSubscriptions(m.step + 1);
@@ -395,6 +386,13 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   c.m = m_;
   CopyTo(out.u, &c.u);
   command_writer_->Write(c);
+  if (fault_monitor_ && FdiAfterCommand()) {
+    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
+    // finds acts from the next step's command (one control period later than in lockstep).
+    const FaultMonitorOutput found = Observe(m, x);
+    fault_monitor_->CommandSent(out.u);
+    Act(m, found);
+  }
   transport::Telemetry t;
   t.vehicle = id_;
   t.step = m.step;
@@ -406,6 +404,38 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   CopyTo(out.u_feedback, &t.u_feedback);
   telemetry_writer_->Write(t);
   inbox_.Prune(m.step);  // earlier steps are never needed again
+}
+
+FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
+  const auto start = Clock::now();
+  FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
+  fdi_time_ += Clock::now() - start;
+  return found;
+}
+
+void AgentNode::ObserveEarly(const transport::Measurement& m) {
+  // The estimator needs only this vehicle's measurement and its previous command: in lockstep it
+  // runs before the neighbours' states are in, with the same inputs and so the same outputs as
+  // when it ran after them; ComputeAndPublish applies the result where it always did.
+  if (!lockstep_ || !fault_monitor_ || fault_monitor_->NeedsFaultLog()) return;  // see FdiAfterCommand
+  early_.emplace(m.step, Observe(m, ToVector(m.x, n_)));
+}
+
+void AgentNode::Act(const transport::Measurement& m, const FaultMonitorOutput& found) {
+  for (const fdi::FdiEvent& event : found.news) {
+    const int32_t kind = event.kind == fdi::FdiEvent::Kind::kDetected  ? transport::kFdirDetected
+                         : event.kind == fdi::FdiEvent::Kind::kCleared ? transport::kFdirCleared
+                                                                       : transport::kFdirIsolated;
+    transport::FdirStatus s = runtime::FdirHeader(id_, m, kind, runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
+    runtime::PackChannels(found.channels, &s);
+    s.t_fault = event.status.t_fault_start;
+    s.t_detected = event.status.t_detected;
+    s.certified = 1;  // the gain in force is still the certified one
+    WriteFdir(s);
+    spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
+                 event.actuator, event.t, fdi::ToString(event.status.state), event.status.confidence);
+  }
+  if (found.report) Reconfigure(m, *found.report);
 }
 
 int AgentNode::Run() {
@@ -438,6 +468,7 @@ int AgentNode::Run() {
         PublishState(current);
         state_published_step_ = current.step;
         waiting_since_ = Clock::now();
+        ObserveEarly(current);
       }
       Drain();
       const StepGaps gaps = inbox_.Gaps(current);
@@ -476,10 +507,11 @@ int AgentNode::Run() {
     spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
-  spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
-               exit_code_ == exit_code::kOk ? "finished" : "aborted",
+  spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us; "
+               "FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
-               std::chrono::duration<double, std::micro>(compute_time_).count() / steps);
+               std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
+               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
   return exit_code_;
 }
 

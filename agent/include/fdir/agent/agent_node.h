@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fdir/agent/fault_monitor.h"
@@ -64,6 +65,16 @@ class AgentNode {
   /// Step `m`: applies the neighbours' reports, runs the fault monitor, computes and publishes.
   void ComputeAndPublish(const transport::Measurement& m);
   void PublishState(const transport::Measurement& m);
+  /// The fault monitor on step `m` (timed: fdi_time_).
+  FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x);
+  /// Lockstep, estimator: Observe(m) as soon as the state of step m is published, into early_.
+  void ObserveEarly(const transport::Measurement& m);
+  /// Realtime with the estimator: the FDI of step k runs after Command(k) is written and acts from
+  /// step k + 1 (a command waits for no FDI). Lockstep, and the oracle (which needs the plant's
+  /// fault log of the step): it acts from step k, as the thesis' loop does.
+  bool FdiAfterCommand() const { return !lockstep_ && fault_monitor_ && !fault_monitor_->NeedsFaultLog(); }
+  /// Broadcasts the monitor's news and re-designs for its report.
+  void Act(const transport::Measurement& m, const FaultMonitorOutput& found);
   /// A fault report: re-design, then an FDIR report of the outcome.
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
@@ -116,7 +127,8 @@ class AgentNode {
   std::optional<std::chrono::steady_clock::time_point> waiting_since_;
   long state_published_step_ = -1;
   int exit_code_ = -1;
-  std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0};  // benchmark figures
+  std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
+  std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   const long lead_steps_;                   // scenario::SubscriptionLeadSteps
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
