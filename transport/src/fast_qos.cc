@@ -23,6 +23,12 @@ constexpr int32_t kMaxSamples = 100000;
 const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
+// Socket buffers. Fast DDS leaves the system default (net.core.rmem_default, often 208 kB): with
+// 32 vehicles one step's burst of commands and states overflowed it (receive-buffer drops, each a
+// retransmission after a heartbeat). Cyclone asks for 1 MiB by default; these match or exceed it.
+// The kernel caps them at net.core.rmem_max / wmem_max without an error.
+constexpr uint32_t kReceiveBufferBytes = 4u << 20;
+constexpr uint32_t kSendBufferBytes = 1u << 20;
 
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
@@ -75,6 +81,8 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, 
 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);
+  udp->receiveBufferSize = kReceiveBufferBytes;
+  udp->sendBufferSize = kSendBufferBytes;
   if (!IsAnyAddress(network.interface_address)) {
     udp->interfaceWhiteList.push_back(ResolveIPv4(network.interface_address, "interface address"));
   }
