@@ -375,7 +375,6 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
     const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
-    if (!FdiAfterCommand()) fault_monitor_->CommandSent(out.u);
   }
   // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
   UpdateSubscriptions(m.step + 1);
@@ -389,9 +388,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   if (fault_monitor_ && FdiAfterCommand()) {
     // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
     // finds acts from the next step's command (one control period later than in lockstep).
-    const FaultMonitorOutput found = Observe(m, x);
-    fault_monitor_->CommandSent(out.u);
-    Act(m, found);
+    Act(m, Observe(m, x));
   }
   transport::Telemetry t;
   t.vehicle = id_;
@@ -487,6 +484,9 @@ int AgentNode::Run() {
             spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s; dropped", id_, source,
                          current.step, scenario_.timing.lost_timeout / 2.0);
       }
+      // The plant says which command it held over the last step: an older one than the last sent
+      // means that command came late (realtime), or was rejected.
+      if (current.held_step >= 0 && current.held_step < current.step - 1) ++late_commands_;
       neighbour_wait_ += Clock::now() - *waiting_since_;
       const auto compute_start = Clock::now();
       ComputeAndPublish(current);
@@ -507,8 +507,9 @@ int AgentNode::Run() {
     spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
-  spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us; "
-               "FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
+  spdlog::info("vehicle {}: run {}; commands held late by the plant {}; timing per step: wait for neighbours {:.1f} us, "
+               "control and publish {:.1f} us; FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
+               late_commands_,
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);

@@ -1,5 +1,8 @@
 #include "fdir/agent/fault_monitor.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "fdi/oracle_fdi.h"
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/wire_codec.h"
@@ -29,8 +32,14 @@ class EstimatorMonitor final : public FaultMonitor {
 
   FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
                              const std::vector<transport::FaultApplied>&) override {
+    if (m.held_step >= 0 && (m.m < 0 || m.m > transport::kMaxInputs))
+      throw std::invalid_argument("Measurement.m: " + std::to_string(m.m) + " inputs held (0 to " +
+                                  std::to_string(transport::kMaxInputs) + ")");
     FaultMonitorOutput out;
-    fdi_.Observe(m.t, x, sent_);
+    // What the plant applied, not what this agent sent: in realtime a late command is not applied
+    // (the plant holds the previous one), and taking the sent one for it looks like a fault.
+    // Lockstep: the plant holds exactly the command sent, bit for bit. Empty before the first.
+    fdi_.Observe(m.t, x, m.held_step >= 0 ? runtime::ToVector(m.u_held, m.m) : Eigen::VectorXd());
     for (const fdi::FdiEvent& event : fdi_.TakeEvents())
       if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
     if (!out.news.empty()) out.channels = fdi_.status();
@@ -40,11 +49,9 @@ class EstimatorMonitor final : public FaultMonitor {
 
   // A small bounded dither on suspected channels tells LOE from stuck sooner (fdi/estimator_fdi.h).
   Eigen::VectorXd Probe(double t, int) const override { return fdi_.ProbingSignal(t); }
-  void CommandSent(const Eigen::VectorXd& u) override { sent_ = u; }
 
  private:
   fdi::EstimatorFdi fdi_;
-  Eigen::VectorXd sent_;  // m, the last command sent (dither included); empty before the first
 };
 
 class OracleMonitor final : public FaultMonitor {

@@ -167,7 +167,13 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
       }
       if (!r.has_telemetry) break;
       const Eigen::Map<const Eigen::VectorXd> e(r.telemetry.e.data(), n);
-      const Eigen::Map<const Eigen::VectorXd> u(r.telemetry.u_feedback.data(), m);
+      // The feedback the plant applied: when Command(k) came late (realtime) it held the command
+      // of PlantTruth.command_step, whose feedback part that step's telemetry gives.
+      const transport::Telemetry* applied = &r.telemetry;
+      if (r.has_truth && r.truth.command_step >= 0 && r.truth.command_step < k &&
+          steps[static_cast<size_t>(r.truth.command_step)].has_telemetry)
+        applied = &steps[static_cast<size_t>(r.truth.command_step)].telemetry;
+      const Eigen::Map<const Eigen::VectorXd> u(applied->u_feedback.data(), m);
       stage.push_back(supervisor_free::StageCost(e, u, s.design.Q, R));
     }
     figures.J_per_vehicle[id] = supervisor_free::TrapezoidIntegral(stage, dt);

@@ -44,6 +44,7 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   faults_applied_.assign(plant_.vehicles().size(), 0);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
+  held_step_.assign(plant_.vehicles().size(), -1);
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -159,6 +160,9 @@ void PlantNode::PublishMeasurements() {
     m.lost_mask = mask;
     m.faults_applied = faults_applied_[i];
     m.graph_seq = graph_seq;
+    m.held_step = held_step_[i];
+    m.m = static_cast<int32_t>(v.u_commanded.size());
+    CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
   }
 }
@@ -188,6 +192,7 @@ void PlantNode::DrainCommands() {
         continue;
       }
       plant_.SetCommand(c.vehicle, Eigen::Map<const Eigen::VectorXd>(c.u.data(), m));
+      held_step_[index] = c.step;
     }
   }
 }
@@ -229,7 +234,7 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
   for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
-    ++deadline_misses_;  // the previous command is held (zero-order hold)
+    ++deadline_misses_;  // the previous command is held (zero-order hold): Measurement.held_step says so
     if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
       spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
                    scenario_.timing.lost_timeout);
@@ -280,6 +285,7 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
     t.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &t.u_commanded);
     CopyTo(v.u_applied, &t.u_applied);
+    t.command_step = held_step_[static_cast<size_t>(plant_.index_of(v.id))];
     truth_writer_->Write(t);
   }
 }

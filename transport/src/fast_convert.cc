@@ -43,6 +43,9 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.lost_mask, fast.lost_mask());
   visit(plain.faults_applied, fast.faults_applied());
   visit(plain.graph_seq, fast.graph_seq());
+  visit(plain.held_step, fast.held_step());
+  visit(plain.m, fast.m());
+  visit(plain.u_held, fast.u_held());
 }
 
 template <class P, class F, class V>
@@ -78,6 +81,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u_commanded, fast.u_commanded());
   visit(plain.u_applied, fast.u_applied());
+  visit(plain.command_step, fast.command_step());
 }
 
 template <class P, class F, class V>

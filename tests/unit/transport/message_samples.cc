@@ -64,6 +64,9 @@ Measurement MakeMeasurement(int seed) {
   s.lost_mask = Mask(seed);
   s.faults_applied = Int32(seed, 5);
   s.graph_seq = Int32(seed, 6);
+  s.held_step = Int64(seed, 7);
+  s.m = Int32(seed, 8);
+  s.u_held = Array<kMaxInputs>(seed, 9);
   return s;
 }
 
@@ -99,6 +102,7 @@ PlantTruth MakePlantTruth(int seed) {
   s.m = Int32(seed, 5);
   s.u_commanded = Array<kMaxInputs>(seed, 6);
   s.u_applied = Array<kMaxInputs>(seed, 7);
+  s.command_step = Int64(seed, 8);
   return s;
 }
 
@@ -269,6 +273,9 @@ void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.faults_applied, actual.faults_applied);
   EXPECT_EQ(expected.graph_seq, actual.graph_seq);
+  EXPECT_EQ(expected.held_step, actual.held_step);
+  EXPECT_EQ(expected.m, actual.m);
+  EXPECT_EQ(expected.u_held, actual.u_held);
 }
 
 void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
@@ -298,6 +305,7 @@ void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u_commanded, actual.u_commanded);
   EXPECT_EQ(expected.u_applied, actual.u_applied);
+  EXPECT_EQ(expected.command_step, actual.command_step);
 }
 
 void ExpectSame(const Telemetry& expected, const Telemetry& actual) {

@@ -130,6 +130,7 @@ class AgentNode {
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
+  long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours
   const long lead_steps_;                   // scenario::SubscriptionLeadSteps
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
   std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for

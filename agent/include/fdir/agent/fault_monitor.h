@@ -1,6 +1,7 @@
 // How an agent learns of its own actuator faults, behind one interface:
 //   estimator  its own FDI (fdi::EstimatorFdi) on its measured state and the
-//              commands it sent; it may add a small probing dither;
+//              command the plant held (Measurement.u_held: the one sent, or an older
+//              one when it came late); it may add a small probing dither;
 //   oracle     the plant's ground-truth fault log, reported after fdi.delay
 //              (the thesis' assumption for its tables; runs are labelled so).
 // No DDS: the agent hands each step's measurement (and, for the oracle, the
@@ -37,14 +38,13 @@ class FaultMonitor {
   virtual const char* mode() const = 0;
   /// True when the monitor needs the plant's fault log (InboxSources::fault_log).
   virtual bool NeedsFaultLog() const = 0;
-  /// Step k: the measurement, its state `x` (n), and the fault-log records of this vehicle that the
-  /// plant published up to step k and the monitor has not seen yet.
+  /// Step k: the measurement (with the command the plant held over step k - 1 to k), its state `x`
+  /// (n), and the fault-log records of this vehicle that the plant published up to step k and the
+  /// monitor has not seen yet.
   virtual FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
                                      const std::vector<transport::FaultApplied>& records) = 0;
   /// The dither to add to step k's command (m entries; zero unless a channel is being probed).
   virtual Eigen::VectorXd Probe(double /*t*/, int inputs) const { return Eigen::VectorXd::Zero(inputs); }
-  /// The command actually sent for step k, dither included.
-  virtual void CommandSent(const Eigen::VectorXd& u) { (void)u; }
 };
 
 /// The scenario's fault monitor (fdi.mode) for follower `vehicle_id`.

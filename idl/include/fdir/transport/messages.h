@@ -34,6 +34,12 @@ struct Measurement {
   // Graphs in force so far (GraphState.seq of the current one; 0: the scenario's
   // first): a vehicle applies NeighbourSet seq before it acts on step k.
   int32_t graph_seq = 0;
+  // The command the plant held over step k - 1 to k: the one of step held_step (k - 1 when it came
+  // in time; older when Command(k - 1) was late or rejected, realtime; -1: none yet, u_held zero).
+  // An FDI compares the motion with this command, not with the one it sent.
+  int64_t held_step = -1;
+  int32_t m = 0;
+  InputArray u_held{};
 };
 
 /// Agent i -> the agents that listen to it (topic StateTopic(i)): its shared state at step k.
@@ -69,6 +75,7 @@ struct PlantTruth {
   int32_t m = 0;
   InputArray u_commanded{};  // the command the plant held over step k
   InputArray u_applied{};    // what the actuators produced (after faults)
+  int64_t command_step = -1;  // the step u_commanded was sent for (< step: Command(step) was late; -1: none yet)
 };
 
 /// Agent i -> monitor (topic kTelemetryTopic): what the controller computed at step k.

@@ -69,6 +69,7 @@ class PlantNode {
   std::set<int> answered_;
   std::vector<std::chrono::steady_clock::time_point> last_answer_;  // per vehicle index
   std::vector<long> last_command_step_;                                // per vehicle index
+  std::vector<long> held_step_;  // per vehicle index: the step of the command held (-1: none yet)
   std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
   // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
