@@ -46,6 +46,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.held_step, fast.held_step());
   visit(plain.m, fast.m());
   visit(plain.u_held, fast.u_held());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -59,6 +60,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u0, fast.u0());
   visit(plain.fdir_reports, fast.fdir_reports());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -68,6 +70,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.step, fast.step());
   visit(plain.m, fast.m());
   visit(plain.u, fast.u());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -82,6 +85,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.u_commanded, fast.u_commanded());
   visit(plain.u_applied, fast.u_applied());
   visit(plain.command_step, fast.command_step());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -95,6 +99,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u, fast.u());
   visit(plain.u_feedback, fast.u_feedback());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -104,6 +109,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.state, fast.state());
   visit(plain.certificate, fast.certificate());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -116,6 +122,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.lost_mask, fast.lost_mask());
   visit(plain.deadline_misses, fast.deadline_misses());
   visit(plain.wall_seconds, fast.wall_seconds());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -142,6 +149,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.certificate, fast.certificate());
   visit(plain.design_mode, fast.design_mode());
   visit(plain.certified, fast.certified());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -156,6 +164,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.value, fast.value());
   visit(plain.apply_now, fast.apply_now());
   visit(plain.t_apply, fast.t_apply());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -165,6 +174,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.accepted, fast.accepted());
   visit(plain.t_apply, fast.t_apply());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -179,6 +189,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.stuck_value, fast.stuck_value());
   visit(plain.request_id, fast.request_id());
   visit(plain.scenario_index, fast.scenario_index());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -193,6 +204,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.edge_count, fast.edge_count());
   visit(plain.edge_from, fast.edge_from());
   visit(plain.edge_to, fast.edge_to());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -205,6 +217,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.pinned, fast.pinned());
   visit(plain.count, fast.count());
   visit(plain.in_neighbours, fast.in_neighbours());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -214,6 +227,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.graph, fast.graph());
   visit(plain.apply_now, fast.apply_now());
   visit(plain.t_apply, fast.t_apply());
+  visit(plain.run_id, fast.run_id());
 }
 
 template <class P, class F, class V>
@@ -224,6 +238,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.t_apply, fast.t_apply());
   visit(plain.seq, fast.seq());
   visit(plain.reason, fast.reason());
+  visit(plain.run_id, fast.run_id());
 }
 
 // `auto& fast`: a generated accessor that returned a copy would not compile here, not write into a temporary.

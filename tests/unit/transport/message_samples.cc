@@ -67,6 +67,7 @@ Measurement MakeMeasurement(int seed) {
   s.held_step = Int64(seed, 7);
   s.m = Int32(seed, 8);
   s.u_held = Array<kMaxInputs>(seed, 9);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -80,6 +81,7 @@ VehicleState MakeVehicleState(int seed) {
   s.m = Int32(seed, 5);
   s.u0 = Array<kMaxInputs>(seed, 6);
   s.fdir_reports = Int32(seed, 7);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -89,6 +91,7 @@ Command MakeCommand(int seed) {
   s.step = Int64(seed, 1);
   s.m = Int32(seed, 2);
   s.u = Array<kMaxInputs>(seed, 3);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -103,6 +106,7 @@ PlantTruth MakePlantTruth(int seed) {
   s.u_commanded = Array<kMaxInputs>(seed, 6);
   s.u_applied = Array<kMaxInputs>(seed, 7);
   s.command_step = Int64(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -116,6 +120,7 @@ Telemetry MakeTelemetry(int seed) {
   s.m = Int32(seed, 5);
   s.u = Array<kMaxInputs>(seed, 6);
   s.u_feedback = Array<kMaxInputs>(seed, 7);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -125,6 +130,7 @@ ParticipantStatus MakeParticipantStatus(int seed) {
   s.state = Int32(seed, 1);
   s.certificate = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -137,6 +143,7 @@ RunStatus MakeRunStatus(int seed) {
   s.lost_mask = Mask(seed);
   s.deadline_misses = Int64(seed, 5);
   s.wall_seconds = Real(seed, 6);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -163,6 +170,7 @@ FdirStatus MakeFdirStatus(int seed) {
   s.certificate = Real(seed, 18);
   s.design_mode = Int32(seed, 19);
   s.certified = Int32(seed, 20);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -177,6 +185,7 @@ FaultCommand MakeFaultCommand(int seed) {
   s.value = Real(seed, 6);
   s.apply_now = Int32(seed, 7);
   s.t_apply = Real(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -186,6 +195,7 @@ FaultAck MakeFaultAck(int seed) {
   s.accepted = Int32(seed, 1);
   s.t_apply = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -200,6 +210,7 @@ FaultApplied MakeFaultApplied(int seed) {
   s.stuck_value = Real(seed, 6);
   s.request_id = Int64(seed, 7);
   s.scenario_index = Int32(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -214,6 +225,7 @@ GraphState MakeGraphState(int seed) {
   s.edge_count = Int32(seed, 6);
   s.edge_from = IntArray<kMaxGraphEdges>(seed, 7);
   s.edge_to = IntArray<kMaxGraphEdges>(seed, 8);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -226,6 +238,7 @@ NeighbourSet MakeNeighbourSet(int seed) {
   s.pinned = Int32(seed, 4);
   s.count = Int32(seed, 5);
   s.in_neighbours = IntArray<kMaxVehicles>(seed, 6);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -235,6 +248,7 @@ GraphSwitchCommand MakeGraphSwitchCommand(int seed) {
   s.graph = Text<kGraphNameLength>(seed + 1);
   s.apply_now = Int32(seed, 2);
   s.t_apply = Real(seed, 3);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -245,6 +259,7 @@ GraphSwitchAck MakeGraphSwitchAck(int seed) {
   s.t_apply = Real(seed, 2);
   s.seq = Int32(seed, 3);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.run_id = kSampleRun;
   return s;
 }
 
@@ -276,6 +291,7 @@ void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.held_step, actual.held_step);
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u_held, actual.u_held);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
@@ -287,6 +303,7 @@ void ExpectSame(const VehicleState& expected, const VehicleState& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u0, actual.u0);
   EXPECT_EQ(expected.fdir_reports, actual.fdir_reports);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const Command& expected, const Command& actual) {
@@ -294,6 +311,7 @@ void ExpectSame(const Command& expected, const Command& actual) {
   EXPECT_EQ(expected.step, actual.step);
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u, actual.u);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
@@ -306,6 +324,7 @@ void ExpectSame(const PlantTruth& expected, const PlantTruth& actual) {
   EXPECT_EQ(expected.u_commanded, actual.u_commanded);
   EXPECT_EQ(expected.u_applied, actual.u_applied);
   EXPECT_EQ(expected.command_step, actual.command_step);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
@@ -317,6 +336,7 @@ void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u, actual.u);
   EXPECT_EQ(expected.u_feedback, actual.u_feedback);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actual) {
@@ -324,6 +344,7 @@ void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actu
   EXPECT_EQ(expected.state, actual.state);
   EXPECT_EQ(expected.certificate, actual.certificate);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
@@ -334,6 +355,7 @@ void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.deadline_misses, actual.deadline_misses);
   EXPECT_EQ(expected.wall_seconds, actual.wall_seconds);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
@@ -358,6 +380,7 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(Bits(expected.certificate), Bits(actual.certificate));
   EXPECT_EQ(expected.design_mode, actual.design_mode);
   EXPECT_EQ(expected.certified, actual.certified);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultCommand& expected, const FaultCommand& actual) {
@@ -370,6 +393,7 @@ void ExpectSame(const FaultCommand& expected, const FaultCommand& actual) {
   EXPECT_EQ(Bits(expected.value), Bits(actual.value));
   EXPECT_EQ(expected.apply_now, actual.apply_now);
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
@@ -382,6 +406,7 @@ void ExpectSame(const FaultAck& expected, const FaultAck& actual) {
   };
   EXPECT_EQ(text(expected), text(actual));
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const FaultApplied& expected, const FaultApplied& actual) {
@@ -394,6 +419,7 @@ void ExpectSame(const FaultApplied& expected, const FaultApplied& actual) {
   EXPECT_EQ(Bits(expected.stuck_value), Bits(actual.stuck_value));
   EXPECT_EQ(expected.request_id, actual.request_id);
   EXPECT_EQ(expected.scenario_index, actual.scenario_index);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphState& expected, const GraphState& actual) {
@@ -406,6 +432,7 @@ void ExpectSame(const GraphState& expected, const GraphState& actual) {
   EXPECT_EQ(expected.edge_count, actual.edge_count);
   EXPECT_EQ(expected.edge_from, actual.edge_from);
   EXPECT_EQ(expected.edge_to, actual.edge_to);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual) {
@@ -416,6 +443,7 @@ void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual) {
   EXPECT_EQ(expected.pinned, actual.pinned);
   EXPECT_EQ(expected.count, actual.count);
   EXPECT_EQ(expected.in_neighbours, actual.in_neighbours);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& actual) {
@@ -423,6 +451,7 @@ void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& ac
   EXPECT_EQ(expected.graph, actual.graph);
   EXPECT_EQ(expected.apply_now, actual.apply_now);
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
@@ -431,6 +460,7 @@ void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
   EXPECT_EQ(expected.seq, actual.seq);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
 }  // namespace fdir::transport::testing
