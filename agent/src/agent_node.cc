@@ -404,7 +404,9 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
-  telemetry_writer_->Write(t);
+  // Telemetry is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+  if (!telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
+    spdlog::warn("vehicle {}: telemetry of step {} dropped: the monitor does not take it (dead or stalled?)", id_, m.step);
   inbox_.Prune(m.step);  // earlier steps are never needed again
 }
 

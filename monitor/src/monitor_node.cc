@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 
 #include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
 
 #include "fdir/monitor/team_verification.h"
 #include "fdir/runtime/exit_codes.h"
@@ -18,14 +21,23 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 }  // namespace
 
-MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, std::string out_dir,
-                         std::string backends)
-    : scenario_(scenario), participant_(participant), out_dir_(std::move(out_dir)), backends_(std::move(backends)), record_(scenario) {
+MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, MonitorOptions options)
+    : scenario_(scenario), participant_(participant), options_(std::move(options)), out_dir_(options_.out_dir), record_(scenario) {
+  std::filesystem::create_directories(out_dir_);
+  if (options_.resume) resumed_ = LoadEvents(out_dir_ + "/events.jsonl", &record_);
+  lost_mask_ = resumed_.lost_mask;
+  events_ = std::make_unique<EventLog>(out_dir_ + "/events.jsonl", options_.resume);
+  trajectory_ = std::make_unique<TrajectoryStream>(&record_, out_dir_ + "/trajectory.csv", options_.resume);
+  const long from = trajectory_->next_step();
+  events_->Note(options_.resume ? "monitor_resume" : "monitor_start", from, static_cast<double>(from) * scenario.timing.control_period,
+                nlohmann::json{{"rows_on_disk", trajectory_->rows_written()}});
+  events_->Flush();
   truth_reader_ = participant_->CreateReader<transport::PlantTruth>(transport::kPlantTruthTopic);
   telemetry_reader_ = participant_->CreateReader<transport::Telemetry>(transport::kTelemetryTopic);
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   fault_command_reader_ = participant_->CreateReader<transport::FaultCommand>(transport::kFaultCommandTopic);
   fault_ack_reader_ = participant_->CreateReader<transport::FaultAck>(transport::kFaultAckTopic);
+  fault_applied_reader_ = participant_->CreateReader<transport::FaultApplied>(transport::kFaultAppliedTopic);
   if (scenario.topology.Switching())
     graph_reader_ = participant_->CreateReader<transport::GraphState>(transport::kGraphStateTopic);
   for (int id : scenario.FollowerIds())
@@ -38,38 +50,125 @@ void MonitorNode::Drain() {
   while (truth_reader_->Take(&truth)) record_.Add(truth);
   transport::Telemetry telemetry;
   while (telemetry_reader_->Take(&telemetry)) record_.Add(telemetry);
+  transport::FaultApplied applied;
+  while (fault_applied_reader_->Take(&applied)) {
+    try {
+      events_->Fault(applied);
+      record_.Add(applied);
+    } catch (const runtime::WireError& e) {
+      spdlog::warn("fault record dropped: {}", e.what());
+    }
+  }
   transport::FdirStatus fdir;
   for (auto& reader : fdir_readers_)
     while (reader->Take(&fdir)) {
       try {
         record_.Add(fdir);
+        events_->Fdir(fdir);
       } catch (const runtime::WireError& e) {
         spdlog::warn("FDIR report dropped: {}", e.what());
       }
     }
   transport::FaultCommand command;
-  while (fault_command_reader_->Take(&command)) record_.Add(command);
+  while (fault_command_reader_->Take(&command)) {
+    record_.Add(command);
+    commands_[command.request_id] = command;
+  }
   transport::FaultAck ack;
-  while (fault_ack_reader_->Take(&ack)) record_.Add(ack);
+  while (fault_ack_reader_->Take(&ack)) {
+    record_.Add(ack);
+    unlogged_acks_.push_back(ack);
+  }
+  // An answer may overtake its command (two writers): log each once both are here.
+  for (auto it = unlogged_acks_.begin(); it != unlogged_acks_.end();) {
+    const auto c = commands_.find(it->request_id);
+    if (c == commands_.end()) {
+      ++it;
+      continue;
+    }
+    events_->FaultCommand(c->second, *it);
+    it = unlogged_acks_.erase(it);
+  }
   transport::GraphState graph;
-  while (graph_reader_ && graph_reader_->Take(&graph)) record_.Add(graph);
+  while (graph_reader_ && graph_reader_->Take(&graph)) {
+    record_.Add(graph);
+    events_->Graph(graph);
+  }
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
     if (run.state == transport::kRunning) running_ = true;
     if (run.state == transport::kFinished || run.state == transport::kAborted) final_status_ = run;
+    for (int id : scenario_.VehicleIds()) {
+      const uint64_t bit = uint64_t{1} << id;
+      if ((run.lost_mask & bit) && !(lost_mask_ & bit)) events_->Loss(id, run.step, run.t);
+    }
+    lost_mask_ |= run.lost_mask;
+    heard_step_ = std::max<long>(heard_step_, run.step);
+    heard_t_ = std::max(heard_t_, run.t);
   }
 }
 
+void MonitorNode::Stream(bool final) {
+  for (const StepGap& gap : trajectory_->Advance(lost_mask_, final)) {
+    spdlog::warn("team_monitor: steps {}..{} were not recorded (no monitor took them)", gap.first, gap.last);
+    events_->Gap(gap, scenario_.timing.control_period);
+    gaps_.push_back(gap);
+  }
+  events_->Flush();
+}
+
+RunOutcome MonitorNode::Outcome(const std::string& status) const {
+  RunOutcome outcome;
+  outcome.status = status;
+  outcome.last_status = final_status_.value_or(transport::RunStatus{});
+  if (!final_status_) {
+    outcome.last_status.lost_mask = lost_mask_;
+    outcome.last_status.step = heard_step_;
+    outcome.last_status.t = heard_t_;
+  }
+  outcome.backends = options_.backends;
+  outcome.provenance = options_.provenance;
+  RecordingState& rec = outcome.recording;
+  rec.steps_expected = scenario_.timing.Steps() + 1;
+  rec.monitor_restarts = resumed_.monitor_restarts + (options_.resume ? 1 : 0);
+  for (const StepGap& g : resumed_.gaps) rec.missing_steps.emplace_back(g.first, g.last);
+  for (const StepGap& g : gaps_) rec.missing_steps.emplace_back(g.first, g.last);
+  const long next = trajectory_->next_step();
+  if (next < rec.steps_expected) rec.missing_steps.emplace_back(next, rec.steps_expected - 1);
+  rec.complete = rec.missing_steps.empty();
+  if (!rec.complete) {
+    std::ostringstream note;
+    long count = 0;
+    for (const auto& [a, b] : rec.missing_steps) count += b - a + 1;
+    note << count << " of " << rec.steps_expected << " steps are not in trajectory.csv:";
+    for (const auto& [a, b] : rec.missing_steps) note << " " << a << ".." << b;
+    if (status == "running")
+      note << " (the run is in progress: this summary is rewritten every few seconds and at the end)";
+    else if (status != "finished")
+      note << " (the run or the monitor was stopped before the end)";
+    if (!gaps_.empty() || !resumed_.gaps.empty())
+      note << "; steps were lost while no monitor recorded (killed and restarted)";
+    note << ". J, the final errors and the plots cover steps 0.." << record_.steps_recorded() - 1
+         << ", the recording's unbroken beginning.";
+    rec.note = note.str();
+  }
+  return outcome;
+}
+
 int MonitorNode::Run() {
-  std::filesystem::create_directories(out_dir_);
   const int vehicles = static_cast<int>(scenario_.vehicles.size());
   auto next_announce = Clock::now();
-  // Start-up: announce readiness once every producer is matched.
+  // Start-up: announce readiness once every producer is matched. A resumed monitor joins a running
+  // team: the plant's periodic RunStatus lets it in.
   while (!running_ && !final_status_) {
-    if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (runtime::ShutdownRequested()) {
+      WriteSummary(record_, Outcome("aborted"), out_dir_ + "/summary.json");
+      return exit_code::kFailed;
+    }
     Drain();
     const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
                        run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1 &&
+                       fault_applied_reader_->MatchedWriters() >= 1 &&
                        (!graph_reader_ || graph_reader_->MatchedWriters() >= 1) &&
                        std::all_of(fdir_readers_.begin(), fdir_readers_.end(), [](const auto& r) { return r->MatchedWriters() >= 1; });
     if (ready && Clock::now() >= next_announce) {
@@ -81,27 +180,34 @@ int MonitorNode::Run() {
     }
     participant_->WaitForData(20ms);
   }
-  spdlog::info("team_monitor: recording");
+  spdlog::info("team_monitor: recording{}", options_.resume ? " (resumed after step " + std::to_string(trajectory_->next_step() - 1) + ")" : "");
   // The monitor is not on the lockstep's critical path: it drains in batches
-  // instead of waking for every sample (keep-all QoS holds them meanwhile).
+  // instead of waking for every sample (keep-all QoS holds them meanwhile),
+  // streams what is final to disk and, every few seconds, a partial summary.
+  auto next_summary = Clock::now() + 5s;
   while (!final_status_) {
     if (runtime::ShutdownRequested()) break;
     std::this_thread::sleep_for(20ms);
     Drain();
+    Stream(false);
+    if (Clock::now() >= next_summary) {
+      WriteSummary(record_, Outcome("running"), out_dir_ + "/summary.json");
+      next_summary = Clock::now() + 5s;
+    }
   }
   // The plant's end marker may overtake the last samples on other topics.
   const auto deadline = Clock::now() + 10s;
   if (final_status_) {
-    while (!record_.Complete(final_status_->step - 1, final_status_->lost_mask) && Clock::now() < deadline) {
+    while (trajectory_->next_step() <= final_status_->step - 1 && Clock::now() < deadline) {
       participant_->WaitForData(50ms);
       Drain();
+      Stream(false);
     }
   }
-  RunOutcome outcome;
-  outcome.status = final_status_ && final_status_->state == transport::kFinished ? "finished" : "aborted";
-  outcome.last_status = final_status_.value_or(transport::RunStatus{});
-  outcome.backends = backends_;
-  if (final_status_ && !record_.Complete(final_status_->step - 1, final_status_->lost_mask))
+  Stream(true);
+  const std::string status = final_status_ && final_status_->state == transport::kFinished ? "finished" : "aborted";
+  RunOutcome outcome = Outcome(status);
+  if (final_status_ && trajectory_->next_step() <= final_status_->step - 1)
     spdlog::error("team_monitor: samples are missing after the end of the run (recorded {} complete steps)", record_.steps_recorded());
   // A locally certified gain can still leave the team unstable (docs/design/ch3.md, FLAW-4): say so.
   outcome.team_checks = VerifyTeam(record_);
@@ -109,8 +215,11 @@ int MonitorNode::Run() {
     if (!c.stable)
       spdlog::warn("team_monitor: from t = {:.2f} s (after {} of vehicle {}) the true team closed loop is not stable: "
                    "max Re eig {:+.4g}", c.t, c.event, c.vehicle, c.margin);
-  WriteTrajectory(record_, out_dir_ + "/trajectory.csv");
+  events_->Note("run_end", outcome.last_status.step, outcome.last_status.t,
+                nlohmann::json{{"status", status}, {"complete", outcome.recording.complete}});
+  events_->Flush();
   WriteSummary(record_, outcome, out_dir_ + "/summary.json");
+  if (!outcome.recording.complete) spdlog::warn("team_monitor: partial results: {}", outcome.recording.note);
   if (record_.steps_recorded() >= 2)
     WritePlots(record_, out_dir_);
   else

@@ -14,7 +14,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
+#include <openssl/evp.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "fdir/runtime/wire_codec.h"
@@ -42,6 +45,26 @@ nlohmann::json BackendsObject(const std::string& text) {
 }
 
 }  // namespace
+
+std::string FileSha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  char buffer[1 << 14];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) EVP_DigestUpdate(ctx, buffer, static_cast<size_t>(in.gcount()));
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(ctx, digest, &length);
+  EVP_MD_CTX_free(ctx);
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < length; ++i) {
+    out += hex[digest[i] >> 4];
+    out += hex[digest[i] & 15];
+  }
+  return out;
+}
 
 std::string GnuplotQuoted(std::string_view text) {
   std::string out = "'";
@@ -166,39 +189,27 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
   for (int id : s.VehicleIds())
     if (lost & (uint64_t{1} << id)) j["lost_vehicles"].push_back(id);
   j["ignored_samples"] = record.ignored_samples();
-  auto out = OpenOrThrow(path);
-  out << j.dump(2) << "\n";
-}
-
-void WriteTrajectory(const RunRecord& record, const std::string& path) {
-  const auto& s = record.scenario();
-  // Columns for the largest model of the team; a smaller vehicle leaves its extra columns empty.
-  int n = 0, m = 0, ne = 0;
-  for (int id : s.VehicleIds()) {
-    n = std::max(n, s.ModelOf(id).n());
-    m = std::max(m, s.ModelOf(id).m());
-    ne = std::max(ne, ErrorSizeOf(s, id));
+  const RunProvenance& p = outcome.provenance;
+  j["version"] = p.version;
+  j["git_commit"] = p.git_commit;
+  j["command_line"] = p.command_line;
+  j["scenario_path"] = p.scenario_path;
+  j["scenario_sha256"] = p.scenario_sha256;
+  const RecordingState& rec = outcome.recording;
+  nlohmann::json missing = nlohmann::json::array();
+  for (const auto& [first, last] : rec.missing_steps) missing.push_back({first, last});
+  j["recording"] = {{"complete", rec.complete}, {"steps_expected", rec.steps_expected}, {"missing_steps", missing},
+                    {"monitor_restarts", rec.monitor_restarts}, {"note", rec.note},
+                    {"files", nlohmann::json::array({"trajectory.csv", "events.jsonl"})}};
+  {
+    auto out = OpenOrThrow(path + ".tmp");
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + path + ".tmp");
   }
-  auto out = OpenOrThrow(path);
-  out << "t,id";
-  for (int i = 1; i <= n; ++i) out << ",x" << i;
-  for (int i = 1; i <= m; ++i) out << ",u" << i;
-  for (int i = 1; i <= ne; ++i) out << ",e" << i;
-  out << "\n";
-  const long steps = record.steps_recorded();
-  for (long k = 0; k < steps; ++k) {
-    for (int id : s.VehicleIds()) {
-      const StepRecord& r = record.steps(id)[static_cast<size_t>(k)];
-      const int ni = s.ModelOf(id).n(), mi = s.ModelOf(id).m(), ei = ErrorSizeOf(s, id);
-      out << r.truth.t << ',' << id;
-      for (int i = 0; i < n; ++i) i < ni ? out << ',' << r.truth.x[static_cast<size_t>(i)] : out << ',';
-      for (int i = 0; i < m; ++i) i < mi ? out << ',' << r.truth.u_commanded[static_cast<size_t>(i)] : out << ',';
-      // e is what the agent reported; nan once its agent is gone.
-      for (int i = 0; i < ne; ++i)
-        i < ei ? out << ',' << (r.has_telemetry ? r.telemetry.e[static_cast<size_t>(i)] : NAN) : out << ',';
-      out << "\n";
-    }
-  }
+  std::error_code error;
+  std::filesystem::rename(path + ".tmp", path, error);
+  if (error) throw std::runtime_error("cannot write " + path + ": " + error.message());
 }
 
 void WritePlots(const RunRecord& record, const std::string& out_dir) {
@@ -253,6 +264,14 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
     if (g.t_switch > 0)
       script << "set arrow from " << g.t_switch << ", graph 0 to " << g.t_switch
              << ", graph 1 nohead dt 3 lw 1 lc rgb 'gray40' back\n";
+  // Faults the plant applied (red) and reconfigurations the agents reported (green): one line each.
+  for (const auto& [f, source] : AllFaults(record))
+    if (f.t > 0 && f.t <= s.timing.duration)
+      script << "set arrow from " << f.t << ", graph 0 to " << f.t << ", graph 1 nohead dt 2 lw 1 lc rgb 'red' back\n";
+  for (const auto& r : record.fdir_reports())
+    if (r.event == transport::kFdirReconfigured && std::isfinite(r.t_reconfigured))
+      script << "set arrow from " << r.t_reconfigured << ", graph 0 to " << r.t_reconfigured
+             << ", graph 1 nohead dt 3 lw 1 lc rgb 'dark-green' back\n";
   // gnuplot runs inside out_dir, so no path is spliced into the script; the scenario name is quoted as data.
   script << "set output 'outputs.png'\n"
          << "set title " << GnuplotQuoted(s.name + ": output y_1 = C_1 x of every vehicle" + (leader ? " against the leader" : "")) << "\n"
@@ -262,6 +281,34 @@ void WritePlots(const RunRecord& record, const std::string& out_dir) {
          << "set title " << GnuplotQuoted(s.name + ": consensus error norms |e_i|") << "\n"
          << "set ylabel '|e_i| (Euclidean norm, state units)'\nset logscale y\nset format y '10^{%L}'\n"
          << "plot " << errors_plot.str() << "\n" << errors_data.str();
+  // commands.png: per actuator, every vehicle's commanded input (solid) and what its actuator applied (dashed).
+  int m = 0;
+  for (int id : s.VehicleIds()) m = std::max(m, s.ModelOf(id).m());
+  script << "unset logscale y\nset format y '% g'\nset output 'commands.png'\nset terminal pngcairo size 1200,"
+         << 300 + 250 * m << " font 'sans,10'\nset multiplot layout " << m << ",1 title "
+         << GnuplotQuoted(s.name + ": commanded (solid) and applied (dashed) inputs; faults red, reconfigurations green")
+         << "\n";
+  for (int j = 0; j < m; ++j) {
+    std::ostringstream plot, data;
+    data.precision(10);
+    int colour = 0;
+    for (int id : s.VehicleIds()) {
+      ++colour;
+      if (j >= s.ModelOf(id).m()) continue;
+      for (const bool applied : {false, true}) {
+        plot << (plot.tellp() > 0 ? ", " : "") << "'-' using 1:2 with lines lw 1.2 lc " << colour << (applied ? " dt 2" : "")
+             << " title " << GnuplotQuoted((applied ? "applied " : "vehicle ") + std::to_string(id));
+        for (long k = 0; k < steps; k += stride) {
+          const auto& r = record.steps(id)[static_cast<size_t>(k)];
+          data << r.truth.t << ' ' << (applied ? r.truth.u_applied : r.truth.u_commanded)[static_cast<size_t>(j)] << '\n';
+        }
+        data << "e\n";
+      }
+    }
+    script << "unset title\nset ylabel " << GnuplotQuoted("u_" + std::to_string(j + 1) + " (actuator " + std::to_string(j + 1) + ")")
+           << "\nplot " << plot.str() << "\n" << data.str();
+  }
+  script << "unset multiplot\n";
   const int status = RunGnuplot(script.str(), out_dir);
   if (status < 0) throw std::runtime_error("cannot run gnuplot in " + out_dir + " (apt-get install gnuplot-nox)");
   if (status != 0) throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) + ") drawing the plots in " + out_dir);

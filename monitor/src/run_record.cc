@@ -22,7 +22,10 @@ void RunRecord::Add(const transport::FdirStatus& fdir) {
 
 RunRecord::RunRecord(const scenario::Scenario& scenario) : scenario_(scenario) {
   const size_t steps = static_cast<size_t>(scenario.timing.Steps()) + 1;
-  for (int id : scenario.VehicleIds()) records_[id].resize(steps);
+  for (int id : scenario.VehicleIds()) {
+    records_[id].resize(steps);
+    latest_truth_[id] = latest_telemetry_[id] = -1;
+  }
 }
 
 StepRecord* RunRecord::Slot(int vehicle, long step) {
@@ -38,6 +41,7 @@ void RunRecord::Add(const transport::PlantTruth& truth) {
   if (StepRecord* r = Slot(truth.vehicle, truth.step)) {
     r->truth = truth;
     r->has_truth = true;
+    latest_truth_[truth.vehicle] = std::max(latest_truth_[truth.vehicle], static_cast<long>(truth.step));
   }
 }
 
@@ -45,6 +49,7 @@ void RunRecord::Add(const transport::Telemetry& telemetry) {
   if (StepRecord* r = Slot(telemetry.vehicle, telemetry.step)) {
     r->telemetry = telemetry;
     r->has_telemetry = true;
+    latest_telemetry_[telemetry.vehicle] = std::max(latest_telemetry_[telemetry.vehicle], static_cast<long>(telemetry.step));
   }
 }
 

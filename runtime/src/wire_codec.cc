@@ -48,6 +48,17 @@ int32_t ChannelCode(fdi::ChannelState state) {
   throw WireError("FDI channel state " + std::to_string(static_cast<int>(state)) + " has no channel code");
 }
 
+const char* ChannelName(int32_t code) {
+  switch (code) {
+    case transport::kChannelHealthy: return "healthy";
+    case transport::kChannelLoe: return "loe";
+    case transport::kChannelOutage: return "outage";
+    case transport::kChannelStuck: return "stuck";
+    case transport::kChannelAmbiguous: return "ambiguous";
+  }
+  throw WireError("unknown FDI channel code " + std::to_string(code));
+}
+
 int32_t FdiModeCode(const std::string& name) {
   if (name == "estimator") return transport::kFdiEstimator;
   if (name == "oracle") return transport::kFdiOracle;

@@ -280,7 +280,9 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
     t.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &t.u_commanded);
     CopyTo(v.u_applied, &t.u_applied);
-    truth_writer_->Write(t);
+    // The truth is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+    if (!truth_writer_->TryWrite(t) && truth_dropped_++ == 0)
+      spdlog::warn("truth of step {} dropped: the monitor does not take it (dead or stalled?)", t.step);
   }
 }
 
@@ -363,6 +365,7 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);
   const double steps = std::max<double>(1.0, static_cast<double>(plant_.step()));
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",

@@ -140,6 +140,14 @@ class CycloneParticipant final : public BackendParticipant<CycloneParticipant, C
       const dds_return_t result = dds_write(writer_, &wire);
       if (result < 0) core_->Fail("dds_write '" + topic_ + "'", result);
     }
+    bool TryWrite(const void* sample) override {
+      CycloneType<Plain> wire;
+      ToCyclone(*static_cast<const Plain*>(sample), &wire);
+      const dds_return_t result = dds_write(writer_, &wire);
+      if (result == DDS_RETCODE_TIMEOUT) return false;
+      if (result < 0) core_->Fail("dds_write '" + topic_ + "'", result);
+      return true;
+    }
     int MatchedReaders() const override {
       dds_publication_matched_status_t status{};
       dds_get_publication_matched_status(writer_, &status);

@@ -150,6 +150,16 @@ class FastParticipant final : public BackendParticipant<FastParticipant, FastCor
         core_->Fail("write on '" + writer_->get_topic()->get_name() + "' failed");
       }
     }
+    bool TryWrite(const void* sample) override {
+      FastType<Plain> wire;
+      ToFast(*static_cast<const Plain*>(sample), &wire);
+      const ReturnCode_t result = writer_->write(&wire, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
+      if (result == ReturnCode_t::RETCODE_TIMEOUT) return false;
+      if (result != ReturnCode_t::RETCODE_OK)
+        core_->Fail("write on '" + writer_->get_topic()->get_name() + "' failed (return code " +
+                    std::to_string(result()) + ")");
+      return true;
+    }
     int MatchedReaders() const override {
       dds::PublicationMatchedStatus status;
       writer_->get_publication_matched_status(status);

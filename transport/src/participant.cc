@@ -86,6 +86,7 @@ std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
    public:
     explicit TypedWriter(std::unique_ptr<ErasedWriter> impl) : impl_(std::move(impl)) {}
     void Write(const T& sample) override { impl_->Write(&sample); }
+    bool TryWrite(const T& sample) override { return impl_->TryWrite(&sample); }
     int MatchedReaders() const override { return impl_->MatchedReaders(); }
     bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
       return impl_->WaitForAcknowledgments(timeout);

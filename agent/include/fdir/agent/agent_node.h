@@ -118,6 +118,7 @@ class AgentNode {
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0};  // benchmark figures
   long steps_computed_ = 0;
+  long telemetry_dropped_ = 0;  // telemetry samples no monitor took (TryWrite timed out)
   const long lead_steps_;                   // scenario::SubscriptionLeadSteps
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
   std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for

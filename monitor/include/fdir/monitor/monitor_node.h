@@ -1,32 +1,56 @@
 // The team_monitor process: records the run from the topics and writes the results.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <vector>
 #include <string>
 
 #include "fdir/monitor/results_writer.h"
 #include "fdir/monitor/run_record.h"
+#include "fdir/monitor/run_stream.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::monitor {
 
+struct MonitorOptions {
+  std::string out_dir;
+  std::string backends;      // "plant=cyclone,monitor=fast,1=fast,..."
+  bool resume = false;       // carry on the trajectory.csv and events.jsonl in out_dir (a restarted monitor)
+  RunProvenance provenance;  // for summary.json (the scenario's path and hash are filled in here)
+};
+
 class MonitorNode {
  public:
-  MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, std::string out_dir,
-              std::string backends);
+  /// Opens the streamed results in options.out_dir (run_stream.h); with `resume`, reloads them.
+  /// @throws std::runtime_error naming a file that cannot be read or written.
+  MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, MonitorOptions options);
 
-  /// Records until the plant reports the end, waits for the last samples,
-  /// writes the results. 0: finished and written; 1: aborted (partial results written).
+  /// Records until the plant reports the end, streaming trajectory rows and events to disk as it
+  /// goes (and a partial summary.json every few seconds), waits for the last samples, writes the
+  /// results. 0: finished and written; 1: aborted or stopped (partial results written, saying what is missing).
   int Run();
 
  private:
   void Drain();
+  void Stream(bool final);
+  RunOutcome Outcome(const std::string& status) const;
 
   const scenario::Scenario& scenario_;
   transport::Participant* participant_;
-  std::string out_dir_, backends_;
+  MonitorOptions options_;
+  const std::string& out_dir_;
   RunRecord record_;
+  ResumedEvents resumed_;
+  std::unique_ptr<EventLog> events_;
+  std::unique_ptr<TrajectoryStream> trajectory_;
+  std::vector<StepGap> gaps_;
+  uint64_t lost_mask_ = 0;      // latest the plant announced
+  long heard_step_ = -1;        // latest RunStatus step
+  double heard_t_ = 0.0;
+  std::unique_ptr<transport::Reader<transport::FaultApplied>> fault_applied_reader_;
+  std::map<int64_t, transport::FaultCommand> commands_;  // by request id, for the event log
+  std::vector<transport::FaultAck> unlogged_acks_;       // answers whose command has not arrived yet
   std::unique_ptr<transport::Reader<transport::PlantTruth>> truth_reader_;
   std::unique_ptr<transport::Reader<transport::Telemetry>> telemetry_reader_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;

@@ -12,12 +12,35 @@
 
 namespace fdir::monitor {
 
+/// Where the results come from, for summary.json.
+struct RunProvenance {
+  std::string version;          // the project's VERSION
+  std::string git_commit;       // of the build ("unknown" outside a git checkout; "-dirty" with local changes)
+  std::string command_line;     // what the user ran (run_scenario's, else the monitor's own)
+  std::string scenario_path;    // absolute
+  std::string scenario_sha256;  // of the scenario file's bytes
+};
+
+/// What the recording holds and lacks (a killed and restarted monitor, a stopped run).
+struct RecordingState {
+  bool complete = true;          // every step of the mission recorded for every vehicle
+  long steps_expected = 0;       // steps of the mission (0..duration/dt)
+  std::vector<std::pair<long, long>> missing_steps;  // inclusive ranges never recorded
+  int monitor_restarts = 0;
+  std::string note;              // what is missing and why, in words (empty when complete)
+};
+
 struct RunOutcome {
-  std::string status;              // "finished" | "aborted"
+  std::string status;              // "finished" | "aborted" | "running" (a partial summary written during the run)
   transport::RunStatus last_status;  // the plant's final RunStatus
   std::string backends;            // "plant=cyclone,monitor=cyclone,0=fast,..."
   std::vector<TeamCheck> team_checks;  // VerifyTeam(record): empty where it does not apply
+  RunProvenance provenance;
+  RecordingState recording;
 };
+
+/// Lowercase hex SHA-256 of the file's bytes. @throws std::runtime_error naming the file.
+std::string FileSha256(const std::string& path);
 
 /// `text` as a single-quoted gnuplot string literal: ' doubled, control characters, ` and @ (gnuplot's
 /// command and macro substitutions) replaced by '?', so no text can end the string or the command.
@@ -28,11 +51,12 @@ std::string GnuplotQuoted(std::string_view text);
 /// (or `dir` entered) or did not read the whole script.
 int RunGnuplot(const std::string& script, const std::string& dir);
 
+/// Written to path + ".tmp" and renamed over `path`, so a reader (or a kill) never sees half a summary.
 /// @throws std::runtime_error naming the file that could not be written.
 void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std::string& path);
-void WriteTrajectory(const RunRecord& record, const std::string& path);
-/// outputs.png (every vehicle's outputs against the leader's reference) and
-/// consensus_error.png (|e_i| of every follower, log scale), from trajectory.csv.
+/// outputs.png (every vehicle's outputs against the leader's reference), consensus_error.png
+/// (|e_i| of every follower, log scale) and commands.png (each actuator's commanded and applied
+/// input of every vehicle), from the record; graph switches, faults and reconfigurations are marked.
 /// gnuplot runs (no shell) inside out_dir and reads its script on stdin; titles are GnuplotQuoted.
 /// @throws std::runtime_error when gnuplot is missing or fails.
 void WritePlots(const RunRecord& record, const std::string& out_dir);

@@ -33,6 +33,9 @@ class RunRecord {
   /// Fault commands and the plant's answers (faults injected over the topic).
   void Add(const transport::FaultCommand& command) { fault_commands_[command.request_id] = command; }
   void Add(const transport::FaultAck& ack) { fault_acks_.push_back(ack); }
+  /// The plant's fault log (every fault it applied, with its step): the trajectory's per-actuator fault state.
+  void Add(const transport::FaultApplied& applied) { applied_faults_.push_back(applied); }
+  const std::vector<transport::FaultApplied>& applied_faults() const { return applied_faults_; }
   /// Graphs in force (graph_switcher): the schedule before the run, operator switches during it.
   void Add(const transport::GraphState& graph) { graph_states_[graph.seq] = graph; }
   /// Every graph change heard, in the order they act: by step_from, ties by seq (graph_schedule.h).
@@ -47,6 +50,11 @@ class RunRecord {
   long steps_recorded() const;  // number of steps with truth for every vehicle
   const std::vector<StepRecord>& steps(int vehicle) const { return records_.at(vehicle); }
   long ignored_samples() const { return ignored_; }
+  /// The latest step of which a truth (telemetry) sample of `vehicle` was recorded; -1 before any.
+  /// Each topic has one writer per vehicle and is reliable and in order, so a step below this
+  /// that has no sample never gets one (it was dropped while no monitor took it).
+  long latest_truth_step(int vehicle) const { return latest_truth_.at(vehicle); }
+  long latest_telemetry_step(int vehicle) const { return latest_telemetry_.at(vehicle); }
 
  private:
   StepRecord* Slot(int vehicle, long step);  // null (and counted) outside the mission
@@ -57,6 +65,8 @@ class RunRecord {
   std::map<int64_t, transport::FaultCommand> fault_commands_;  // by request id
   std::vector<transport::FaultAck> fault_acks_;
   std::map<int32_t, transport::GraphState> graph_states_;  // by seq
+  std::vector<transport::FaultApplied> applied_faults_;  // in arrival order
+  std::map<int, long> latest_truth_, latest_telemetry_;
   long ignored_ = 0;  // samples for unknown vehicles or steps outside the mission
 };
 

@@ -38,6 +38,8 @@ supervisor_free::FaultType FaultTypeOfCommandCode(int32_t code);
 int32_t ChannelCode(supervisor_free::FaultType type);
 /// FdirStatus.fault_type[k] of an estimator channel state (suspected and ambiguous: kChannelAmbiguous).
 int32_t ChannelCode(fdi::ChannelState state);
+/// "healthy" | "loe" | "outage" | "stuck" | "ambiguous" for an FdirStatus.fault_type code. @throws WireError otherwise.
+const char* ChannelName(int32_t code);
 
 // --- modes -------------------------------------------------------------------------
 /// FdirStatus.fdi_mode of an FDI named "estimator" or "oracle". @throws WireError otherwise.

@@ -77,6 +77,7 @@ class PlantNode {
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;
+  long truth_dropped_ = 0;  // truth samples no monitor took (TryWrite timed out)
   std::chrono::steady_clock::time_point run_start_;
 };
 

@@ -67,6 +67,11 @@ class Writer {
  public:
   virtual ~Writer() = default;
   virtual void Write(const T& sample) = 0;
+  /// Write for topics only observers read (truth and telemetry for the monitor): false, and the
+  /// sample dropped, when a matched reader has not taken up samples within the blocking time
+  /// (a dead reader until its lease expires), so that an observer is never on the team's
+  /// critical path. Other failures throw as Write does.
+  virtual bool TryWrite(const T& sample) = 0;
   /// Number of readers discovered and matched on this topic.
   virtual int MatchedReaders() const = 0;
   /// Blocks until every matched reader acknowledged all samples (or timeout).
@@ -130,6 +135,7 @@ class Participant {
    public:
     virtual ~ErasedWriter() = default;
     virtual void Write(const void* sample) = 0;
+    virtual bool TryWrite(const void* sample) = 0;  // false: timed out (a lagging or dead reader)
     virtual int MatchedReaders() const = 0;
     virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
   };
