@@ -19,7 +19,7 @@ with open(os.path.join(REPO, "VERSION")) as f:
 
 # The programs a full build puts in build/bin (a missing one is a failure: the test would not see it).
 PROGRAMS = ["sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fault_inject", "graph_switch", "fdir_design",
-            "scenario_check", "hls_baseline", "design_bench", "fdi_bench", "transport_echo", "transport_discovery_check"]
+            "scenario_check", "hls_baseline", "design_bench", "fdi_bench", "transport_echo", "transport_discovery_check", "fdir_topic"]
 SCRIPTS = ["launch_scripts/run_scenario", "launch_scripts/reproduce_ch3", "launch_scripts/reproduce_ch4", "launch_scripts/reproduce_ch5",
            "bench/run_benchmarks", "launch_scripts/build", "launch_scripts/install_deps"]
 
@@ -34,6 +34,7 @@ BASE = {
     "fault_inject": ["--vehicle", "1", "--actuator", "1", "--type", "outage"],
     "graph_switch": ["--graph", "G1"],
     "transport_discovery_check": [],
+    "fdir_topic": ["list", "--wait", "0.1"],
     "launch_scripts/run_scenario": [SCENARIO, "--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch3": ["--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch4": ["--out", "/nonexistent-out"],

@@ -117,11 +117,13 @@ def assert_no_process_left(domain):
 
 
 def read_trajectory(out_dir):
-    """{vehicle id: list of row dicts (floats)} from trajectory.csv."""
+    """{vehicle id: list of row dicts} from trajectory.csv: numbers as floats, the per-actuator
+    fault and FDI states (fault1.., fdi1..) as their words."""
     rows = {}
     with open(os.path.join(out_dir, "trajectory.csv")) as f:
         for row in csv.DictReader(f):
-            rows.setdefault(int(row["id"]), []).append({k: float(v) for k, v in row.items()})
+            rows.setdefault(int(row["id"]), []).append(
+                {k: (v if re.match(r"(fault|fdi)\d+$", k) else float(v)) for k, v in row.items()})
     return rows
 
 
