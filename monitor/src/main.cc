@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
         runtime::AddTextFlag(app, "--run-command", &run_command,
                              "the command line that started the run, for the summary (default: this monitor's)")
             ->type_name("TEXT");
-        app.add_flag("--resume", resume,
-                     "join a running team and carry on the trajectory.csv and events.jsonl already in DIR");
+        runtime::AddSwitch(app, "--resume", &resume,
+                           "join a running team and carry on the trajectory.csv and events.jsonl already in DIR");
       }};
   return runtime::RunProcessMain(argc, argv, spec, [&](const runtime::ProcessContext& c) {
     if (backends.empty()) backends = "all=" + transport::BackendName(c.options.participant.backend);
