@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
       throw runtime::UsageError("list takes no topic (got '" + topic_name + "')");
     }
     auto participant = transport::CreateParticipant(options.participant);
+    participant->SetRunId(transport::kAnyRun);  // an observer: every run of the domain is shown
     runtime::InstallShutdownHandlers(participant.get());
 
     if (command == "list") {
