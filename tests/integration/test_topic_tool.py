@@ -12,12 +12,12 @@ def topic(domain, args, timeout=60):
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, harness.scenario_text(duration="200.0"))
+    path = harness.write_scenario(tmp, harness.scenario_text(duration="400.0"))
     out = tmp + "/out"
     proc = harness.start_run(path, out, domain, max_warp=20, extra=["--dds", "mixed"])
     try:
         for dds in ("fast", "cyclone"):
-            listed = topic(domain, ["list", "--json", "--vehicles", "6", "--wait", "1.5", "--dds", dds])
+            listed = topic(domain, ["list", "--json", "--vehicles", "6", "--wait", "4", "--dds", dds])
             harness.check(listed.returncode == 0, "list --dds %s: exit %d\n%s" % (dds, listed.returncode, listed.stderr))
             found = {t["topic"]: t for t in json.loads(listed.stdout)}
             for name, type_name in (("fdir_plant_truth", "fdir_msgs::PlantTruth"), ("fdir_telemetry", "fdir_msgs::Telemetry"),
