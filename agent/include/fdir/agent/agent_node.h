@@ -131,6 +131,7 @@ class AgentNode {
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours
+  long telemetry_dropped_ = 0;  // telemetry samples no monitor took (TryWrite timed out)
   const long lead_steps_;                   // scenario::SubscriptionLeadSteps
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
   std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for
