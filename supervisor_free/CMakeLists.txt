@@ -29,6 +29,8 @@ add_library(fdir_supervisor_free STATIC
   src/hinf_consensus.cc
   src/hinf_reconfiguration.cc
   src/hinf_analysis.cc
+  src/actuator_sets.cc
+  src/hinf_set_reconfiguration.cc
   src/output_regulation.cc
   src/output_regulation_loop.cc
 )

@@ -16,6 +16,7 @@
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/transport/topics.h"
 #include "supervisor_free/graph.h"
+#include "supervisor_free/actuator_sets.h"
 
 namespace fdir::agent {
 namespace {
@@ -375,7 +376,8 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       s.certified = 1;  // the gain in force is still the certified one
       WriteFdir(s);
       spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
-                   event.actuator, event.t, fdi::ToString(event.status.state), event.status.confidence);
+                   event.set.empty() ? std::to_string(event.actuator) : "set {" + supervisor_free::SetName(event.set) + "}", event.t,
+                   fdi::ToString(event.status.state), event.status.confidence);
     }
     if (found.report) Reconfigure(m, *found.report);
   }

@@ -1,6 +1,8 @@
 #include "fdir/agent/fault_monitor.h"
 
 #include "fdi/oracle_fdi.h"
+#include "fdi/set_estimator_fdi.h"
+#include "supervisor_free/actuator_sets.h"
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/wire_codec.h"
 
@@ -47,6 +49,69 @@ class EstimatorMonitor final : public FaultMonitor {
   Eigen::VectorXd sent_;  // m, the last command sent (dither included); empty before the first
 };
 
+// The same on a model with identical columns of B (the chapter-4 Sentry): faults on such a set
+// are reported as the set with its combined effect (fdi/set_estimator_fdi.h).
+class SetEstimatorMonitor final : public FaultMonitor {
+ public:
+  SetEstimatorMonitor(const scenario::Scenario& scenario, int vehicle_id)
+      : fdi_(scenario.ModelOf(vehicle_id).A, scenario.ModelOf(vehicle_id).B, scenario.ModelOf(vehicle_id).Bw,
+             scenario.timing.control_period, SpeedHeadingNoiseStd(scenario, scenario.ModelOf(vehicle_id).n()), Config(), kThrustUnit) {}
+
+  const char* mode() const override { return "estimator"; }
+  bool NeedsFaultLog() const override { return false; }
+
+  FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
+                             const std::vector<transport::FaultApplied>&) override {
+    FaultMonitorOutput out;
+    fdi_.Observe(m.t, x, sent_);
+    for (const fdi::FdiEvent& event : fdi_.TakeEvents())
+      if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
+    if (!out.news.empty()) out.channels = fdi_.status();
+    out.report = fdi_.Update();
+    return out;
+  }
+
+  // The chapter-4 thrust commands are O(10-50) (cruise 22.8 per thruster at 1 m/s): the FDI's
+  // defaults in rad (stuck_min 0.05, dither at most 0.15) are read in units of 10, i.e. a frozen
+  // value below 0.5 counts as an outage and the dither is at most 1.5 per set (0.75 per thruster).
+  static constexpr double kThrustUnit = 10.0;
+  // A constant command cannot tell "one thruster out" (a = 1/2, c = 0) from "one stuck near its
+  // command" (a = 1/2, c != 0): the dither must move the set's command by a few per cent of the
+  // cruise thrust, 5 per set (2.5 per thruster) at most, and only while a set is undecided.
+  static fdi::EstimatorFdiConfig Config() {
+    fdi::EstimatorFdiConfig c;
+    c.probe_amplitude_max = 0.5;
+    c.probe_max_time = 30.0;
+    return c;
+  }
+  // The chapter-4 state is [surge, sway, yaw rate, heading], not the depth model's [w, q, z, theta]:
+  // its sensor floor is DVL surge and sway 0.005 m/s, gyro yaw rate 0.0005 rad/s, heading 0.001 rad
+  // (the depth model's floor would read the yaw rate as a 0.01 m depth sensor and the sway as a gyro).
+  static Eigen::VectorXd SpeedHeadingNoiseStd(const scenario::Scenario& scenario, int n) {
+    if (n != 4) return SensorNoiseStd(scenario, n);
+    Eigen::VectorXd floor = (Eigen::VectorXd(4) << 0.005, 0.005, 0.0005, 0.001).finished();
+    const Eigen::VectorXd& plant = scenario.disturbance.measurement_noise_std;
+    if (plant.size() == n) floor = floor.cwiseMax(plant);
+    return floor;
+  }
+
+  Eigen::VectorXd Probe(double t, int) const override { return fdi_.ProbingSignal(t); }
+  void CommandSent(const Eigen::VectorXd& u) override { sent_ = u; }
+
+ private:
+  fdi::SetEstimatorFdi fdi_;
+  Eigen::VectorXd sent_;
+};
+
+// True when the vehicle's B has identical columns (a set no measurement separates).
+bool HasActuatorSets(const scenario::Scenario& scenario, int vehicle_id) {
+  try {
+    return supervisor_free::HasIndistinguishableActuators(supervisor_free::IndistinguishableSets(scenario.ModelOf(vehicle_id).B));
+  } catch (const std::exception&) {
+    return false;  // parallel, unequal columns: the plain estimator refuses the model with its reason
+  }
+}
+
 class OracleMonitor final : public FaultMonitor {
  public:
   explicit OracleMonitor(const scenario::Scenario& scenario)
@@ -73,7 +138,9 @@ class OracleMonitor final : public FaultMonitor {
 
 std::unique_ptr<FaultMonitor> MakeFaultMonitor(const scenario::Scenario& scenario, int vehicle_id) {
   switch (scenario.fdi.mode) {
-    case scenario::FdiMode::kEstimator: return std::make_unique<EstimatorMonitor>(scenario, vehicle_id);
+    case scenario::FdiMode::kEstimator:
+      if (HasActuatorSets(scenario, vehicle_id)) return std::make_unique<SetEstimatorMonitor>(scenario, vehicle_id);
+      return std::make_unique<EstimatorMonitor>(scenario, vehicle_id);
     case scenario::FdiMode::kOracle: return std::make_unique<OracleMonitor>(scenario);
   }
   throw std::invalid_argument("fdi.mode: unknown value " + std::to_string(static_cast<int>(scenario.fdi.mode)));

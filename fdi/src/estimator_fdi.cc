@@ -81,6 +81,8 @@ void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
   field("isolation_time", c.isolation_time, dt, 600, one_sample);
   consistent(c.isolation_time < c.refine_window, "isolation_time", c.isolation_time, "must be < refine_window");
   field("max_sample_interval", c.max_sample_interval, 1, 100, "in dt");
+  for (size_t k = 0; k < c.stuck_gain.size(); ++k)
+    field(("stuck_gain[" + std::to_string(k) + "]").c_str(), c.stuck_gain[k], 0, 1 - 1e-9, "the gain a stuck channel keeps, below 1");
 }
 
 Eigen::VectorXd DefaultNoiseStd() { return (Eigen::VectorXd(4) << 0.005, 0.0005, 0.01, 0.001).finished(); }
@@ -120,6 +122,8 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
     Require(std::isfinite(noise_std(i)) && noise_std(i) > 0,
             "noise_std(" + std::to_string(i) + ") = " + std::to_string(noise_std(i)) + " must be finite and > 0");
   ValidateConfig(config, dt);
+  Require(config.stuck_gain.empty() || static_cast<int>(config.stuck_gain.size()) == m_,
+          Size("config.stuck_gain", static_cast<Eigen::Index>(config.stuck_gain.size()), m_) + " (or empty)");
   const auto& c = config;
 
   // Exact ZOH of [B Bw] (commands and the current held over a period).
@@ -586,7 +590,8 @@ void EstimatorFdi::CloseEpisode(double t) {
     const auto& f = in_force_[k];
     nominal_[k] = !f ? Nominal{}
                      : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
-                     : f->type == FaultType::kOutage ? Nominal{0.0, 0.0} : Nominal{0.0, f->stuck_value};
+                     : f->type == FaultType::kOutage ? Nominal{0.0, 0.0}
+                     : Nominal{config_.stuck_gain.empty() ? 0.0 : config_.stuck_gain[static_cast<size_t>(k)], f->stuck_value};
   }
   episode_.reset();
   isolated_.assign(m_, false);
@@ -610,13 +615,17 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
   // Nearest point of a segment on the line a = 0 (stuck) or c = 0 (LOE): the conditional estimate, clipped.
   const double c0 = c - S(1, 0) / S(0, 0) * a;
   const double a0 = a - S(0, 1) / S(1, 1) * c, sa0 = std::sqrt(std::max(1e-30, cov(0, 0) - cov(0, 1) * cov(0, 1) / cov(1, 1)));
-  const double stuck_c = std::fabs(c0) >= cf.stuck_min ? c0 : (c0 >= 0 ? cf.stuck_min : -cf.stuck_min);
+  // The stuck class sits at a = stuck_gain (0 unless the channel stands for a set of actuators).
+  const double s0 = cf.stuck_gain.empty() ? 0.0 : cf.stuck_gain[static_cast<size_t>(k)];
+  const double cs = c - S(1, 0) / S(0, 0) * (a - s0);
+  const double stuck_c = std::fabs(cs) >= cf.stuck_min ? cs : (cs >= 0 ? cf.stuck_min : -cf.stuck_min);
   const double outage_c = std::clamp(c0, -cf.stuck_min, cf.stuck_min);
   const double loe_a = std::clamp(a0, cf.lost_max, 1.0 - cf.loe_min);
-  const std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(0.0, stuck_c)};
+  const std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(s0, stuck_c)};
   int open = 0, last_open = -1;
   ChannelStatus& st = status_[k];
   st.open.clear();
+  st.a_estimate = a, st.c_estimate = c, st.a_std = std::sqrt(cov(0, 0)), st.c_std = std::sqrt(cov(1, 1));
   for (int i = 0; i < kClasses; ++i)
     if (d2[i] <= cf.class_chi2) ++open, last_open = i, st.open.push_back(kClassStates[i]);
   // Confidence of the decided class: the weakest rejection of the others, as a two-sided z.
@@ -636,9 +645,9 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
   const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
   if (final_call && lost_only && undecided) {
     const double sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
-    const bool stuck = std::fabs(c0) > cf.class_z * cf.class_inflation * sc0;
+    const bool stuck = std::fabs(cs) > cf.class_z * cf.class_inflation * sc0;
     Decide(k, t, stuck ? ChannelState::kStuck : ChannelState::kOutage,
-           TwoSidedConfidence(stuck ? std::fabs(c0) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? c0 : 0.0);
+           TwoSidedConfidence(stuck ? std::fabs(cs) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? cs : 0.0);
     return;
   }
   if (open != 1 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {
@@ -656,7 +665,7 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
       Decide(k, t, state, confidence(last_open), 0.0, 0.0, 0.0);
       break;
     case ChannelState::kStuck:
-      Decide(k, t, state, confidence(last_open), 0.0, 0.0, c0);
+      Decide(k, t, state, confidence(last_open), 0.0, 0.0, cs);
       break;
     default: {  // LOE: Gamma_hat = a given c = 0, bound from its standard deviation
       const double gamma = std::clamp(a0, 1e-3, 1.0);
@@ -692,7 +701,7 @@ void EstimatorFdi::Decide(int k, double t, ChannelState state, double confidence
   if (first) Emit(f || !was_faulty ? FdiEvent::Kind::kClassified : FdiEvent::Kind::kCleared, k, t);
 }
 
-void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_back({kind, k + 1, t, status_[k]}); }
+void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_back({kind, k + 1, t, status_[k], {}}); }
 
 FaultReport EstimatorFdi::CurrentEstimate() const {
   FaultReport r;

@@ -134,6 +134,16 @@ void PackFaults(const fdi::FaultReport& report, transport::FdirStatus* s) {
     if (f.type == FaultType::kLoe) s->bound[k] = f.bound;
     if (f.type == FaultType::kStuck) s->stuck_value[k] = f.stuck_value;
   }
+  // A set no measurement separates: every member is ambiguous, with the set's effectiveness.
+  for (const supervisor_free::ActuatorSetFault& f : report.sets)
+    for (int actuator : f.actuators) {
+      const auto k = static_cast<size_t>(actuator - 1);
+      s->fault_type[k] = transport::kChannelAmbiguous;
+      s->confidence[k] = f.confidence;
+      s->effectiveness[k] = f.effectiveness;
+      s->bound[k] = f.bound;
+      s->stuck_value[k] = f.stuck_value;
+    }
   s->t_fault = report.t_fault;
   s->t_detected = report.t_reported;
 }

@@ -7,18 +7,13 @@
 
 #include "fdir/scenario/ch4_inputs.h"
 #include "supervisor_free/hinf_consensus.h"
+#include "supervisor_free/hinf_set_reconfiguration.h"
 
 namespace fdir::agent {
 
 namespace sf = supervisor_free;
 
 Ch4FollowerLaw::Ch4FollowerLaw(const scenario::Scenario& scenario, int vehicle_id) : scenario_(scenario), id_(vehicle_id) {
-  // The project's estimator names single channels; on a model with identical columns of B (the
-  // section-4.3 thrusters 1 = 3 and 2 = 4) it must report the set it cannot separate, which it does
-  // not do yet (docs/design/ch4.md §10): refuse rather than re-design on a guessed thruster.
-  if (scenario.fdi.mode == scenario::FdiMode::kEstimator)
-    throw std::runtime_error("fdi.mode: estimator is not supported with design.method ch4_hinf (the estimator cannot yet "
-                             "report a set of indistinguishable actuators); use fdi.mode: oracle");
   model_ = scenario::Ch4Model(scenario);
   const sf::HinfHealthyDesign healthy = scenario::Ch4HealthyDesign(scenario);
   if (!healthy.ok())
@@ -77,6 +72,23 @@ sf::ReconfigurationResult Ch4FollowerLaw::Reconfigure(const fdi::FaultReport& re
         if (e.effectiveness && f.type == sf::FaultType::kLoe) f.effectiveness = *e.effectiveness;
         if (e.value && f.type == sf::FaultType::kStuck) f.stuck_value = *e.value;
       }
+  if (!report.sets.empty()) {
+    // The own FDI named sets it cannot separate (thrusters 1 = 3, 2 = 4): a law valid for every
+    // open hypothesis, or the law in force (docs/design/ch4.md §11).
+    const sf::HinfSetReconfigureResult r =
+        sf::ReconfigureHinfAgentForSets(model_, law_, faults, report.sets, scenario::Ch4ReconfigurationOptions(scenario_));
+    result.solve_ms = r.design.solve_ms;
+    result.message = r.reason;
+    if (!r.applied) return result;
+    law_ = r.law;
+    certificate_ = r.design.closed_loop_max_real;
+    result.status = sf::DesignStatus::kCertified;
+    result.certificate.margin = certificate_;
+    result.certificate.certified = true;
+    result.K = Loop().K;
+    result.B_eff = r.B_eff;
+    return result;
+  }
   const sf::HinfReconfigureResult r = sf::ReconfigureHinfAgent(model_, law_, faults, scenario::Ch4ReconfigurationOptions(scenario_));
   result.solve_ms = r.design.solve_ms;
   result.message = r.reason;

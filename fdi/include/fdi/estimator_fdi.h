@@ -145,6 +145,10 @@ struct EstimatorFdiConfig {
   double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
   double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
   double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
+  /// Per channel (empty: 0 on every channel): the gain a channel keeps when it is stuck, i.e. the stuck
+  /// class is {(stuck_gain_k, u): |u| >= stuck_min}. A channel that stands for a set of g identical
+  /// actuators (fdi/set_estimator_fdi.h) keeps (g - 1) / g when one member sticks. Each in [0, 1).
+  std::vector<double> stuck_gain;
 };
 
 /// Refuses a configuration with a field out of its valid range or inconsistent with another (or a
@@ -166,6 +170,9 @@ struct ChannelStatus {
   /// While isolated: the classes the data do not reject yet (kAmbiguous with two or more: undecidable
   /// so far; empty: none explains the data yet). Of kHealthy, kLoe, kOutage, kStuck.
   std::vector<ChannelState> open;
+  /// While isolated: the episode's estimate of u_applied = a u + c on this channel (a, c) and their
+  /// standard deviations, as the class tests see them.
+  double a_estimate = 1.0, c_estimate = 0.0, a_std = 0.0, c_std = 0.0;
 };
 
 struct FdiEvent {
@@ -173,6 +180,9 @@ struct FdiEvent {
   int actuator;   ///< 1-based
   double t;       ///< when it happened (the Observe time)
   ChannelStatus status;
+  /// When the event is about a set of indistinguishable actuators (fdi/set_estimator_fdi.h): the set,
+  /// ascending, `actuator` being its first member. Empty: `actuator` alone.
+  std::vector<int> set;
 };
 const char* ToString(FdiEvent::Kind kind);
 

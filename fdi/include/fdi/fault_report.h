@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "supervisor_free/actuator_sets.h"
 #include "supervisor_free/faults.h"
 
 namespace fdi {
@@ -15,6 +16,10 @@ struct FaultReport {
   /// Per fault (same order as `faults`), in [0, 1]: how sure the FDI is of that entry. Empty from
   /// the oracle (which is always right).
   std::vector<double> confidence;
+  /// Faults on sets of actuators no measurement can tell apart (identical columns of B,
+  /// supervisor_free/actuator_sets.h): the set with its combined effect, never one member by guess.
+  /// Their members appear in no entry of `faults`. Empty unless the model has such sets.
+  std::vector<fdir::supervisor_free::ActuatorSetFault> sets;
 };
 
 }  // namespace fdi

@@ -10,7 +10,9 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "fdir/agent/fault_monitor.h"
 #include "fdir/agent/laws/ch4_follower_law.h"
 #include "fdir/agent/laws/ch4_leader_law.h"
 #include "fdir/agent/vehicle_law.h"
@@ -32,9 +34,13 @@ struct TeamRun {
   double max_state = 0.0;
   double leader_max_surge = 0.0;
   int reconfigured = 0;
+  // Own FDI (fdi.mode estimator): every report each follower's monitor issued, with its time.
+  std::map<int, std::vector<fdi::FaultReport>> reports;
+  std::map<int, double> first_detection;  // vehicle -> t of its first detection event
 };
 
 TeamRun RunTeam(const scenario::Scenario& s) {
+  const bool own_fdi = s.fdi.mode == scenario::FdiMode::kEstimator;
   const double h = s.timing.control_period;
   const auto& model = s.ModelOf(0);
   const sf::ZeroOrderHold zoh = sf::DiscretizeZeroOrderHold(model.A, model.B, h);
@@ -47,6 +53,9 @@ TeamRun RunTeam(const scenario::Scenario& s) {
     x[v.id] = v.x0;
   }
   const std::unique_ptr<VehicleLaw> leader_law = MakeVehicleLaw(s, leader);  // Ch4LeaderLaw
+  std::map<int, std::unique_ptr<FaultMonitor>> monitors;
+  if (own_fdi)
+    for (const auto& [id, law] : laws) monitors[id] = MakeFaultMonitor(s, id);
   TeamRun run;
   const long steps = s.timing.Steps();
   for (long k = 0; k < steps; ++k) {
@@ -54,7 +63,19 @@ TeamRun RunTeam(const scenario::Scenario& s) {
     std::map<int, SharedState> shared;
     for (const auto& [id, law] : laws) shared[id] = law->Share(x[id], t);
     shared[leader].x = x[leader];
-    if (std::abs(t - 30.0) < 0.5 * h)  // oracle report at t_f + delay
+    for (auto& [id, monitor] : monitors) {
+      transport::Measurement meas;
+      meas.vehicle = id;
+      meas.step = k;
+      meas.t = t;
+      const FaultMonitorOutput found = monitor->Observe(meas, x[id], {});
+      for (const auto& e : found.news)
+        if (e.kind == fdi::FdiEvent::Kind::kDetected && !run.first_detection.count(id)) run.first_detection[id] = e.t;
+      if (!found.report) continue;
+      run.reports[id].push_back(*found.report);
+      run.reconfigured += laws[id]->Reconfigure(*found.report).status == sf::DesignStatus::kCertified;
+    }
+    if (!own_fdi && std::abs(t - 30.0) < 0.5 * h)  // oracle report at t_f + delay
       for (int id : {1, 2}) {
         fdi::FaultReport report;
         report.t_reported = t;
@@ -84,6 +105,10 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       for (const auto& e : graph.edges)
         if (e.from == leader && e.to == id) in.x_leader = shared[leader].x;
       u[id] = law->Step(in).u;
+      if (own_fdi) {
+        u[id] += monitors[id]->Probe(t, static_cast<int>(u[id].size()));
+        monitors[id]->CommandSent(u[id]);
+      }
     }
     for (auto& [id, xi] : x) {
       VectorXd hcmd = u[id];
@@ -156,15 +181,49 @@ TEST(Ch4FollowerLaw, RefusesAControlPeriodBeyondTheSampledDataLimit) {
   }
 }
 
-TEST(Ch4FollowerLaw, RefusesTheEstimatorFdiThatCannotReportIndistinguishableSets) {
+// Five estimator FDIs over 100 s cost minutes (about 200 s on this machine unloaded): run it on demand,
+// build/bin/ch4_follower_law_test --gtest_also_run_disabled_tests --gtest_filter='*OwnFdi*'.
+TEST(Ch4FollowerLaw, DISABLED_Scenario2RecoversWithItsOwnFdiReportingThrusterSets) {
   scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
   s.fdi.mode = scenario::FdiMode::kEstimator;
-  try {
-    Ch4FollowerLaw law(s, 2);
-    ADD_FAILURE() << "accepted fdi.mode estimator";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("fdi.mode"), std::string::npos) << e.what();
+  const TeamRun run = RunTeam(s);
+  // Healthy followers: no report at all (no false alarm).
+  for (int id : {3, 4, 5}) EXPECT_EQ(run.reports.count(id), 0u) << "vehicle " << id;
+  // Never one thruster of a pair by guess: every report names sets only (no single fault).
+  for (const auto& [id, reports] : run.reports)
+    for (const auto& r : reports) EXPECT_TRUE(r.faults.empty()) << "vehicle " << id << " named actuator " << r.faults[0].actuator;
+  ASSERT_EQ(run.reports.count(1), 1u);
+  ASSERT_EQ(run.reports.count(2), 1u);
+  // Follower 1: thruster 2 out = the set {2, 4} at half its effectiveness.
+  const fdi::FaultReport& r1 = run.reports.at(1).back();
+  ASSERT_EQ(r1.sets.size(), 1u);
+  EXPECT_EQ(r1.sets[0].actuators, (std::vector<int>{2, 4}));
+  EXPECT_EQ(r1.sets[0].type, sf::FaultType::kLoe);
+  EXPECT_NEAR(r1.sets[0].effectiveness, 0.5, 0.03);
+  // Follower 2: thruster 1 at 70 % = {1, 3} at 0.85; thruster 2 stuck at 1 = {2, 4}, one member stuck at 1.
+  const fdi::FaultReport& r2 = run.reports.at(2).back();
+  ASSERT_EQ(r2.sets.size(), 2u);
+  for (const auto& set : r2.sets) {
+    if (set.actuators == std::vector<int>{1, 3}) {
+      EXPECT_EQ(set.type, sf::FaultType::kLoe);
+      EXPECT_NEAR(set.effectiveness, 0.85, 0.03);
+    } else {
+      EXPECT_EQ(set.actuators, (std::vector<int>{2, 4}));
+      EXPECT_EQ(set.type, sf::FaultType::kStuck);
+      EXPECT_NEAR(set.stuck_value, 1.0, 0.3);
+    }
   }
+  for (int id : {1, 2}) {
+    ASSERT_EQ(run.first_detection.count(id), 1u);
+    EXPECT_GT(run.first_detection.at(id), 25.0);
+    EXPECT_LT(run.first_detection.at(id), 30.0);
+  }
+  EXPECT_GE(run.reconfigured, 2);
+  EXPECT_LT(run.worst_relative_surge_error, 0.10);
+  std::printf("own FDI: detection at %.2f s (f. 1), %.2f s (f. 2); reports at %.2f s, %.2f s; {2,4} a = %.4f (f. 1); "
+              "worst surge error %.4g\n",
+              run.first_detection.at(1), run.first_detection.at(2), r1.t_reported, r2.t_reported, r1.sets[0].effectiveness,
+              run.worst_relative_surge_error);
 }
 
 TEST(Ch4FollowerLaw, Scenario2RecoversAndScenario1DoesNot) {

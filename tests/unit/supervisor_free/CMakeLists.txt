@@ -29,6 +29,7 @@ add_executable(supervisor_free_ch4_tests
   subspace_test.cc
   hinf_consensus_test.cc
   hinf_reconfiguration_test.cc
+  actuator_sets_test.cc
 )
 target_link_libraries(supervisor_free_ch4_tests PRIVATE fdir_supervisor_free GTest::gtest_main)
 gtest_discover_tests(supervisor_free_ch4_tests DISCOVERY_TIMEOUT 60)

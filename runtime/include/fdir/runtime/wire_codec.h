@@ -70,7 +70,8 @@ struct LoopInForce {
 /// healthy (a certified reconfiguration report sets both).
 transport::FdirStatus FdirHeader(int vehicle, const transport::Measurement& m, int32_t event, int32_t fdi_mode,
                                  int inputs, const LoopInForce& loop);
-/// Writes a fault report's channels into `status` (type, Γ̂ and ξ_M, stuck value, confidence).
+/// Writes a fault report's channels into `status` (type, Γ̂ and ξ_M, stuck value, confidence); the members of a
+/// reported set of indistinguishable actuators are written as kChannelAmbiguous with the set's effectiveness.
 void PackFaults(const fdi::FaultReport& report, transport::FdirStatus* status);
 /// Writes an estimator's channel states into `status`.
 void PackChannels(const std::vector<fdi::ChannelStatus>& channels, transport::FdirStatus* status);

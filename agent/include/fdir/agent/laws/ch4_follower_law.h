@@ -21,8 +21,9 @@ namespace fdir::agent {
 class Ch4FollowerLaw final : public VehicleLaw {
  public:
   /// @throws std::runtime_error naming the reason when the healthy design is not certified or the
-  /// control period exceeds the sampled-data limit of the design (docs/design/ch4.md §5), or when
-  /// fdi.mode is estimator (it cannot yet report indistinguishable actuator sets, §10).
+  /// control period exceeds the sampled-data limit of the design (docs/design/ch4.md §5). With
+  /// fdi.mode estimator the own FDI reports thrusters it cannot separate as sets; Reconfigure then
+  /// runs the set re-design (hinf_set_reconfiguration.h, §11).
   Ch4FollowerLaw(const scenario::Scenario& scenario, int vehicle_id);
 
   std::string Describe() const override { return description_; }
