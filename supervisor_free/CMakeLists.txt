@@ -33,6 +33,8 @@ add_library(fdir_supervisor_free STATIC
   src/hinf_set_reconfiguration.cc
   src/output_regulation.cc
   src/output_regulation_loop.cc
+  src/output_regulation_mission.cc
+  src/team_certificate.cc
 )
 target_include_directories(fdir_supervisor_free
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
