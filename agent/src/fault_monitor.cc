@@ -23,6 +23,24 @@ Eigen::VectorXd SensorNoiseStd(const scenario::Scenario& scenario, int n) {
   return floor;
 }
 
+// One step of an estimator FDI (plain or set) on what the plant applied, not on what this agent
+// sent: in realtime a late command is not applied (the plant holds the previous one), and taking
+// the sent one for it looks like a fault. Lockstep: the plant holds exactly the command sent, bit
+// for bit. Empty before the first.
+template <class Fdi>
+FaultMonitorOutput ObserveApplied(Fdi& fdi, const transport::Measurement& m, const Eigen::VectorXd& x) {
+  if (m.held_step >= 0 && (m.m < 0 || m.m > transport::kMaxInputs))
+    throw std::invalid_argument("Measurement.m: " + std::to_string(m.m) + " inputs held (0 to " +
+                                std::to_string(transport::kMaxInputs) + ")");
+  FaultMonitorOutput out;
+  fdi.Observe(m.t, x, m.held_step >= 0 ? runtime::ToVector(m.u_held, m.m) : Eigen::VectorXd());
+  for (const fdi::FdiEvent& event : fdi.TakeEvents())
+    if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
+  if (!out.news.empty()) out.channels = fdi.status();
+  out.report = fdi.Update();
+  return out;
+}
+
 class EstimatorMonitor final : public FaultMonitor {
  public:
   EstimatorMonitor(const scenario::Scenario& scenario, int vehicle_id)
@@ -34,19 +52,7 @@ class EstimatorMonitor final : public FaultMonitor {
 
   FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
                              const std::vector<transport::FaultApplied>&) override {
-    if (m.held_step >= 0 && (m.m < 0 || m.m > transport::kMaxInputs))
-      throw std::invalid_argument("Measurement.m: " + std::to_string(m.m) + " inputs held (0 to " +
-                                  std::to_string(transport::kMaxInputs) + ")");
-    FaultMonitorOutput out;
-    // What the plant applied, not what this agent sent: in realtime a late command is not applied
-    // (the plant holds the previous one), and taking the sent one for it looks like a fault.
-    // Lockstep: the plant holds exactly the command sent, bit for bit. Empty before the first.
-    fdi_.Observe(m.t, x, m.held_step >= 0 ? runtime::ToVector(m.u_held, m.m) : Eigen::VectorXd());
-    for (const fdi::FdiEvent& event : fdi_.TakeEvents())
-      if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
-    if (!out.news.empty()) out.channels = fdi_.status();
-    out.report = fdi_.Update();
-    return out;
+    return ObserveApplied(fdi_, m, x);
   }
 
   // A small bounded dither on suspected channels tells LOE from stuck sooner (fdi/estimator_fdi.h).
@@ -69,13 +75,7 @@ class SetEstimatorMonitor final : public FaultMonitor {
 
   FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x,
                              const std::vector<transport::FaultApplied>&) override {
-    FaultMonitorOutput out;
-    fdi_.Observe(m.t, x, sent_);
-    for (const fdi::FdiEvent& event : fdi_.TakeEvents())
-      if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
-    if (!out.news.empty()) out.channels = fdi_.status();
-    out.report = fdi_.Update();
-    return out;
+    return ObserveApplied(fdi_, m, x);
   }
 
   // The chapter-4 thrust commands are O(10-50) (cruise 22.8 per thruster at 1 m/s): the FDI's
@@ -103,11 +103,9 @@ class SetEstimatorMonitor final : public FaultMonitor {
   }
 
   Eigen::VectorXd Probe(double t, int) const override { return fdi_.ProbingSignal(t); }
-  void CommandSent(const Eigen::VectorXd& u) override { sent_ = u; }
 
  private:
   fdi::SetEstimatorFdi fdi_;
-  Eigen::VectorXd sent_;
 };
 
 // True when the vehicle's B has identical columns (a set no measurement separates).
