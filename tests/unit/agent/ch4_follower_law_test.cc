@@ -16,6 +16,7 @@
 #include "fdir/agent/laws/ch4_follower_law.h"
 #include "fdir/agent/laws/ch4_leader_law.h"
 #include "fdir/agent/vehicle_law.h"
+#include "fdir/runtime/conversions.h"
 #include "fdir/scenario/ch4_inputs.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
@@ -47,6 +48,7 @@ TeamRun RunTeam(const scenario::Scenario& s) {
   const sf::Graph graph = scenario::GraphOf(s);
   std::map<int, std::unique_ptr<VehicleLaw>> laws;
   std::map<int, VectorXd> x;
+  std::map<int, VectorXd> sent;  // each vehicle's last command (what the FDI sees the plant hold)
   const int leader = *s.LeaderId();
   for (const auto& v : s.vehicles) {
     if (v.id != leader) laws[v.id] = MakeVehicleLaw(s, v.id);
@@ -68,6 +70,11 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       meas.vehicle = id;
       meas.step = k;
       meas.t = t;
+      if (sent.count(id)) {  // the plant held last step's command, as in lockstep
+        meas.held_step = k - 1;
+        meas.m = static_cast<int32_t>(sent[id].size());
+        runtime::CopyTo(sent[id], &meas.u_held);
+      }
       const FaultMonitorOutput found = monitor->Observe(meas, x[id], {});
       for (const auto& e : found.news)
         if (e.kind == fdi::FdiEvent::Kind::kDetected && !run.first_detection.count(id)) run.first_detection[id] = e.t;
@@ -107,7 +114,7 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       u[id] = law->Step(in).u;
       if (own_fdi) {
         u[id] += monitors[id]->Probe(t, static_cast<int>(u[id].size()));
-        monitors[id]->CommandSent(u[id]);
+        sent[id] = u[id];
       }
     }
     for (auto& [id, xi] : x) {
