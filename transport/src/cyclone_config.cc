@@ -1,5 +1,9 @@
 #include "cyclone_config.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "address.h"
@@ -39,7 +43,16 @@ std::string MakeCycloneConfig(const NetworkOptions& network) {
   // makes a writer block, then fail, a few hundred samples after one reader
   // hangs or dies, long before its lease expires. Buffer instead, as Fast
   // DDS does up to its max_samples.
-  xml << "<Tracing><Verbosity>none</Verbosity></Tracing></Domain></CycloneDDS>";
+  // Diagnosis (e.g. of a secure handshake): FDIR_CYCLONE_TRACE=DIR writes Cyclone's finest trace
+  // to DIR/cdds.<pid>.log. Only a folder name of safe characters is taken into the XML.
+  const char* trace = std::getenv("FDIR_CYCLONE_TRACE");
+  if (trace != nullptr && *trace != '\0' &&
+      std::all_of(trace, trace + std::strlen(trace), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '/' || c == '_' || c == '-' || c == '.'; })) {
+    xml << "<Tracing><Verbosity>finest</Verbosity><OutputFile>" << trace << "/cdds.${CYCLONEDDS_PID}.log</OutputFile></Tracing>";
+  } else {
+    xml << "<Tracing><Verbosity>none</Verbosity></Tracing>";
+  }
+  xml << "</Domain></CycloneDDS>";
   return xml.str();
 }
 

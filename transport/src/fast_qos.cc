@@ -23,6 +23,11 @@ constexpr int32_t kMaxSamples = 100000;
 const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
+// Receive socket buffer. With the OS default (208 KiB here) a secure Fast DDS team lost 1618 UDP
+// datagrams to full receive buffers in its first 20 s (the handshakes' ~10 kB certificate messages
+// arrive in bursts while the receive thread verifies signatures), a plain one none; 4 MiB: none.
+// Linux caps it at net.core.rmem_max without an error.
+constexpr uint32_t kReceiveBufferBytes = 4u << 20;
 
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
@@ -75,6 +80,7 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, 
 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);
+  udp->receiveBufferSize = kReceiveBufferBytes;
   if (!IsAnyAddress(network.interface_address)) {
     udp->interfaceWhiteList.push_back(ResolveIPv4(network.interface_address, "interface address"));
   }
