@@ -207,6 +207,7 @@ bool AgentNode::Audit(int source, const transport::VehicleState& s) {
 
 void AgentNode::UpdateSubscriptions(long step) {
   if (!neighbour_set_reader_ || inbox_.tracker().size() == 0) return;
+  subscribed_for_ = step;
   const std::vector<int> needed = NeededAround(step, lead_steps_ - 1);
   auto wanted = [&](int j) { return std::find(needed.begin(), needed.end(), j) != needed.end(); };
   bool changed = false;
@@ -237,6 +238,32 @@ void AgentNode::UpdateSubscriptions(long step) {
     if (j != view_.leader) fdir.push_back(j);
   inbox_.SetHeard(needed, fdir);
   spdlog::debug("vehicle {}: from step {} subscribed to{}", id_, step, List(needed));
+}
+
+void AgentNode::ConfirmPendingMatches() {
+  if (!neighbour_set_reader_) return;
+  const std::vector<int> pending = inbox_.tracker().Pending();
+  // A lockstep plant holds while a switch is pending: subscribe now, not at the next step.
+  if (!pending.empty()) UpdateSubscriptions(subscribed_for_);
+  std::erase_if(confirmed_pending_, [&](int seq) { return std::find(pending.begin(), pending.end(), seq) == pending.end(); });
+  auto matched = [&](const auto& readers, int j) {
+    const auto it = readers.find(j);
+    return it != readers.end() && it->second->MatchedWriters() >= 1;
+  };
+  for (int seq : pending) {
+    if (confirmed_pending_.count(seq)) continue;
+    const std::vector<int> in = inbox_.tracker().PendingInNeighbours(seq);
+    if (!std::all_of(in.begin(), in.end(), [&](int j) { return matched(state_readers_, j) && matched(fdir_readers_, j); }))
+      continue;
+    transport::ParticipantStatus status;
+    status.vehicle = id_;
+    status.state = transport::kMatched;
+    status.graph_seq = seq;
+    status_writer_->Write(status);
+    confirmed_pending_.insert(seq);
+    spdlog::info("vehicle {}: readers of pending graph {} matched (in-neighbours{}); confirmed to the graph_switcher", id_,
+                 seq, List(in));
+  }
 }
 
 void AgentNode::AwaitMatched(long step) {
@@ -271,6 +298,7 @@ bool AgentNode::Handshake() {
     }
     Drain();  // a fast neighbour may already be at step 0
     UpdateSubscriptions(0);  // the schedule arrives before the run starts
+    ConfirmPendingMatches();
     if (Clock::now() >= next_announce && Ready()) {
       transport::ParticipantStatus status;
       status.vehicle = id_;
@@ -389,6 +417,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
   UpdateSubscriptions(m.step + 1);
   AwaitMatched(m.step + 1);
+  ConfirmPendingMatches();
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
@@ -417,6 +446,10 @@ int AgentNode::Run() {
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (neighbour_set_reader_) {  // a pending switch can arrive while no step is under way (plant held)
+      Drain();
+      ConfirmPendingMatches();
+    }
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
       if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
@@ -440,6 +473,7 @@ int AgentNode::Run() {
         waiting_since_ = Clock::now();
       }
       Drain();
+      ConfirmPendingMatches();
       const StepGaps gaps = inbox_.Gaps(current);
       if (inbox_.TakeNeighbourhoodChange()) {
         const Neighbourhood& hood = inbox_.neighbourhood();

@@ -18,6 +18,14 @@ bool NeighbourSetTracker::Add(const transport::NeighbourSet& m) {
   set.t_switch = m.t_switch;
   set.pinned = m.pinned != 0;
   set.in_neighbours.assign(m.in_neighbours.begin(), m.in_neighbours.begin() + m.count);
+  if (m.step_from == transport::kWithdrawnStep) return pending_.erase(m.seq) > 0;
+  if (m.step_from == transport::kPendingStep) {
+    if (sets_.count(m.seq)) return false;  // already committed
+    pending_[m.seq] = std::move(set);
+    return true;
+  }
+  if (m.step_from < 0) return false;
+  pending_.erase(m.seq);
   if (const NeighbourSet* current = InForce(); current && Key(set) < Key(*current)) return false;
   sets_[set.seq] = std::move(set);
   return true;
@@ -39,8 +47,20 @@ const NeighbourSet* NeighbourSetTracker::InForce() const {
   return it == sets_.end() ? nullptr : &it->second;
 }
 
+std::vector<int> NeighbourSetTracker::Pending() const {
+  std::vector<int> seqs;
+  for (const auto& [seq, set] : pending_) seqs.push_back(seq);
+  return seqs;
+}
+
+std::vector<int> NeighbourSetTracker::PendingInNeighbours(int seq) const {
+  const auto it = pending_.find(seq);
+  return it == pending_.end() ? std::vector<int>{} : it->second.in_neighbours;
+}
+
 std::vector<int> NeighbourSetTracker::InNeighboursAround(long step, long lead) const {
   std::vector<int> out;
+  for (const auto& [seq, set] : pending_) out.insert(out.end(), set.in_neighbours.begin(), set.in_neighbours.end());
   const auto in_force =
       scenario::GraphInForce(sets_.begin(), sets_.end(), step, [](const auto& entry) { return Key(entry.second); });
   for (auto it = sets_.begin(); it != sets_.end(); ++it)

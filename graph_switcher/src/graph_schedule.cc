@@ -35,6 +35,13 @@ long OperatorStepFrom(const scenario::Timing& timing, long current_step, double 
   return std::max(current_step + lead, timing.StepAt(t_apply));
 }
 
+std::vector<int> FollowersToConfirm(const scenario::Scenario& s, const PlannedSwitch& change, uint64_t lost) {
+  std::vector<int> out;
+  for (const auto& set : MakeNeighbourSets(s, change))
+    if (set.count > 0 && !(set.vehicle < 64 && (lost >> set.vehicle) & 1u)) out.push_back(set.vehicle);
+  return out;
+}
+
 std::string SwitchProblem(const scenario::Scenario& s, const std::string& name, double t_apply, double now) {
   const auto index = s.topology.GraphIndex(name);
   if (!index) {

@@ -29,6 +29,7 @@ GraphSwitcherNode::GraphSwitcherNode(const scenario::Scenario& scenario, transpo
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   command_reader_ = participant_->CreateReader<transport::GraphSwitchCommand>(transport::kGraphSwitchCommandTopic);
+  confirm_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
 bool GraphSwitcherNode::Matched() const {
@@ -53,7 +54,8 @@ bool GraphSwitcherNode::WaitForAcknowledgments(std::chrono::milliseconds timeout
 bool GraphSwitcherNode::DrainRunStatus() {
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
-    if (run.state == transport::kRunning) running_ = true;
+    if (run.state == transport::kRunning || run.state == transport::kHeld) running_ = true;
+    if (run.state == transport::kHeld && pending_) pending_->plant_held = true;
     if (run.state == transport::kFinished || run.state == transport::kAborted) ended_ = true;
     if (run.step >= run_.step || ended_) {
       run_ = run;
@@ -71,7 +73,7 @@ double GraphSwitcherNode::Now() const {
   return std::min(t, scenario_.timing.duration);
 }
 
-transport::GraphSwitchAck GraphSwitcherNode::Answer(const transport::GraphSwitchCommand& command) {
+std::optional<transport::GraphSwitchAck> GraphSwitcherNode::Answer(const transport::GraphSwitchCommand& command) {
   transport::GraphSwitchAck ack;
   ack.request_id = command.request_id;
   const auto name = NameOf(command.graph);
@@ -85,6 +87,11 @@ transport::GraphSwitchAck GraphSwitcherNode::Answer(const transport::GraphSwitch
   }
   if (ended_) {
     SetReason(&ack, "the run has ended");
+    return ack;
+  }
+  if (pending_) {
+    SetReason(&ack, "operator switch request " + std::to_string(pending_->command.request_id) + " (graph " + pending_->name +
+                        ") still waits for its followers' match confirmations; try again");
     return ack;
   }
   const double now = Now();
@@ -107,22 +114,105 @@ transport::GraphSwitchAck GraphSwitcherNode::Answer(const transport::GraphSwitch
     return ack;
   }
   ++next_seq_;
-  Publish(change);
-  spdlog::info("graph_switcher: operator switch to graph {} (seq {}) from step {} (t = {:.3f} s)", *name, change.seq,
-               change.step_from, change.t_switch);
+  DrainRunStatus();  // a kHeld from now on is for this switch
+  PendingSwitch pending;
+  pending.command = command;
+  pending.name = *name;
+  pending.requested_step = change.step_from;
+  pending.change = change;
+  pending.change.step_from = transport::kPendingStep;
+  pending.change.t_switch = 0.0;
+  for (int id : FollowersToConfirm(scenario_, change, run_.lost_mask)) pending.unconfirmed.insert(id);
+  pending.deadline = Clock::now() + runtime::Seconds(kMatchConfirmTimeout);
+  // The followers subscribe to their new in-neighbours now, a lockstep plant holds; no step yet.
+  graph_writer_->Write(MakeGraphState(scenario_, pending.change));
+  for (const auto& set : MakeNeighbourSets(scenario_, pending.change)) neighbour_writers_[IndexOf(set.vehicle)]->Write(set);
+  spdlog::info("graph_switcher: operator switch to graph {} (seq {}) pending: waiting for the match confirmations of {} "
+               "follower(s)", *name, change.seq, pending.unconfirmed.size());
+  pending_ = std::move(pending);
+  return std::nullopt;
+}
+
+size_t GraphSwitcherNode::IndexOf(int vehicle) const {
+  const auto ids = scenario_.FollowerIds();
+  return static_cast<size_t>(std::find(ids.begin(), ids.end(), vehicle) - ids.begin());
+}
+
+transport::GraphSwitchAck GraphSwitcherNode::Commit() {
+  PendingSwitch p = std::move(*pending_);
+  pending_.reset();
+  const double h = scenario_.timing.control_period;
+  const double now = Now();
+  const long current = std::max(static_cast<long>(run_.step), scenario_.timing.StepAt(now) - 1);
+  p.change.step_from = OperatorStepFrom(scenario_.timing, current, p.command.apply_now ? now : p.command.t_apply);
+  p.change.t_switch = static_cast<double>(p.change.step_from) * h;
+  transport::GraphSwitchAck ack;
+  ack.request_id = p.command.request_id;
+  if (p.change.step_from > scenario_.timing.Steps()) {
+    PlannedSwitch withdrawn = p.change;
+    withdrawn.step_from = transport::kWithdrawnStep;
+    graph_writer_->Write(MakeGraphState(scenario_, withdrawn));
+    for (const auto& set : MakeNeighbourSets(scenario_, withdrawn)) neighbour_writers_[IndexOf(set.vehicle)]->Write(set);
+    SetReason(&ack, "too late: once its followers had matched, the earliest step it could act from (t = " +
+                        std::to_string(p.change.t_switch) + " s) is after the end of the mission");
+    return ack;
+  }
+  Publish(p.change);
+  spdlog::info("graph_switcher: operator switch to graph {} (seq {}) from step {} (t = {:.3f} s); confirmed by every "
+               "follower, {} step(s) after the earliest step at the request", p.name, p.change.seq, p.change.step_from,
+               p.change.t_switch, p.change.step_from - p.requested_step);
   ack.accepted = 1;
-  ack.t_apply = change.t_switch;
-  ack.seq = change.seq;
+  ack.t_apply = p.change.t_switch;
+  ack.seq = p.change.seq;
   return ack;
+}
+
+transport::GraphSwitchAck GraphSwitcherNode::Withdraw(const std::string& reason) {
+  PendingSwitch p = std::move(*pending_);
+  pending_.reset();
+  p.change.step_from = transport::kWithdrawnStep;
+  graph_writer_->Write(MakeGraphState(scenario_, p.change));
+  for (const auto& set : MakeNeighbourSets(scenario_, p.change)) neighbour_writers_[IndexOf(set.vehicle)]->Write(set);
+  transport::GraphSwitchAck ack;
+  ack.request_id = p.command.request_id;
+  SetReason(&ack, reason);
+  return ack;
+}
+
+void GraphSwitcherNode::ServePending() {
+  transport::ParticipantStatus status;
+  while (confirm_reader_->Take(&status))
+    if (pending_ && status.state == transport::kMatched && status.graph_seq == pending_->change.seq)
+      pending_->unconfirmed.erase(status.vehicle);
+  if (!pending_) return;
+  std::optional<transport::GraphSwitchAck> ack;
+  // Lockstep: the step is counted from the step the plant holds at (it cannot pass it meanwhile).
+  const bool plant_ready = pending_->plant_held || !running_ || scenario_.timing.mode != scenario::TimeMode::kLockstep;
+  if (pending_->unconfirmed.empty() && plant_ready) {
+    ack = Commit();
+  } else if (ended_ || Clock::now() > pending_->deadline) {
+    std::string who;
+    for (int id : pending_->unconfirmed) who += (who.empty() ? "" : ", ") + std::to_string(id);
+    const std::string within = std::to_string(kMatchConfirmTimeout).substr(0, 3) + " s";
+    ack = Withdraw(ended_ ? "the run ended before the switch could be given a step"
+                   : !who.empty() ? "vehicle(s) " + who + " did not confirm matching their new in-neighbours within " + within +
+                                        ": not switched"
+                                  : "the plant did not hold for the switch within " + within + ": not switched");
+  }
+  if (!ack) return;
+  if (!ack->accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", ack->request_id, ack->reason.data());
+  ack_writer_->Write(*ack);
 }
 
 void GraphSwitcherNode::HandleCommands() {
   transport::GraphSwitchCommand command;
   while (command_reader_->Take(&command)) {
     const auto ack = Answer(command);
-    if (!ack.accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", command.request_id, ack.reason.data());
-    ack_writer_->Write(ack);
+    if (!ack) continue;  // pending: ServePending answers
+    if (!ack->accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", command.request_id, ack->reason.data());
+    ack_writer_->Write(*ack);
   }
+  ServePending();
 }
 
 int GraphSwitcherNode::Run() {

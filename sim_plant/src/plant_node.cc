@@ -116,10 +116,43 @@ bool PlantNode::WaitForTeam() {
   return false;
 }
 
+void PlantNode::DrainGraphStates() {
+  transport::GraphState g;
+  while (graph_reader_ && graph_reader_->Take(&g)) {
+    if (g.step_from == transport::kPendingStep) {
+      pending_switches_.insert(g.seq);
+      continue;
+    }
+    pending_switches_.erase(g.seq);
+    if (g.step_from >= 0) graph_switches_.push_back({g.step_from, g.seq});
+  }
+}
+
+void PlantNode::HoldForPendingSwitch() {
+  DrainGraphStates();
+  if (pending_switches_.empty() || scenario_.timing.mode != scenario::TimeMode::kLockstep) return;
+  // The switcher gives the switch its step from the step we hold at: no step passes meanwhile.
+  const auto until = Clock::now() + kPendingSwitchHold;
+  auto next_status = Clock::now();
+  while (!pending_switches_.empty() && !runtime::ShutdownRequested()) {
+    if (Clock::now() > until) {
+      spdlog::warn("sim_plant: operator switch seq {} neither given a step nor withdrawn within {} s; going on",
+                   *pending_switches_.begin(), std::chrono::duration<double>(kPendingSwitchHold).count());
+      pending_switches_.clear();
+      break;
+    }
+    if (Clock::now() >= next_status) {
+      PublishRunStatus(transport::kHeld);
+      next_status = Clock::now() + 100ms;
+    }
+    participant_->WaitForData(5ms);
+    DrainGraphStates();
+  }
+}
+
 int32_t PlantNode::GraphSeqNow() {
   if (!graph_reader_) return 0;
-  transport::GraphState g;
-  while (graph_reader_->Take(&g)) graph_switches_.push_back({g.step_from, g.seq});
+  DrainGraphStates();
   const auto in_force = scenario::GraphInForce(graph_switches_.begin(), graph_switches_.end(), plant_.step(),
                                                [](const scenario::GraphChangeKey& k) { return k; });
   return in_force == graph_switches_.end() ? 0 : in_force->seq;
@@ -317,6 +350,7 @@ int PlantNode::Run() {
   // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
   auto begin_step = [&] {
+    HoldForPendingSwitch();
     HandleFaultCommands();
     PublishAppliedFaults(plant_.ApplyDueFaults());
     answered_.clear();

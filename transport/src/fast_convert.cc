@@ -100,6 +100,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.state, fast.state());
   visit(plain.certificate, fast.certificate());
   visit(plain.reason, fast.reason());
+  visit(plain.graph_seq, fast.graph_seq());
 }
 
 template <class P, class F, class V>

@@ -100,5 +100,37 @@ TEST(NeighbourSetTracker, InNeighboursAroundAStepIncludeTheGraphsAnnouncedWithin
   EXPECT_EQ(t.InNeighboursAround(200, 0), (std::vector<int>{1, 5}));
 }
 
+TEST(NeighbourSetTracker, APendingOperatorSwitchIsSubscribedNotInForceUntilItGetsItsStep) {
+  NeighbourSetTracker t(3);
+  EXPECT_TRUE(t.Add(Message(3, 0, 0, true, {1})));
+  ASSERT_NE(t.For(0), nullptr);
+  EXPECT_TRUE(t.Add(Message(3, 4, transport::kPendingStep, false, {2, 5})));
+  EXPECT_EQ(t.Pending(), std::vector<int>{4});
+  EXPECT_EQ(t.PendingInNeighbours(4), (std::vector<int>{2, 5}));
+  EXPECT_FALSE(t.Has(4));  // not a set the plant can name yet
+  EXPECT_EQ(t.InNeighboursAround(100, 0), (std::vector<int>{1, 2, 5}));
+  // Given its step: an ordinary announced set.
+  EXPECT_TRUE(t.Add(Message(3, 4, 130, false, {2, 5})));
+  EXPECT_TRUE(t.Pending().empty());
+  EXPECT_TRUE(t.Has(4));
+  EXPECT_EQ(t.InNeighboursAround(100, 9), std::vector<int>{1});
+  EXPECT_EQ(t.InNeighboursAround(121, 9), (std::vector<int>{1, 2, 5}));
+  // A late copy of the pending one changes nothing once it has its step.
+  EXPECT_FALSE(t.Add(Message(3, 4, transport::kPendingStep, false, {2, 5})));
+  EXPECT_TRUE(t.Pending().empty());
+}
+
+TEST(NeighbourSetTracker, AWithdrawnOperatorSwitchIsForgotten) {
+  NeighbourSetTracker t(3);
+  EXPECT_TRUE(t.Add(Message(3, 0, 0, true, {1})));
+  ASSERT_NE(t.For(0), nullptr);
+  EXPECT_TRUE(t.Add(Message(3, 4, transport::kPendingStep, false, {2})));
+  EXPECT_TRUE(t.Add(Message(3, 4, transport::kWithdrawnStep, false, {2})));
+  EXPECT_TRUE(t.Pending().empty());
+  EXPECT_FALSE(t.Has(4));
+  EXPECT_EQ(t.InNeighboursAround(100, 9), std::vector<int>{1});
+  EXPECT_FALSE(t.Add(Message(3, 5, -7, false, {2})));  // no other negative step
+}
+
 }  // namespace
 }  // namespace fdir::agent

@@ -111,6 +111,14 @@ TEST(GraphSchedule, MessagesCarryTheGraphAndEachFollowersInNeighbours) {
   }
 }
 
+TEST(GraphSchedule, FollowersWithFollowerInNeighboursConfirmAnOperatorSwitchExceptTheLostOnes) {
+  const auto s = CaseStudy();
+  const PlannedSwitch change{3, *s.topology.GraphIndex("G3"), transport::kPendingStep, 0.0};
+  // G3: vehicle 6 hears only the leader, so it has nothing to match.
+  EXPECT_EQ(FollowersToConfirm(s, change, 0), (std::vector<int>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(FollowersToConfirm(s, change, (uint64_t{1} << 2) | (uint64_t{1} << 4)), (std::vector<int>{1, 3, 5}));
+}
+
 TEST(GraphSchedule, UndirectedGraphsGiveBothWays) {
   std::string text = ReadFile(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
   const std::string from = "  edges: [[0, 3], [0, 6], [1, 3], [1, 4], [1, 6], [2, 3], [2, 6], [3, 4], [3, 5]]\n";

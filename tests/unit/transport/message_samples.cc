@@ -121,6 +121,7 @@ ParticipantStatus MakeParticipantStatus(int seed) {
   s.state = Int32(seed, 1);
   s.certificate = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.graph_seq = Int32(seed, 3);
   return s;
 }
 
@@ -316,6 +317,7 @@ void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actu
   EXPECT_EQ(expected.state, actual.state);
   EXPECT_EQ(expected.certificate, actual.certificate);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.graph_seq, actual.graph_seq);
 }
 
 void ExpectSame(const RunStatus& expected, const RunStatus& actual) {

@@ -21,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,10 @@ class AgentNode {
   /// for at `step` is matched with its writer; the plant cannot start `step` before this
   /// vehicle's Command(step - 1), so a new in-neighbour's state of `step` finds a matched reader.
   void AwaitMatched(long step);
+  /// Switching: for each pending operator switch whose in-neighbours' readers (created by
+  /// UpdateSubscriptions) are all matched, tells the graph_switcher once (ParticipantStatus
+  /// kMatched); it gives the switch its step only when every affected follower has done so.
+  void ConfirmPendingMatches();
   /// Audit of one state sample from `source`; false: not to be used. Lockstep: a state of a step
   /// before the one its reader was created for, less one, was written before the reader existed
   /// (a writer's history retransmitted to a new volatile reader: Cyclone writers do so for Fast
@@ -122,6 +127,8 @@ class AgentNode {
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
   std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for
   long readers_created_ = 0, readers_removed_ = 0;
+  std::set<int> confirmed_pending_;  // seqs of pending switches confirmed to the switcher
+  long subscribed_for_ = 0;          // the step of the last UpdateSubscriptions
 };
 
 }  // namespace fdir::agent

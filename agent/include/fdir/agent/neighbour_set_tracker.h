@@ -9,6 +9,10 @@
 // to the higher seq (graph_switcher/graph_schedule.h): its key (step_from, seq)
 // never decreases, so once a set is in force every set with a smaller key is
 // dropped, and one with a smaller key that arrives later is ignored.
+//
+// An operator switch first arrives pending (step_from = transport::kPendingStep): the vehicle
+// subscribes to its in-neighbours and confirms the match to the switcher, which then sends the
+// same seq again with the step it acts from (or kWithdrawnStep: the switch was refused).
 #pragma once
 
 #include <cstdint>
@@ -33,9 +37,16 @@ class NeighbourSetTracker {
  public:
   explicit NeighbourSetTracker(int vehicle) : vehicle_(vehicle) {}
 
-  /// Stores a set. Ignored (false) when it is for another vehicle, malformed
-  /// (count outside 0..kMaxVehicles), or older than the set in force.
+  /// Stores a set (a pending one apart; a withdrawn one removes the pending set of its seq).
+  /// Ignored (false) when it is for another vehicle, malformed (count outside 0..kMaxVehicles),
+  /// or older than the set in force.
   bool Add(const transport::NeighbourSet& message);
+
+  /// Seqs of the pending sets, ascending.
+  std::vector<int> Pending() const;
+
+  /// The in-neighbours of pending set `seq` (empty when there is none).
+  std::vector<int> PendingInNeighbours(int seq) const;
 
   bool Has(int seq) const { return sets_.count(seq) > 0; }
 
@@ -48,13 +59,15 @@ class NeighbourSetTracker {
   size_t size() const { return sets_.size(); }
 
   /// The followers this vehicle needs around `step` (ascending, no duplicates): the in-neighbours
-  /// of the stored set in force at `step` by the graph-in-force rule, and of every stored set with
-  /// step < step_from <= step + lead (announced next). Empty when no set is stored.
+  /// of the stored set in force at `step` by the graph-in-force rule, of every stored set with
+  /// step < step_from <= step + lead (announced next), and of every pending set. Empty when no
+  /// set is stored.
   std::vector<int> InNeighboursAround(long step, long lead) const;
 
  private:
   int vehicle_;
   std::map<int, NeighbourSet> sets_;  // by seq
+  std::map<int, NeighbourSet> pending_;  // by seq: operator switches awaiting their step
   std::optional<int> in_force_;       // seq
 };
 

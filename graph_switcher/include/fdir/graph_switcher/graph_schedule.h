@@ -48,6 +48,10 @@ inline constexpr int32_t kGraphSwitcherId = -2;
 inline constexpr double kOperatorLead = 0.5;
 static_assert(kOperatorLead >= scenario::kSubscriptionLead, "operator switches must leave the subscription lead");
 
+/// Wall seconds an operator switch may wait for its followers' match confirmations before it is
+/// refused (graph_switch waits 3 s for the answer). Before they confirm, the switch has no step.
+inline constexpr double kMatchConfirmTimeout = 2.0;
+
 /// One graph change: GraphState.seq `seq` puts graph `graph` (index in topology.graphs) in force
 /// from step `step_from` (time t_switch) on.
 struct PlannedSwitch {
@@ -81,5 +85,10 @@ transport::GraphState MakeGraphState(const scenario::Scenario& scenario, const P
 
 /// One NeighbourSet per follower (ascending ids) for `change`.
 std::vector<transport::NeighbourSet> MakeNeighbourSets(const scenario::Scenario& scenario, const PlannedSwitch& change);
+
+/// The followers that must confirm an operator switch to `change` before it gets its step: every
+/// follower with follower in-neighbours under the new graph (one already matched with them
+/// confirms at once), except those in `lost` (RunStatus.lost_mask). Ascending.
+std::vector<int> FollowersToConfirm(const scenario::Scenario& scenario, const PlannedSwitch& change, uint64_t lost);
 
 }  // namespace fdir::graph_switcher

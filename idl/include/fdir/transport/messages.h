@@ -83,15 +83,18 @@ struct Telemetry {
   InputArray u_feedback{};   // feedback part K e (the part the team cost weighs)
 };
 
-/// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake.
+/// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake; follower ->
+/// graph_switcher (kMatched): its readers for the in-neighbours of a pending operator switch are
+/// matched (docs/architecture.md, Subscriptions follow the graph).
 struct ParticipantStatus {
   int32_t vehicle = 0;       // vehicle id, or kMonitorId for the monitor
   int32_t state = 0;         // ParticipantState
   double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
   std::array<char, 160> reason{};  // kFailed: why the process could not start, NUL-terminated
+  int32_t graph_seq = 0;     // kMatched: NeighbourSet.seq of the pending switch
 };
 inline constexpr int32_t kMonitorId = -1;
-enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3 };
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4 };
 
 /// Plant -> everyone (topic kRunStatusTopic): the run's phase and clock.
 struct RunStatus {
@@ -103,7 +106,9 @@ struct RunStatus {
   int64_t deadline_misses = 0;
   double wall_seconds = 0.0; // wall time from start to finish of the stepping
 };
-enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
+/// kHeld (lockstep): running, but held before step `step` until a pending operator switch is given
+/// its step or withdrawn (graph_switcher_node.h).
+enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3, kHeld = 4 };
 
 /// Agent i -> its neighbours and the monitor (topic FdirStatusTopic(i)): what its
 /// FDI found and what it did about it. Every report carries, per actuator, the
@@ -195,6 +200,12 @@ struct GraphState {
   std::array<int32_t, kMaxGraphEdges> edge_from{};  // edge k: edge_to[k] receives from edge_from[k]
   std::array<int32_t, kMaxGraphEdges> edge_to{};
 };
+
+/// NeighbourSet.step_from and GraphState.step_from of an operator switch that waits for its
+/// followers' match confirmations (subscribe to its in-neighbours; it is not in force; a lockstep
+/// plant holds), and of one withdrawn (drop it).
+inline constexpr int64_t kPendingStep = -1;
+inline constexpr int64_t kWithdrawnStep = -2;
 
 /// Switcher -> vehicle i (topic NeighbourSetTopic(i)): its in-neighbours in graph seq.
 struct NeighbourSet {

@@ -34,7 +34,13 @@ class RunRecord {
   void Add(const transport::FaultCommand& command) { fault_commands_[command.request_id] = command; }
   void Add(const transport::FaultAck& ack) { fault_acks_.push_back(ack); }
   /// Graphs in force (graph_switcher): the schedule before the run, operator switches during it.
-  void Add(const transport::GraphState& graph) { graph_states_[graph.seq] = graph; }
+  /// A pending or withdrawn operator switch (step_from < 0) is no switch: only one given its step is kept.
+  void Add(const transport::GraphState& graph) {
+    if (graph.step_from < 0)
+      graph_states_.erase(graph.seq);
+    else
+      graph_states_[graph.seq] = graph;
+  }
   /// Every graph change heard, in the order they act: by step_from, ties by seq (graph_schedule.h).
   std::vector<transport::GraphState> GraphSwitches() const;
   /// The accepted fault commands with the time the plant applies them, in acknowledgement order.

@@ -49,6 +49,13 @@ class PlantNode {
   void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
   /// Takes the GraphStates received so far; the graph seq in force at the current step.
   int32_t GraphSeqNow();
+  /// Takes the GraphStates received so far (pending operator switches apart).
+  void DrainGraphStates();
+  /// Lockstep: while an operator switch is pending, holds before the current step (RunStatus
+  /// kHeld) until the switcher gives it a step or withdraws it; kPendingSwitchHold at most.
+  void HoldForPendingSwitch();
+  // The switcher answers within its 2 s confirmation timeout (graph_schedule.h): a second more.
+  static constexpr std::chrono::milliseconds kPendingSwitchHold{3000};
 
   const scenario::Scenario& scenario_;
   transport::Participant* participant_;
@@ -74,6 +81,7 @@ class PlantNode {
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
   std::set<int32_t> failed_;  // participants that reported a start-up failure
   std::vector<scenario::GraphChangeKey> graph_switches_;  // GraphStates received
+  std::set<int32_t> pending_switches_;                    // seqs of pending operator switches
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;
