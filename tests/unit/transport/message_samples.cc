@@ -130,6 +130,7 @@ ParticipantStatus MakeParticipantStatus(int seed) {
   s.state = Int32(seed, 1);
   s.certificate = Real(seed, 2);
   s.reason = Text<std::tuple_size_v<decltype(s.reason)>>(seed);
+  s.graph_seq = Int32(seed, 3);
   s.run_id = kSampleRun;
   return s;
 }
@@ -344,6 +345,7 @@ void ExpectSame(const ParticipantStatus& expected, const ParticipantStatus& actu
   EXPECT_EQ(expected.state, actual.state);
   EXPECT_EQ(expected.certificate, actual.certificate);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.graph_seq, actual.graph_seq);
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
