@@ -32,9 +32,9 @@ _NUMBER = re.compile(r"[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?\Z")
 _HOST = re.compile(r"[A-Za-z0-9.-]{1,253}\Z")  # as transport/src/address.cc accepts a host
 
 
-# What every run starts (launch_scripts/run_scenario); graph_switcher (switching topologies) and
+# What every run starts or asks (launch_scripts/run_scenario); graph_switcher (switching topologies) and
 # fdir_design (chapter 5) are checked once the scenario says it needs them.
-BINARIES = ("scenario_check", "sim_plant", "auv_agent", "team_monitor")
+BINARIES = ("scenario_check", "domain_runs", "sim_plant", "auv_agent", "team_monitor")
 
 
 def missing_binaries(directory, names=BINARIES):

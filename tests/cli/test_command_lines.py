@@ -18,7 +18,7 @@ with open(os.path.join(REPO, "VERSION")) as f:
     VERSION = f.readline().strip()
 
 # The programs a full build puts in build/bin (a missing one is a failure: the test would not see it).
-PROGRAMS = ["sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fault_inject", "graph_switch", "fdir_design",
+PROGRAMS = ["sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fault_inject", "graph_switch", "domain_runs", "fdir_design",
             "scenario_check", "hls_baseline", "design_bench", "fdi_bench", "transport_echo", "transport_discovery_check"]
 SCRIPTS = ["launch_scripts/run_scenario", "launch_scripts/reproduce_ch3", "launch_scripts/reproduce_ch4", "launch_scripts/reproduce_ch5",
            "bench/run_benchmarks", "launch_scripts/build", "launch_scripts/install_deps"]
@@ -33,6 +33,7 @@ BASE = {
     "graph_switcher": ["--scenario", SCENARIO],
     "fault_inject": ["--vehicle", "1", "--actuator", "1", "--type", "outage"],
     "graph_switch": ["--graph", "G1"],
+    "domain_runs": [],
     "transport_discovery_check": [],
     "launch_scripts/run_scenario": [SCENARIO, "--out", "/nonexistent-out"],
     "launch_scripts/reproduce_ch3": ["--out", "/nonexistent-out"],

@@ -37,25 +37,33 @@ inline int64_t NewRequestId() {
   return (static_cast<int64_t>(getpid()) << 32) ^ std::chrono::steady_clock::now().time_since_epoch().count();
 }
 
-/// The runs whose plant announces itself on the participant's domain (RunStatus, every 100-200 ms
-/// from start-up to the end): the first heard within `find`, and any other heard `listen` longer.
-/// The participant keeps every run's samples meanwhile and gets its own run id back afterwards.
+/// The runs heard on the participant's domain: the plant's RunStatus (every 100-200 ms from
+/// start-up to the end), the processes' ParticipantStatus and the agents' Telemetry (every step).
+/// Listens until `find` for the first, then `listen` longer for others. The participant keeps
+/// every run's samples meanwhile and gets its own run id back afterwards.
 inline std::vector<transport::RunId> RunsOnDomain(transport::Participant& participant, std::chrono::duration<double> find,
                                                   std::chrono::duration<double> listen = std::chrono::milliseconds(500)) {
   using Clock = std::chrono::steady_clock;
   const transport::RunId own = participant.run_id();
   participant.SetRunId(transport::kAnyRun);
-  auto reader = participant.CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  auto status_reader = participant.CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
+  auto participant_reader = participant.CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  auto telemetry_reader = participant.CreateReader<transport::Telemetry>(transport::kTelemetryTopic);
   std::vector<transport::RunId> runs;
   auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(find);
+  auto heard = [&](transport::RunId id) {
+    if (std::find(runs.begin(), runs.end(), id) != runs.end()) return;
+    if (runs.empty()) until = std::min(until, Clock::now() + std::chrono::duration_cast<Clock::duration>(listen));
+    runs.push_back(id);
+  };
   while (Clock::now() < until) {
     participant.WaitForData(std::chrono::milliseconds(50));
     transport::RunStatus status;
-    while (reader->Take(&status)) {
-      if (std::find(runs.begin(), runs.end(), status.run_id) != runs.end()) continue;
-      if (runs.empty()) until = std::min(until, Clock::now() + std::chrono::duration_cast<Clock::duration>(listen));
-      runs.push_back(status.run_id);
-    }
+    while (status_reader->Take(&status)) heard(status.run_id);
+    transport::ParticipantStatus hello;
+    while (participant_reader->Take(&hello)) heard(hello.run_id);
+    transport::Telemetry telemetry;
+    while (telemetry_reader->Take(&telemetry)) heard(telemetry.run_id);
   }
   participant.SetRunId(own);
   return runs;
