@@ -103,8 +103,8 @@ def integer(lo, hi):
     return parse
 
 
-def number(positive=False):
-    """An argparse type: a finite decimal number (with positive=True: > 0)."""
+def number(positive=False, maximum=None):
+    """An argparse type: a finite decimal number (with positive=True: > 0; with maximum: at most it)."""
     def parse(text):
         if not _NUMBER.match(text):
             raise argparse.ArgumentTypeError("'%s' is not a number" % text)
@@ -113,6 +113,8 @@ def number(positive=False):
             raise argparse.ArgumentTypeError("%s is not a finite number" % text)
         if positive and not value > 0:
             raise argparse.ArgumentTypeError("must be > 0, got %s" % text)
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError("must be at most %g, got %s" % (maximum, text))
         return value
     parse.__name__ = "number"
     return parse

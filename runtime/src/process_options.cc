@@ -109,6 +109,11 @@ scenario::Scenario LoadScenarioWithOverrides(const ProcessOptions& options) {
   if (options.mode) s.timing.mode = *options.mode;
   if (options.warp) s.timing.warp = *options.warp;
   if (options.max_warp) s.timing.max_warp = *options.max_warp;
+  try {
+    scenario::CheckTiming(s.timing, "timing.");
+  } catch (const scenario::ScenarioError& e) {
+    throw UsageError(std::string(e.what()) + " (with the --mode/--warp/--max-warp of the command line)");
+  }
   return s;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -21,6 +22,16 @@ std::string Where(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   if (mark.line < 0) return "";
   return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+// A number as the error messages write it (shortest round-trip form).
+std::string Number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(17) << value;
+  std::string text = out.str();
+  std::ostringstream shorter;
+  shorter << std::setprecision(6) << value;
+  return std::stod(shorter.str()) == value ? shorter.str() : text;
 }
 
 std::string Show(const YAML::Node& node) {
@@ -55,7 +66,32 @@ double ReadNumber(const YAML::Node& node, const std::string& field) {
   if (!YAML::convert<double>::decode(node, value))
     throw ScenarioError(field, "expected a number, got '" + node.Scalar() + "'" + Where(node));
   if (!std::isfinite(value)) throw ScenarioError(field, "must be finite, got '" + node.Scalar() + "'" + Where(node));
+  if (std::fabs(value) > kMaxScenarioMagnitude)
+    throw ScenarioError(field, "magnitude at most " + Number(kMaxScenarioMagnitude) + ", got '" + node.Scalar() + "'" + Where(node));
   return value;
+}
+
+// Number `value` must lie in [lo, hi]; the error names the field, the limits and the value.
+void CheckRange(double value, double lo, double hi, const std::string& field, const std::string& why = "") {
+  if (value >= lo && value <= hi) return;
+  throw ScenarioError(field, "must be in [" + Number(lo) + ", " + Number(hi) + "]" + (why.empty() ? "" : " (" + why + ")") +
+                                 ", got " + Number(value));
+}
+
+// Maps anywhere in the document with a key given twice (yaml-cpp keeps the first silently).
+void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& field) {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) CheckNoDuplicateKeys(node[i], field + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& item : node) {
+    const std::string key = item.first.IsScalar() ? item.first.Scalar() : Show(item.first);
+    const std::string here = field.empty() ? key : field + "." + key;
+    if (!seen.insert(key).second) throw ScenarioError(here, "duplicate key" + Where(item.first) + ": each key may appear once");
+    CheckNoDuplicateKeys(item.second, here);
+  }
 }
 
 int ReadInt(const YAML::Node& node, const std::string& field) {
@@ -159,6 +195,7 @@ void ParseTiming(const YAML::Node& node, Timing* timing) {
     timing->start_timeout = ReadNumber(node["start_timeout"], "timing.start_timeout");
     if (timing->start_timeout <= 0) throw ScenarioError("timing.start_timeout", "must be > 0");
   }
+  CheckTiming(*timing, "timing.");
 }
 
 void ParseModels(const YAML::Node& node, std::map<std::string, Model>* models) {
@@ -230,6 +267,8 @@ void ParseVehicles(const YAML::Node& node, Scenario* s, bool heterogeneous_allow
     if (v.x0.size() != n)
       throw ScenarioError(field + ".x0", "expected " + std::to_string(n) + " numbers (model '" + v.model +
                                              "' has n = " + std::to_string(n) + "), got " + std::to_string(v.x0.size()));
+    for (Eigen::Index k = 0; k < v.x0.size(); ++k)
+      CheckRange(v.x0(k), -kMaxInitialState, kMaxInitialState, field + ".x0[" + std::to_string(k) + "]", "initial states are bounded");
     s->vehicles.push_back(v);
   }
   std::sort(s->vehicles.begin(), s->vehicles.end(), [](const Vehicle& a, const Vehicle& b) { return a.id < b.id; });
@@ -720,10 +759,12 @@ void ParseFaults(const YAML::Node& node, Scenario* s) {
     if (node[i]["value"]) {
       if (f.type != FaultType::kStuck) throw ScenarioError(field + ".value", "only a stuck fault takes a value");
       f.value = ReadNumber(node[i]["value"], field + ".value");
+      CheckRange(*f.value, -kMaxCommand, kMaxCommand, field + ".value", "a stuck command is bounded");
     }
     if (node[i]["delay"]) {
       f.delay = ReadNumber(node[i]["delay"], field + ".delay");
       if (*f.delay < 0) throw ScenarioError(field + ".delay", "must be >= 0, got " + node[i]["delay"].Scalar());
+      CheckRange(*f.delay, 0, s->timing.duration, field + ".delay", "at most timing.duration");
     }
     s->faults.push_back(f);
   }
@@ -748,10 +789,12 @@ void ParseDisturbance(const YAML::Node& node, Scenario* s) {
                                                                      " (one per state), got " + std::to_string(d.measurement_noise_std.size()));
     }
     if (d.measurement_noise_std.minCoeff() < 0) throw ScenarioError("disturbance.measurement_noise_std", "must be >= 0");
+    CheckRange(d.measurement_noise_std.maxCoeff(), 0, kMaxNoiseLevel, "disturbance.measurement_noise_std");
   }
   if (node["current_intensity"]) {
     d.current_intensity = ReadNumber(node["current_intensity"], "disturbance.current_intensity");
     if (d.current_intensity < 0) throw ScenarioError("disturbance.current_intensity", "must be >= 0");
+    CheckRange(d.current_intensity, 0, kMaxNoiseLevel, "disturbance.current_intensity");
     if (d.current_intensity > 0)
       for (const auto& v : s->vehicles)
         if (s->models.at(v.model).Bw.cols() == 0)
@@ -775,8 +818,15 @@ void ParseFdi(const YAML::Node& node, Scenario* s) {
   if (node["delay"]) {
     s->fdi.delay = ReadNumber(node["delay"], "fdi.delay");
     if (s->fdi.delay < 0) throw ScenarioError("fdi.delay", "must be >= 0");
+    CheckRange(s->fdi.delay, 0, s->timing.duration, "fdi.delay", "at most timing.duration");
   }
-  if (node["severity_error"]) s->fdi.severity_error = ReadNumber(node["severity_error"], "fdi.severity_error");
+  if (node["severity_error"]) {
+    s->fdi.severity_error = ReadNumber(node["severity_error"], "fdi.severity_error");
+    // The oracle reports effectiveness * (1 + e): |e| >= 1 would report a lost or doubled channel.
+    if (!(std::fabs(s->fdi.severity_error) < 1))
+      throw ScenarioError("fdi.severity_error", "must satisfy |e| < 1 (a relative error of the reported severity), got " +
+                                                    node["severity_error"].Scalar());
+  }
 }
 
 }  // namespace
@@ -789,6 +839,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
     } catch (const YAML::Exception& e) {
       throw ScenarioError("(yaml)", std::string("not valid YAML: ") + e.what());
     }
+    CheckNoDuplicateKeys(root, "");
     CheckKeys(root, "", {"name", "timing", "models", "vehicles", "leader", "topology", "design", "faults", "fdi", "disturbance", "exo",
                          "security"},
               {"name", "timing", "models", "vehicles", "topology"});
@@ -827,11 +878,18 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& origin) 
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "is a folder, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "cannot read the scenario file");
-  std::stringstream text;
-  text << in.rdbuf();
-  Scenario s = ParseScenario(text.str(), path);
+  // At most the limit and one byte is read, whatever the file is (a FIFO, /dev/zero, a huge file).
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes)
+    throw ScenarioError(path, "the scenario file is larger than " + std::to_string(kMaxScenarioBytes) +
+                                  " bytes (the limit of a scenario); nothing of it was parsed");
+  Scenario s = ParseScenario(text, path);
   s.source = path;
   const std::string parent = std::filesystem::path(path).parent_path().string();
   const std::string folder = parent.empty() ? "." : parent;
@@ -843,6 +901,14 @@ Scenario LoadScenario(const std::string& path) {
     throw ScenarioError(path + ": " + e.field(), e.problem());
   }
   return s;
+}
+
+void CheckTiming(const Timing& t, const std::string& prefix) {
+  CheckRange(t.control_period, 1e-4, t.duration, prefix + "control_period", "at least 0.1 ms and at most timing.duration");
+  CheckRange(t.warp, 1e-3, kMaxWarp, prefix + "warp");
+  CheckRange(t.max_warp, 0, kMaxWarp, prefix + "max_warp");
+  CheckRange(t.lost_timeout, 1e-3, kMaxWaitSeconds, prefix + "lost_timeout", "wall seconds");
+  CheckRange(t.start_timeout, 1e-3, kMaxWaitSeconds, prefix + "start_timeout", "wall seconds");
 }
 
 std::string CheckRelativeInside(const std::string& text, const std::string& field) {

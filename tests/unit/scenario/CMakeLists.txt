@@ -1,4 +1,4 @@
-add_executable(scenario_test scenario_test.cc switching_topology_test.cc)
+add_executable(scenario_test scenario_test.cc switching_topology_test.cc input_limits_test.cc)
 target_link_libraries(scenario_test PRIVATE fdir_scenario GTest::gtest_main)
 target_compile_definitions(scenario_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(scenario_test)

@@ -275,11 +275,26 @@ struct Scenario {
   std::vector<GraphSwitch> Switches(double duration) const { return topology.Switches(duration); }
 };
 
+// Limits of what a run can do with a scenario's numbers (every error names the field and the limit).
+inline constexpr size_t kMaxScenarioBytes = 1 << 20;     // a scenario file, read before any parsing
+inline constexpr double kMaxScenarioMagnitude = 1e12;    // any number of the file
+inline constexpr double kMaxInitialState = 1e6;          // |x0| per state
+inline constexpr double kMaxCommand = 1e6;               // |stuck value|
+inline constexpr double kMaxNoiseLevel = 1e3;            // measurement noise std, current intensity
+inline constexpr double kMaxWarp = 1e4;                  // timing.warp, timing.max_warp
+inline constexpr double kMaxWaitSeconds = 3600;          // timing.lost_timeout, timing.start_timeout
+
+/// Range checks of a Timing (also after command-line overrides): control_period in [1e-4,
+/// duration], warp in [1e-3, kMaxWarp], max_warp in [0, kMaxWarp], lost_timeout and start_timeout
+/// in [1e-3, kMaxWaitSeconds]. `prefix` starts the field names ("timing." or "--").
+/// @throws ScenarioError naming the field, the limits and the value.
+void CheckTiming(const Timing& timing, const std::string& prefix);
+
 /// Parses and validates YAML text. `origin` prefixes error messages (a file name).
 /// @throws ScenarioError naming the first invalid field.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& origin = "scenario");
 
-/// Reads and validates a scenario file; design.ch5.design_file comes back resolved against the
+/// Reads (at most kMaxScenarioBytes: a larger file is refused unparsed) and validates a scenario file; design.ch5.design_file comes back resolved against the
 /// scenario's folder (ResolveInside). @throws ScenarioError (also for an unreadable file).
 Scenario LoadScenario(const std::string& path);
 
