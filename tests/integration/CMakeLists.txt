@@ -11,7 +11,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
              realtime_mode bad_input online_reconfiguration fault_commands graph_switching graph_switch_reject
              estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure scenario_injection
              design_file_containment neighbour_subscriptions ch4_recovery ch4_lockstep_determinism ch6_regulation
-             two_runs_one_domain)
+             two_runs_one_domain killed_plant)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
   set_tests_properties(integration.${name} PROPERTIES
