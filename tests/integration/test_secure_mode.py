@@ -18,8 +18,8 @@ MAX_WARP = 20  # 200 s of mission in about 10 s of wall time: the attacks reach 
 T_FAULT = 100.0
 
 
-def forge(domain, args):
-    return harness.tool_command(domain, "fdir_forge", args + TOOL_DDS)
+def forge(domain, args, run_id):
+    return harness.tool_command(domain, "fdir_forge", args + TOOL_DDS + run_id)
 
 
 TOOL_DDS = []  # the operator and the attacker use the plant's vendor (set by test())
@@ -35,18 +35,21 @@ def test(domain, tmp):
     out = tmp + "/secure"
     proc = harness.start_run(path, out, domain, MAX_WARP, extra=["--secure", "--dds", dds])
     certs = os.path.join(out, "security")
+    # The attackers know the run id (it is no secret): what stops them must be DDS Security, not the
+    # run filter that drops samples of another run.
+    run_id = ["--run-id", json.load(open(out + "/run.json"))["run_id"]]
     guest = ["--security", certs, "--identity", "guest"]
-    fault = ["--vehicle", "1", "--actuator", "2", "--type", "outage", "--timeout", "4"] + TOOL_DDS
+    fault = ["--vehicle", "1", "--actuator", "2", "--type", "outage", "--timeout", "4"] + TOOL_DDS + run_id
     attacks = [
         ("unauthenticated fault_inject", harness.tool_command(domain, "fault_inject", fault)),
         ("guest fault_inject", harness.tool_command(domain, "fault_inject", fault + guest)),
-        ("unauthenticated run status", forge(domain, ["--what", "run_status", "--seconds", "4"])),
-        ("guest run status", forge(domain, ["--what", "run_status", "--seconds", "4"] + guest)),
-        ("unauthenticated leader state", forge(domain, ["--what", "vehicle_state", "--vehicle", "0", "--seconds", "4"])),
-        ("guest leader state", forge(domain, ["--what", "vehicle_state", "--vehicle", "0", "--seconds", "4"] + guest)),
+        ("unauthenticated run status", forge(domain, ["--what", "run_status", "--seconds", "4"], run_id)),
+        ("guest run status", forge(domain, ["--what", "run_status", "--seconds", "4"] + guest, run_id)),
+        ("unauthenticated leader state", forge(domain, ["--what", "vehicle_state", "--vehicle", "0", "--seconds", "4"], run_id)),
+        ("guest leader state", forge(domain, ["--what", "vehicle_state", "--vehicle", "0", "--seconds", "4"] + guest, run_id)),
         ("vehicle_3 forging the leader's state",
          forge(domain, ["--what", "vehicle_state", "--vehicle", "0", "--seconds", "4", "--security", certs,
-                        "--identity", "vehicle_3"])),
+                        "--identity", "vehicle_3"], run_id)),
     ]
     procs = [(name, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)) for name, cmd in attacks]
     results = {name: (p.wait(timeout=60), p.stdout.read()) for name, p in procs}
