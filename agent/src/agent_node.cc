@@ -16,6 +16,7 @@
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/transport/topics.h"
 #include "supervisor_free/graph.h"
+#include "supervisor_free/actuator_sets.h"
 
 namespace fdir::agent {
 namespace {
@@ -207,6 +208,7 @@ bool AgentNode::Audit(int source, const transport::VehicleState& s) {
 
 void AgentNode::UpdateSubscriptions(long step) {
   if (!neighbour_set_reader_ || inbox_.tracker().size() == 0) return;
+  subscribed_for_ = step;
   const std::vector<int> needed = NeededAround(step, lead_steps_ - 1);
   auto wanted = [&](int j) { return std::find(needed.begin(), needed.end(), j) != needed.end(); };
   bool changed = false;
@@ -237,6 +239,32 @@ void AgentNode::UpdateSubscriptions(long step) {
     if (j != view_.leader) fdir.push_back(j);
   inbox_.SetHeard(needed, fdir);
   spdlog::debug("vehicle {}: from step {} subscribed to{}", id_, step, List(needed));
+}
+
+void AgentNode::ConfirmPendingMatches() {
+  if (!neighbour_set_reader_) return;
+  const std::vector<int> pending = inbox_.tracker().Pending();
+  // A lockstep plant holds while a switch is pending: subscribe now, not at the next step.
+  if (!pending.empty()) UpdateSubscriptions(subscribed_for_);
+  std::erase_if(confirmed_pending_, [&](int seq) { return std::find(pending.begin(), pending.end(), seq) == pending.end(); });
+  auto matched = [&](const auto& readers, int j) {
+    const auto it = readers.find(j);
+    return it != readers.end() && it->second->MatchedWriters() >= 1;
+  };
+  for (int seq : pending) {
+    if (confirmed_pending_.count(seq)) continue;
+    const std::vector<int> in = inbox_.tracker().PendingInNeighbours(seq);
+    if (!std::all_of(in.begin(), in.end(), [&](int j) { return matched(state_readers_, j) && matched(fdir_readers_, j); }))
+      continue;
+    transport::ParticipantStatus status;
+    status.vehicle = id_;
+    status.state = transport::kMatched;
+    status.graph_seq = seq;
+    status_writer_->Write(status);
+    confirmed_pending_.insert(seq);
+    spdlog::info("vehicle {}: readers of pending graph {} matched (in-neighbours{}); confirmed to the graph_switcher", id_,
+                 seq, List(in));
+  }
 }
 
 void AgentNode::AwaitMatched(long step) {
@@ -271,6 +299,7 @@ bool AgentNode::Handshake() {
     }
     Drain();  // a fast neighbour may already be at step 0
     UpdateSubscriptions(0);  // the schedule arrives before the run starts
+    ConfirmPendingMatches();
     if (Clock::now() >= next_announce && Ready()) {
       transport::ParticipantStatus status;
       status.vehicle = id_;
@@ -363,38 +392,34 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
       spdlog::info("vehicle {}: neighbour {} reports a reconfigured loop (t = {:.3f} s)", id_, s.vehicle, s.t);
     }
-    const FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
-    for (const fdi::FdiEvent& event : found.news) {
-      const int32_t kind = event.kind == fdi::FdiEvent::Kind::kDetected  ? transport::kFdirDetected
-                           : event.kind == fdi::FdiEvent::Kind::kCleared ? transport::kFdirCleared
-                                                                         : transport::kFdirIsolated;
-      transport::FdirStatus s = runtime::FdirHeader(id_, m, kind, runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
-      runtime::PackChannels(found.channels, &s);
-      s.t_fault = event.status.t_fault_start;
-      s.t_detected = event.status.t_detected;
-      s.certified = 1;  // the gain in force is still the certified one
-      WriteFdir(s);
-      spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
-                   event.actuator, event.t, fdi::ToString(event.status.state), event.status.confidence);
+    if (!FdiAfterCommand()) {
+      // Lockstep: the FDI of step k, run while the neighbours' states travel (ObserveEarly), or now.
+      FaultMonitorOutput found = early_ && early_->first == m.step ? std::move(early_->second) : Observe(m, x);
+      early_.reset();
+      Act(m, found);
     }
-    if (found.report) Reconfigure(m, *found.report);
   }
   ControlOutput out = law_->Step(InputFor(m, x));
   if (fault_monitor_) {
     const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
-    fault_monitor_->CommandSent(out.u);
   }
   // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
   UpdateSubscriptions(m.step + 1);
   AwaitMatched(m.step + 1);
+  ConfirmPendingMatches();
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
   c.m = m_;
   CopyTo(out.u, &c.u);
   command_writer_->Write(c);
+  if (fault_monitor_ && FdiAfterCommand()) {
+    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
+    // finds acts from the next step's command (one control period later than in lockstep).
+    Act(m, Observe(m, x));
+  }
   transport::Telemetry t;
   t.vehicle = id_;
   t.step = m.step;
@@ -404,8 +429,43 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
-  telemetry_writer_->Write(t);
+  // Telemetry is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+  if (!telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
+    spdlog::warn("vehicle {}: telemetry of step {} dropped: the monitor does not take it (dead or stalled?)", id_, m.step);
   inbox_.Prune(m.step);  // earlier steps are never needed again
+}
+
+FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
+  const auto start = Clock::now();
+  FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
+  fdi_time_ += Clock::now() - start;
+  return found;
+}
+
+void AgentNode::ObserveEarly(const transport::Measurement& m) {
+  // The estimator needs only this vehicle's measurement and its previous command: in lockstep it
+  // runs before the neighbours' states are in, with the same inputs and so the same outputs as
+  // when it ran after them; ComputeAndPublish applies the result where it always did.
+  if (!lockstep_ || !fault_monitor_ || fault_monitor_->NeedsFaultLog()) return;  // see FdiAfterCommand
+  early_.emplace(m.step, Observe(m, ToVector(m.x, n_)));
+}
+
+void AgentNode::Act(const transport::Measurement& m, const FaultMonitorOutput& found) {
+  for (const fdi::FdiEvent& event : found.news) {
+    const int32_t kind = event.kind == fdi::FdiEvent::Kind::kDetected  ? transport::kFdirDetected
+                         : event.kind == fdi::FdiEvent::Kind::kCleared ? transport::kFdirCleared
+                                                                       : transport::kFdirIsolated;
+    transport::FdirStatus s = runtime::FdirHeader(id_, m, kind, runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
+    runtime::PackChannels(found.channels, &s);
+    s.t_fault = event.status.t_fault_start;
+    s.t_detected = event.status.t_detected;
+    s.certified = 1;  // the gain in force is still the certified one
+    WriteFdir(s);
+    spdlog::info("vehicle {}: FDI {} actuator {} at t = {:.3f} s ({}, confidence {:.2f})", id_, fdi::ToString(event.kind),
+                 event.set.empty() ? std::to_string(event.actuator) : "set {" + supervisor_free::SetName(event.set) + "}", event.t,
+                 fdi::ToString(event.status.state), event.status.confidence);
+  }
+  if (found.report) Reconfigure(m, *found.report);
 }
 
 int AgentNode::Run() {
@@ -417,6 +477,10 @@ int AgentNode::Run() {
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (neighbour_set_reader_) {  // a pending switch can arrive while no step is under way (plant held)
+      Drain();
+      ConfirmPendingMatches();
+    }
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
       if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
@@ -438,8 +502,10 @@ int AgentNode::Run() {
         PublishState(current);
         state_published_step_ = current.step;
         waiting_since_ = Clock::now();
+        ObserveEarly(current);
       }
       Drain();
+      ConfirmPendingMatches();
       const StepGaps gaps = inbox_.Gaps(current);
       if (inbox_.TakeNeighbourhoodChange()) {
         const Neighbourhood& hood = inbox_.neighbourhood();
@@ -456,6 +522,9 @@ int AgentNode::Run() {
             spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s; dropped", id_, source,
                          current.step, scenario_.timing.lost_timeout / 2.0);
       }
+      // The plant says which command it held over the last step: an older one than the last sent
+      // means that command came late (realtime), or was rejected.
+      if (current.held_step >= 0 && current.held_step < current.step - 1) ++late_commands_;
       neighbour_wait_ += Clock::now() - *waiting_since_;
       const auto compute_start = Clock::now();
       ComputeAndPublish(current);
@@ -476,10 +545,12 @@ int AgentNode::Run() {
     spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
-  spdlog::info("vehicle {}: run {}; timing per step: wait for neighbours {:.1f} us, control and publish {:.1f} us", id_,
-               exit_code_ == exit_code::kOk ? "finished" : "aborted",
+  spdlog::info("vehicle {}: run {}; commands held late by the plant {}; timing per step: wait for neighbours {:.1f} us, "
+               "control and publish {:.1f} us; FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
+               late_commands_,
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
-               std::chrono::duration<double, std::micro>(compute_time_).count() / steps);
+               std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
+               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
   return exit_code_;
 }
 

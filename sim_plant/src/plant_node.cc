@@ -44,6 +44,7 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   faults_applied_.assign(plant_.vehicles().size(), 0);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
+  held_step_.assign(plant_.vehicles().size(), -1);
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -116,10 +117,43 @@ bool PlantNode::WaitForTeam() {
   return false;
 }
 
+void PlantNode::DrainGraphStates() {
+  transport::GraphState g;
+  while (graph_reader_ && graph_reader_->Take(&g)) {
+    if (g.step_from == transport::kPendingStep) {
+      pending_switches_.insert(g.seq);
+      continue;
+    }
+    pending_switches_.erase(g.seq);
+    if (g.step_from >= 0) graph_switches_.push_back({g.step_from, g.seq});
+  }
+}
+
+void PlantNode::HoldForPendingSwitch() {
+  DrainGraphStates();
+  if (pending_switches_.empty() || scenario_.timing.mode != scenario::TimeMode::kLockstep) return;
+  // The switcher gives the switch its step from the step we hold at: no step passes meanwhile.
+  const auto until = Clock::now() + kPendingSwitchHold;
+  auto next_status = Clock::now();
+  while (!pending_switches_.empty() && !runtime::ShutdownRequested()) {
+    if (Clock::now() > until) {
+      spdlog::warn("sim_plant: operator switch seq {} neither given a step nor withdrawn within {} s; going on",
+                   *pending_switches_.begin(), std::chrono::duration<double>(kPendingSwitchHold).count());
+      pending_switches_.clear();
+      break;
+    }
+    if (Clock::now() >= next_status) {
+      PublishRunStatus(transport::kHeld);
+      next_status = Clock::now() + 100ms;
+    }
+    participant_->WaitForData(5ms);
+    DrainGraphStates();
+  }
+}
+
 int32_t PlantNode::GraphSeqNow() {
   if (!graph_reader_) return 0;
-  transport::GraphState g;
-  while (graph_reader_->Take(&g)) graph_switches_.push_back({g.step_from, g.seq});
+  DrainGraphStates();
   const auto in_force = scenario::GraphInForce(graph_switches_.begin(), graph_switches_.end(), plant_.step(),
                                                [](const scenario::GraphChangeKey& k) { return k; });
   return in_force == graph_switches_.end() ? 0 : in_force->seq;
@@ -159,6 +193,9 @@ void PlantNode::PublishMeasurements() {
     m.lost_mask = mask;
     m.faults_applied = faults_applied_[i];
     m.graph_seq = graph_seq;
+    m.held_step = held_step_[i];
+    m.m = static_cast<int32_t>(v.u_commanded.size());
+    CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
   }
 }
@@ -188,6 +225,7 @@ void PlantNode::DrainCommands() {
         continue;
       }
       plant_.SetCommand(c.vehicle, Eigen::Map<const Eigen::VectorXd>(c.u.data(), m));
+      held_step_[index] = c.step;
     }
   }
 }
@@ -229,7 +267,7 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
   for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
-    ++deadline_misses_;  // the previous command is held (zero-order hold)
+    ++deadline_misses_;  // the previous command is held (zero-order hold): Measurement.held_step says so
     if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
       spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
                    scenario_.timing.lost_timeout);
@@ -280,7 +318,10 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
     t.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &t.u_commanded);
     CopyTo(v.u_applied, &t.u_applied);
-    truth_writer_->Write(t);
+    t.command_step = held_step_[static_cast<size_t>(plant_.index_of(v.id))];
+    // The truth is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+    if (!truth_writer_->TryWrite(t) && truth_dropped_++ == 0)
+      spdlog::warn("truth of step {} dropped: the monitor does not take it (dead or stalled?)", t.step);
   }
 }
 
@@ -317,6 +358,7 @@ int PlantNode::Run() {
   // Where a step's wall time goes, for the benchmark: publishing, waiting for the team, integrating.
   std::chrono::nanoseconds publish_time{0}, wait_time{0}, integrate_time{0};
   auto begin_step = [&] {
+    HoldForPendingSwitch();
     HandleFaultCommands();
     PublishAppliedFaults(plant_.ApplyDueFaults());
     answered_.clear();
@@ -363,6 +405,7 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);
   const double steps = std::max<double>(1.0, static_cast<double>(plant_.step()));
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",

@@ -23,6 +23,13 @@ constexpr int32_t kMaxSamples = 100000;
 const Duration_t kHeartbeatPeriod(0, 100'000'000);
 // How long Write may block when a reader lags by kMaxSamples samples.
 const Duration_t kMaxBlockingTime(1, 0);
+// Receive socket buffer. Fast DDS leaves the system default (net.core.rmem_default, 208 KiB here),
+// which overflowed: a ring of 32 vehicles lost 39,646 datagrams in one run to the burst of one step's
+// commands and states, and a secure team 1618 in its first 20 s (the handshakes' ~10 kB certificate
+// messages arrive in bursts while the receive thread verifies signatures); each drop costs a
+// retransmission after a heartbeat. With 4 MiB: none in either. (Cyclone asks for 1 MiB by default.)
+// Linux caps it at net.core.rmem_max without an error. The send buffer stays at the default.
+constexpr uint32_t kReceiveBufferBytes = 4u << 20;
 
 // Port 0: Fast DDS fills in the well-known port of the participant (unicast
 // locators) or probes the first maxInitialPeersRange ports (initial peers).
@@ -75,6 +82,7 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, 
 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<uint32_t>(network.max_participants_per_host);
+  udp->receiveBufferSize = kReceiveBufferBytes;
   if (!IsAnyAddress(network.interface_address)) {
     udp->interfaceWhiteList.push_back(ResolveIPv4(network.interface_address, "interface address"));
   }

@@ -34,6 +34,12 @@ struct Measurement {
   // Graphs in force so far (GraphState.seq of the current one; 0: the scenario's
   // first): a vehicle applies NeighbourSet seq before it acts on step k.
   int32_t graph_seq = 0;
+  // The command the plant held over step k - 1 to k: the one of step held_step (k - 1 when it came
+  // in time; older when Command(k - 1) was late or rejected, realtime; -1: none yet, u_held zero).
+  // An FDI compares the motion with this command, not with the one it sent.
+  int64_t held_step = -1;
+  int32_t m = 0;
+  InputArray u_held{};
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
@@ -72,6 +78,7 @@ struct PlantTruth {
   int32_t m = 0;
   InputArray u_commanded{};  // the command the plant held over step k
   InputArray u_applied{};    // what the actuators produced (after faults)
+  int64_t command_step = -1;  // the step u_commanded was sent for (< step: Command(step) was late; -1: none yet)
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
@@ -88,16 +95,19 @@ struct Telemetry {
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
-/// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake.
+/// Agent or monitor -> plant (topic kParticipantStatusTopic): start-up handshake; follower ->
+/// graph_switcher (kMatched): its readers for the in-neighbours of a pending operator switch are
+/// matched (docs/architecture.md, Subscriptions follow the graph).
 struct ParticipantStatus {
   int32_t vehicle = 0;       // vehicle id, or kMonitorId for the monitor
   int32_t state = 0;         // ParticipantState
   double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
   std::array<char, 160> reason{};  // kFailed: why the process could not start, NUL-terminated
+  int32_t graph_seq = 0;     // kMatched: NeighbourSet.seq of the pending switch
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 inline constexpr int32_t kMonitorId = -1;
-enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3 };
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4 };
 
 /// Plant -> everyone (topic kRunStatusTopic): the run's phase and clock.
 struct RunStatus {
@@ -110,7 +120,9 @@ struct RunStatus {
   double wall_seconds = 0.0; // wall time from start to finish of the stepping
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
-enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3 };
+/// kHeld (lockstep): running, but held before step `step` until a pending operator switch is given
+/// its step or withdrawn (graph_switcher_node.h).
+enum RunState : int32_t { kWaiting = 0, kRunning = 1, kFinished = 2, kAborted = 3, kHeld = 4 };
 
 /// Agent i -> its neighbours and the monitor (topic FdirStatusTopic(i)): what its
 /// FDI found and what it did about it. Every report carries, per actuator, the
@@ -207,6 +219,12 @@ struct GraphState {
   std::array<int32_t, kMaxGraphEdges> edge_to{};
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
+
+/// NeighbourSet.step_from and GraphState.step_from of an operator switch that waits for its
+/// followers' match confirmations (subscribe to its in-neighbours; it is not in force; a lockstep
+/// plant holds), and of one withdrawn (drop it).
+inline constexpr int64_t kPendingStep = -1;
+inline constexpr int64_t kWithdrawnStep = -2;
 
 /// Switcher -> vehicle i (topic NeighbourSetTopic(i)): its in-neighbours in graph seq.
 struct NeighbourSet {

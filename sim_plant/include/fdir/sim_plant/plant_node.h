@@ -49,6 +49,13 @@ class PlantNode {
   void PublishAppliedFaults(const std::vector<AppliedFault>& applied);
   /// Takes the GraphStates received so far; the graph seq in force at the current step.
   int32_t GraphSeqNow();
+  /// Takes the GraphStates received so far (pending operator switches apart).
+  void DrainGraphStates();
+  /// Lockstep: while an operator switch is pending, holds before the current step (RunStatus
+  /// kHeld) until the switcher gives it a step or withdraws it; kPendingSwitchHold at most.
+  void HoldForPendingSwitch();
+  // The switcher answers within its 2 s confirmation timeout (graph_schedule.h): a second more.
+  static constexpr std::chrono::milliseconds kPendingSwitchHold{3000};
 
   const scenario::Scenario& scenario_;
   transport::Participant* participant_;
@@ -69,14 +76,17 @@ class PlantNode {
   std::set<int> answered_;
   std::vector<std::chrono::steady_clock::time_point> last_answer_;  // per vehicle index
   std::vector<long> last_command_step_;                                // per vehicle index
+  std::vector<long> held_step_;  // per vehicle index: the step of the command held (-1: none yet)
   std::vector<int32_t> faults_applied_;                                // per vehicle index: FaultApplied published
   // Graph switches received: step_from -> seq (the newest step_from <= k is in force; a
   // later seq wins a tie). Seq 0 (the first graph) is in force from step 0.
   std::set<int32_t> failed_;  // participants that reported a start-up failure
   std::vector<scenario::GraphChangeKey> graph_switches_;  // GraphStates received
+  std::set<int32_t> pending_switches_;                    // seqs of pending operator switches
   std::set<int> ready_;
   long deadline_misses_ = 0;
   long rejected_commands_ = 0;
+  long truth_dropped_ = 0;  // truth samples no monitor took (TryWrite timed out)
   std::chrono::steady_clock::time_point run_start_;
 };
 
