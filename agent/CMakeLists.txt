@@ -18,12 +18,13 @@ add_library(fdir_agent STATIC
   src/laws/ch4_follower_law.cc
   src/laws/ch4_leader_law.cc
   src/laws/ch5_follower_law.cc
-  src/laws/ch6_regulation_law.cc)
+  src/laws/ch6_regulation_law.cc
+  src/laws/ch6_exo_law.cc)
 target_include_directories(fdir_agent PUBLIC include)
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_messages fdir_scenario fdir_supervisor_free fdir_fdi fdir_wire
                       fdir_design_store PRIVATE fmt::fmt)
 
-add_library(fdir_agent_node STATIC src/agent_node.cc)
+add_library(fdir_agent_node STATIC src/agent_node.cc src/exo_node.cc)
 target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)
 
 add_executable(auv_agent src/main.cc)

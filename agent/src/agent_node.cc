@@ -65,11 +65,12 @@ std::string List(const std::vector<int>& ids) {
 NeighbourhoodView NeighbourhoodOf(const scenario::Scenario& scenario, int vehicle_id) {
   NeighbourhoodView view;
   view.self = vehicle_id;
-  view.leader = scenario.LeaderId();
+  view.leader = scenario.RootId();  // the leader vehicle, or the exo node (chapter 6)
   const supervisor_free::Graph graph = scenario::GraphOf(scenario);
   if (view.leader && vehicle_id == *view.leader) {
     // The leader listens to no one; every follower takes its u_0 (k_i0 u_0, docs/design/ch3.md §2),
-    // except in chapter 4, where only the pinned followers get x_0 (docs/design/ch4.md §1).
+    // except in chapter 4, where only the pinned followers get x_0 (docs/design/ch4.md §1), and in
+    // chapter 6, where only the pinned vehicles hear the exo-system (docs/design/ch6.md §14).
     if (LeaderStateToEveryFollower(scenario)) {
       view.listeners = static_cast<int>(scenario.FollowerIds().size());
     } else {
@@ -146,8 +147,10 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
 void AgentNode::Drain() {
   transport::VehicleState s;
   for (auto& [source, reader] : state_readers_)
-    while (reader->Take(&s))
+    while (reader->Take(&s)) {
+      ++samples_from_[source];
       if (Audit(source, s)) inbox_.AddState(source, s);
+    }
   transport::FdirStatus f;
   for (auto& [source, reader] : fdir_readers_)
     while (reader->Take(&f)) inbox_.AddFdir(source, f, scenario_.ModelOf(source).m());
@@ -472,6 +475,9 @@ int AgentNode::Run() {
   if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
+  std::string per_source;
+  for (const auto& [source, count] : samples_from_) per_source += " " + std::to_string(source) + ":" + std::to_string(count);
+  spdlog::info("vehicle {}: state samples taken per source (id:count){}", id_, per_source.empty() ? " none" : per_source);
   if (neighbour_set_reader_)
     spdlog::info("vehicle {}: state samples received {}, from vehicles not in-neighbours (current or announced) {}; "
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",

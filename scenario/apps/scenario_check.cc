@@ -1,5 +1,5 @@
 // scenario_check FILE: validates a scenario and prints what a launcher needs
-// (name, vehicle ids, leader, mode, the named graphs of a switching topology) as one JSON line; exit 2 with the error
+// (name, vehicle ids, leader, mode, the named graphs of a switching topology, the exo node's id) as one JSON line; exit 2 with the error
 // naming the field otherwise.
 #include <iostream>
 
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < names.size(); ++i) std::cout << (i ? ", " : "") << '"' << names[i] << '"';
     std::cout << "], \"graph_switches\": " << s.Switches(s.timing.duration).size() << ", \"method\": \""
               << s.design.method << "\", \"security_folder\": "
-              << (s.security ? nlohmann::json(s.security->folder).dump() : std::string("null")) << "}\n";
+              << (s.security ? nlohmann::json(s.security->folder).dump() : std::string("null"))
+              << ", \"exo\": " << (s.exo ? std::to_string(s.exo->id) : std::string("null")) << "}\n";
     return exit_code::kOk;
   } catch (const scenario::ScenarioError& e) {
     std::cerr << "invalid scenario: " << e.what() << "\n";

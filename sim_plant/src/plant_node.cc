@@ -41,6 +41,8 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   fault_applied_writer_ = participant_->CreateWriter<transport::FaultApplied>(transport::kFaultAppliedTopic);
   if (scenario_.topology.Switching())  // a graph_switcher runs
     graph_reader_ = participant_->CreateReader<transport::GraphState>(transport::kGraphStateTopic);
+  if (scenario_.exo)  // the exo-system's process (docs/design/ch6.md §14) steps on this tick
+    exo_tick_writer_ = participant_->CreateWriter<transport::Measurement>(transport::MeasurementTopic(scenario_.exo->id));
   faults_applied_.assign(plant_.vehicles().size(), 0);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
@@ -86,6 +88,7 @@ bool PlantNode::WaitForTeam() {
     bool matched = truth_writer_->MatchedReaders() >= 1 &&
                    status_writer_->MatchedReaders() >= static_cast<int>(vehicles) + 1;
     for (const auto& w : measurement_writers_) matched = matched && w->MatchedReaders() >= 1;
+    if (exo_tick_writer_) matched = matched && exo_tick_writer_->MatchedReaders() >= 1;
     for (const auto& r : command_readers_) matched = matched && r->MatchedWriters() >= 1;
     // Oracle FDIs read the fault log: a record must not go out before they listen (volatile QoS).
     if (scenario_.fdi.mode == scenario::FdiMode::kOracle)
@@ -94,6 +97,7 @@ bool PlantNode::WaitForTeam() {
     // The switcher publishes the whole schedule before it says ready.
     if (graph_reader_) all_ready = all_ready && ready_.count(kGraphSwitcherParticipantId) > 0 && graph_reader_->MatchedWriters() >= 1;
     for (const auto& v : plant_.vehicles()) all_ready = all_ready && ready_.count(v.id) > 0;
+    if (scenario_.exo) all_ready = all_ready && ready_.count(scenario_.exo->id) > 0;
     if (matched && all_ready) return true;
     const auto now = Clock::now();
     if (now > deadline) {
@@ -102,6 +106,7 @@ bool PlantNode::WaitForTeam() {
         if (!ready_.count(v.id)) missing += " vehicle " + std::to_string(v.id);
       if (!ready_.count(transport::kMonitorId)) missing += " team_monitor";
       if (graph_reader_ && !ready_.count(kGraphSwitcherParticipantId)) missing += " graph_switcher";
+      if (scenario_.exo && !ready_.count(scenario_.exo->id)) missing += " exo node " + std::to_string(scenario_.exo->id);
       spdlog::error("start-up timeout after {} s: not ready:{}{}", scenario_.timing.start_timeout,
                     missing.empty() ? " (none)" : missing, matched ? "" : " (and not every topic is matched)");
       return false;
@@ -160,6 +165,14 @@ void PlantNode::PublishMeasurements() {
     m.faults_applied = faults_applied_[i];
     m.graph_seq = graph_seq;
     measurement_writers_[i]->Write(m);
+  }
+  if (exo_tick_writer_) {
+    transport::Measurement tick;  // n = 0: the exo node has no plant, only the step and its time
+    tick.vehicle = scenario_.exo->id;
+    tick.step = plant_.step();
+    tick.t = plant_.time();
+    tick.lost_mask = mask;
+    exo_tick_writer_->Write(tick);
   }
 }
 
@@ -291,7 +304,7 @@ int PlantNode::Run() {
     // A process that failed at start-up may have spoken before the others were discovered: keep
     // announcing the abort (volatile samples reach only matched readers) until everyone left
     // listens, for at most a second, so nobody waits for start_timeout.
-    const int everyone = static_cast<int>(plant_.vehicles().size()) + 1 + (graph_reader_ ? 1 : 0);
+    const int everyone = static_cast<int>(plant_.vehicles().size()) + 1 + (graph_reader_ ? 1 : 0) + (scenario_.exo ? 1 : 0);
     const auto until = Clock::now() + 1s;
     transport::ParticipantStatus status;
     do {

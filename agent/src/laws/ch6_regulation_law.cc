@@ -1,7 +1,7 @@
 #include "fdir/agent/laws/ch6_regulation_law.h"
 
 #include <fmt/format.h>
-#include <unsupported/Eigen/MatrixFunctions>
+#include <stdexcept>
 
 #include "supervisor_free/design_error.h"
 
@@ -10,7 +10,7 @@ namespace fdir::agent {
 namespace sf = supervisor_free;
 
 Ch6RegulationLaw::Ch6RegulationLaw(const scenario::Scenario& scenario, int vehicle_id)
-    : problem_(scenario::Ch6ProblemOf(scenario)), w0_(scenario.exo->w0) {
+    : problem_(scenario::Ch6ProblemOf(scenario)), id_(vehicle_id) {
   const auto it = std::find(problem_.team.ids.begin(), problem_.team.ids.end(), vehicle_id);
   if (it == problem_.team.ids.end())
     throw sf::DesignError("Ch6RegulationLaw: vehicle " + std::to_string(vehicle_id) + " is not in the team");
@@ -60,7 +60,17 @@ ControlOutput Ch6RegulationLaw::Step(const LawInput& in) {
     e -= nb.head(m);  // g_ij = 1: LL_ij = -1
     s += nb.tail(m);
   }
-  if (team.pinning(index_) != 0.0) e -= team.exo.R * (team.exo.S * in.t).exp() * w0_;
+  if (team.pinning(index_) != 0.0) {
+    // v = R w from the exo state that arrived (Ch6ExoLaw), never evaluated here.
+    if (!in.x_leader)
+      throw std::runtime_error("Ch6RegulationLaw: vehicle " + std::to_string(id_) + " is pinned but no exo state w arrived for t = " +
+                               std::to_string(in.t) + " s: it cannot form its regulation error (is the exo-system running?)");
+    if (in.x_leader->size() != team.r())
+      throw std::invalid_argument("Ch6RegulationLaw: vehicle " + std::to_string(id_) + ": the exo state has " +
+                                  std::to_string(in.x_leader->size()) + " numbers, expected r = " + std::to_string(team.r()));
+    e -= team.exo.R * *in.x_leader;
+    ++exo_samples_;
+  }
   ControlOutput out;
   out.e = e;
   out.u_feedback = sampled_.Cc * xc_;

@@ -1,5 +1,6 @@
 // The chapter-6 vehicle law driven through the VehicleLaw interface only (Share, Step,
-// Reconfigure), one law per vehicle of scenarios/ch6/ch6_B_d3.yaml, against exact (ZOH) plants:
+// Reconfigure), one law per vehicle of scenarios/ch6/ch6_B_d3.yaml and the exo-system's law (the
+// pinned vehicle gets its w(t_k) as it would from the wire), against exact (ZOH) plants:
 // the team regulates to the ramp, the faults of scenario B unsettle it, the on-line re-designs from
 // the fault reports recover it, and a report the vehicle cannot reconfigure leaves its gains as they were.
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "fdir/agent/laws/ch6_exo_law.h"
 #include "fdir/agent/laws/ch6_regulation_law.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
@@ -51,6 +53,8 @@ LawRun Simulate(bool reconfigure, double T) {
     plants.push_back(Plant(s.ModelOf(id), {}, h));
     x.push_back(s.VehicleById(id).x0);
   }
+  // The exo-system is a source like a neighbour: its w(t_k) goes to the pinned vehicles only.
+  const std::unique_ptr<VehicleLaw> exo = MakeVehicleLaw(s, s.exo->id);
   LawRun run;
   const long steps = std::lround(T / h), k_f = std::lround(50.0 / h), k_r = std::lround((50.0 + s.fdi.delay) / h);
   for (long k = 0; k <= steps; ++k) {
@@ -69,6 +73,7 @@ LawRun Simulate(bool reconfigure, double T) {
         EXPECT_EQ(r.status, sf::DesignStatus::kCertified) << r.message;
         run.reconfigured &= r.status == sf::DesignStatus::kCertified;
       }
+    const VectorXd w = exo->Share(VectorXd(), t).x;
     std::vector<SharedState> shared;
     for (size_t i = 0; i < ids.size(); ++i) shared.push_back(laws[i]->Share(x[i], t));
     double err = 0.0;
@@ -76,6 +81,7 @@ LawRun Simulate(bool reconfigure, double T) {
       LawInput in;
       in.t = t;
       in.x = x[i];
+      if (sf::LocalRowsOf(graph, ids[i]).pinning > 0) in.x_leader = w;
       for (int j : sf::InNeighbours(graph, ids[i])) in.neighbours.push_back(shared[static_cast<size_t>(sf::FollowerIndex(graph, j))].x);
       const ControlOutput out = laws[i]->Step(in);
       err = std::max(err, out.e.cwiseAbs().maxCoeff());
@@ -128,6 +134,77 @@ TEST(Ch6RegulationLaw, RefusesAControlPeriodItsNeighbourhoodCannotTake) {
   }
   s.timing.control_period = 0.02;
   EXPECT_NO_THROW(Ch6RegulationLaw(s, 2));
+}
+
+TEST(Ch6ExoLaw, SharesTheExactExoStateAndIsHeardByThePinnedVehiclesOnly) {
+  const scenario::Scenario s = scenario::LoadScenario(kB);  // ramp S = [[0, 1], [0, 0]], w0 = [0, 0.1], edge [0, 1]
+  const std::unique_ptr<VehicleLaw> law = MakeVehicleLaw(s, s.exo->id);
+  const auto* exo = dynamic_cast<const Ch6ExoLaw*>(law.get());
+  ASSERT_NE(exo, nullptr) << "MakeVehicleLaw(exo.id) is not the exo-system's law";
+  EXPECT_FALSE(law->Reconfigurable());
+  EXPECT_EQ(exo->pinned(), std::vector<int>{1});
+  EXPECT_NE(law->Describe().find("vehicle(s) 1"), std::string::npos) << law->Describe();
+  // Exact at every step, whatever the step: the ramp's closed form w(t) = [w0_1 + t w0_2, w0_2], also
+  // at the end of a 300-s mission (step 15000 of 20 ms), where integrating over the steps would drift.
+  for (long k : {0L, 1L, 2500L, 15000L}) {
+    const double t = static_cast<double>(k) * s.timing.control_period;
+    const SharedState shared = law->Share(VectorXd::Constant(4, 7.0), t);  // no plant: x is ignored
+    ASSERT_EQ(shared.x.size(), 2);
+    EXPECT_FALSE(shared.u0.has_value());
+    EXPECT_NEAR(shared.x(0), s.exo->w0(0) + t * s.exo->w0(1), 1e-12 * (1.0 + t));
+    EXPECT_NEAR(shared.x(1), s.exo->w0(1), 1e-15);
+  }
+  LawInput in;
+  in.t = 1.0;
+  EXPECT_EQ(law->Step(in).u.size(), 0);  // it commands nothing
+  EXPECT_THROW(law->Reconfigure(fdi::FaultReport{}), std::logic_error);
+}
+
+TEST(Ch6ExoLaw, AnExoHeardByNoVehicleIsRefusedWithTheReason) {
+  scenario::Scenario s = scenario::LoadScenario(kB);
+  std::erase_if(s.topology.edges, [&](const auto& e) { return e.first == s.exo->id; });
+  try {
+    Ch6ExoLaw law(s);
+    FAIL() << "an exo-system that pins no vehicle was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exo node 0 is heard by no vehicle"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Ch6RegulationLaw, APinnedVehicleUsesTheExoStateThatArrivedAndRefusesToStepWithoutIt) {
+  const scenario::Scenario s = scenario::LoadScenario(kB);
+  const VectorXd x = (VectorXd(4) << 0.1, -0.2, 3.0, 0.05).finished();
+  LawInput in;
+  in.t = 2.0;
+  in.x = x;
+  in.neighbours = {VectorXd::Zero(2)};  // vehicle 1 hears vehicle 5
+  Ch6RegulationLaw pinned(s, 1);
+  try {
+    pinned.Step(in);
+    FAIL() << "a pinned vehicle stepped without the exo state";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle 1 is pinned but no exo state w arrived for t = 2"), std::string::npos)
+        << e.what();
+  }
+  in.x_leader = VectorXd::Zero(3);
+  EXPECT_THROW(pinned.Step(in), std::invalid_argument);  // r = 2
+  // e_1 = LL_11 y_1 - y_5 - R w: the w given, not one the vehicle evaluates (two laws, same state).
+  Ch6RegulationLaw other(s, 1);
+  in.x_leader = (VectorXd(2) << 0.2, 0.1).finished();
+  const ControlOutput a = pinned.Step(in);
+  in.x_leader = (VectorXd(2) << 1.2, 0.1).finished();
+  const ControlOutput b = other.Step(in);
+  ASSERT_EQ(a.e.size(), 1);
+  EXPECT_NEAR(a.e(0) - b.e(0), 1.0, 1e-12);
+  EXPECT_EQ(pinned.exo_samples(), 1);
+  // An unpinned vehicle needs no exo state and counts none.
+  Ch6RegulationLaw unpinned(s, 2);
+  LawInput in2;
+  in2.t = 2.0;
+  in2.x = x;
+  in2.neighbours = {VectorXd::Zero(2), VectorXd::Zero(2)};
+  EXPECT_NO_THROW(unpinned.Step(in2));
+  EXPECT_EQ(unpinned.exo_samples(), 0);
 }
 
 }  // namespace

@@ -39,8 +39,8 @@ namespace fdir::agent {
 /// (see AgentNode::UpdateSubscriptions).
 struct NeighbourhoodView {
   int self = 0;
-  std::optional<int> leader;        // LF only
-  bool pinned = false;              // receives x_0 from the leader
+  std::optional<int> leader;        // LF only; chapter 6: the exo node
+  bool pinned = false;              // receives x_0 from the leader (chapter 6: w from the exo node)
   std::vector<int> in_neighbours;   // followers it receives states from (N_i)
   std::vector<int> sources;         // every vehicle it subscribes to: N_i, plus the leader in LF (for u_0)
   int listeners = 0;                // vehicles subscribed to its state (at step 0)
@@ -122,6 +122,7 @@ class AgentNode {
   long states_received_ = 0, foreign_states_ = 0, historical_states_ = 0;  // audit (switching)
   std::map<int, long> reader_from_step_;  // switching: the step each state reader was created for
   long readers_created_ = 0, readers_removed_ = 0;
+  std::map<int, long> samples_from_;  // state samples taken per source (logged at the end)
 };
 
 }  // namespace fdir::agent

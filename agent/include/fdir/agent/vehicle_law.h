@@ -9,6 +9,9 @@
 //   ch4_hinf   Ch4LeaderLaw       u_0 = K_1 x_0 + F_0 r(t)          shares x_0 and u_0
 //              Ch4FollowerLaw     auxiliary system + tracking        shares x_i^a
 //   ch5_switched Ch5FollowerLaw   virtual system + local layer        shares xbar_i
+//   ch6_output_regulation
+//              Ch6ExoLaw          the exo-system (leader role)       shares w(t) = e^{S t} w0
+//              Ch6RegulationLaw   internal-model controller           shares [y_i; yhat_i]
 //
 // Per step k the agent calls Share (before it waits for its neighbours: its
 // listeners need the state of step k), then Step with what arrived. A fault
@@ -42,6 +45,7 @@ struct LawInput {
   double t = 0.0;
   Eigen::VectorXd x;                        ///< n, own measured state
   std::optional<Eigen::VectorXd> x_leader;  ///< n, x_0 when pinned and the leader's state arrived
+                                            ///< (chapter 6: r, the exo state w(t) when pinned)
   std::optional<Eigen::VectorXd> u0;        ///< m, the leader's input (leader-follower teams)
   std::vector<Eigen::VectorXd> neighbours;  ///< shared states of the in-neighbours in force that arrived
 };
@@ -76,10 +80,12 @@ class VehicleLaw {
 
 /// True when every follower takes the leader's shared state (x_0, u_0: the feed-forward k_i0 u_0 of
 /// chapters 3 and 5); false for ch4_hinf, whose followers exchange only auxiliary states and where
-/// only the pinned followers receive the leader's x_0 (docs/design/ch4.md §1).
+/// only the pinned followers receive the leader's x_0 (docs/design/ch4.md §1), and for
+/// ch6_output_regulation, where only the pinned vehicles hear the exo-system (docs/design/ch6.md §14).
 bool LeaderStateToEveryFollower(const scenario::Scenario& scenario);
 
-/// The law of vehicle `vehicle_id` for the scenario's role and design.method.
+/// The law of vehicle `vehicle_id` for the scenario's role and design.method; for the exo node's
+/// id (chapter 6), the exo-system's law.
 /// @throws std::invalid_argument naming an unknown design method; the law's own design errors.
 std::unique_ptr<VehicleLaw> MakeVehicleLaw(const scenario::Scenario& scenario, int vehicle_id);
 

@@ -64,6 +64,8 @@ class PlantNode {
   std::unique_ptr<transport::Writer<transport::FaultAck>> fault_ack_writer_;
   std::unique_ptr<transport::Writer<transport::FaultApplied>> fault_applied_writer_;
   std::unique_ptr<transport::Reader<transport::GraphState>> graph_reader_;  // only with topology.graphs
+  // Chapter 6: the exo-system's clock, an empty Measurement per step on MeasurementTopic(exo.id).
+  std::unique_ptr<transport::Writer<transport::Measurement>> exo_tick_writer_;
 
   // Per step: who has answered, when each vehicle last answered (wall).
   std::set<int> answered_;

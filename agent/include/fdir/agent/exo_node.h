@@ -1,0 +1,40 @@
+// The exo-system's process of a chapter-6 team (auv_agent --vehicle EXO_ID, EXO_ID = exo.id of the
+// scenario): the graph's root on the wire. It has no plant and commands nothing; the plant sends it
+// a clock tick per step (an empty Measurement on MeasurementTopic(exo.id)), and on tick k it
+// publishes its state w(t_k) = e^{S t_k} w0 (Ch6ExoLaw, exact at every step) as VehicleState
+// (vehicle = exo.id, n = r) on StateTopic(exo.id). Only the vehicles the graph pins subscribe to
+// that topic (NeighbourhoodOf: the exo node is their `leader`); it says ready once all of them are
+// matched, so every pinned vehicle hears w(t_0).
+#pragma once
+
+#include <memory>
+
+#include "fdir/agent/vehicle_law.h"
+#include "fdir/scenario/scenario.h"
+#include "fdir/transport/participant.h"
+
+namespace fdir::agent {
+
+class ExoNode {
+ public:
+  /// @throws std::invalid_argument when the scenario has no exo-system or it pins no vehicle.
+  ExoNode(const scenario::Scenario& scenario, transport::Participant* participant);
+
+  /// exit_code::kOk when the run finished, kFailed when it was aborted or interrupted.
+  int Run();
+
+ private:
+  bool Ready() const;
+
+  const scenario::Scenario& scenario_;
+  const int id_;
+  transport::Participant* participant_;
+  std::unique_ptr<VehicleLaw> law_;
+  int listeners_ = 0;
+  std::unique_ptr<transport::Reader<transport::Measurement>> tick_reader_;
+  std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
+  std::unique_ptr<transport::Writer<transport::VehicleState>> state_writer_;
+  std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
+};
+
+}  // namespace fdir::agent
