@@ -48,6 +48,17 @@ int32_t ChannelCode(fdi::ChannelState state) {
   throw WireError("FDI channel state " + std::to_string(static_cast<int>(state)) + " has no channel code");
 }
 
+const char* ChannelName(int32_t code) {
+  switch (code) {
+    case transport::kChannelHealthy: return "healthy";
+    case transport::kChannelLoe: return "loe";
+    case transport::kChannelOutage: return "outage";
+    case transport::kChannelStuck: return "stuck";
+    case transport::kChannelAmbiguous: return "ambiguous";
+  }
+  throw WireError("unknown FDI channel code " + std::to_string(code));
+}
+
 int32_t FdiModeCode(const std::string& name) {
   if (name == "estimator") return transport::kFdiEstimator;
   if (name == "oracle") return transport::kFdiOracle;
@@ -134,6 +145,16 @@ void PackFaults(const fdi::FaultReport& report, transport::FdirStatus* s) {
     if (f.type == FaultType::kLoe) s->bound[k] = f.bound;
     if (f.type == FaultType::kStuck) s->stuck_value[k] = f.stuck_value;
   }
+  // A set no measurement separates: every member is ambiguous, with the set's effectiveness.
+  for (const supervisor_free::ActuatorSetFault& f : report.sets)
+    for (int actuator : f.actuators) {
+      const auto k = static_cast<size_t>(actuator - 1);
+      s->fault_type[k] = transport::kChannelAmbiguous;
+      s->confidence[k] = f.confidence;
+      s->effectiveness[k] = f.effectiveness;
+      s->bound[k] = f.bound;
+      s->stuck_value[k] = f.stuck_value;
+    }
   s->t_fault = report.t_fault;
   s->t_detected = report.t_reported;
 }

@@ -46,6 +46,7 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   faults_applied_.assign(plant_.vehicles().size(), 0);
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
+  held_step_.assign(plant_.vehicles().size(), -1);
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -164,6 +165,9 @@ void PlantNode::PublishMeasurements() {
     m.lost_mask = mask;
     m.faults_applied = faults_applied_[i];
     m.graph_seq = graph_seq;
+    m.held_step = held_step_[i];
+    m.m = static_cast<int32_t>(v.u_commanded.size());
+    CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
   }
   if (exo_tick_writer_) {
@@ -201,6 +205,7 @@ void PlantNode::DrainCommands() {
         continue;
       }
       plant_.SetCommand(c.vehicle, Eigen::Map<const Eigen::VectorXd>(c.u.data(), m));
+      held_step_[index] = c.step;
     }
   }
 }
@@ -242,7 +247,7 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
   for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
-    ++deadline_misses_;  // the previous command is held (zero-order hold)
+    ++deadline_misses_;  // the previous command is held (zero-order hold): Measurement.held_step says so
     if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
       spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
                    scenario_.timing.lost_timeout);
@@ -293,7 +298,10 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
     t.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &t.u_commanded);
     CopyTo(v.u_applied, &t.u_applied);
-    truth_writer_->Write(t);
+    t.command_step = held_step_[static_cast<size_t>(plant_.index_of(v.id))];
+    // The truth is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+    if (!truth_writer_->TryWrite(t) && truth_dropped_++ == 0)
+      spdlog::warn("truth of step {} dropped: the monitor does not take it (dead or stalled?)", t.step);
   }
 }
 
@@ -376,6 +384,7 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);
   const double steps = std::max<double>(1.0, static_cast<double>(plant_.step()));
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",

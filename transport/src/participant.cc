@@ -112,6 +112,11 @@ std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
       stamped.run_id = run_->id.load();
       impl_->Write(&stamped);
     }
+    bool TryWrite(const T& sample) override {
+      T stamped = sample;
+      stamped.run_id = run_->id.load();
+      return impl_->TryWrite(&stamped);
+    }
     int MatchedReaders() const override { return impl_->MatchedReaders(); }
     bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
       return impl_->WaitForAcknowledgments(timeout);
