@@ -156,3 +156,35 @@ def assert_quietly_clean(domain):
             os.kill(pid, 9)
         except OSError:
             pass
+
+
+def state_samples(out_dir):
+    """{vehicle: {source: samples}} from each agent's end-of-run line "state samples taken per source"."""
+    pattern = re.compile(r"vehicle (\d+): state samples taken per source \(id:count\)((?: \d+:\d+)*)")
+    found = {}
+    logs = os.path.join(out_dir, "logs")
+    for name in sorted(os.listdir(logs)):
+        if not name.startswith("auv_agent_"):
+            continue
+        with open(os.path.join(logs, name), errors="replace") as f:
+            for line in f:
+                m = pattern.search(line)
+                if m:
+                    found[int(m.group(1))] = {int(a): int(b) for a, b in (p.split(":") for p in m.group(2).split())}
+    return found
+
+
+def check_exo_heard_by_pinned_only(out_dir, exo, vehicles, pinned, steps):
+    """Chapter 6: the exo node's state samples (one per step) reached the pinned vehicles and no other;
+    the exo node published one per step to as many matched readers as there are pinned vehicles."""
+    samples = state_samples(out_dir)
+    check(sorted(samples) == sorted(vehicles), "sample counts logged by vehicles %s, expected %s" % (sorted(samples), vehicles))
+    for v in vehicles:
+        got = samples[v].get(exo, 0)
+        want = steps if v in pinned else 0
+        check(got == want, "vehicle %d took %d exo states, expected %d (pinned: %s)" % (v, got, want, pinned))
+    with open(os.path.join(out_dir, "logs", "auv_agent_exo_%d.log" % exo), errors="replace") as f:
+        text = f.read()
+    check("published %d exo states to %d matched readers" % (steps, len(pinned)) in text,
+          "the exo node's log does not say it published %d states to %d readers:\n%s" % (steps, len(pinned), text[-2000:]))
+    return samples

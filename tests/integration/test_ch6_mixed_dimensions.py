@@ -250,6 +250,8 @@ def test(domain, tmp):
     harness.check([e["vehicle"] for e in events] == [1, 2] and all(e["status"] == "certified" for e in events),
                   "expected certified re-designs of vehicles 1 and 2, got %s" % events)
     harness.check(all(abs(e["t_reconfigured"] - (T_FAULT + DELAY)) < 1e-9 for e in events), "re-design times %s" % events)
+    # The exo-system is a process heard by the pinned vehicles 1 and 3 only, one state per step.
+    harness.check_exo_heard_by_pinned_only(tmp + "/run", 0, [1, 2, 3, 4], [1, 3], round(DURATION / 0.02) + 1)
     harness.check(summary["final_output_error"] < 0.2,
                   "outputs %.3g m off the exo reference at the end" % summary["final_output_error"])
 

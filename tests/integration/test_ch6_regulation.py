@@ -1,5 +1,6 @@
 """Chapter 6 through the runtime: scenario B (docs/design/ch6.md) on a heterogeneous team (two
-Sentry model sets) regulates its depth to the exo-system's ramp, which only vehicle 1 hears.
+Sentry model sets) regulates its depth to the exo-system's ramp, which only vehicle 1 hears: the
+exo-system runs as a process and its state samples reach vehicle 1, one per step, and no other vehicle.
 Vehicle 2 loses actuator 2 and vehicle 5 both at reduced effectiveness at t = 50 s; the oracle
 reports them 3 s later and each faulty agent re-designs and certifies its own controller on line.
 On a mixed Fast DDS / Cyclone DDS team the outputs recover; on Cyclone alone and on Fast DDS
@@ -30,6 +31,8 @@ def test(domain, tmp):
                       "unexpected reconfiguration %s" % e)
         harness.check(abs(e["t_fault"] - 50.0) < 1e-9 and abs(e["t_reconfigured"] - 53.0) < 1e-9,
                       "reconfigured at the wrong time: %s" % e)
+    # The exo-system is a process: its w(t_k) reached vehicle 1 (the only pinned one) at every step, no other.
+    harness.check_exo_heard_by_pinned_only(tmp + "/mixed", 0, [1, 2, 3, 4, 5, 6], [1], round(float(DURATION) / 0.02) + 1)
     recovered = final_error(mixed)
     harness.check(recovered < 0.05, "after re-design an output is %.3g m off the exo reference" % recovered)
 
