@@ -61,6 +61,7 @@ int ExoNode::Run() {
     }
     if (!running) participant_->WaitForData(20ms);
   }
+  const int matched_at_start = state_writer_->MatchedReaders();  // the vehicles may leave before the end
   long published = 0;
   int exit = -1;
   while (exit < 0) {
@@ -86,8 +87,8 @@ int ExoNode::Run() {
     if (exit < 0) participant_->WaitForData(100ms);
   }
   state_writer_->WaitForAcknowledgments(5s);
-  spdlog::info("exo node {}: run {}; published {} exo states to {} matched readers (the pinned vehicles)", id_,
-               exit == exit_code::kOk ? "finished" : "aborted", published, state_writer_->MatchedReaders());
+  spdlog::info("exo node {}: run {}; published {} exo states to {} matched readers (the pinned vehicles, at the start)", id_,
+               exit == exit_code::kOk ? "finished" : "aborted", published, matched_at_start);
   return exit;
 }
 

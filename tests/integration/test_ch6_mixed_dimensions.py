@@ -225,11 +225,13 @@ def reference(path, redesign_at_report=True, until=DURATION):
 
 
 def trajectory(out_dir):
-    """{id: [row]} of trajectory.csv; a vehicle with fewer states than the widest leaves its extra columns empty."""
+    """{id: [row]} of trajectory.csv; a vehicle with fewer states than the widest leaves its extra columns empty.
+    The text columns (fault*, fdi*: channel states) are left out."""
     rows = {}
     with open(os.path.join(out_dir, "trajectory.csv")) as f:
         for row in csv.DictReader(f):
-            rows.setdefault(int(row["id"]), []).append({k: (float(v) if v != "" else None) for k, v in row.items()})
+            rows.setdefault(int(row["id"]), []).append({k: (float(v) if v != "" else None) for k, v in row.items()
+                                                        if not k.startswith(("fault", "fdi"))})
     return rows
 
 
