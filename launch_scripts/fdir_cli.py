@@ -32,9 +32,9 @@ _NUMBER = re.compile(r"[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?\Z")
 _HOST = re.compile(r"[A-Za-z0-9.-]{1,253}\Z")  # as transport/src/address.cc accepts a host
 
 
-# What every run starts (launch_scripts/run_scenario); graph_switcher (switching topologies) and
+# What every run starts or asks (launch_scripts/run_scenario); graph_switcher (switching topologies) and
 # fdir_design (chapter 5) are checked once the scenario says it needs them.
-BINARIES = ("scenario_check", "sim_plant", "auv_agent", "team_monitor")
+BINARIES = ("scenario_check", "domain_runs", "sim_plant", "auv_agent", "team_monitor")
 
 
 def missing_binaries(directory, names=BINARIES):
@@ -103,8 +103,8 @@ def integer(lo, hi):
     return parse
 
 
-def number(positive=False):
-    """An argparse type: a finite decimal number (with positive=True: > 0)."""
+def number(positive=False, maximum=None):
+    """An argparse type: a finite decimal number (with positive=True: > 0; with maximum: at most it)."""
     def parse(text):
         if not _NUMBER.match(text):
             raise argparse.ArgumentTypeError("'%s' is not a number" % text)
@@ -113,6 +113,8 @@ def number(positive=False):
             raise argparse.ArgumentTypeError("%s is not a finite number" % text)
         if positive and not value > 0:
             raise argparse.ArgumentTypeError("must be > 0, got %s" % text)
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError("must be at most %g, got %s" % (maximum, text))
         return value
     parse.__name__ = "number"
     return parse
