@@ -5,7 +5,7 @@ Vehicle 2 loses actuator 2 and vehicle 5 both at reduced effectiveness at t = 50
 reports them 3 s later and each faulty agent re-designs and certifies its own controller on line.
 On a mixed Fast DDS / Cyclone DDS team the outputs recover; on Cyclone alone and on Fast DDS
 alone the lockstep run gives the same numbers and the same trajectory; with the report withheld
-(the oracle's delay outlasts the mission) the team diverges, so the test discriminates."""
+(the oracle's delay, the mission's length (the most the loader takes), outlasts it) the team diverges, so the test discriminates."""
 import math
 import os
 
@@ -44,7 +44,7 @@ def test(domain, tmp):
         with open(tmp + "/" + dds + "/trajectory.csv") as a, open(tmp + "/mixed/trajectory.csv") as b:
             harness.check(a.read() == b.read(), "lockstep trajectories differ between %s and mixed" % dds)
 
-    withheld = harness.write_scenario(tmp, text.replace("  delay: 3\n", "  delay: 5000\n"), "withheld.yaml")
+    withheld = harness.write_scenario(tmp, text.replace("  delay: 3\n", "  delay: %s\n" % DURATION), "withheld.yaml")
     rc, summary, log = harness.run(withheld, tmp + "/withheld", domain)
     harness.check(rc == 0 and summary["reconfigurations"] == [], "run without the report: %d %s" % (rc, log))
     diverged = final_error(summary)
