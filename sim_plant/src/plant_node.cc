@@ -238,9 +238,16 @@ bool PlantNode::CollectLockstep() {
     return true;
   };
   DrainCommands();
+  // A step that waits (a vehicle stalled, below lost_timeout) still says the run is alive: operator
+  // tools find the run by its status, and a stalled team must stay commandable.
+  auto next_status = Clock::now() + 100ms;
   while (!live_all_answered()) {
     if (runtime::ShutdownRequested()) return false;
     const auto now = Clock::now();
+    if (now >= next_status) {
+      PublishRunStatus(transport::kRunning);
+      next_status = now + 100ms;
+    }
     if (now >= deadline) {
       for (const auto& v : plant_.vehicles())
         if (!v.lost && !answered_.count(v.id)) {
