@@ -225,11 +225,13 @@ def reference(path, redesign_at_report=True, until=DURATION):
 
 
 def trajectory(out_dir):
-    """{id: [row]} of trajectory.csv; a vehicle with fewer states than the widest leaves its extra columns empty."""
+    """{id: [row]} of trajectory.csv; a vehicle with fewer states than the widest leaves its extra columns empty.
+    The text columns (fault*, fdi*: channel states) are left out."""
     rows = {}
     with open(os.path.join(out_dir, "trajectory.csv")) as f:
         for row in csv.DictReader(f):
-            rows.setdefault(int(row["id"]), []).append({k: (float(v) if v != "" else None) for k, v in row.items()})
+            rows.setdefault(int(row["id"]), []).append({k: (float(v) if v != "" else None) for k, v in row.items()
+                                                        if not k.startswith(("fault", "fdi"))})
     return rows
 
 
@@ -250,6 +252,8 @@ def test(domain, tmp):
     harness.check([e["vehicle"] for e in events] == [1, 2] and all(e["status"] == "certified" for e in events),
                   "expected certified re-designs of vehicles 1 and 2, got %s" % events)
     harness.check(all(abs(e["t_reconfigured"] - (T_FAULT + DELAY)) < 1e-9 for e in events), "re-design times %s" % events)
+    # The exo-system is a process heard by the pinned vehicles 1 and 3 only, one state per step.
+    harness.check_exo_heard_by_pinned_only(tmp + "/run", 0, [1, 2, 3, 4], [1, 3], round(DURATION / 0.02) + 1)
     harness.check(summary["final_output_error"] < 0.2,
                   "outputs %.3g m off the exo reference at the end" % summary["final_output_error"])
 
