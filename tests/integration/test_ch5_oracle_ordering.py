@@ -22,7 +22,7 @@ def scenario(tmp, stem, delay=None):
 
 def test(domain, tmp):
     runs = {}
-    for label, delay in (("d10", None), ("d40", 40), ("d80", 80), ("never", 5000)):
+    for label, delay in (("d10", None), ("d40", 40), ("d80", 80), ("never", 1000)):  # the mission's length: the report never comes
         out = os.path.join(tmp, label)
         rc, summary, log = harness.run(scenario(tmp, "ch5_B_d10", delay), out, domain)
         harness.check(rc == 0 and summary, "%s: run exited %d:\n%s" % (label, rc, log[-3000:]))

@@ -30,8 +30,8 @@ def test(domain, tmp):
     harness.check(e["certificate"] < 0, "applied an uncertified gain: %s" % e)
     recovered = worst_depth_error_after(tmp + "/oracle", 500.0)
     harness.check(recovered < 1.0, "after re-design a follower is still %.3f m off the leader's depth" % recovered)
-    # The same fault, never reported (the oracle's delay outlasts the mission): no re-design, no recovery.
-    unreported = harness.write_scenario(tmp, text.replace("  mode: estimator", "  mode: oracle\n  delay: 5000"),
+    # The same fault, never reported (the oracle's delay is the mission's length): no re-design, no recovery.
+    unreported = harness.write_scenario(tmp, text.replace("  mode: estimator", "  mode: oracle\n  delay: 600"),
                                         "unreported.yaml")
     rc, summary, log = harness.run(unreported, tmp + "/unreported", domain)
     harness.check(rc == 0 and summary["reconfigurations"] == [], "baseline run: %d %s" % (rc, log))

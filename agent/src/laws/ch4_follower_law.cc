@@ -72,34 +72,29 @@ sf::ReconfigurationResult Ch4FollowerLaw::Reconfigure(const fdi::FaultReport& re
         if (e.effectiveness && f.type == sf::FaultType::kLoe) f.effectiveness = *e.effectiveness;
         if (e.value && f.type == sf::FaultType::kStuck) f.stuck_value = *e.value;
       }
-  if (!report.sets.empty()) {
-    // The own FDI named sets it cannot separate (thrusters 1 = 3, 2 = 4): a law valid for every
-    // open hypothesis, or the law in force (docs/design/ch4.md §11).
-    const sf::HinfSetReconfigureResult r =
-        sf::ReconfigureHinfAgentForSets(model_, law_, faults, report.sets, scenario::Ch4ReconfigurationOptions(scenario_));
+  // A certified re-design (plain or for sets) becomes the law in force; a refused one changes nothing.
+  auto adopt = [&](const auto& r) {
     result.solve_ms = r.design.solve_ms;
     result.message = r.reason;
-    if (!r.applied) return result;
+    if (!r.applied) return false;
     law_ = r.law;
     certificate_ = r.design.closed_loop_max_real;
     result.status = sf::DesignStatus::kCertified;
     result.certificate.margin = certificate_;
     result.certificate.certified = true;
     result.K = Loop().K;
-    result.B_eff = r.B_eff;
+    return true;
+  };
+  if (!report.sets.empty()) {
+    // The own FDI named sets it cannot separate (thrusters 1 = 3, 2 = 4): a law valid for every
+    // open hypothesis, or the law in force (docs/design/ch4.md §11).
+    const sf::HinfSetReconfigureResult r =
+        sf::ReconfigureHinfAgentForSets(model_, law_, faults, report.sets, scenario::Ch4ReconfigurationOptions(scenario_));
+    if (adopt(r)) result.B_eff = r.B_eff;
     return result;
   }
   const sf::HinfReconfigureResult r = sf::ReconfigureHinfAgent(model_, law_, faults, scenario::Ch4ReconfigurationOptions(scenario_));
-  result.solve_ms = r.design.solve_ms;
-  result.message = r.reason;
-  if (!r.applied) return result;
-  law_ = r.law;
-  certificate_ = r.design.closed_loop_max_real;
-  result.status = sf::DesignStatus::kCertified;
-  result.certificate.margin = certificate_;
-  result.certificate.certified = true;
-  result.K = Loop().K;
-  result.B_eff = sf::EffectiveInputMatrix(model_.B, r.design.channels);
+  if (adopt(r)) result.B_eff = sf::EffectiveInputMatrix(model_.B, r.design.channels);
   return result;
 }
 
