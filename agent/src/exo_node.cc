@@ -18,7 +18,7 @@ using namespace std::chrono_literals;
 
 int ExoIdOf(const scenario::Scenario& scenario) {
   if (!scenario.exo)
-    throw std::invalid_argument("scenario '" + scenario.name + "' has no exo-system (top-level exo): nothing to run");
+    throw std::invalid_argument("scenario '" + scenario.name + "' has no exo-system: no top-level exo entry, nothing to run");
   return scenario.exo->id;
 }
 

@@ -11,7 +11,7 @@ namespace fdir::agent {
 
 Ch6ExoLaw::Ch6ExoLaw(const scenario::Scenario& scenario) {
   if (!scenario.exo)
-    throw std::invalid_argument("Ch6ExoLaw: scenario '" + scenario.name + "' has no exo-system (top-level exo)");
+    throw std::invalid_argument("Ch6ExoLaw: scenario '" + scenario.name + "' has no exo-system: no top-level exo entry");
   S_ = scenario.exo->S;
   w0_ = scenario.exo->w0;
   const supervisor_free::Graph graph = scenario::GraphOf(scenario);

@@ -18,6 +18,7 @@ scenario::Scenario ScenarioB() {
   std::string text = s.str();
   text.replace(text.find("duration: 300.0"), 15, "duration: 0.04");  // steps 0, 1, 2
   text.erase(text.find("faults:"), text.find("fdi:") - text.find("faults:"));  // faults at 50 s lie outside
+  text.replace(text.find("  delay: 3\n"), 11, "  delay: 0.04\n");  // within the (shortened) mission
   return scenario::ParseScenario(text, "ch6_B.yaml");
 }
 
