@@ -28,15 +28,11 @@ namespace sf = fdir::supervisor_free;
 using Eigen::MatrixXd;
 using Clock = std::chrono::steady_clock;
 
-MatrixXd CaseA() {
-  MatrixXd A(4, 4);
-  A << -0.51, 0.56, 0, 0.001, 0.22, -0.35, 0, -0.01, 1, 0, 0, 1, 0, 1, 0, 0;
-  return A;
-}
-MatrixXd CaseB() {
-  MatrixXd B(4, 2);
-  B << 0.143, 0.118, -0.126, 0.156, 0, 0, 0, 0;
-  return B;
+// The Sentry depth model of the shipped chapter-3 scenario (the thesis' case study, corrected).
+const fdir::scenario::Model& CaseModel() {
+  static const fdir::scenario::Scenario s =
+      fdir::scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
+  return s.ModelOf(1);
 }
 
 // N = 7: the chapter-3 graph; larger: followers 1..N-1 on a ring with chords i - (i+3), leader 0
@@ -171,7 +167,7 @@ int main(int argc, char** argv) {
       ->type_name("INT");
   if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
 
-  const MatrixXd A = CaseA(), B = CaseB(), Q = 100 * MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
+  const MatrixXd A = CaseModel().A, B = CaseModel().B, Q = 100 * MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
   bool ok = true;
   std::printf("%-3s %3s %5s %7s %9s %9s %10s %6s %11s %11s %10s\n", "", "N", "dim", "rounds", "messages", "msg/veh",
               "doubles", "depth", "margin", "central", "wall [ms]");

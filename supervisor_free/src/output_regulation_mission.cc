@@ -2,6 +2,7 @@
 // MissionBound; docs/design/ch6.md §10).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -123,22 +124,27 @@ MissionRegulationBound MissionBound(const RegulationTeam& team, const TeamRegula
   out.t_fault = times.empty() ? 0.0 : times.front();
   out.t_reconfigured = 0.0;
   for (const RegulationFaultEvent& e : events) out.t_reconfigured = std::max(out.t_reconfigured, e.t_report);
-  VectorXd z_f = z, w_f = w;
-  double t = 0.0;
-  for (double te : times) {
+  // The team's loop with the faults and the controllers now in force (nullopt: `out` says why).
+  auto loop_in_force = [&]() -> std::optional<RegulationClosedLoop> {
     std::string why;
     const std::vector<TruePlantInput> plants = PlantsOf(team, active, &why);
     if (!why.empty()) {
       out.reason = "MissionBound: " + why;
+      return std::nullopt;
+    }
+    return BuildRegulationClosedLoop(team, controllers, plants, all);
+  };
+  VectorXd z_f = z, w_f = w;
+  double t = 0.0;
+  for (double te : times) {
+    const std::optional<RegulationClosedLoop> loop = loop_in_force();
+    if (!loop) return out;
+    if (loop->status != RegulationStatus::kOk) {
+      out.status = loop->status;
+      out.reason = "MissionBound: closed loop at t = " + std::to_string(t) + ": " + loop->reason;
       return out;
     }
-    const RegulationClosedLoop loop = BuildRegulationClosedLoop(team, controllers, plants, all);
-    if (loop.status != RegulationStatus::kOk) {
-      out.status = loop.status;
-      out.reason = "MissionBound: closed loop at t = " + std::to_string(t) + ": " + loop.reason;
-      return out;
-    }
-    Propagate(loop, team.exo.S, te - t, z, w);
+    Propagate(*loop, team.exo.S, te - t, z, w);
     t = te;
     if (te == out.t_fault) {
       z_f = z;
@@ -173,14 +179,9 @@ MissionRegulationBound MissionBound(const RegulationTeam& team, const TeamRegula
     }
   }
 
-  std::string why;
-  const std::vector<TruePlantInput> plants = PlantsOf(team, active, &why);
-  if (!why.empty()) {
-    out.reason = "MissionBound: " + why;
-    return out;
-  }
-  const RegulationClosedLoop loop = BuildRegulationClosedLoop(team, controllers, plants, all);
-  const TeamRegulatorSolution ss = SolveTeamRegulatorEquations(loop, team.exo);
+  const std::optional<RegulationClosedLoop> loop = loop_in_force();
+  if (!loop) return out;
+  const TeamRegulatorSolution ss = SolveTeamRegulatorEquations(*loop, team.exo);
   if (ss.status != RegulationStatus::kOk) {
     out.status = ss.status;
     out.reason = "MissionBound: network regulator equations of the final loop: " + ss.reason;
@@ -196,7 +197,7 @@ MissionRegulationBound MissionBound(const RegulationTeam& team, const TeamRegula
       out.reason = "MissionBound: " + b.reason;
       return false;
     }
-    const RegulationCost J = ExactRegulationCost(loop, weights, dev);
+    const RegulationCost J = ExactRegulationCost(*loop, weights, dev);
     if (J.status != RegulationStatus::kOk) {
       out.status = J.status;
       out.reason = "MissionBound: " + J.reason;
