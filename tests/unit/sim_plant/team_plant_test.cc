@@ -5,27 +5,30 @@
 #include "fdir/sim_plant/team_plant.h"
 
 #include <cmath>
+#include <string>
 
 namespace fdir::sim_plant {
 namespace {
 
-scenario::Scenario TwoVehicles() {
+// A leader and one follower on a double integrator with two inputs; `limits` is appended to the
+// model (", u_max: [...]"), `faults` replaces the fault list.
+scenario::Scenario TwoVehicles(const std::string& limits = "",
+                               const std::string& faults = R"(
+  - {t: 0.3, vehicle: 1, actuator: 1, type: loe, effectiveness: 0.5}
+  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck}
+  - {t: 0.5, vehicle: 1, actuator: 1, type: outage}
+  - {t: 0.7, vehicle: 1, actuator: 1, type: clear})") {
   return scenario::ParseScenario(R"(
 name: t
 timing: {control_period: 0.1, duration: 10}
 models:
-  m: {A: [[0, 1], [0, 0]], B: [[0, 0], [1, 1]]}
+  m: {A: [[0, 1], [0, 0]], B: [[0, 0], [1, 1]])" + limits + R"(}
 vehicles:
   - {id: 0, role: leader, model: m, x0: [0, 0]}
   - {id: 1, model: m, x0: [1, 0]}
 leader: {reference: {points: [[0, 0, 0]]}}
 topology: {edges: [[0, 1]]}
-faults:
-  - {t: 0.3, vehicle: 1, actuator: 1, type: loe, effectiveness: 0.5}
-  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck}
-  - {t: 0.5, vehicle: 1, actuator: 1, type: outage}
-  - {t: 0.7, vehicle: 1, actuator: 1, type: clear}
-)");
+faults:)" + faults + "\n");
 }
 
 TEST(TeamPlant, FaultsActFromTheirStepChannelByChannel) {
@@ -53,20 +56,7 @@ TEST(TeamPlant, FaultsActFromTheirStepChannelByChannel) {
 // Issue 14 item 4: a model's u_max saturates what the actuators produce (also a stuck value), per
 // channel; without u_max nothing changes (FaultsActFromTheirStepChannelByChannel above).
 TEST(TeamPlant, ActuatorLimitsSaturateEveryChannel) {
-  const std::string text = R"(
-name: t
-timing: {control_period: 0.1, duration: 10}
-models:
-  m: {A: [[0, 1], [0, 0]], B: [[0, 0], [1, 1]], u_max: [3, 0.5]}
-vehicles:
-  - {id: 0, role: leader, model: m, x0: [0, 0]}
-  - {id: 1, model: m, x0: [1, 0]}
-leader: {reference: {points: [[0, 0, 0]]}}
-topology: {edges: [[0, 1]]}
-faults:
-  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck, value: 1.0}
-)";
-  TeamPlant plant(scenario::ParseScenario(text));
+  TeamPlant plant(TwoVehicles(", u_max: [3, 0.5]", "\n  - {t: 0.3, vehicle: 1, actuator: 2, type: stuck, value: 1.0}"));
   std::vector<Eigen::VectorXd> applied;
   for (int k = 0; k < 5; ++k) {
     plant.ApplyDueFaults();
