@@ -178,6 +178,7 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
     probe_amplitude_(k) = std::min(c.probe_amplitude_max, c.probe_snr / std::sqrt(info));
   }
   isolated_.assign(m_, false);
+  imposed_.assign(m_, false);
   PrecomputeDetector();
   if (gain_len_ > 0) PrecomputeGainDetector();
 }
@@ -544,6 +545,7 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
   episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_)};
   isolated_.assign(m_, false);
+  imposed_.assign(m_, false);
   isolation_run_.assign(m_, 0);
   class_run_.assign(m_, 0);
   class_candidate_.assign(m_, -1);
@@ -560,6 +562,7 @@ void EstimatorFdi::StepEpisode(double t) {
   const auto s = e.regression.Solve();
   if (s.ok && post >= 2) {
     for (int k = 0; k < m_; ++k) {
+      if (imposed_[k]) continue;  // decided from outside (Impose): the episode leaves it alone
       const int ia = n_ + m_ + k, ic = n_ + 2 * m_ + k;
       const Eigen::Vector2d change(s.theta(ia), s.theta(ic));  // from the model in force
       const double a = e.pre[k].gain + change(0), c = e.pre[k].offset + change(1);
@@ -621,19 +624,24 @@ void EstimatorFdi::RestoreInForce(int k, double t) {
   Emit(FdiEvent::Kind::kCleared, k, t);
 }
 
+EstimatorFdi::Nominal EstimatorFdi::InForceNominal(int k) const {
+  const auto& f = in_force_[k];
+  return !f ? Nominal{}
+            : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
+            : f->type == FaultType::kOutage ? Nominal{0.0, 0.0}
+            : Nominal{config_.stuck_gain.empty() ? 0.0 : config_.stuck_gain[static_cast<size_t>(k)], f->stuck_value};
+}
+
 void EstimatorFdi::CloseEpisode(double t) {
   for (int k = 0; k < m_; ++k) {
     ChannelStatus& st = status_[k];
     // Still undecided (no excitation in refine_window): keep the model in force.
     if (st.state == ChannelState::kSuspected || st.state == ChannelState::kAmbiguous) RestoreInForce(k, t);
-    const auto& f = in_force_[k];
-    nominal_[k] = !f ? Nominal{}
-                     : f->type == FaultType::kLoe ? Nominal{f->effectiveness, 0.0}
-                     : f->type == FaultType::kOutage ? Nominal{0.0, 0.0}
-                     : Nominal{config_.stuck_gain.empty() ? 0.0 : config_.stuck_gain[static_cast<size_t>(k)], f->stuck_value};
+    nominal_[k] = InForceNominal(k);
   }
   episode_.reset();
   isolated_.assign(m_, false);
+  imposed_.assign(m_, false);
 }
 
 void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call) {
@@ -749,6 +757,29 @@ void EstimatorFdi::Decide(int k, double t, ChannelState state, double confidence
   in_force_[k] = f;
   in_force_confidence_[k] = confidence;
   if (first) Emit(f || !was_faulty ? FdiEvent::Kind::kClassified : FdiEvent::Kind::kCleared, k, t);
+}
+
+void EstimatorFdi::Impose(int actuator, double t, const ActuatorFault& f, double confidence) {
+  Require(actuator >= 1 && actuator <= m_, "Impose: actuator = " + std::to_string(actuator) + " is outside 1.." + std::to_string(m_));
+  Require(f.type == FaultType::kLoe || f.type == FaultType::kOutage || f.type == FaultType::kStuck,
+          std::string("Impose: fault type ") + fdir::supervisor_free::ToString(f.type) + " is not loe, outage or stuck");
+  Require(std::isfinite(f.effectiveness) && std::isfinite(f.stuck_value) && std::isfinite(f.bound) && std::isfinite(t),
+          "Impose: a value of the fault (or t) is not finite");
+  Require(f.type != FaultType::kLoe || (f.effectiveness > 0.0 && f.effectiveness < 1.0),
+          "Impose: effectiveness = " + std::to_string(f.effectiveness) + " must be in (0, 1) for loe");
+  Require(confidence >= 0.0 && confidence <= 1.0, "Impose: confidence = " + std::to_string(confidence) + " must be in [0, 1]");
+  const int k = actuator - 1;
+  const ChannelState state = f.type == FaultType::kLoe ? ChannelState::kLoe : f.type == FaultType::kOutage ? ChannelState::kOutage
+                                                                                                          : ChannelState::kStuck;
+  Decide(k, t, state, confidence, f.type == FaultType::kLoe ? f.effectiveness : 0.0, f.type == FaultType::kLoe ? f.bound : 0.0,
+         f.type == FaultType::kStuck ? f.stuck_value : 0.0);
+  status_[k].open.clear();
+  if (episode_) {
+    imposed_[k] = true;
+  } else {  // no episode: the detector assumes the new model in force at once (as CloseEpisode would)
+    nominal_[k] = InForceNominal(k);
+  }
+  CheckReport();
 }
 
 void EstimatorFdi::Emit(FdiEvent::Kind kind, int k, double t) { events_.push_back({kind, k + 1, t, status_[k], {}}); }

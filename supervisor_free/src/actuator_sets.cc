@@ -1,5 +1,6 @@
 #include "supervisor_free/actuator_sets.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <sstream>
@@ -74,6 +75,8 @@ std::string SetFaultProblem(int m, const ActuatorSetFault& f) {
     if (k < 1 || k > m) return Cat("set fault: actuator ", k, " is outside 1..", m);
     if (i > 0 && k <= f.actuators[i - 1]) return Cat("set fault: actuators {", SetName(f.actuators), "} are not strictly ascending");
   }
+  if (f.member != 0 && std::find(f.actuators.begin(), f.actuators.end(), f.member) == f.actuators.end())
+    return Cat("set fault {", SetName(f.actuators), "}: member = ", f.member, " is not one of its actuators");
   const double g = static_cast<double>(f.actuators.size());
   if (!std::isfinite(f.effectiveness) || !std::isfinite(f.bound) || !std::isfinite(f.stuck_value) || !std::isfinite(f.confidence))
     return "set fault {" + SetName(f.actuators) + "}: a value is not finite";
@@ -86,6 +89,7 @@ std::string SetFaultProblem(int m, const ActuatorSetFault& f) {
     case FaultType::kOutage:
       if (f.effectiveness != 0.0)
         return Cat("set fault {", SetName(f.actuators), "}: effectiveness = ", f.effectiveness, " must be 0 for outage");
+      if (f.member != 0) return Cat("set fault {", SetName(f.actuators), "}: member = ", f.member, " but outage means every member out");
       return "";
     case FaultType::kStuck:
       if (std::fabs(f.effectiveness - (g - 1.0) / g) > 1e-12)
@@ -114,7 +118,14 @@ std::vector<std::vector<ActuatorFault>> SetHypotheses(int m, const ActuatorSetFa
       const double alone = g * f.effectiveness - (g - 1.0);  // one member carries the whole loss
       if (alone >= 0.0)
         for (int k : f.actuators)
-          out.push_back({alone < lost_max ? single(k, FaultType::kOutage, 0.0, 0.0) : single(k, FaultType::kLoe, alone, 0.0)});
+          if (f.member == 0 || k == f.member)
+            out.push_back({alone < lost_max ? single(k, FaultType::kOutage, 0.0, 0.0) : single(k, FaultType::kLoe, alone, 0.0)});
+      if (f.member != 0) {
+        if (out.empty())
+          throw DesignError(Cat("SetHypotheses: set {", SetName(f.actuators), "}: member ", f.member, " alone cannot give a = ",
+                                f.effectiveness));
+        break;
+      }
       std::vector<ActuatorFault> all;
       for (int k : f.actuators) all.push_back(single(k, FaultType::kLoe, f.effectiveness, 0.0));
       out.push_back(all);
@@ -127,7 +138,8 @@ std::vector<std::vector<ActuatorFault>> SetHypotheses(int m, const ActuatorSetFa
       break;
     }
     default:  // kStuck: one member stuck at c, the others healthy
-      for (int k : f.actuators) out.push_back({single(k, FaultType::kStuck, 0.0, f.stuck_value)});
+      for (int k : f.actuators)
+        if (f.member == 0 || k == f.member) out.push_back({single(k, FaultType::kStuck, 0.0, f.stuck_value)});
   }
   return out;
 }

@@ -241,6 +241,13 @@ class EstimatorFdi {
   /// Samples used so far (Observe calls that were neither rejected nor inside a data gap).
   int steps() const { return accepted_; }
 
+  /// Declares channel `actuator` (1-based) faulty with `f` (kLoe, kOutage or kStuck, as Decide would,
+  /// f.actuator ignored) at t, from evidence this estimator does not have (the member test of a set of
+  /// identical actuators, fdi/set_estimator_fdi.h): the fault is in force from now on (a report follows),
+  /// and the open episode no longer isolates, classifies or clears that channel. Never called by the
+  /// plain agent: without it nothing changes. @throws std::invalid_argument on a bad channel or fault.
+  void Impose(int actuator, double t, const fdir::supervisor_free::ActuatorFault& f, double confidence);
+
  private:
   struct Nominal {  // a channel's model in force: u_applied = gain u + offset
     double gain = 1.0, offset = 0.0;
@@ -295,6 +302,7 @@ class EstimatorFdi {
   void StartEpisode(double t, const std::vector<bool>& detected);
   void StepEpisode(double t);
   void CloseEpisode(double t);
+  Nominal InForceNominal(int k) const;  // channel k's model in force as the detector assumes it
   void RestoreInForce(int k, double t);  // an undecided channel back to its model in force ("cleared")
   void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call);
   void Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck);
@@ -336,6 +344,7 @@ class EstimatorFdi {
   double probe_energy_ = 0.0, probe_time_ = 0.0;
   std::optional<Episode> episode_;
   std::vector<bool> isolated_;                    // in the open episode
+  std::vector<bool> imposed_;                     // in the open episode: decided from outside (Impose)
   std::vector<int> isolation_run_;                // per channel: consecutive steps with the Wald statistic above threshold
   std::vector<int> class_run_, class_candidate_;  // per channel: consecutive steps with the same single class left (-1: none)
   std::vector<FdiEvent> events_;

@@ -20,6 +20,10 @@ struct FaultReport {
   /// supervisor_free/actuator_sets.h): the set with its combined effect, never one member by guess.
   /// Their members appear in no entry of `faults`. Empty unless the model has such sets.
   std::vector<fdir::supervisor_free::ActuatorSetFault> sets;
+  /// The probing the FDI added to the commands up to this report: integral of |dither|^2 dt (input
+  /// units^2 s, its direct share of J with R = I) and the time it was non-zero (s). 0 when it adds none.
+  double probe_energy = 0.0;
+  double probe_time = 0.0;
 };
 
 }  // namespace fdi

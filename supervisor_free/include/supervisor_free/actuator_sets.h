@@ -45,15 +45,21 @@ struct ActuatorSetFault {
   double bound = 0.0;           ///< bound on the error of a (kLoe)
   double stuck_value = 0.0;     ///< c, the stuck member's value (kStuck)
   double confidence = 1.0;      ///< in [0, 1]
+  /// The member that carries the fault when a differential dither told it (fdi/set_estimator_fdi.h,
+  /// the member test: "one member faulty, the others healthy"); 0: not told, every member stays open.
+  int member = 0;
 };
 
-/// "" when `f` is a valid set fault on m actuators, else the reason naming the field and value.
+/// "" when `f` is a valid set fault on m actuators, else the reason naming the field and value
+/// (f.member must be 0 or one of f.actuators).
 std::string SetFaultProblem(int m, const ActuatorSetFault& f);
 
 /// The member-wise explanations of `f` still open, each a list of single-actuator faults on the
 /// members (healthy members omitted): kLoe: "member k alone at Gamma = g a - (g - 1)" for every k
 /// when that is >= 0 (an outage when it is below lost_max), and "every member at a"; kOutage: every
-/// member out; kStuck: "member k stuck at c" for every k. @throws DesignError on an invalid fault.
+/// member out; kStuck: "member k stuck at c" for every k. With f.member != 0 only the hypotheses
+/// of that member are open (kLoe: "member alone at g a - (g - 1)"; kStuck: "member stuck at c").
+/// @throws DesignError on an invalid fault.
 std::vector<std::vector<ActuatorFault>> SetHypotheses(int m, const ActuatorSetFault& f, double lost_max = 0.05);
 
 /// "1 or 3", "2, 4 or 5": the set as the operator reads it.

@@ -6,6 +6,7 @@
 // within 10 % of the leader's), scenario 1 does not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -31,7 +32,7 @@ using Eigen::VectorXd;
 const std::string kDir = std::string(FDIR_SCENARIO_DIR) + "/ch4/";
 
 struct TeamRun {
-  double worst_relative_surge_error = 0.0;  // over [90, 100] s, max over followers
+  double worst_relative_surge_error = 0.0;  // over the last 10 s ([90, 100] s), max over the judged followers
   double max_state = 0.0;
   double leader_max_surge = 0.0;
   int reconfigured = 0;
@@ -40,7 +41,10 @@ struct TeamRun {
   std::map<int, double> first_detection;  // vehicle -> t of its first detection event
 };
 
-TeamRun RunTeam(const scenario::Scenario& s) {
+// `monitored`: the followers that run their own FDI (fdi.mode estimator; empty: all of them). The
+// others keep their healthy law, as a follower whose FDI never reports does.
+// `judged`: the followers whose surge error counts (empty: all).
+TeamRun RunTeam(const scenario::Scenario& s, const std::vector<int>& monitored = {}, const std::vector<int>& judged = {}) {
   const bool own_fdi = s.fdi.mode == scenario::FdiMode::kEstimator;
   const double h = s.timing.control_period;
   const auto& model = s.ModelOf(0);
@@ -57,7 +61,9 @@ TeamRun RunTeam(const scenario::Scenario& s) {
   const std::unique_ptr<VehicleLaw> leader_law = MakeVehicleLaw(s, leader);  // Ch4LeaderLaw
   std::map<int, std::unique_ptr<FaultMonitor>> monitors;
   if (own_fdi)
-    for (const auto& [id, law] : laws) monitors[id] = MakeFaultMonitor(s, id);
+    for (const auto& [id, law] : laws)
+      if (monitored.empty() || std::find(monitored.begin(), monitored.end(), id) != monitored.end())
+        monitors[id] = MakeFaultMonitor(s, id);
   TeamRun run;
   const long steps = s.timing.Steps();
   for (long k = 0; k < steps; ++k) {
@@ -112,7 +118,7 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       for (const auto& e : graph.edges)
         if (e.from == leader && e.to == id) in.x_leader = shared[leader].x;
       u[id] = law->Step(in).u;
-      if (own_fdi) {
+      if (monitors.count(id)) {
         u[id] += monitors[id]->Probe(t, static_cast<int>(u[id].size()));
         sent[id] = u[id];
       }
@@ -129,9 +135,9 @@ TeamRun RunTeam(const scenario::Scenario& s) {
       run.max_state = std::max(run.max_state, xi.cwiseAbs().maxCoeff());
       if (id == leader) run.leader_max_surge = std::max(run.leader_max_surge, std::abs(xi(0)));
     }
-    if (t >= 90.0)
+    if (t >= s.timing.duration - 10.0)  // the last 10 s ([90, 100] s of the section-4.3 mission)
       for (const auto& [id, xi] : x)
-        if (id != leader)
+        if (id != leader && (judged.empty() || std::find(judged.begin(), judged.end(), id) != judged.end()))
           run.worst_relative_surge_error =
               std::max(run.worst_relative_surge_error, std::abs(xi(0) - x[leader](0)) / std::abs(x[leader](0)));
   }
@@ -188,25 +194,32 @@ TEST(Ch4FollowerLaw, RefusesAControlPeriodBeyondTheSampledDataLimit) {
   }
 }
 
-// Five estimator FDIs over 100 s cost minutes (about 200 s on this machine unloaded): run it on demand,
-// build/bin/ch4_follower_law_test --gtest_also_run_disabled_tests --gtest_filter='*OwnFdi*'.
-TEST(Ch4FollowerLaw, DISABLED_Scenario2RecoversWithItsOwnFdiReportingThrusterSets) {
+// Scenario 2 with every follower's own FDI, the mission cut at 45 s (20 s after the faults; the
+// whole 100 s gives the same reports at about 25 s of CPU). Thruster 2 out on follower 1 and, on
+// follower 2, thruster 1 at 70 % and thruster 2 stuck at 1: with the members of a pair commanded
+// alike no data tell them apart, and "one member out" and "one member stuck near 0" give the same
+// data; the member test's zero-sum dither tells the member (docs/design/ch4.md §11.2), the sets are
+// reported with it, both re-designs are certified, the team is back within 10 % and the healthy
+// followers report nothing.
+TEST(Ch4FollowerLaw, Scenario2RecoversWithItsOwnFdiReportingThrusterSets) {
   scenario::Scenario s = scenario::LoadScenario(kDir + "s2_reconfiguration.yaml");
   s.fdi.mode = scenario::FdiMode::kEstimator;
+  s.timing.duration = 45.0;
   const TeamRun run = RunTeam(s);
   // Healthy followers: no report at all (no false alarm).
   for (int id : {3, 4, 5}) EXPECT_EQ(run.reports.count(id), 0u) << "vehicle " << id;
-  // Never one thruster of a pair by guess: every report names sets only (no single fault).
+  // Every report names sets only (no single fault).
   for (const auto& [id, reports] : run.reports)
     for (const auto& r : reports) EXPECT_TRUE(r.faults.empty()) << "vehicle " << id << " named actuator " << r.faults[0].actuator;
   ASSERT_EQ(run.reports.count(1), 1u);
   ASSERT_EQ(run.reports.count(2), 1u);
-  // Follower 1: thruster 2 out = the set {2, 4} at half its effectiveness.
+  // Follower 1: thruster 2 out = the set {2, 4} at half its effectiveness, member 2.
   const fdi::FaultReport& r1 = run.reports.at(1).back();
   ASSERT_EQ(r1.sets.size(), 1u);
   EXPECT_EQ(r1.sets[0].actuators, (std::vector<int>{2, 4}));
   EXPECT_EQ(r1.sets[0].type, sf::FaultType::kLoe);
   EXPECT_NEAR(r1.sets[0].effectiveness, 0.5, 0.03);
+  EXPECT_EQ(r1.sets[0].member, 2);
   // Follower 2: thruster 1 at 70 % = {1, 3} at 0.85; thruster 2 stuck at 1 = {2, 4}, one member stuck at 1.
   const fdi::FaultReport& r2 = run.reports.at(2).back();
   ASSERT_EQ(r2.sets.size(), 2u);
@@ -214,23 +227,28 @@ TEST(Ch4FollowerLaw, DISABLED_Scenario2RecoversWithItsOwnFdiReportingThrusterSet
     if (set.actuators == std::vector<int>{1, 3}) {
       EXPECT_EQ(set.type, sf::FaultType::kLoe);
       EXPECT_NEAR(set.effectiveness, 0.85, 0.03);
+      EXPECT_EQ(set.member, 1);
     } else {
       EXPECT_EQ(set.actuators, (std::vector<int>{2, 4}));
       EXPECT_EQ(set.type, sf::FaultType::kStuck);
       EXPECT_NEAR(set.stuck_value, 1.0, 0.3);
+      EXPECT_EQ(set.member, 2);
     }
   }
   for (int id : {1, 2}) {
     ASSERT_EQ(run.first_detection.count(id), 1u);
     EXPECT_GT(run.first_detection.at(id), 25.0);
-    EXPECT_LT(run.first_detection.at(id), 30.0);
+    EXPECT_LT(run.first_detection.at(id), 27.0);
+    const fdi::FaultReport& r = run.reports.at(id).back();
+    EXPECT_LT(r.t_reported, 25.0 + 20.0);  // bounded by the member test's max_time
+    EXPECT_GT(r.probe_energy, 0.0);
   }
-  EXPECT_GE(run.reconfigured, 2);
+  EXPECT_EQ(run.reconfigured, 2);
   EXPECT_LT(run.worst_relative_surge_error, 0.10);
-  std::printf("own FDI: detection at %.2f s (f. 1), %.2f s (f. 2); reports at %.2f s, %.2f s; {2,4} a = %.4f (f. 1); "
-              "worst surge error %.4g\n",
+  std::printf("own FDI: detection at %.2f s (f. 1), %.2f s (f. 2); reports at %.2f s, %.2f s; {2,4} a = %.4f member %d (f. 1); "
+              "dither energy %.4g / %.4g over %.2f / %.2f s; worst surge error over [35, 45] s %.4g\n",
               run.first_detection.at(1), run.first_detection.at(2), r1.t_reported, r2.t_reported, r1.sets[0].effectiveness,
-              run.worst_relative_surge_error);
+              r1.sets[0].member, r1.probe_energy, r2.probe_energy, r1.probe_time, r2.probe_time, run.worst_relative_surge_error);
 }
 
 TEST(Ch4FollowerLaw, Scenario2RecoversAndScenario1DoesNot) {

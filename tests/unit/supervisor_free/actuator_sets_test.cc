@@ -76,6 +76,38 @@ TEST(ActuatorSets, HypothesesNameEveryMemberNeverOne) {
   EXPECT_THROW(SetHypotheses(m, SetFault({4, 2}, FaultType::kLoe, 0.5)), DesignError);
 }
 
+// A member told by the FDI's member test (fdi/set_estimator_fdi.h) leaves only its hypotheses open.
+TEST(ActuatorSets, AToldMemberLeavesOnlyItsHypotheses) {
+  const int m = 4;
+  ActuatorSetFault f = SetFault({2, 4}, FaultType::kLoe, 0.5);
+  f.member = 4;
+  auto h = SetHypotheses(m, f);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0][0].actuator, 4);
+  EXPECT_EQ(h[0][0].type, FaultType::kOutage);
+  f = SetFault({1, 3}, FaultType::kLoe, 0.85);
+  f.member = 1;
+  h = SetHypotheses(m, f);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_NEAR(h[0][0].effectiveness, 0.7, 1e-12);
+  f = SetFault({2, 4}, FaultType::kStuck, 0.5, 1.0);
+  f.member = 2;
+  h = SetHypotheses(m, f);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0][0].actuator, 2);
+  EXPECT_DOUBLE_EQ(h[0][0].stuck_value, 1.0);
+  // Refused: a member outside the set, a member of an all-out set, a member that alone cannot give a.
+  f = SetFault({2, 4}, FaultType::kLoe, 0.5);
+  f.member = 3;
+  EXPECT_NE(SetFaultProblem(m, f).find("member = 3 is not one of its actuators"), std::string::npos) << SetFaultProblem(m, f);
+  f = SetFault({2, 4}, FaultType::kOutage, 0.0);
+  f.member = 2;
+  EXPECT_NE(SetFaultProblem(m, f).find("every member out"), std::string::npos) << SetFaultProblem(m, f);
+  f = SetFault({1, 3}, FaultType::kLoe, 0.3);
+  f.member = 1;
+  EXPECT_THROW(SetHypotheses(m, f), DesignError);
+}
+
 // The applied loop under hypothesis `truth` of a law: A + B_eff K1, B_eff K2, B_eff u^C + B u_bar.
 struct Applied {
   MatrixXd loop, matching;
