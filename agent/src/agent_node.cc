@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/conversions.h"
@@ -339,6 +340,16 @@ void AgentNode::WriteFdir(const transport::FdirStatus& status) {
 }
 
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
+  // Sets of indistinguishable actuators (chapter 4): the set, and the member when the FDI's dither told it.
+  for (const supervisor_free::ActuatorSetFault& f : report.sets)
+    spdlog::info("vehicle {}: FDI reports set {{{}}}: {} a = {:.4f}{}{} (t_fault {:.3f} s, reported {:.3f} s)", id_,
+                 supervisor_free::SetName(f.actuators), supervisor_free::ToString(f.type), f.effectiveness,
+                 f.type == supervisor_free::FaultType::kStuck ? fmt::format(", stuck at {:.4f}", f.stuck_value) : "",
+                 f.member ? fmt::format(", member {} (told by the dither)", f.member) : ", member not told", report.t_fault,
+                 report.t_reported);
+  if (report.probe_time > 0.0)
+    spdlog::info("vehicle {}: FDI dither so far: {:.2f} s, energy {:.4g} (input units^2 s, in J through u_feedback)", id_,
+                 report.probe_time, report.probe_energy);
   const supervisor_free::ReconfigurationResult result = law_->Reconfigure(report);
   const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   if (certified)

@@ -167,9 +167,19 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
                          {"fdi_mode", runtime::FdiModeName(r.fdi_mode)},
                          {"status", r.certified ? "certified" : "uncertified"},
                          {"design_mode", runtime::DesignModeName(r.design_mode)},
-                         {"certificate", r.certificate}};
+                         {"certificate", r.certificate},
+                         {"t_reported", r.t}};  // when the agent acted on the FDI report
     if (!checks.empty()) rj["team_margin"] = margin_after(r);
     j["reconfigurations"].push_back(rj);
+  }
+  // The FDIs' news (estimator mode): detections, isolations, clears, in step order.
+  j["fdi_events"] = nlohmann::json::array();
+  for (const auto& r : reports) {
+    if (r.event != transport::kFdirDetected && r.event != transport::kFdirIsolated && r.event != transport::kFdirCleared) continue;
+    j["fdi_events"].push_back({{"vehicle", r.vehicle},
+                               {"event", r.event == transport::kFdirDetected ? "detected"
+                                         : r.event == transport::kFdirIsolated ? "isolated" : "cleared"},
+                               {"t", r.t}});
   }
   if (!checks.empty()) {
     j["team_checks"] = nlohmann::json::array();
