@@ -2,7 +2,7 @@
 # launch the real processes on localhost through launch_scripts/run_scenario.
 include(GoogleTest)
 
-foreach(dir unit/supervisor_free unit/transport unit/runtime unit/scenario unit/sim_plant unit/agent unit/monitor unit/fdi unit/fdir_design unit/baseline unit/security integration)
+foreach(dir unit/supervisor_free unit/transport unit/runtime unit/scenario unit/sim_plant unit/agent unit/monitor unit/fdi unit/fdir_design unit/baseline unit/security integration ros2)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

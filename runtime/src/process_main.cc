@@ -22,12 +22,18 @@ int RunProcessMain(int argc, char** argv, const ProcessSpec& spec, const std::fu
   AddSharedFlags(app, &options, kProcessFlags);
   app.get_option("--scenario")->required();
   spec.add_flags(app);
+  bool check_flags = false;
+  AddSwitch(app, "--check-flags",
+            &check_flags, "check the command line and the scenario with its overrides, then exit 0 (run_scenario does, before it starts anyone)");
   if (const auto status = ParseCommandLine(app, argc, argv)) return *status;
   try {
     spdlog::set_level(spdlog::level::from_str(options.log_level));
     const std::string tag = spec.log_tag();
     spdlog::set_pattern("[%H:%M:%S.%e] [" + spec.name + (tag.empty() ? "" : " " + tag) + "] [%l] %v");
     const scenario::Scenario scenario = LoadScenarioWithOverrides(options);
+    if (check_flags) return exit_code::kOk;
+    // DDS tools tell the processes apart by their participants' names: auv_agent_3, sim_plant, team_monitor.
+    options.participant.name = spec.name + (tag.empty() ? "" : "_" + tag);
     auto participant = transport::CreateParticipant(options.participant);
     InstallShutdownHandlers(participant.get());
     if (participant->run_id() != transport::kNoRun)

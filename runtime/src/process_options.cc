@@ -46,6 +46,29 @@ void AddSharedFlags(CLI::App& app, ProcessOptions* o, unsigned groups) {
            "identity of the run (run_scenario chooses one per launch); samples of other runs are ignored")
         ->type_name("HEX");
     app.add_option_function<std::string>(
+           "--dds-log",
+           [o](const std::string& text) {
+             try {
+               o->participant.vendor_log = transport::ParseVendorLog(text);
+             } catch (const std::invalid_argument& e) {
+               throw UsageError(std::string("--dds-log: ") + e.what());
+             }
+           },
+           "how much the DDS vendor itself logs into this process's output: off (default), error, warning, info")
+        ->type_name("off|error|warning|info");
+    app.add_option_function<std::string>(
+           "--naming",
+           [o](const std::string& text) {
+             try {
+               o->participant.naming = transport::ParseNaming(text);
+             } catch (const std::invalid_argument& e) {
+               throw UsageError(std::string("--naming: ") + e.what());
+             }
+           },
+           "topic and type names on the wire: plain (default: fdir_state_3, fdir_msgs::VehicleState) or ros2 "
+           "(rt/fdir_state_3, fdir_msgs::msg::dds_::VehicleState_, what ROS 2 tools expect)")
+        ->type_name("plain|ros2");
+    app.add_option_function<std::string>(
            "--dds-interface",
            [o](const std::string& text) { o->participant.network.interface_address = HostFlag("--dds-interface", text); },
            "interface address for DDS (default 127.0.0.1: loopback only)")

@@ -118,12 +118,14 @@ def assert_no_process_left(domain):
 
 def read_trajectory(out_dir):
     """{vehicle id: list of row dicts} from trajectory.csv: numbers as floats, the per-actuator
-    fault and FDI states (fault1.., fdi1..) as their words."""
+    fault and FDI states (fault1.., fdi1..) as their words. A team of vehicles of different sizes
+    leaves the columns a vehicle does not have empty (x4 of a three-state vehicle): those are
+    left out of its rows."""
     rows = {}
     with open(os.path.join(out_dir, "trajectory.csv")) as f:
         for row in csv.DictReader(f):
             rows.setdefault(int(row["id"]), []).append(
-                {k: (v if re.match(r"(fault|fdi)\d+$", k) else float(v)) for k, v in row.items()})
+                {k: (v if re.match(r"(fault|fdi)\d+$", k) else float(v)) for k, v in row.items() if v not in ("", None)})
     return rows
 
 

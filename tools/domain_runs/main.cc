@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     return exit_code::kBadInput;
   }
   try {
+    options.participant.name = "domain_runs";
     auto participant = transport::CreateParticipant(options.participant);
     const auto listen = std::chrono::duration<double>(listen_s);
     const auto runs = runtime::RunsOnDomain(*participant, listen, listen);

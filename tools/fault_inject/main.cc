@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   try {
     transport::FaultCommand command = tools::MakeFaultCommand(flags);
     command.request_id = runtime::NewRequestId();
+    options.participant.name = "fault_inject";
     auto participant = transport::CreateParticipant(options.participant);
     if (options.participant.run_id == transport::kNoRun)
       runtime::JoinTheRunOfDomain(*participant, options.participant.domain_id, std::chrono::duration<double>(timeout_s));

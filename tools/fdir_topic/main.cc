@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
   if (const auto status = runtime::ParseCommandLine(app, argc, argv)) return *status;
   try {
     const auto all = tools::KnownTopics(transport::kMaxVehicles - 1);
+    // A ROS 2 user may give the name as ros2 topic list shows it (/fdir_state_3) or as DDS does (rt/fdir_state_3).
+    for (const char* prefix : {"rt/", "/"})
+      if (options.participant.naming == transport::Naming::kRos2 && topic_name.rfind(prefix, 0) == 0)
+        topic_name.erase(0, std::char_traits<char>::length(prefix));
     if (command != "list") {
       if (topic_name.empty()) throw runtime::UsageError(command + ": which topic? (fdir_topic list shows them)");
       if (!tools::FindTopic(all, topic_name))
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
     } else if (!topic_name.empty()) {
       throw runtime::UsageError("list takes no topic (got '" + topic_name + "')");
     }
+    options.participant.name = "fdir_topic";
     auto participant = transport::CreateParticipant(options.participant);
     participant->SetRunId(transport::kAnyRun);  // an observer: every run of the domain is shown
     runtime::InstallShutdownHandlers(participant.get());
@@ -97,12 +102,13 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < topics.size(); ++i) {
         const int writers = readers[i]->MatchedWriters();
         if (writers == 0) continue;
+        // The names on the wire (--naming ros2: rt/fdir_state_3, fdir_msgs::msg::dds_::VehicleState_).
+        const std::string wire_topic = transport::WireTopicName(options.participant.naming, topics[i].name);
+        const std::string wire_type = transport::WireTypeName(options.participant.naming, topics[i].type_name);
         if (json_out) {
-          list.push_back({{"topic", topics[i].name}, {"type", topics[i].type_name}, {"writers", writers},
-                          {"rate_hz", samples[i] / seconds}});
+          list.push_back({{"topic", wire_topic}, {"type", wire_type}, {"writers", writers}, {"rate_hz", samples[i] / seconds}});
         } else {
-          std::printf("%-28s %-30s writers %d  %.1f Hz\n", topics[i].name.c_str(), topics[i].type_name.c_str(), writers,
-                      samples[i] / seconds);
+          std::printf("%-28s %-30s writers %d  %.1f Hz\n", wire_topic.c_str(), wire_type.c_str(), writers, samples[i] / seconds);
         }
       }
       if (json_out) std::cout << list.dump() << "\n";

@@ -8,26 +8,27 @@
 
 namespace fdir::transport {
 // JSON of every message struct, field for field as in messages.h (and the IDL).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Measurement, vehicle, step, t, n, x, lost_mask, faults_applied, graph_seq)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(VehicleState, vehicle, step, t, n, x, m, u0, fdir_reports)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Command, vehicle, step, m, u)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlantTruth, vehicle, step, t, n, x, m, u_commanded, u_applied)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificate, reason)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Measurement, vehicle, step, t, n, x, lost_mask, faults_applied, graph_seq,
+                                   held_step, m, u_held, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(VehicleState, vehicle, step, t, n, x, m, u0, fdir_reports, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Command, vehicle, step, m, u, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlantTruth, vehicle, step, t, n, x, m, u_commanded, u_applied, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificate, reason, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode, m, fault_type, effectiveness, bound,
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
-                                   certificate, design_mode, certified)
+                                   certificate, design_mode, certified, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultCommand, request_id, vehicle, actuator, type, effectiveness, has_value, value,
-                                   apply_now, t_apply)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultAck, request_id, accepted, t_apply, reason)
+                                   apply_now, t_apply, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultAck, request_id, accepted, t_apply, reason, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultApplied, step, t, vehicle, actuator, type, effectiveness, stuck_value, request_id,
-                                   scenario_index)
+                                   scenario_index, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphState, seq, graph_index, name, step_from, t_switch, directed, edge_count,
-                                   edge_from, edge_to)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NeighbourSet, vehicle, seq, step_from, t_switch, pinned, count, in_neighbours)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchCommand, request_id, graph, apply_now, t_apply)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchAck, request_id, accepted, t_apply, seq, reason)
+                                   edge_from, edge_to, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NeighbourSet, vehicle, seq, step_from, t_switch, pinned, count, in_neighbours, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchCommand, request_id, graph, apply_now, t_apply, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchAck, request_id, accepted, t_apply, seq, reason, run_id)
 }  // namespace fdir::transport
 
 namespace fdir::tools {
@@ -70,7 +71,7 @@ void Tidy(json* j) {
   };
   const long n = j->value("n", -1L), m = j->value("m", -1L);
   for (const char* key : {"x", "e"}) cut(key, n);
-  for (const char* key : {"u", "u0", "u_commanded", "u_applied", "u_feedback", "fault_type", "effectiveness", "bound",
+  for (const char* key : {"u", "u0", "u_held", "u_commanded", "u_applied", "u_feedback", "fault_type", "effectiveness", "bound",
                           "stuck_value", "confidence"})
     cut(key, m);
   if (n >= 0 && m >= 0) cut("K", m * n);
@@ -78,6 +79,9 @@ void Tidy(json* j) {
   cut("edge_from", j->value("edge_count", -1L));
   cut("edge_to", j->value("edge_count", -1L));
   cut("in_neighbours", j->value("count", -1L));
+  // The run as command lines, run.json and logs write it (16 hex digits).
+  if (j->contains("run_id") && (*j)["run_id"].is_number_unsigned())
+    (*j)["run_id"] = transport::RunIdText((*j)["run_id"].get<transport::RunId>());
   for (const char* key : {"reason", "name", "graph"}) {
     if (!j->contains(key) || !(*j)[key].is_array()) continue;
     std::string text;

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       }
     }
     command.request_id = runtime::NewRequestId();
+    options.participant.name = "graph_switch";
     auto participant = transport::CreateParticipant(options.participant);
     if (options.participant.run_id == transport::kNoRun)
       runtime::JoinTheRunOfDomain(*participant, options.participant.domain_id, std::chrono::duration<double>(timeout_s));

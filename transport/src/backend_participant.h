@@ -20,7 +20,7 @@ template <class Derived, class Core, Backend kBackend>
 class BackendParticipant : public Participant {
  public:
   explicit BackendParticipant(const ParticipantOptions& options)
-      : core_(std::make_shared<Core>(options)) {}
+      : core_(std::make_shared<Core>(options)), naming_(options.naming) {}
 
   Backend backend() const override { return kBackend; }
   bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
@@ -29,17 +29,18 @@ class BackendParticipant : public Participant {
  protected:
   std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type, const std::string& topic) override {
     return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedWriter> {
-      return std::make_unique<typename Derived::template TypedWriter<typename decltype(plain)::type>>(core_, topic);
+      return std::make_unique<typename Derived::template TypedWriter<typename decltype(plain)::type>>(core_, WireTopicName(naming_, topic));
     });
   }
   std::unique_ptr<ErasedReader> CreateErasedReader(MessageType type, const std::string& topic) override {
     return VisitMessageType(type, [&](auto plain) -> std::unique_ptr<ErasedReader> {
-      return std::make_unique<typename Derived::template TypedReader<typename decltype(plain)::type>>(core_, topic);
+      return std::make_unique<typename Derived::template TypedReader<typename decltype(plain)::type>>(core_, WireTopicName(naming_, topic));
     });
   }
 
  private:
   std::shared_ptr<Core> core_;
+  const Naming naming_;  // topics get their wire names here; the Core names the types
 };
 
 }  // namespace fdir::transport::internal

@@ -12,7 +12,7 @@
 
 namespace fdir::transport::internal {
 
-std::string MakeCycloneConfig(const NetworkOptions& network) {
+std::string MakeCycloneConfig(const NetworkOptions& network, VendorLog log) {
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain id=\"any\"><General>";
   if (!IsAnyAddress(network.interface_address)) {
@@ -50,10 +50,18 @@ std::string MakeCycloneConfig(const NetworkOptions& network) {
       std::all_of(trace, trace + std::strlen(trace), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '/' || c == '_' || c == '-' || c == '.'; })) {
     xml << "<Tracing><Verbosity>finest</Verbosity><OutputFile>" << trace << "/cdds.${CYCLONEDDS_PID}.log</OutputFile></Tracing>";
   } else {
-    xml << "<Tracing><Verbosity>none</Verbosity></Tracing>";
+    // Cyclone's "info" says nothing at start-up; "config" adds the configuration in force to it.
+    const char* verbosity = log == VendorLog::kInfo      ? "config"
+                            : log == VendorLog::kWarning ? "warning"
+                            : log == VendorLog::kError   ? "severe"
+                                                         : "none";
+    xml << "<Tracing><Verbosity>" << verbosity << "</Verbosity><OutputFile>stderr</OutputFile></Tracing>";
   }
   xml << "</Domain></CycloneDDS>";
-  return xml.str();
+  std::string config = xml.str();
+  // The user's own configuration, as Cyclone would read it without us: later entries win.
+  if (const char* user = std::getenv("CYCLONEDDS_URI"); user != nullptr && *user != '\0') config += std::string(",") + user;
+  return config;
 }
 
 dds_qos_t* MakeCycloneParticipantQos(const SecurityOptions& security) {

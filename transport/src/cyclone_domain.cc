@@ -1,5 +1,6 @@
 #include "cyclone_domain.h"
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -42,7 +43,12 @@ void AcquireCycloneDomain(int domain_id, const std::string& config) {
   }
   const dds_entity_t handle = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
   if (handle < 0) {
-    throw std::runtime_error(where + "dds_create_domain failed: " + dds_strretcode(handle));
+    // Cyclone prints why it refused a configuration on stderr, whatever the verbosity.
+    const char* user = std::getenv("CYCLONEDDS_URI");
+    throw std::runtime_error(where + "dds_create_domain failed: " + dds_strretcode(handle) +
+                             (user != nullptr && *user != '\0'
+                                  ? std::string(" (the configuration of CYCLONEDDS_URI='") + user + "' is refused: Cyclone's reason is above)"
+                                  : std::string()));
   }
   registry.emplace(domain_id, DomainEntry{handle, config, 1});
 }

@@ -49,13 +49,29 @@ class CycloneQos {
   dds_qos_t* qos_;
 };
 
+// The descriptor of Plain's type under its ROS 2 name (fdir_msgs::msg::dds_::VehicleState_): idlc's
+// descriptor with only the type name changed, so the samples' layout is the same.
+template <typename Plain>
+const dds_topic_descriptor_t* Ros2Descriptor() {
+  static const std::string name = WireTypeName(Naming::kRos2, CycloneTypeOf<Plain>::Descriptor()->m_typename);
+  static const dds_topic_descriptor_t descriptor = [] {
+    dds_topic_descriptor_t d = *CycloneTypeOf<Plain>::Descriptor();
+    d.m_typename = name.c_str();
+    return d;
+  }();
+  return &descriptor;
+}
+
 class CycloneCore {
  public:
-  explicit CycloneCore(const ParticipantOptions& options) : domain_id_(options.domain_id) {
-    AcquireCycloneDomain(domain_id_, MakeCycloneConfig(options.network));
+  explicit CycloneCore(const ParticipantOptions& options) : domain_id_(options.domain_id), naming_(options.naming) {
+    AcquireCycloneDomain(domain_id_, MakeCycloneConfig(options.network, options.vendor_log));
     dds_qos_t* qos = MakeCycloneParticipantQos(options.security);
+    if (qos == nullptr) qos = dds_create_qos();
+    // DDS tools (and the other vendor's) show this name for the participant.
+    dds_qset_entity_name(qos, options.name.c_str());
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos, nullptr);
-    if (qos) dds_delete_qos(qos);
+    dds_delete_qos(qos);
     if (participant_ < 0) {
       const dds_return_t error = participant_;
       ReleaseCycloneDomain(domain_id_);
@@ -78,7 +94,8 @@ class CycloneCore {
   template <typename Plain>
   dds_entity_t GetTopic(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const dds_topic_descriptor_t* descriptor = CycloneTypeOf<Plain>::Descriptor();
+    const dds_topic_descriptor_t* descriptor =
+        naming_ == Naming::kRos2 ? Ros2Descriptor<Plain>() : CycloneTypeOf<Plain>::Descriptor();
     auto found = topics_.find(name);
     if (found != topics_.end()) {
       if (found->second.descriptor != descriptor) {
@@ -107,6 +124,7 @@ class CycloneCore {
   };
 
   const int domain_id_;
+  const Naming naming_;
   const CycloneQos qos_;
   dds_entity_t participant_ = 0;
   std::mutex mutex_;  // guards topics_

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -40,13 +41,28 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 class FastCore {
  public:
-  explicit FastCore(const ParticipantOptions& options) : domain_id_(options.domain_id) {
-    // Fast DDS logs warnings to stdout; processes print their own diagnostics.
-    static std::once_flag quiet_log;
-    std::call_once(quiet_log, [] { dds::Log::SetVerbosity(dds::Log::Kind::Error); });
-
+  explicit FastCore(const ParticipantOptions& options) : domain_id_(options.domain_id), naming_(options.naming) {
+    // Fast DDS logs to stdout (the process's log); it says only errors unless --dds-log asks for more.
+    dds::Log::SetVerbosity(options.vendor_log == VendorLog::kInfo      ? dds::Log::Kind::Info
+                           : options.vendor_log == VendorLog::kWarning ? dds::Log::Kind::Warning
+                                                                       : dds::Log::Kind::Error);
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(options.domain_id, MakeFastParticipantQos(options.network, options.security));
+    // The user's XML profiles: the participant starts from their default profile, the built-in
+    // network and security settings go over it. load_profiles() does not report a bad file, so the
+    // file of FASTRTPS_DEFAULT_PROFILES_FILE is loaded explicitly to refuse it with Fast DDS's reason.
+    factory->load_profiles();
+    if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file != nullptr && *file != '\0') {
+      if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+        dds::Log::Flush();
+        Fail(std::string("Fast DDS refused the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE='") + file +
+             "' (its reason is above)");
+      }
+    }
+    dds::DomainParticipantQos base;
+    factory->get_default_participant_qos(base);
+    dds::DomainParticipantQos qos = MakeFastParticipantQos(base, options.network, options.security);
+    qos.name(options.name);
+    participant_ = factory->create_participant(options.domain_id, qos);
     if (participant_ == nullptr) Fail("DDS refused to create the DomainParticipant");
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -68,6 +84,7 @@ class FastCore {
   template <typename Plain>
   dds::Topic* GetTopic(const std::string& name) {
     dds::TypeSupport type(new typename FastTypeOf<Plain>::PubSubType());
+    type->setName(WireTypeName(naming_, type.get_type_name()).c_str());
     const std::string type_name = type.get_type_name();
     auto found = topics_.find(name);
     if (found != topics_.end()) {
@@ -101,6 +118,7 @@ class FastCore {
   }
 
   const int domain_id_;
+  const Naming naming_;
   std::mutex mutex_;  // guards entity creation/deletion and topics_
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;

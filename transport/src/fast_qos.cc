@@ -61,9 +61,9 @@ void ApplyCommonQos(EndpointQos* qos, int32_t depth) {
 
 }  // namespace
 
-dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, const SecurityOptions& security) {
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name("fdir_transport");
+dds::DomainParticipantQos MakeFastParticipantQos(const dds::DomainParticipantQos& base, const NetworkOptions& network,
+                                                 const SecurityOptions& security) {
+  dds::DomainParticipantQos qos = base;
   if (security.enabled()) {
     // Fast DDS 2.9 builtin security plugins, configured by participant properties ("file://" + an
     // absolute path: Fast DDS takes what follows "file://" as the path).

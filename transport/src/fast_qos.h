@@ -12,7 +12,10 @@ namespace fdir::transport::internal {
 // UDPv4 only (no shared memory), bound to network.interface_address, unicast
 // discovery to network.peers (IPv4 literals or host names).
 // @throws std::invalid_argument on a bad address.
-eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, const SecurityOptions& security);
+// `base`: the factory's default participant QoS (the user's XML default profile, if any); the built-in
+// network and security settings go over it.
+eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const eprosima::fastdds::dds::DomainParticipantQos& base,
+                                                                    const NetworkOptions& network, const SecurityOptions& security);
 
 // Reliable, keep-all, volatile, no data sharing (it would leave /dev/shm files).
 eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth);

@@ -85,6 +85,33 @@ SecurityOptions SecurityFiles(const std::string& folder, const std::string& iden
   return s;
 }
 
+VendorLog ParseVendorLog(const std::string& name) {
+  if (name == "off") return VendorLog::kOff;
+  if (name == "error") return VendorLog::kError;
+  if (name == "warning") return VendorLog::kWarning;
+  if (name == "info") return VendorLog::kInfo;
+  throw std::invalid_argument("unknown DDS log level '" + name + "' (expected off, error, warning or info)");
+}
+
+Naming ParseNaming(const std::string& name) {
+  if (name == "plain") return Naming::kPlain;
+  if (name == "ros2") return Naming::kRos2;
+  throw std::invalid_argument("unknown naming '" + name + "' (expected plain or ros2)");
+}
+
+std::string WireTopicName(Naming naming, const std::string& topic) {
+  return naming == Naming::kRos2 ? "rt/" + topic : topic;
+}
+
+std::string WireTypeName(Naming naming, const std::string& idl_name) {
+  const size_t cut = idl_name.rfind("::");
+  if (cut == std::string::npos || cut == 0)
+    throw std::invalid_argument("type name '" + idl_name + "': expected package::Type");
+  if (naming == Naming::kPlain) return idl_name;
+  // rosidl's DDS IDL puts a package's messages in <package>::msg::dds_ and appends '_' to each type.
+  return idl_name.substr(0, cut) + "::msg::dds_::" + idl_name.substr(cut + 2) + "_";
+}
+
 std::unique_ptr<Participant> CreateParticipant(const ParticipantOptions& options) {
   ValidateOptions(options);
   std::unique_ptr<Participant> participant;

@@ -36,6 +36,42 @@ TEST(ParseBackend, RejectsUnknownNamesNamingTheValue) {
 }
 
 // Issue 13: the DDS Security files of an identity, found in make_security's folder.
+TEST(Naming, Ros2NamesAreWhatRmwExpects) {
+  EXPECT_EQ(ParseNaming("plain"), Naming::kPlain);
+  EXPECT_EQ(ParseNaming("ros2"), Naming::kRos2);
+  EXPECT_EQ(WireTopicName(Naming::kPlain, "fdir_state_3"), "fdir_state_3");
+  EXPECT_EQ(WireTopicName(Naming::kRos2, "fdir_state_3"), "rt/fdir_state_3");
+  EXPECT_EQ(WireTypeName(Naming::kPlain, "fdir_msgs::VehicleState"), "fdir_msgs::VehicleState");
+  EXPECT_EQ(WireTypeName(Naming::kRos2, "fdir_msgs::VehicleState"), "fdir_msgs::msg::dds_::VehicleState_");
+  EXPECT_EQ(WireTypeName(Naming::kRos2, "fdir_msgs::FdirStatus"), "fdir_msgs::msg::dds_::FdirStatus_");
+}
+
+TEST(Naming, RefusalsNameTheValue) {
+  for (const std::string bad : {"", "ROS2", "ros", "plain "}) {
+    try {
+      ParseNaming(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + bad + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(WireTypeName(Naming::kRos2, "VehicleState"), std::invalid_argument);
+  EXPECT_THROW(WireTypeName(Naming::kRos2, "::VehicleState"), std::invalid_argument);
+}
+
+TEST(VendorLog, ParsesTheFourLevelsAndNamesABadOne) {
+  EXPECT_EQ(ParseVendorLog("off"), VendorLog::kOff);
+  EXPECT_EQ(ParseVendorLog("error"), VendorLog::kError);
+  EXPECT_EQ(ParseVendorLog("warning"), VendorLog::kWarning);
+  EXPECT_EQ(ParseVendorLog("info"), VendorLog::kInfo);
+  try {
+    ParseVendorLog("loud");
+    ADD_FAILURE() << "accepted 'loud'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'loud'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SecurityFiles, FindsAnIdentitysFilesAndNamesWhatIsMissing) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "security_files_test";
   std::filesystem::remove_all(dir);

@@ -68,6 +68,24 @@ std::string RunIdText(RunId id);
 /// 1..16 hex digits, not 0 and not kAnyRun. @throws std::invalid_argument naming the text.
 RunId ParseRunId(const std::string& text);
 
+/// How much the vendor itself logs (to the process's stderr, hence its log file).
+enum class VendorLog { kOff, kError, kWarning, kInfo };
+/// "off" | "error" | "warning" | "info" -> VendorLog. @throws std::invalid_argument naming the value.
+VendorLog ParseVendorLog(const std::string& name);
+
+/// The names topics and types carry on the wire. kPlain: "fdir_state_3", "fdir_msgs::VehicleState".
+/// kRos2: what a ROS 2 node (rmw_fastrtps, rmw_cyclonedds) expects of the fdir_msgs package:
+/// "rt/fdir_state_3", "fdir_msgs::msg::dds_::VehicleState_". A team uses one naming throughout
+/// (a reader hears only writers of the same naming).
+enum class Naming { kPlain, kRos2 };
+/// "plain" | "ros2" -> Naming. @throws std::invalid_argument naming the value.
+Naming ParseNaming(const std::string& name);
+/// The topic's name on the wire: `topic` itself, or "rt/" + topic.
+std::string WireTopicName(Naming naming, const std::string& topic);
+/// The type's name on the wire from its IDL name "fdir_msgs::VehicleState": itself, or
+/// "fdir_msgs::msg::dds_::VehicleState_". @throws std::invalid_argument on a name without "::".
+std::string WireTypeName(Naming naming, const std::string& idl_name);
+
 struct ParticipantOptions {
   Backend backend = Backend::kCyclone;
   int domain_id = 0;  // 0..232 (RTPS port formula)
@@ -76,6 +94,14 @@ struct ParticipantOptions {
   RunId run_id = kNoRun;
   NetworkOptions network;
   SecurityOptions security;  // plain DDS unless enabled()
+  // The participant's name as DDS tools show it (process and vehicle: "auv_agent_3").
+  std::string name = "fdir_transport";
+  VendorLog vendor_log = VendorLog::kOff;
+  Naming naming = Naming::kPlain;
+  // The vendor's own configuration applies on top of the built-in one: Cyclone DDS merges
+  // $CYCLONEDDS_URI after it; Fast DDS starts from its default profile ($FASTRTPS_DEFAULT_PROFILES_FILE,
+  // else ./DEFAULT_FASTRTPS_PROFILES.xml) and the built-in network and security settings go over it.
+  // A malformed file or URI makes CreateParticipant throw with the vendor's reason.
 };
 
 template <typename T>

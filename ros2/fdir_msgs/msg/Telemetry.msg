@@ -1,0 +1,11 @@
+# Agent i -> monitor: what the controller computed at step k.
+# Wire type fdir_msgs::msg::dds_::Telemetry_ (fdir-team --naming ros2); field for field idl/fdir_msgs.idl fdir_msgs::Telemetry.
+int32 vehicle
+int64 step
+float64 t
+int32 n
+float64[12] e
+int32 m
+float64[6] u
+float64[6] u_feedback
+uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)
