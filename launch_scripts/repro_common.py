@@ -1,8 +1,11 @@
-"""Helpers shared by reproduce_ch3 and reproduce_ch5: binaries, runs, summaries, number format, plots."""
+"""Helpers shared by the reproduce_* suites: binaries, runs, summaries, number format, plots, and
+the suite's progress and --resume (Suite)."""
 import csv
+import json
 import math
 import os
 import subprocess
+import time
 
 import fdir_cli
 
@@ -17,7 +20,6 @@ def run(cmd, log_path):
 
 
 def load_json(path):
-    import json
     try:
         with open(path) as f:
             return json.load(f)
@@ -113,3 +115,72 @@ def panel(dat, ids, title, ylabel, yrange=None, marks=()):
              for k, vid in enumerate(ids)]
     lines.append("plot " + ", ".join(parts))
     return lines
+
+
+class Suite:
+    """The runs of one reproduce_* suite, one implementation for all of them: each run prints
+    [k/N] with an estimate of the time left (the mean of the runs made so far times the runs
+    left), and every finished run is recorded in OUT/suite_state.json with the settings of the
+    suite. With resume=True a run recorded as finished (exit 0 or 3) whose summary.json is still
+    there is not made again: its results are read from its folder, so the resumed suite writes the
+    same tables. Failed runs are made again. A resume with other settings is refused."""
+
+    STATE = "suite_state.json"
+
+    def __init__(self, name, out_dir, total, settings, resume):
+        self.name, self.total, self.settings = name, total, settings
+        self.path = os.path.join(out_dir, self.STATE)
+        self.rows, self.k, self.durations, self.last = {}, 0, [], ""
+        if resume:
+            state = load_json(self.path)
+            if state is not None and state.get("settings") != settings:
+                raise ValueError("--resume: %s was made with %s, not %s (resume with the same flags, or use another --out)"
+                                 % (out_dir, describe(state.get("settings")), describe(settings)))
+            self.rows = (state or {}).get("rows", {})
+
+    def run(self, key, cmd, log_path, run_dir):
+        """Makes run `key` (cmd, its output into log_path; results in run_dir) unless resumed and
+        finished before; returns its exit status. Call line() after it."""
+        self.k += 1
+        done = self.rows.get(key)
+        if done and done.get("exit") in (0, 3) and os.path.isfile(os.path.join(run_dir, "summary.json")):
+            self.last = "done before, skipped (--resume)"
+            return done["exit"]
+        started = time.time()
+        code = run(cmd, log_path)
+        seconds = time.time() - started
+        self.durations.append(seconds)
+        self.rows[key] = {"exit": code, "seconds": round(seconds, 1)}
+        self._save()
+        self.last = "%.0f s" % seconds
+        return code
+
+    def line(self, text):
+        """[k/N] text (this run's time; the time left)."""
+        left = self.total - self.k
+        if not left:
+            eta = "last run"
+        elif self.durations:
+            eta = "about %s left" % duration_text(left * sum(self.durations) / len(self.durations))
+        else:
+            eta = "time left known after the first run"
+        print("[%*d/%d] %s (%s; %s)" % (len(str(self.total)), self.k, self.total, text, self.last, eta), flush=True)
+
+    def _save(self):
+        tmp = self.path + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump({"suite": self.name, "settings": self.settings, "rows": self.rows}, f, indent=1, sort_keys=True)
+        os.replace(tmp, self.path)
+
+
+def describe(settings):
+    return ", ".join("--%s %s" % (k.replace("_", "-"), v) for k, v in sorted((settings or {}).items())) or "no settings"
+
+
+def duration_text(seconds):
+    """12 s, 4 min, 1 h 05 min."""
+    if seconds < 90:
+        return "%.0f s" % seconds
+    if seconds < 5400:
+        return "%.0f min" % (seconds / 60)
+    return "%d h %02d min" % (seconds // 3600, seconds % 3600 // 60)
