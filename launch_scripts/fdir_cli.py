@@ -8,6 +8,7 @@ refusal exits with kBadInput naming the flag.
 The exit statuses have the names of runtime/include/fdir/runtime/exit_codes.h; keep the two in step.
 """
 import argparse
+import json
 import math
 import os
 import re
@@ -42,12 +43,24 @@ def missing_binaries(directory, names=BINARIES):
     return [n for n in names if not os.access(os.path.join(directory, n), os.X_OK)]
 
 
+def installed_bin_dir():
+    """The binaries of an installed copy (cmake --install writes launch_scripts/fdir_install.json
+    beside the installed scripts: where P/bin is from there); None in a source tree."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        with open(os.path.join(here, "fdir_install.json")) as f:
+            return os.path.normpath(os.path.join(here, json.load(f)["bin"]))
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
 def find_bin_dir(explicit, search_path=False):
     """The folder of the binaries: `explicit` (--bin) exactly when given, else $FDIR_BIN_DIR, else
-    <repo>/build/bin, else (search_path) a folder of PATH; None when none has BINARIES."""
+    the installed ones (an installed copy of the scripts), else <repo>/build/bin, else (search_path)
+    a folder of PATH; None when none has BINARIES."""
     if explicit:
         return explicit if not missing_binaries(explicit) else None
-    candidates = [os.environ.get("FDIR_BIN_DIR"), os.path.join(REPO, "build", "bin")]
+    candidates = [os.environ.get("FDIR_BIN_DIR"), installed_bin_dir(), os.path.join(REPO, "build", "bin")]
     if search_path:
         candidates += os.environ.get("PATH", "").split(os.pathsep)
     for d in candidates:

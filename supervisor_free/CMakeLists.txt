@@ -37,10 +37,13 @@ add_library(fdir_supervisor_free STATIC
   src/team_certificate.cc
 )
 target_include_directories(fdir_supervisor_free
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fdir_team>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CSDP_INCLUDE_DIR})
 target_compile_features(fdir_supervisor_free PUBLIC cxx_std_20)
 target_link_libraries(fdir_supervisor_free
   PUBLIC Eigen3::Eigen
   PRIVATE ${CSDP_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES} m)
 set_target_properties(fdir_supervisor_free PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Installed with its headers as fdir_team::supervisor_free (the CMake package, see the root CMakeLists.txt).
+set_target_properties(fdir_supervisor_free PROPERTIES EXPORT_NAME supervisor_free)
+add_library(fdir_team::supervisor_free ALIAS fdir_supervisor_free)

@@ -21,3 +21,17 @@ set_tests_properties(docs.references PROPERTIES LABELS docs TIMEOUT 60)
 add_test(NAME cli.command_lines
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_command_lines.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 300 LABELS cli)
+
+# The reproduce_* suites' [k/N], time left and --resume (launch_scripts/repro_common.py Suite), with
+# stand-in runs. Starts no team.
+add_test(NAME cli.suite_resume
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_suite_resume.py)
+set_tests_properties(cli.suite_resume PROPERTIES TIMEOUT 60 LABELS cli)
+
+# cmake --install into a temporary prefix, a project of its own built with find_package(fdir_team)
+# calling a design, and the installed launch scripts finding the installed binaries.
+# Needs every installed target built (a full build).
+add_test(NAME install.find_package
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.py ${CMAKE_BINARY_DIR}
+                 ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER})
+set_tests_properties(install.find_package PROPERTIES TIMEOUT 300 LABELS install)

@@ -6,7 +6,7 @@
   <description>The wire types of an fdir-team run (idl/fdir_msgs.idl) as ROS 2 messages: with a team started
     with --naming ros2, ros2 topic echo, ros2 bag record and PlotJuggler read its topics.</description>
   <maintainer email="fdir-team@localhost">fdir-team</maintainer>
-  <license>Apache-2.0</license>
+  <license>BSD-3-Clause</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>

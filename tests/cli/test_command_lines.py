@@ -159,6 +159,14 @@ def main(bin_dir):
     refused(rs, bin_dir, BASE[rs] + ["--bin", "/nonexistent-bin"], "--bin")
     refused(rs, bin_dir, BASE[rs] + ["--dds-peer", "a;b"], "--dds-peer")
     refused(rs, bin_dir, BASE[rs] + ["--dds", "opensplice"], "--dds")
+    refused(rs, bin_dir, BASE[rs] + ["--naming", "ros"], "--naming")
+    refused(rs, bin_dir, BASE[rs] + ["--dds-log", "loud"], "--dds-log")
+    # A value only the processes refuse (timing.warp is at least 0.001): refused by the launcher
+    # before any process starts, in the processes' words (--check-flags).
+    refused(rs, bin_dir, BASE[rs] + ["--mode", "realtime", "--warp", "0.0001"], "--warp")
+    for name in ("sim_plant", "auv_agent", "team_monitor", "graph_switcher", "fdir_topic"):
+        refused(name, bin_dir, BASE[name] + ["--naming", "ros"], "--naming")
+        refused(name, bin_dir, BASE[name] + ["--dds-log", "loud"], "--dds-log")
     check(not os.path.exists("/nonexistent-out"), "a refused run created its --out folder")
 
     print("%d failure(s)" % len(failures) if failures else "all command lines behave")
