@@ -35,3 +35,8 @@ add_test(NAME install.find_package
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.py ${CMAKE_BINARY_DIR}
                  ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER})
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 300 LABELS install)
+
+# run_scenario's closing line without J, harness.read_trajectory of a team of mixed sizes. No team.
+add_test(NAME cli.launcher_helpers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_launcher_helpers.py)
+set_tests_properties(cli.launcher_helpers PROPERTIES TIMEOUT 60 LABELS cli)

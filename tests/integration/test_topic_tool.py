@@ -16,6 +16,8 @@ def test(domain, tmp):
     out = tmp + "/out"
     proc = harness.start_run(path, out, domain, max_warp=20, extra=["--dds", "mixed"])
     try:
+        with open(out + "/run.json") as f:
+            run_id = json.load(f)["run_id"]  # what echo prints of every sample
         for dds in ("fast", "cyclone"):
             listed = topic(domain, ["list", "--json", "--vehicles", "6", "--wait", "4", "--dds", dds])
             harness.check(listed.returncode == 0, "list --dds %s: exit %d\n%s" % (dds, listed.returncode, listed.stderr))
@@ -34,7 +36,7 @@ def test(domain, tmp):
             echo = topic(domain, ["echo", name, "--json", "--count", "2", "--dds", dds])
             harness.check(echo.returncode == 0, "echo %s: exit %d\n%s" % (name, echo.returncode, echo.stderr))
             samples = [json.loads(line) for line in echo.stdout.splitlines()]
-            harness.check(len(samples) == 2 and all(s[field] == want for s in samples),
+            harness.check(len(samples) == 2 and all(s[field] == want and s["run_id"] == run_id for s in samples),
                           "echo %s --dds %s: %s" % (name, dds, echo.stdout[:500]))
         truth = [json.loads(line) for line in topic(domain, ["echo", "fdir_plant_truth", "--json", "--count", "1"]).stdout.splitlines()]
         harness.check(len(truth[0]["x"]) == 4 and len(truth[0]["u_applied"]) == 2, "arrays not cut to n, m: %s" % truth)
