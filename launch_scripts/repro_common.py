@@ -144,7 +144,7 @@ class Suite:
         self.k += 1
         done = self.rows.get(key)
         if done and done.get("exit") in (0, 3) and os.path.isfile(os.path.join(run_dir, "summary.json")):
-            self.last = "done before, skipped (--resume)"
+            self.last = "finished before, skipped"
             return done["exit"]
         started = time.time()
         code = run(cmd, log_path)

@@ -37,16 +37,22 @@ PROFILE = """<?xml version="1.0" encoding="UTF-8"?>
 USER_DATA = "fdirprofile"
 
 
-def ros2_echo(domain, *args, timeout=60):
+def ros2_echo(domain, *args):
+    """Starts fdir_ros2_echo with a loopback CYCLONEDDS_URI of its own; returns the Popen."""
     env = dict(os.environ, CYCLONEDDS_URI=LOOPBACK)
     env.pop("FASTRTPS_DEFAULT_PROFILES_FILE", None)
-    return subprocess.run([ECHO, args[0], str(domain)] + [str(a) for a in args[1:]], capture_output=True, text=True,
-                          timeout=timeout, env=env)
+    return subprocess.Popen([ECHO, args[0], str(domain)] + [str(a) for a in args[1:]], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env)
+
+
+def finished(proc, timeout=60):
+    out, err = proc.communicate(timeout=timeout)
+    return proc.returncode, out, err
 
 
 def test(domain, tmp):
     harness.check(os.access(ECHO, os.X_OK), "%s is not built (target fdir_ros2_echo)" % ECHO)
-    path = harness.write_scenario(tmp, harness.scenario_text(duration="150.0"))
+    path = harness.write_scenario(tmp, harness.scenario_text(duration="100.0"))
     out = tmp + "/out"
     profile = os.path.join(tmp, "profile.xml")
     with open(profile, "w") as f:
@@ -66,15 +72,20 @@ def test(domain, tmp):
     try:
         with open(os.path.join(out, "run.json")) as f:
             run_id = json.load(f)["run_id"]
-        samples = {}
-        for topic, type_name in (("rt/fdir_state_1", "VehicleState"), ("rt/fdir_state_2", "VehicleState"),
-                                 ("rt/fdir_plant_truth", "PlantTruth")):
-            echo = ros2_echo(domain, "echo", topic, type_name, 5, 20)
-            harness.check(echo.returncode == 0, "stock subscriber on %s (%s_): exit %d\n%s" % (topic, type_name, echo.returncode, echo.stderr))
-            samples[topic] = [json.loads(line) for line in echo.stdout.splitlines()]
+        # All at once: the stock subscribers on the ROS 2 names, one on the plain name, the participants.
+        echoes = {topic: ros2_echo(domain, "echo", topic, type_name, 5, 20)
+                  for topic, type_name in (("rt/fdir_state_1", "VehicleState"), ("rt/fdir_state_2", "VehicleState"),
+                                           ("rt/fdir_plant_truth", "PlantTruth"))}
         plain = ros2_echo(domain, "echo", "fdir_state_2", "VehicleState", 1, 1.5)
-        harness.check(plain.returncode == 1 and not plain.stdout, "the plain topic name was heard in ros2 naming:\n%s" % plain.stdout)
-        seen = [json.loads(line) for line in ros2_echo(domain, "participants", 2).stdout.splitlines()]
+        participants = ros2_echo(domain, "participants", 2)
+        samples = {}
+        for topic, echo in echoes.items():
+            code, out_text, err = finished(echo)
+            harness.check(code == 0, "stock subscriber on %s: exit %d\n%s" % (topic, code, err))
+            samples[topic] = [json.loads(line) for line in out_text.splitlines()]
+        code, out_text, _ = finished(plain)
+        harness.check(code == 1 and not out_text, "the plain topic name was heard in ros2 naming:\n%s" % out_text)
+        seen = [json.loads(line) for line in finished(participants)[1].splitlines()]
     finally:
         output, _ = proc.communicate(timeout=300)
     harness.check(proc.returncode == 0, "the team did not finish cleanly: exit %d\n%s" % (proc.returncode, output))
