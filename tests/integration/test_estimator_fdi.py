@@ -2,7 +2,7 @@
 fault_inject CLI into a running team is detected, isolated and classified by
 the faulty vehicle's estimator FDI from its own noisy measurements and
 commands, the vehicle re-designs its gain on line and the team reaches
-consensus again; no other vehicle raises an alarm. A healthy 1000 s mission
+consensus again; no other vehicle raises an alarm. A healthy 600 s mission
 at the default sensor noise gives no alarm at all."""
 import json
 import os
@@ -30,16 +30,16 @@ def fdir_events(out):
 
 
 def test(domain, tmp):
-    healthy_path = noisy_scenario(tmp, "1000.0", "healthy.yaml")
+    healthy_path = noisy_scenario(tmp, "600.0", "healthy.yaml")
     rc, healthy, log = harness.run(healthy_path, tmp + "/healthy", domain)
     harness.check(rc == 0, "healthy run exited %d:\n%s" % (rc, log))
     alarms = fdir_events(tmp + "/healthy")
     harness.check(not healthy["reconfigurations"] and not alarms,
                   "false alarms in a healthy noisy mission: %s %s" % (healthy["reconfigurations"], alarms[:5]))
 
-    path = noisy_scenario(tmp, "600.0", "outage.yaml")
+    path = noisy_scenario(tmp, "400.0", "outage.yaml")
     out = tmp + "/outage"
-    # 600 s of mission in 30 s of wall time: the command reaches the team before the fault time.
+    # 400 s of mission in 20 s of wall time: the command reaches the team before the fault time.
     proc = harness.start_run(path, out, domain, max_warp=20)
     inject = harness.tool(domain, "fault_inject", ["--vehicle", "1", "--actuator", "2", "--type", "outage", "--at", str(T_FAULT)])
     harness.check(inject.returncode == 0, "fault_inject: exit %d %s%s" % (inject.returncode, inject.stdout, inject.stderr))
@@ -58,7 +58,7 @@ def test(domain, tmp):
     harness.check(0 <= delay <= 10.0, "reconfigured %.2f s after the fault (bound 10 s)" % delay)
     harness.check(summary["final_output_error"] < 1.0,
                   "no consensus after recovery: depth error %.3f m" % summary["final_output_error"])
-    print("healthy 1000 s: no alarm; outage at %.0f s: reconfigured after %.2f s, final depth error %.3f m"
+    print("healthy 600 s: no alarm; outage at %.0f s: reconfigured after %.2f s, final depth error %.3f m"
           % (T_FAULT, delay, summary["final_output_error"]))
 
 

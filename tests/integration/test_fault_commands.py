@@ -15,15 +15,15 @@ BAD = [
     (["--vehicle", "2", "--actuator", "1", "--type", "loe", "--effectiveness", "1.5"], "outside (0, 1]"),
     (["--vehicle", "2", "--actuator", "1", "--type", "stuck", "--value", "nan"], "non-finite"),
     (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "0.0"], "in the past"),
-    (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "5000"], "after the end of the mission (600 s)"),
+    (["--vehicle", "2", "--actuator", "1", "--type", "outage", "--at", "5000"], "after the end of the mission (300 s)"),
 ]
-T_OUTAGE = 500.0
-# 600 s of mission in 30 s of wall time: the commands reach a run that is still going.
+T_OUTAGE = 250.0
+# 300 s of mission in 15 s of wall time: the commands reach a run that is still going.
 MAX_WARP = 20
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, harness.scenario_text(duration="600.0"))
+    path = harness.write_scenario(tmp, harness.scenario_text(duration="300.0"))
     rc, clean, log = harness.run(path, tmp + "/clean", domain)
     harness.check(rc == 0, "clean run exited %d:\n%s" % (rc, log))
 

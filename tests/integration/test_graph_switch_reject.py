@@ -18,13 +18,13 @@ BAD = [
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, switching_scenario.text(schedule="[[0, G1], [500, G2]]", duration="1000.0"))
+    path = harness.write_scenario(tmp, switching_scenario.text(schedule="[[0, G1], [200, G2]]", duration="400.0"))
     rc, clean, log = harness.run(path, tmp + "/clean", domain)
     harness.check(rc == 0, "clean run exited %d:\n%s" % (rc, log))
 
     out = tmp + "/bad"
-    # 1000 s of mission in 33 s of wall time: the commands reach a run that is still going.
-    proc = harness.start_run(path, out, domain, max_warp=30)
+    # 400 s of mission in 16 s of wall time: the commands reach a run that is still going.
+    proc = harness.start_run(path, out, domain, max_warp=25)
     for (args, reason), r in zip(BAD, harness.tools_at_once(domain, "graph_switch", [a for a, _ in BAD])):
         harness.check(r.returncode == 1, "%s: exit %d, expected 1 (rejected):\n%s%s" % (args, r.returncode, r.stdout, r.stderr))
         harness.check("rejected" in r.stdout and reason in r.stdout, "%s: reason not given: %r" % (args, r.stdout))
@@ -36,7 +36,7 @@ def test(domain, tmp):
     harness.check(harness.figures(bad) == harness.figures(clean),
                   "rejected switches changed the run:\n%s\n%s" % (harness.figures(bad), harness.figures(clean)))
     harness.check(bad["graph_switches"] == clean["graph_switches"] and
-                  [(s["t"], s["graph"]) for s in bad["graph_switches"]] == [(0.0, "G1"), (500.0, "G2")],
+                  [(s["t"], s["graph"]) for s in bad["graph_switches"]] == [(0.0, "G1"), (200.0, "G2")],
                   "graph switches: %s vs %s" % (bad["graph_switches"], clean["graph_switches"]))
 
     # Usage errors and no switcher at all.
