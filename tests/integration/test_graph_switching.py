@@ -14,8 +14,8 @@ import switching_scenario
 def test(domain, tmp):
     path = harness.write_scenario(tmp, switching_scenario.text())
     out = tmp + "/out"
-    # 1000 s of mission in 33 s of wall time: the command reaches the switcher well before 950 s.
-    proc = harness.start_run(path, out, domain, max_warp=30)
+    # 1000 s of mission in 20 s of wall time: the command reaches the switcher well before 950 s.
+    proc = harness.start_run(path, out, domain, max_warp=50)
     # An operator switch well ahead of the run's clock: it acts at exactly 950 s, and the
     # schedule keeps its own times (nothing is scheduled after 900 s, so G2 stays to the end).
     r = harness.tool(domain, "graph_switch", ["--graph", "G2", "--at", "950"])
