@@ -10,11 +10,15 @@ import os
 import harness
 
 SCENARIO_DIR = os.path.join(harness.REPO, "scenarios", "ch5")
+DURATION = 700
 
 
 def scenario(tmp, stem, delay=None):
     with open(os.path.join(SCENARIO_DIR, stem + ".quad.yaml")) as f:
         text = f.read()
+    # 700 s of the 1000 s mission: the faults at 400 s and every report (at most 80 s later) with
+    # 220 s left to settle.
+    text = text.replace("  duration: 1000.0\n", "  duration: %s\n" % DURATION)
     if delay is not None:
         text = text.replace("  delay: 10\n", "  delay: %s\n" % delay)
     return harness.write_scenario(tmp, text, "%s_%s.yaml" % (stem, delay))
@@ -22,11 +26,11 @@ def scenario(tmp, stem, delay=None):
 
 def test(domain, tmp):
     runs = {}
-    for label, delay in (("d10", None), ("d40", 40), ("d80", 80), ("never", 1000)):  # the mission's length: the report never comes
+    for label, delay in (("d10", None), ("d40", 40), ("d80", 80), ("never", DURATION)):  # the mission's length: the report never comes
         out = os.path.join(tmp, label)
         rc, summary, log = harness.run(scenario(tmp, "ch5_B_d10", delay), out, domain)
         harness.check(rc == 0 and summary, "%s: run exited %d:\n%s" % (label, rc, log[-3000:]))
-        harness.check(len(summary["graph_switches"]) == 10, "%s: switches %s" % (label, summary["graph_switches"]))
+        harness.check(len(summary["graph_switches"]) == DURATION // 100, "%s: switches %s" % (label, summary["graph_switches"]))
         runs[label] = summary
     for label in ("d10", "d40", "d80"):
         recs = runs[label]["reconfigurations"]
