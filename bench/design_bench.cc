@@ -25,6 +25,7 @@
 #include "fdir/runtime/cli.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/scenario/ch6_problem.h"
+#include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/scenario.h"
 #include "supervisor_free/supervisor_free.h"
 
@@ -33,21 +34,11 @@ using Eigen::MatrixXd;
 
 namespace {
 
-MatrixXd CaseA() {
-  MatrixXd A(4, 4);
-  A << -0.51, 0.56, 0, 0.001, 0.22, -0.35, 0, -0.01, 1, 0, 0, 1, 0, 1, 0, 0;
-  return A;
-}
-MatrixXd CaseB() {
-  MatrixXd B(4, 2);
-  B << 0.143, 0.118, -0.126, 0.156, 0, 0, 0, 0;
-  return B;
-}
-sf::Graph CaseGraph() {
-  sf::Graph g;
-  g.leader = 0;
-  g.edges = {{1, 3}, {1, 4}, {1, 6}, {2, 3}, {2, 6}, {3, 4}, {3, 5}, {0, 3}, {0, 6}};
-  return g;
+// The thesis' case study as the shipped chapter-3 scenario gives it (Sentry depth model, Fig. 3.1 graph).
+const fdir::scenario::Scenario& CaseScenario() {
+  static const fdir::scenario::Scenario s =
+      fdir::scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
+  return s;
 }
 
 struct Figure {
@@ -246,8 +237,8 @@ int main(int argc, char** argv) {
   fdir::runtime::AddSwitch(app, "--no-ch6", &no_ch6, "skip the chapter-6 section");
   if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
   const bool ch5 = !no_ch5, ch4 = !no_ch4, ch6 = !no_ch6;
-  const MatrixXd A = CaseA(), B = CaseB(), Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
-  const sf::Graph g = CaseGraph();
+  const MatrixXd A = CaseScenario().ModelOf(1).A, B = CaseScenario().ModelOf(1).B, Q = MatrixXd::Identity(4, 4), R = MatrixXd::Identity(2, 2);
+  const sf::Graph g = fdir::scenario::GraphOf(CaseScenario());
   const sf::Graph ll = sf::WithoutLeader(g);
   const sf::HealthyDesign h = sf::DesignHealthy(A, B, Q, R, g);
 
