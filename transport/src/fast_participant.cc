@@ -50,14 +50,16 @@ class FastCore {
     // The user's XML profiles: the participant starts from their default profile, the built-in
     // network and security settings go over it. load_profiles() does not report a bad file, so the
     // file of FASTRTPS_DEFAULT_PROFILES_FILE is loaded explicitly to refuse it with Fast DDS's reason.
-    factory->load_profiles();
-    if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file != nullptr && *file != '\0') {
-      if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
-        dds::Log::Flush();
-        Fail(std::string("Fast DDS refused the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE='") + file +
-             "' (its reason is above)");
-      }
-    }
+    // Fast DDS keeps the profiles process-wide: they are read once, for the first participant.
+    static const std::string profile_error = [factory] {
+      factory->load_profiles();
+      const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+      if (file == nullptr || *file == '\0' || factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK)
+        return std::string();
+      dds::Log::Flush();
+      return std::string("Fast DDS refused the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE='") + file + "' (its reason is above)";
+    }();
+    if (!profile_error.empty()) Fail(profile_error);
     dds::DomainParticipantQos base;
     factory->get_default_participant_qos(base);
     dds::DomainParticipantQos qos = MakeFastParticipantQos(base, options.network, options.security);
