@@ -21,7 +21,6 @@ columns being parallel); the oracle reports both 2 s later.
    are parallel (channels not separable), and with separable planes it finds both faults and the
    vehicles re-design on board.
 """
-import csv
 import json
 import math
 import os
@@ -224,17 +223,6 @@ def reference(path, redesign_at_report=True, until=DURATION):
     return out
 
 
-def trajectory(out_dir):
-    """{id: [row]} of trajectory.csv; a vehicle with fewer states than the widest leaves its extra columns empty.
-    The text columns (fault*, fdi*: channel states) are left out."""
-    rows = {}
-    with open(os.path.join(out_dir, "trajectory.csv")) as f:
-        for row in csv.DictReader(f):
-            rows.setdefault(int(row["id"]), []).append({k: (float(v) if v != "" else None) for k, v in row.items()
-                                                        if not k.startswith(("fault", "fdi"))})
-    return rows
-
-
 def test(domain, tmp):
     # 1. Refused before start: an output of two rows against v = R w of one.
     bad = harness.write_scenario(tmp, SCENARIO % {"duration": DURATION, "pitch3_C": "[[0, 1, 0], [0, 0, 1]]"}, "bad.yaml")
@@ -259,7 +247,7 @@ def test(domain, tmp):
 
     # 3. The independent reference.
     ref = reference(path)
-    run = trajectory(tmp + "/run")
+    run = harness.read_trajectory(tmp + "/run")  # a vehicle's rows leave out the columns it does not have
     worst = {"x": 0.0, "u": 0.0, "e": 0.0}
     for vid, rows in ref.items():
         got = run[vid]
