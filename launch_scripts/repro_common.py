@@ -130,18 +130,21 @@ class Suite:
     def __init__(self, name, out_dir, total, settings, resume):
         self.name, self.total, self.settings = name, total, settings
         self.path = os.path.join(out_dir, self.STATE)
-        self.rows, self.k, self.durations, self.last = {}, 0, [], ""
+        self.rows, self.k, self.durations, self.last, self.to_skip = {}, 0, [], "", set()
         if resume:
             state = load_json(self.path)
             if state is not None and state.get("settings") != settings:
                 raise ValueError("--resume: %s was made with %s, not %s (resume with the same flags, or use another --out)"
                                  % (out_dir, describe(state.get("settings")), describe(settings)))
             self.rows = (state or {}).get("rows", {})
+        # Runs that a resume will skip: not counted in the time left.
+        self.to_skip = {key for key, row in self.rows.items() if row.get("exit") in (0, 3)}
 
     def run(self, key, cmd, log_path, run_dir):
         """Makes run `key` (cmd, its output into log_path; results in run_dir) unless resumed and
         finished before; returns its exit status. Call line() after it."""
         self.k += 1
+        self.to_skip.discard(key)
         done = self.rows.get(key)
         if done and done.get("exit") in (0, 3) and os.path.isfile(os.path.join(run_dir, "summary.json")):
             self.last = "finished before, skipped"
@@ -157,9 +160,9 @@ class Suite:
 
     def line(self, text):
         """[k/N] text (this run's time; the time left)."""
-        left = self.total - self.k
+        left = max(0, self.total - self.k - len(self.to_skip))
         if not left:
-            eta = "last run"
+            eta = "no run left"
         elif self.durations:
             eta = "about %s left" % duration_text(left * sum(self.durations) / len(self.durations))
         else:

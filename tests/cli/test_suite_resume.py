@@ -57,7 +57,7 @@ def main():
     with tempfile.TemporaryDirectory() as out:
         lines, codes, first = suite_pass(out, ["a", "b", "c"], resume=False, failing={"b"})
         check([line.split("]")[0] + "]" for line in lines] == ["[1/3]", "[2/3]", "[3/3]"], "k/N: %s" % lines)
-        check("left" in lines[0] and "left" in lines[1] and "last run" in lines[2], "time left: %s" % lines)
+        check("left" in lines[0] and "left" in lines[1] and "no run left" in lines[2], "time left: %s" % lines)
         check(codes == {"a": 0, "b": 1, "c": 0}, "exits: %s" % codes)
         state = json.load(open(os.path.join(out, common.Suite.STATE)))
         check(sorted(state["rows"]) == ["a", "b", "c"] and state["rows"]["b"]["exit"] == 1, "state: %s" % state)

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
                         "  fdir_topic list --domain 7\n"
                         "  fdir_topic echo fdir_fdir_status_3 --domain 7 --json\n"
                         "  fdir_topic hz fdir_plant_truth --domain 7 --dds fast --count 5\n"
+                        "  fdir_topic echo /fdir_state_1 --domain 7 --naming ros2   (a team started with --naming ros2)\n"
                         "Exit status: 0 done (or Ctrl-C), 2 bad command line or unknown topic (the known ones are listed),\n"
                         "3 no writer of the topic within --timeout seconds.");
   runtime::ProcessOptions options;
