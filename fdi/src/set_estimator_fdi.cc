@@ -474,6 +474,15 @@ void SetEstimatorFdi::DecideMembers(double t) {
       const double xi = (cfg_.xi_inflation * cfg_.xi_z * std::sqrt(h.var) + cfg_.xi_floor) / gsz;
       virt.bound = std::min(xi, 0.5 * virt.effectiveness);
     }
+    // A member at a loss: its level Gamma_r = 1 + contrast rests on the others being healthy and on the
+    // ramp's current model; the inner estimator's a (piecewise-linear current, the whole episode) is
+    // the better level when it has decided LOE, and is kept (the member test tells only who).
+    const ChannelStatus& inner_j = inner_.status()[j];
+    if (ms.type == sfs::FaultType::kLoe && inner_j.state == ChannelState::kLoe && inner_j.effectiveness > (gsz - 1.0) / gsz) {
+      virt.effectiveness = inner_j.effectiveness;
+      virt.bound = inner_j.bound;
+      ms.effectiveness = gsz * virt.effectiveness - (gsz - 1.0);
+    }
     ms.outcome = Outcome::kMember;
     ms.member = member;
     ms.t_decided = t;
