@@ -42,9 +42,11 @@
 // deviation for the current the ramp does not follow. When exactly one "member r" hypothesis is
 // left for `persistence`, member r is classified from (Gamma_r, c) under it: lost (Gamma_r = 0)
 // and frozen at c (an outage below stuck_min, else stuck at c), or at a loss Gamma_r. The set is
-// then reported with ActuatorSetFault::member = r (the set's class imposed on the inner estimator
-// when that had not decided it, EstimatorFdi::Impose). "All members alike" left, or nothing decided
-// by max_time: the set stays the report (never one member by guess).
+// then reported with ActuatorSetFault::member = r, and the set's class is imposed on the inner
+// estimator (EstimatorFdi::Impose; a member at a loss keeps the inner estimator's level a when that
+// has decided LOE). While any test runs the inner estimator's reports are held (the dither is misfit
+// to its members' sum) and the newest is released when the tests have stopped. "All members alike"
+// left, or nothing decided by max_time: the set stays the report (never one member by guess).
 //
 // Unstable plants. The output-error windows (up to pre_window + refine_window = 34 s) simulate the
 // model from its initial state; the section-4.3 Sentry has eig(A) = +1.86 (heading), which makes
