@@ -26,7 +26,7 @@ std::string CodeText(int code) {
     case kNotCertified: return "the team margin is not below -min_decay";
     case kRefused: return "a vehicle refused the commit (its commit step had passed)";
     case kBadProposal: return "the proposal's loops do not match the vehicle's dimensions";
-    case kAnswered: return "steady-error query answered";
+    case kAnswered: return "query or trial answered (nothing committed)";
     default: return "unknown";
   }
 }
@@ -38,6 +38,55 @@ double SeedEntry(int id, Eigen::Index k) {
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   x ^= x >> 31;
   return static_cast<double>(x >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+}
+
+// Exact global sums. Every partial travels up the tree as fixed-point numbers (units of 2^-kFixedShift in
+// 128-bit integers, each sent as four 32-bit limbs, every limb exact in a double); integer addition is
+// associative, so the total does not depend on the tree's shape or on the order in which the children's
+// partials arrive. Over DDS the tree is whichever links the proposal reached first, so this is what makes
+// the certificate (and every gain chosen from it) the same in every run and on either vendor.
+// Range: |entry| < 2^(126 - kFixedShift) / kMaxSummands per vehicle (2^40 ~ 1.1e12 with 64 vehicles);
+// resolution 2^-80 ~ 8e-25 (the Gram-Schmidt sums are O(1) for unit q_k). An entry out of range or
+// not finite marks the partial invalid, and the total becomes NaN (a round that does not converge).
+constexpr int kFixedShift = 80;
+constexpr double kFixedMax = 1099511627776.0;  // 2^40
+
+std::vector<double> ToFixedLimbs(const VectorXd& v) {
+  std::vector<double> d;
+  d.reserve(static_cast<size_t>(1 + 4 * v.size()));
+  bool valid = true;
+  for (Eigen::Index k = 0; k < v.size(); ++k) valid = valid && std::isfinite(v(k)) && std::abs(v(k)) < kFixedMax;
+  d.push_back(valid ? 1.0 : 0.0);
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    const __int128 x = valid ? static_cast<__int128>(std::nearbyint(std::ldexp(v(k), kFixedShift))) : 0;
+    const auto u = static_cast<unsigned __int128>(x);
+    for (int limb = 0; limb < 4; ++limb) d.push_back(static_cast<double>(static_cast<std::uint32_t>(u >> (32 * limb))));
+  }
+  return d;
+}
+
+// Decodes limbs into `acc` (adding); false on a malformed partial (size or limb values).
+bool AddFixedLimbs(const std::vector<double>& d, std::vector<__int128>& acc, bool& valid) {
+  if (d.empty() || (d.size() - 1) % 4 != 0 || (d.size() - 1) / 4 != acc.size()) return false;
+  valid = valid && d[0] == 1.0;
+  for (size_t k = 0; k < acc.size(); ++k) {
+    unsigned __int128 u = 0;
+    for (int limb = 0; limb < 4; ++limb) {
+      const double l = d[1 + 4 * k + static_cast<size_t>(limb)];
+      if (!(l >= 0 && l <= 4294967295.0 && l == std::floor(l))) return false;
+      u |= static_cast<unsigned __int128>(static_cast<std::uint32_t>(l)) << (32 * limb);
+    }
+    acc[k] += static_cast<__int128>(u);
+  }
+  return true;
+}
+
+VectorXd FromFixed(const std::vector<__int128>& acc, bool valid) {
+  VectorXd v(static_cast<Eigen::Index>(acc.size()));
+  for (size_t k = 0; k < acc.size(); ++k)
+    v(static_cast<Eigen::Index>(k)) =
+        valid ? std::ldexp(static_cast<double>(acc[k]), -kFixedShift) : std::numeric_limits<double>::quiet_NaN();
+  return v;
 }
 
 std::vector<double> EncodeLoops(const std::map<int, AgentLoop>& loops) {
@@ -55,6 +104,7 @@ std::vector<double> EncodeProposal(const TeamProposal& p) {
   std::vector<double> d = EncodeLoops(p.loops);
   d.push_back(static_cast<double>(p.residual.size()));
   d.insert(d.end(), p.residual.data(), p.residual.data() + p.residual.size());
+  d.push_back(p.trial ? 1.0 : 0.0);
   return d;
 }
 
@@ -71,7 +121,10 @@ VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
   if (r != 0 && r != static_cast<double>(n))
     throw DesignError("TeamCertNode: proposal residual has " + std::to_string(r) + " entries, expected 0 or " +
                       std::to_string(n));
-  if (p + 1 + static_cast<size_t>(r) != d.size()) throw DesignError("TeamCertNode: proposal has trailing data");
+  if (p + 1 + static_cast<size_t>(r) + 1 != d.size())
+    throw DesignError("TeamCertNode: proposal has " + std::to_string(d.size()) + " doubles, expected " +
+                      std::to_string(p + 2 + static_cast<size_t>(r)) + " (loops, residual, trial flag)");
+  if (d.back() != 0.0 && d.back() != 1.0) throw DesignError("TeamCertNode: proposal trial flag " + std::to_string(d.back()));
   VectorXd res = Eigen::Map<const VectorXd>(d.data() + p + 1, static_cast<Eigen::Index>(r));
   if (!res.allFinite()) throw DesignError("TeamCertNode: non-finite proposal residual");
   return res;
@@ -180,6 +233,26 @@ void TeamCertNode::Drop(const std::string& reason, std::vector<TeamCertMessage>&
   for (int l : cfg_.links) Send(out, l, TeamCertKind::kAbort, TeamCertPhase::kNone, 0, {static_cast<double>(cfg_.id)});
 }
 
+std::vector<TeamCertMessage> TeamCertNode::Abandon(const std::string& reason) {
+  std::vector<TeamCertMessage> out;
+  if (Running()) Drop(reason, out);
+  return out;
+}
+
+void TeamCertNode::SetLoop(const AgentLoop& loop) {
+  if (Running()) throw DesignError("TeamCertNode(vehicle " + std::to_string(cfg_.id) + "): SetLoop during session " +
+                                   std::to_string(outcome_.session));
+  if (loop.B_eff.rows() != n_ || loop.K.cols() != n_ || loop.B_eff.cols() != loop.K.rows() || !loop.B_eff.allFinite() ||
+      !loop.K.allFinite())
+    throw DesignError("TeamCertNode(vehicle " + std::to_string(cfg_.id) + "): SetLoop with B_eff " +
+                      std::to_string(loop.B_eff.rows()) + " x " + std::to_string(loop.B_eff.cols()) + " and K " +
+                      std::to_string(loop.K.rows()) + " x " + std::to_string(loop.K.cols()) + " (n = " +
+                      std::to_string(n_) + "), or non-finite");
+  cfg_.loop = loop;
+  committed_ = loop;
+  commit_from_ = -1;
+}
+
 std::vector<TeamCertMessage> TeamCertNode::Propose(const TeamProposal& proposal, long now_step) {
   std::vector<TeamCertMessage> out;
   if (Running()) {
@@ -215,7 +288,7 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   own_partial_.clear();
   Q_.clear();
   step_ = -1;
-  seeded_ = voted_ = tree_ready_ = query_ = false;
+  seeded_ = voted_ = tree_ready_ = query_ = trial_ = false;
   rhs_.resize(0);
   x_.resize(0);
   norm0_ = 0.0;
@@ -239,6 +312,7 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
     candidate_ = mine ? *mine : LoopAt(now_step);
     const VectorXd residual = DecodeResidual(tree.data, n_);
     query_ = residual.size() > 0;
+    trial_ = tree.data.back() == 1.0;
     if (query_) {
       // b = L_alpha(:, proposer) (x) Pi: this vehicle's slice is l_{i,proposer} Pi (its own row).
       double l = tree.proposer == cfg_.id ? cfg_.l_self : 0.0;
@@ -268,22 +342,31 @@ bool TeamCertNode::ReducedUp(TeamCertPhase phase, int step, const VectorXd& own,
   auto& got = ups_[key];
   for (int c : children_)
     if (!got.count(c)) return false;
-  VectorXd total = own;
-  for (int c : children_) {  // ascending: the same sum order in every run
-    if (got[c].size() != total.size()) {
+  // Exact fixed-point sum (see ToFixedLimbs): the same total whatever the tree.
+  std::vector<__int128> acc(static_cast<size_t>(own.size()), 0);
+  bool valid = true;
+  if (!AddFixedLimbs(ToFixedLimbs(own), acc, valid)) throw DesignError("TeamCertNode: own partial not encodable");
+  for (int c : children_) {
+    if (!AddFixedLimbs(got[c], acc, valid)) {
       Drop("partial sum of vehicle " + std::to_string(c) + " has " + std::to_string(got[c].size()) +
-               " entries, expected " + std::to_string(total.size()),
+               " doubles, expected " + std::to_string(1 + 4 * own.size()) + " (fixed-point limbs)",
            out);
       return false;
     }
-    total += got[c];
   }
   own_partial_.erase(key);
   ups_.erase(key);
   if (parent_ >= 0) {
-    Send(out, parent_, TeamCertKind::kUp, phase, step, {total.data(), total.data() + total.size()});
+    std::vector<double> limbs(1 + 4 * acc.size());
+    limbs[0] = valid ? 1.0 : 0.0;
+    for (size_t k = 0; k < acc.size(); ++k) {
+      const auto u = static_cast<unsigned __int128>(acc[k]);
+      for (int limb = 0; limb < 4; ++limb)
+        limbs[1 + 4 * k + static_cast<size_t>(limb)] = static_cast<double>(static_cast<std::uint32_t>(u >> (32 * limb)));
+    }
+    Send(out, parent_, TeamCertKind::kUp, phase, step, std::move(limbs));
   } else {
-    OnTotal(phase, step, total, /*now_step=*/-1, out);
+    OnTotal(phase, step, FromFixed(acc, valid), /*now_step=*/-1, out);
   }
   return true;
 }
@@ -304,7 +387,7 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
     if (!outcome_.converged) code = kNotConverged;
     else if (!outcome_.certified) code = kNotCertified;
     else if (ok != n || n != outcome_.team_size) code = kRefused;
-    if (query_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query changes no loop
+    if (query_ || trial_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query or a trial changes no loop
     const double steady2 = total(2);
     total = VectorXd(6);
     total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2;
@@ -576,8 +659,7 @@ std::vector<TeamCertMessage> TeamCertNode::Round(const std::vector<TeamCertMessa
           products_[{m.step, m.from}] = Eigen::Map<const VectorXd>(m.data.data(), n_);
         break;
       case TeamCertKind::kUp:
-        ups_[{static_cast<int>(m.phase), m.step}][m.from] =
-            Eigen::Map<const VectorXd>(m.data.data(), static_cast<Eigen::Index>(m.data.size()));
+        ups_[{static_cast<int>(m.phase), m.step}][m.from] = m.data;
         break;
       case TeamCertKind::kDown:
         if (m.from == parent_)

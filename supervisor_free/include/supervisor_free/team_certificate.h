@@ -131,6 +131,9 @@ struct TeamProposal {
   /// Non-empty (n): a steady-error query instead of a certification (see the header comment):
   /// the constant residual Pi the proposer injects; nothing is committed.
   Eigen::VectorXd residual;
+  /// True: a trial (one evaluation of a gain search): the team computes and reports the margin
+  /// (state Answered at every vehicle) and commits nothing.
+  bool trial = false;
 };
 
 enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped, kAnswered };
@@ -173,6 +176,15 @@ class TeamCertNode {
   std::vector<TeamCertMessage> Round(const std::vector<TeamCertMessage>& inbox, long now_step);
 
   bool Running() const { return outcome_.state == TeamCertState::kRunning; }
+
+  /// Ends the running session here as Dropped with `reason` (the runtime's wall-clock timeout: a
+  /// vehicle lost during the session) and returns the abort messages for the links. No-op when idle.
+  std::vector<TeamCertMessage> Abandon(const std::string& reason);
+
+  /// The loop in force changed outside a session (this vehicle applied a committed gain, or a
+  /// re-design that needs no team certificate). @throws DesignError during a session or on a
+  /// loop of the wrong dimensions.
+  void SetLoop(const AgentLoop& loop);
   const TeamCertOutcome& outcome() const { return outcome_; }
 
   /// The loop this vehicle applies at `step`: the committed proposal's from its commit step on,
@@ -209,7 +221,7 @@ class TeamCertNode {
   int idle_rounds_ = 0;
   std::map<std::pair<int, int>, Eigen::VectorXd> products_;  // (step, from) -> y
   std::map<int, Eigen::VectorXd> seeds_;                      // from -> z (LL)
-  std::map<std::pair<int, int>, std::map<int, Eigen::VectorXd>> ups_;  // (phase, step) -> child -> partial
+  std::map<std::pair<int, int>, std::map<int, std::vector<double>>> ups_;  // (phase, step) -> child -> fixed-point limbs
   std::map<std::pair<int, int>, Eigen::VectorXd> own_partial_;       // waiting for the tree / children
   std::vector<Eigen::VectorXd> Q_;  // this vehicle's slices of q_0..q_k
   Eigen::VectorXd w_;               // slice of the current w
@@ -221,6 +233,7 @@ class TeamCertNode {
   double s1_ = 0.0, norm_max_ = 0.0;
   bool seeded_ = false;
   bool query_ = false;              // steady-error query (proposal.residual given)
+  bool trial_ = false;              // TeamProposal::trial: answer the margin, commit nothing
   Eigen::VectorXd rhs_;             // query: b_i = l_{i,proposer} Pi
   Eigen::VectorXd x_;               // query: slice of M^-1 b
   double norm0_ = 0.0;              // |b| (query) or |v_0|

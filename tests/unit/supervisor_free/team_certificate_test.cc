@@ -356,5 +356,87 @@ TEST(TeamCertificate, RejectsBadConfiguration) {
   EXPECT_THROW(SearchTeamGain([](const MatrixXd&) { return Certificate{}; }, {t.loops[0].K}, {0}, so), DesignError);
 }
 
+// Asynchronous delivery, as over DDS: every message takes a random number of ticks, per link in order
+// (a DDS writer's samples arrive in order); a vehicle runs whenever something arrived. The tree then
+// depends on the delays, but the sums are exact, so the margin is bit for bit the synchronous one.
+TeamCertOutcome Asynchronous(const TeamData& t, const TeamProposal& p, unsigned seed) {
+  TeamCertOptions o;
+  o.timeout_rounds = 1 << 30;  // the runtime times out on the wall clock instead
+  std::map<int, TeamCertNode> nodes;
+  for (const auto& c : MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o)) nodes.emplace(c.id, TeamCertNode(c));
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> delay(1, 6);
+  std::map<std::pair<int, int>, long> link_clock;  // (from, to) -> last delivery tick (FIFO per link)
+  std::multimap<long, TeamCertMessage> flight;
+  long tick = 0;
+  auto post = [&](std::vector<TeamCertMessage> msgs) {
+    for (auto& m : msgs) {
+      long& last = link_clock[{m.from, m.to}];
+      last = std::max(last, tick + delay(rng));
+      flight.emplace(last, std::move(m));
+    }
+  };
+  post(nodes.at(p.proposer).Propose(p, 5));
+  while (!flight.empty() && tick < 100000) {
+    ++tick;
+    std::map<int, std::vector<TeamCertMessage>> inbox;
+    while (!flight.empty() && flight.begin()->first <= tick) {
+      inbox[flight.begin()->second.to].push_back(flight.begin()->second);
+      flight.erase(flight.begin());
+    }
+    for (auto& [id, msgs] : inbox) post(nodes.at(id).Round(msgs, 5));
+  }
+  return nodes.at(p.proposer).outcome();
+}
+
+TEST(TeamCertificate, MarginDoesNotDependOnTheTreeOrTheDeliveryOrder) {
+  const CaseD c = MakeCaseD();
+  TeamData before = c.team;
+  before.loops[2] = AgentLoop{c.B_eff, c.healthy.K};
+  const TeamProposal p{9, 3, 10, {{3, AgentLoop{c.B_eff, c.K_local}}}, {}};
+  TeamCertNetwork sync(MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops));
+  sync.Certify(p, 5);
+  const TeamCertOutcome ref = sync.node(3).outcome();
+  ASSERT_TRUE(ref.converged) << ref.reason;
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    const TeamCertOutcome a = Asynchronous(before, p, seed);
+    ASSERT_EQ(a.state, TeamCertState::kRejected) << "seed " << seed << ": " << a.reason;
+    EXPECT_EQ(a.margin, ref.margin) << "seed " << seed;  // bit for bit
+    EXPECT_EQ(a.krylov_dim, ref.krylov_dim) << "seed " << seed;
+  }
+}
+
+// A trial (one evaluation of the search) reports the margin everywhere and commits nothing.
+TEST(TeamCertificate, TrialAnswersTheMarginAndCommitsNothing) {
+  const TeamData t = CaseHealthyLF();
+  const MatrixXd K2 = 0.9 * t.loops[0].K;
+  TeamProposal p{5, 3, 10, {{3, AgentLoop{testing::CaseB(), K2}}}, {}};
+  p.trial = true;
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  net.Certify(p, 5);
+  TeamData after = t;
+  after.loops[2].K = K2;
+  for (int id : net.ids()) {
+    const TeamCertOutcome& o = net.node(id).outcome();
+    EXPECT_EQ(o.state, TeamCertState::kAnswered) << id;
+    EXPECT_NEAR(o.margin, Centralised(after), 1e-3) << id;
+    EXPECT_EQ(net.node(id).LoopAt(1000).K, t.loops[0].K) << id;
+  }
+  // SetLoop / Abandon: a new loop in force outside a session; a session abandoned is dropped.
+  TeamCertNode& n3 = net.node(3);
+  n3.SetLoop(AgentLoop{testing::CaseB(), K2});
+  EXPECT_EQ(n3.LoopAt(0).K, K2);
+  EXPECT_THROW(n3.SetLoop(AgentLoop{testing::CaseB(), MatrixXd::Zero(2, 3)}), DesignError);
+  const auto first = n3.Propose({6, 3, 10, {}, {}}, 5);
+  ASSERT_TRUE(n3.Running());
+  EXPECT_THROW(n3.SetLoop(AgentLoop{testing::CaseB(), K2}), DesignError);
+  const auto aborts = n3.Abandon("lost");
+  EXPECT_FALSE(n3.Running());
+  EXPECT_EQ(n3.outcome().state, TeamCertState::kDropped);
+  EXPECT_EQ(n3.outcome().reason, "lost");
+  EXPECT_FALSE(aborts.empty());
+  EXPECT_FALSE(first.empty());
+}
+
 }  // namespace
 }  // namespace fdir::supervisor_free
