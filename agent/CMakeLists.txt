@@ -24,7 +24,7 @@ target_include_directories(fdir_agent PUBLIC include)
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_messages fdir_scenario fdir_supervisor_free fdir_fdi fdir_wire
                       fdir_design_store PRIVATE fmt::fmt)
 
-add_library(fdir_agent_node STATIC src/agent_node.cc src/exo_node.cc)
+add_library(fdir_agent_node STATIC src/agent_node.cc src/exo_node.cc src/team_cert_session.cc)
 target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)
 
 add_executable(auv_agent src/main.cc)

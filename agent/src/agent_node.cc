@@ -143,6 +143,10 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   command_writer_ = participant_->CreateWriter<transport::Command>(transport::CommandTopic(id_));
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  if (TeamCertifiable* team = fault_monitor_ ? law_->team_certifiable() : nullptr; team && TeamCertSession::AppliesTo(scenario)) {
+    team_cert_ = std::make_unique<TeamCertSession>(scenario, id_, participant_, team->TeamLoop());
+    spdlog::info("vehicle {}: team certificate on, links{}", id_, List(team_cert_->links()));
+  }
 }
 
 void AgentNode::Drain() {
@@ -176,6 +180,7 @@ bool AgentNode::Ready() const {
     if (reader->MatchedWriters() < 1) return false;
   if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
   if (neighbour_set_reader_ && neighbour_set_reader_->MatchedWriters() < 1) return false;
+  if (team_cert_ && !team_cert_->Matched()) return false;
   return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
          status_writer_->MatchedReaders() >= 1;
 }
@@ -338,7 +343,48 @@ void AgentNode::WriteFdir(const transport::FdirStatus& status) {
   ++fdir_reports_published_;
 }
 
+void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law) {
+  const supervisor_free::ReconfigurationResult local = law.Design(report);
+  // The plant holds at step m.step while the team certifies (it waits for Command(m.step)); this
+  // keeps it from declaring this vehicle lost.
+  auto keep_alive = [&] {
+    transport::ParticipantStatus status;
+    status.vehicle = id_;
+    status.state = transport::kCertifying;
+    status.certificate = law_->certificate();
+    status_writer_->Write(status);
+  };
+  const TeamDecision d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+  law.Adopt(d.adopted);
+  const bool certified = d.adopted.status == supervisor_free::DesignStatus::kCertified;
+  if (certified)
+    spdlog::info("vehicle {}: reconfigured at t = {:.3f} s ({} mode), team certificate max Re eig = {:.5f}: {} "
+                 "({} team certificates, {:.1f} ms, {} messages sent)",
+                 id_, report.t_reported, supervisor_free::ToString(d.adopted.mode_used), d.margin, d.reason, d.evaluations,
+                 d.wall_ms, d.messages);
+  else
+    spdlog::error("vehicle {}: no team-certified gain for the reported faults at t = {:.3f} s: {} ({} team certificates, "
+                  "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
+  transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
+                                                runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
+  runtime::PackFaults(report, &s);
+  s.t_reconfigured = certified ? report.t_reported : std::nan("");
+  s.solve_ms = local.solve_ms;
+  if (certified) s.design_mode = runtime::DesignModeCode(d.adopted.mode_used);
+  s.certified = certified ? 1 : 0;
+  s.team_margin = d.margin;
+  s.team_state = d.code;
+  s.team_evaluations = d.evaluations;
+  const size_t len = std::min(d.reason.size(), s.team_reason.size() - 1);
+  std::copy(d.reason.begin(), d.reason.begin() + static_cast<long>(len), s.team_reason.begin());
+  WriteFdir(s);
+}
+
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
+  if (TeamCertifiable* team = law_->team_certifiable(); team && team_cert_) {
+    ReconfigureWithTeam(m, report, *team);
+    return;
+  }
   const supervisor_free::ReconfigurationResult result = law_->Reconfigure(report);
   const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
@@ -490,7 +536,12 @@ int AgentNode::Run() {
       if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
     }
     transport::Measurement m;
-    while (measurement_reader_->Take(&m)) pending_.push_back(m);
+    while (measurement_reader_->Take(&m)) {
+      newest_measurement_step_ = std::max<long>(newest_measurement_step_, m.step);
+      pending_.push_back(m);
+    }
+    // Team certificate: answer the sessions of other vehicles (the plant holds while one runs).
+    if (team_cert_) team_cert_->Service(newest_measurement_step_ - 1, law_->team_certifiable()->TeamLoop());
     // In realtime a backlog is stale: act on the newest measurement only.
     while (!lockstep_ && pending_.size() > 1) pending_.pop_front();
     while (!pending_.empty()) {

@@ -36,9 +36,19 @@ std::string GainDesigner::healthy_method() const {
                                                                        : "riccati_consensus (" + healthy_.note + ")";
 }
 
+supervisor_free::ReconfigurationResult GainDesigner::Design(const std::vector<supervisor_free::ActuatorFault>& faults,
+                                                             supervisor_free::ReconfigurationMode preferred) const {
+  return supervisor_free::ReconfigureAgent(context_, faults, preferred);
+}
+
 supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
                                                                  supervisor_free::ReconfigurationMode preferred) {
-  auto result = supervisor_free::ReconfigureAgent(context_, faults, preferred);
+  auto result = Design(faults, preferred);
+  Adopt(result);
+  return result;
+}
+
+void GainDesigner::Adopt(const supervisor_free::ReconfigurationResult& result) {
   if (result.status == supervisor_free::DesignStatus::kCertified) {
     gains_ = {result.K, result.FF, result.ubar};
     certificate_ = result.certificate.margin;
@@ -48,7 +58,6 @@ supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vect
     context_.ubar_current = result.ubar;
     B_eff_ = result.B_eff;
   }
-  return result;
 }
 
 Eigen::MatrixXd DesignLeaderGain(const scenario::Scenario& scenario) {

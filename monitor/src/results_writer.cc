@@ -26,6 +26,19 @@
 namespace fdir::monitor {
 namespace {
 
+// The team certificate's decision on one re-design (FdirStatus team fields, docs/design/team_certificate.md).
+nlohmann::json TeamCertificateJson(const transport::FdirStatus& r) {
+  const char* state = r.team_state == transport::kTeamCommitted  ? "committed"
+                      : r.team_state == transport::kTeamSearched ? "searched_and_committed"
+                      : r.team_state == transport::kTeamRejected ? "rejected"
+                      : r.team_state == transport::kTeamDropped  ? "dropped"
+                                                                 : "none";
+  return {{"state", state},
+          {"margin", std::isfinite(r.team_margin) ? nlohmann::json(r.team_margin) : nlohmann::json()},
+          {"evaluations", r.team_evaluations},
+          {"reason", std::string(r.team_reason.data(), strnlen(r.team_reason.data(), r.team_reason.size()))}};
+}
+
 std::ofstream OpenOrThrow(const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
@@ -169,7 +182,31 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
                          {"design_mode", runtime::DesignModeName(r.design_mode)},
                          {"certificate", r.certificate}};
     if (!checks.empty()) rj["team_margin"] = margin_after(r);
+    if (r.team_state != transport::kTeamNone) rj["team_certificate"] = TeamCertificateJson(r);
     j["reconfigurations"].push_back(rj);
+  }
+  // What is in force per follower and why: the last re-design report of each (healthy gain if none).
+  if (s.design.method == "ch3_cost") {
+    nlohmann::json in_force = nlohmann::json::object();
+    for (int id : s.FollowerIds()) in_force[std::to_string(id)] = {{"gain", "healthy"}, {"why", "no re-design reported"}};
+    for (const auto& r : reports) {
+      if (r.event != transport::kFdirReconfigured && r.event != transport::kFdirUncertified) continue;
+      nlohmann::json& v = in_force[std::to_string(r.vehicle)];
+      if (r.event == transport::kFdirReconfigured) {
+        v = {{"gain", r.team_state == transport::kTeamSearched ? "team-searched re-design" : "re-design"},
+             {"since_t", r.t_reconfigured}};
+      } else {
+        v["kept_at_t"] = r.t;  // the gain in force before this report stays
+      }
+      if (r.team_state != transport::kTeamNone) {
+        v["team_certificate"] = TeamCertificateJson(r);
+        v["why"] = v["team_certificate"]["reason"];
+      } else {
+        v["why"] = r.event == transport::kFdirReconfigured ? "locally certified re-design"
+                                                           : "no certified re-design: the gain in force is kept";
+      }
+    }
+    j["gain_in_force"] = in_force;
   }
   if (!checks.empty()) {
     j["team_checks"] = nlohmann::json::array();

@@ -117,6 +117,10 @@ void EventLog::Fdir(const transport::FdirStatus& r) {
   for (int i = 0; i < std::min(r.n * r.n, transport::kMaxStates * transport::kMaxStates); ++i) P.push_back(r.P[static_cast<size_t>(i)]);
   j["K"] = K;
   j["P"] = P;
+  if (r.team_state != transport::kTeamNone)
+    j["team"] = {{"state", r.team_state}, {"margin", std::isfinite(r.team_margin) ? json(r.team_margin) : json()},
+                 {"evaluations", r.team_evaluations},
+                 {"reason", std::string(r.team_reason.data(), strnlen(r.team_reason.data(), r.team_reason.size()))}};
   j["fault_type"] = json::array();
   for (int k = 0; k < r.m && k < transport::kMaxInputs; ++k) j["fault_type"].push_back(r.fault_type[static_cast<size_t>(k)]);
   Line(j);
@@ -218,6 +222,14 @@ ResumedEvents LoadEvents(const std::string& path, RunRecord* record) {
           if (mode == runtime::DesignModeName(d)) r.design_mode = d;
         r.certified = j.at("certified").get<bool>() ? 1 : 0;
         r.certificate = j.at("certificate").get<double>();
+        if (j.contains("team")) {
+          const json& t = j.at("team");
+          r.team_state = t.at("state").get<int32_t>();
+          r.team_margin = t.at("margin").is_null() ? std::nan("") : t.at("margin").get<double>();
+          r.team_evaluations = t.at("evaluations").get<int32_t>();
+          const std::string why = t.at("reason").get<std::string>();
+          std::copy_n(why.begin(), std::min<size_t>(why.size(), r.team_reason.size() - 1), r.team_reason.begin());
+        }
         record->Add(r);
       } else if (event == "graph_switch") {
         transport::GraphState g;

@@ -244,7 +244,7 @@ void PlantNode::DrainCommands() {
 }
 
 bool PlantNode::CollectLockstep() {
-  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
+  auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
   auto live_all_answered = [&] {
     for (const auto& v : plant_.vehicles())
       if (!v.lost && !answered_.count(v.id)) return false;
@@ -272,6 +272,12 @@ bool PlantNode::CollectLockstep() {
     }
     participant_->WaitForData(std::min<std::chrono::nanoseconds>(deadline - now, 100ms));
     DrainCommands();
+    // A vehicle running a team certificate inside this step (ParticipantStatus kCertifying, every
+    // 100 ms) is alive: the step holds for it. A proposer that dies stops sending and is lost as usual.
+    transport::ParticipantStatus status;
+    while (participant_reader_->Take(&status))
+      if (status.state == transport::kCertifying && !answered_.count(status.vehicle))
+        deadline = std::max(deadline, Clock::now() + Seconds(scenario_.timing.lost_timeout));
   }
   return true;
 }

@@ -609,6 +609,27 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
 }
 
 std::vector<TeamCertMessage> TeamCertNode::Round(const std::vector<TeamCertMessage>& inbox, long now_step) {
+  // Asynchronous delivery: the proposer's next session can reach this vehicle (over a shorter path)
+  // before the decision of the previous one does. Messages of a newer session that arrive while one
+  // runs are kept and delivered once it has ended here.
+  if (Running())
+    for (const auto& m : inbox)
+      if (m.session > outcome_.session) deferred_.push_back(m);
+  std::vector<TeamCertMessage> out = RoundOnce(inbox, now_step);
+  if (!Running() && !deferred_.empty()) {
+    std::vector<TeamCertMessage> newer;
+    for (auto& m : deferred_)
+      if (m.session > outcome_.session) newer.push_back(std::move(m));
+    deferred_.clear();
+    if (!newer.empty()) {
+      std::vector<TeamCertMessage> more = RoundOnce(newer, now_step);
+      out.insert(out.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    }
+  }
+  return out;
+}
+
+std::vector<TeamCertMessage> TeamCertNode::RoundOnce(const std::vector<TeamCertMessage>& inbox, long now_step) {
   std::vector<TeamCertMessage> out;
   // A new session: the newest session's kTree (newer than the last one here), lowest sender id first.
   bool joined = false;

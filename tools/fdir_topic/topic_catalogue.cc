@@ -17,7 +17,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificat
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode, m, fault_type, effectiveness, bound,
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
-                                   certificate, design_mode, certified)
+                                   certificate, design_mode, certified, team_margin, team_state,
+                                   team_evaluations, team_reason)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultCommand, request_id, vehicle, actuator, type, effectiveness, has_value, value,
                                    apply_now, t_apply)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultAck, request_id, accepted, t_apply, reason)
@@ -28,6 +29,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphState, seq, graph_index, name, step_from
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NeighbourSet, vehicle, seq, step_from, t_switch, pinned, count, in_neighbours)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchCommand, request_id, graph, apply_now, t_apply)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GraphSwitchAck, request_id, accepted, t_apply, seq, reason)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TeamCertChunk, vehicle, to, session, kind, phase, step, commit_step, proposer, seq, length,
+                                   offset, count, data)
 }  // namespace fdir::transport
 
 namespace fdir::tools {
@@ -60,6 +63,7 @@ const Pattern kPatterns[] = {
     {"fdir_state_", true, "fdir_msgs::VehicleState", MessageType::kVehicleState},
     {"fdir_fdir_status_", true, "fdir_msgs::FdirStatus", MessageType::kFdirStatus},
     {"fdir_neighbours_", true, "fdir_msgs::NeighbourSet", MessageType::kNeighbourSet},
+    {"fdir_team_cert_", true, "fdir_msgs::TeamCertChunk", MessageType::kTeamCertChunk},
 };
 
 // Fixed arrays cut to their used length, char arrays as text, so that a sample reads as it means.
@@ -78,7 +82,8 @@ void Tidy(json* j) {
   cut("edge_from", j->value("edge_count", -1L));
   cut("edge_to", j->value("edge_count", -1L));
   cut("in_neighbours", j->value("count", -1L));
-  for (const char* key : {"reason", "name", "graph"}) {
+  cut("data", j->value("count", -1L));
+  for (const char* key : {"reason", "name", "graph", "team_reason"}) {
     if (!j->contains(key) || !(*j)[key].is_array()) continue;
     std::string text;
     for (const json& c : (*j)[key]) {
@@ -150,6 +155,7 @@ AnyReader::AnyReader(transport::Participant& participant, const TopicInfo& topic
     case MessageType::kNeighbourSet: make(std::type_identity<transport::NeighbourSet>{}); break;
     case MessageType::kGraphSwitchCommand: make(std::type_identity<transport::GraphSwitchCommand>{}); break;
     case MessageType::kGraphSwitchAck: make(std::type_identity<transport::GraphSwitchAck>{}); break;
+    case MessageType::kTeamCertChunk: make(std::type_identity<transport::TeamCertChunk>{}); break;
   }
 }
 

@@ -32,6 +32,7 @@ FDIR_CYCLONE_TYPE(GraphState)
 FDIR_CYCLONE_TYPE(NeighbourSet)
 FDIR_CYCLONE_TYPE(GraphSwitchCommand)
 FDIR_CYCLONE_TYPE(GraphSwitchAck)
+FDIR_CYCLONE_TYPE(TeamCertChunk)
 #undef FDIR_CYCLONE_TYPE
 
 // messages.h and idl/fdir_msgs.idl list the same fields, in the same order, with the same widths

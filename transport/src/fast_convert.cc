@@ -150,6 +150,10 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.certificate, fast.certificate());
   visit(plain.design_mode, fast.design_mode());
   visit(plain.certified, fast.certified());
+  visit(plain.team_margin, fast.team_margin());
+  visit(plain.team_state, fast.team_state());
+  visit(plain.team_evaluations, fast.team_evaluations());
+  visit(plain.team_reason, fast.team_reason());
   visit(plain.run_id, fast.run_id());
 }
 
@@ -242,6 +246,25 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.run_id, fast.run_id());
 }
 
+template <class P, class F, class V>
+  requires SameMessage<P, TeamCertChunk>
+void Fields(P& plain, F& fast, V&& visit) {
+  visit(plain.vehicle, fast.vehicle());
+  visit(plain.to, fast.to());
+  visit(plain.session, fast.session());
+  visit(plain.kind, fast.kind());
+  visit(plain.phase, fast.phase());
+  visit(plain.step, fast.step());
+  visit(plain.commit_step, fast.commit_step());
+  visit(plain.proposer, fast.proposer());
+  visit(plain.seq, fast.seq());
+  visit(plain.length, fast.length());
+  visit(plain.offset, fast.offset());
+  visit(plain.count, fast.count());
+  visit(plain.data, fast.data());
+  visit(plain.run_id, fast.run_id());
+}
+
 // `auto& fast`: a generated accessor that returned a copy would not compile here, not write into a temporary.
 constexpr auto kIntoFast = [](const auto& plain, auto& fast) { fast = plain; };
 constexpr auto kFromFast = [](auto& plain, const auto& fast) { plain = fast; };
@@ -275,6 +298,7 @@ FDIR_FAST_CONVERSIONS(GraphState)
 FDIR_FAST_CONVERSIONS(NeighbourSet)
 FDIR_FAST_CONVERSIONS(GraphSwitchCommand)
 FDIR_FAST_CONVERSIONS(GraphSwitchAck)
+FDIR_FAST_CONVERSIONS(TeamCertChunk)
 #undef FDIR_FAST_CONVERSIONS
 
 }  // namespace fdir::transport::internal

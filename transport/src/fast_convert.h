@@ -26,6 +26,7 @@ template <> struct FastTypeOf<GraphState> { using PubSubType = fdir_msgs::GraphS
 template <> struct FastTypeOf<NeighbourSet> { using PubSubType = fdir_msgs::NeighbourSetPubSubType; };
 template <> struct FastTypeOf<GraphSwitchCommand> { using PubSubType = fdir_msgs::GraphSwitchCommandPubSubType; };
 template <> struct FastTypeOf<GraphSwitchAck> { using PubSubType = fdir_msgs::GraphSwitchAckPubSubType; };
+template <> struct FastTypeOf<TeamCertChunk> { using PubSubType = fdir_msgs::TeamCertChunkPubSubType; };
 
 template <typename Plain>
 using FastType = typename FastTypeOf<Plain>::PubSubType::type;

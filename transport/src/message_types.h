@@ -44,6 +44,7 @@ decltype(auto) VisitMessageType(MessageType type, F&& f) {
     case MessageType::kNeighbourSet: return f(std::type_identity<NeighbourSet>{});
     case MessageType::kGraphSwitchCommand: return f(std::type_identity<GraphSwitchCommand>{});
     case MessageType::kGraphSwitchAck: return f(std::type_identity<GraphSwitchAck>{});
+    case MessageType::kTeamCertChunk: return f(std::type_identity<TeamCertChunk>{});
   }
   throw std::invalid_argument("unknown MessageType " + std::to_string(static_cast<int>(type)));
 }

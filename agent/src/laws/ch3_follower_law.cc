@@ -23,10 +23,21 @@ ControlOutput Ch3FollowerLaw::Step(const LawInput& in) {
 }
 
 supervisor_free::ReconfigurationResult Ch3FollowerLaw::Reconfigure(const fdi::FaultReport& report) {
-  auto result = designer_.Reconfigure(report.faults, preferred_);
-  if (result.status == supervisor_free::DesignStatus::kCertified) controller_.SetGains(designer_.gains());
+  auto result = Design(report);
+  Adopt(result);
   return result;
 }
+
+supervisor_free::ReconfigurationResult Ch3FollowerLaw::Design(const fdi::FaultReport& report) const {
+  return designer_.Design(report.faults, preferred_);
+}
+
+void Ch3FollowerLaw::Adopt(const supervisor_free::ReconfigurationResult& result) {
+  designer_.Adopt(result);
+  if (result.status == supervisor_free::DesignStatus::kCertified) controller_.SetGains(designer_.gains());
+}
+
+supervisor_free::AgentLoop Ch3FollowerLaw::TeamLoop() const { return {designer_.effective_input(), designer_.gains().K}; }
 
 runtime::LoopInForce Ch3FollowerLaw::Loop() const {
   return {designer_.gains().K, designer_.lyapunov(), designer_.certificate()};

@@ -192,6 +192,7 @@ class TeamCertNode {
   const AgentLoop& LoopAt(long step) const;
 
  private:
+  std::vector<TeamCertMessage> RoundOnce(const std::vector<TeamCertMessage>& inbox, long now_step);
   void Drop(const std::string& reason, std::vector<TeamCertMessage>& out);
   void Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind kind, TeamCertPhase phase, int step,
             std::vector<double> data);
@@ -238,6 +239,7 @@ class TeamCertNode {
   Eigen::VectorXd x_;               // query: slice of M^-1 b
   double norm0_ = 0.0;              // |b| (query) or |v_0|
   bool voted_ = false;
+  std::vector<TeamCertMessage> deferred_;  // messages of a newer session that arrived while one ran
 };
 
 /// Node configurations of every follower (LF) / agent (LL) of `graph` from their own rows

@@ -359,7 +359,9 @@ TEST(TeamCertificate, RejectsBadConfiguration) {
 // Asynchronous delivery, as over DDS: every message takes a random number of ticks, per link in order
 // (a DDS writer's samples arrive in order); a vehicle runs whenever something arrived. The tree then
 // depends on the delays, but the sums are exact, so the margin is bit for bit the synchronous one.
-TeamCertOutcome Asynchronous(const TeamData& t, const TeamProposal& p, unsigned seed) {
+// Proposals follow one another as soon as the proposer is done (as the agent's search does), so a
+// later session can overtake the end of an earlier one on some link. Returns the proposer's outcomes.
+std::vector<TeamCertOutcome> Asynchronous(const TeamData& t, const std::vector<TeamProposal>& proposals, unsigned seed) {
   TeamCertOptions o;
   o.timeout_rounds = 1 << 30;  // the runtime times out on the wall clock instead
   std::map<int, TeamCertNode> nodes;
@@ -376,7 +378,10 @@ TeamCertOutcome Asynchronous(const TeamData& t, const TeamProposal& p, unsigned 
       flight.emplace(last, std::move(m));
     }
   };
-  post(nodes.at(p.proposer).Propose(p, 5));
+  const int proposer = proposals.front().proposer;
+  std::vector<TeamCertOutcome> outcomes;
+  size_t next = 0;
+  post(nodes.at(proposer).Propose(proposals[next++], 5));
   while (!flight.empty() && tick < 100000) {
     ++tick;
     std::map<int, std::vector<TeamCertMessage>> inbox;
@@ -384,9 +389,16 @@ TeamCertOutcome Asynchronous(const TeamData& t, const TeamProposal& p, unsigned 
       inbox[flight.begin()->second.to].push_back(flight.begin()->second);
       flight.erase(flight.begin());
     }
-    for (auto& [id, msgs] : inbox) post(nodes.at(id).Round(msgs, 5));
+    for (auto& [id, msgs] : inbox) {
+      const bool was = nodes.at(id).Running();
+      post(nodes.at(id).Round(msgs, 5));
+      if (id == proposer && was && !nodes.at(id).Running()) {
+        outcomes.push_back(nodes.at(id).outcome());
+        if (next < proposals.size()) post(nodes.at(proposer).Propose(proposals[next++], 5));
+      }
+    }
   }
-  return nodes.at(p.proposer).outcome();
+  return outcomes;
 }
 
 TEST(TeamCertificate, MarginDoesNotDependOnTheTreeOrTheDeliveryOrder) {
@@ -398,11 +410,22 @@ TEST(TeamCertificate, MarginDoesNotDependOnTheTreeOrTheDeliveryOrder) {
   sync.Certify(p, 5);
   const TeamCertOutcome ref = sync.node(3).outcome();
   ASSERT_TRUE(ref.converged) << ref.reason;
+  std::vector<TeamProposal> sequence;
+  for (long k = 0; k < 4; ++k) {
+    TeamProposal q = p;
+    q.id = p.id + k;
+    q.trial = k < 3;
+    sequence.push_back(q);
+  }
   for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
-    const TeamCertOutcome a = Asynchronous(before, p, seed);
-    ASSERT_EQ(a.state, TeamCertState::kRejected) << "seed " << seed << ": " << a.reason;
-    EXPECT_EQ(a.margin, ref.margin) << "seed " << seed;  // bit for bit
-    EXPECT_EQ(a.krylov_dim, ref.krylov_dim) << "seed " << seed;
+    const std::vector<TeamCertOutcome> a = Asynchronous(before, sequence, seed);
+    ASSERT_EQ(a.size(), sequence.size()) << "seed " << seed << ": a session stalled";
+    for (size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].state, k < 3 ? TeamCertState::kAnswered : TeamCertState::kRejected)
+          << "seed " << seed << " session " << k << ": " << a[k].reason;
+      EXPECT_EQ(a[k].margin, ref.margin) << "seed " << seed;  // bit for bit
+      EXPECT_EQ(a[k].krylov_dim, ref.krylov_dim) << "seed " << seed;
+    }
   }
 }
 

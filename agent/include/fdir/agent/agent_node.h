@@ -28,6 +28,7 @@
 
 #include "fdir/agent/fault_monitor.h"
 #include "fdir/agent/step_inbox.h"
+#include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
@@ -144,6 +145,12 @@ class AgentNode {
   std::set<int> confirmed_pending_;  // seqs of pending switches confirmed to the switcher
   long subscribed_for_ = 0;          // the step of the last UpdateSubscriptions
   std::map<int, long> samples_from_;  // state samples taken per source (logged at the end)
+  // Team certificate (chapter 3, lockstep; team_cert_session.h): null when it does not apply.
+  std::unique_ptr<TeamCertSession> team_cert_;
+  long newest_measurement_step_ = 0;  // the plant has integrated up to this step - 1
+  /// Reconfigure with the team certificate: design, let the team certify (search if rejected),
+  /// adopt only what the team committed, report what is in force and why.
+  void ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law);
 };
 
 }  // namespace fdir::agent

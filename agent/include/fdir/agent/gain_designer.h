@@ -43,6 +43,12 @@ class GainDesigner {
   /// certified the new gains are in force on return; otherwise nothing changes.
   supervisor_free::ReconfigurationResult Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
                                                      supervisor_free::ReconfigurationMode preferred);
+  /// Reconfigure in two halves: the design alone (nothing changes) ...
+  supervisor_free::ReconfigurationResult Design(const std::vector<supervisor_free::ActuatorFault>& faults,
+                                                supervisor_free::ReconfigurationMode preferred) const;
+  /// ... and putting a certified result in force (its K may be a team-searched gain; nothing
+  /// changes for an uncertified result).
+  void Adopt(const supervisor_free::ReconfigurationResult& result);
 
  private:
   supervisor_free::HealthyDesign healthy_;

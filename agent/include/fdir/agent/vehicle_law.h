@@ -50,6 +50,22 @@ struct LawInput {
   std::vector<Eigen::VectorXd> neighbours;  ///< shared states of the in-neighbours in force that arrived
 };
 
+/// What the team certificate (team_cert_session.h, docs/design/team_certificate.md) needs of a law
+/// whose re-designs the team certifies (chapter 3): the loop in force and the re-design in two
+/// halves, so that a gain is designed, certified by the team, and only then put in force.
+class TeamCertifiable {
+ public:
+  virtual ~TeamCertifiable() = default;
+  /// (B diag(Γ̂), K) in force: this vehicle's block of the team matrix.
+  virtual supervisor_free::AgentLoop TeamLoop() const = 0;
+  /// The re-design for `report`; nothing changes.
+  virtual supervisor_free::ReconfigurationResult Design(const fdi::FaultReport& report) const = 0;
+  /// Puts a certified design in force (its K possibly replaced by a team-searched gain).
+  virtual void Adopt(const supervisor_free::ReconfigurationResult& result) = 0;
+  /// The healthy gain (start of the bounded search; its largest entry bounds the search).
+  virtual Eigen::MatrixXd HealthyGain() const = 0;
+};
+
 class VehicleLaw {
  public:
   virtual ~VehicleLaw() = default;
@@ -76,6 +92,8 @@ class VehicleLaw {
     (void)source;
     (void)loop;
   }
+  /// Non-null for a law whose re-designs the team certifies before they act (chapter 3).
+  virtual TeamCertifiable* team_certifiable() { return nullptr; }
 };
 
 /// True when every follower takes the leader's shared state (x_0, u_0: the feed-forward k_i0 u_0 of

@@ -107,7 +107,9 @@ struct ParticipantStatus {
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 inline constexpr int32_t kMonitorId = -1;
-enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4 };
+/// kCertifying (lockstep): the vehicle is running a team certificate inside the step the plant is at
+/// (docs/design/team_certificate.md); sent every 100 ms, it keeps the plant from declaring it lost.
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4, kCertifying = 5 };
 
 /// Plant -> everyone (topic kRunStatusTopic): the run's phase and clock.
 struct RunStatus {
@@ -153,7 +155,19 @@ struct FdirStatus {
   double certificate = 0.0;    // max Re eig of the certified local closed loop
   int32_t design_mode = 0;     // DesignModeId of the gain in force
   int32_t certified = 0;       // 1: the gain in force was certified for this report
+  double team_margin = 0.0;    // team certificate's margin of the gain in force (NaN: none computed)
+  int32_t team_state = 0;      // TeamCertCode
+  int32_t team_evaluations = 0;  // team certificates computed for this report (search included)
+  std::array<char, 160> team_reason{};  // why the gain in force is in force, NUL-terminated
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
+};
+/// FdirStatus.team_state: what the team certificate (docs/design/team_certificate.md) decided.
+enum TeamCertCode : int32_t {
+  kTeamNone = 0,       // no team certificate (not a chapter-3 re-design, or off)
+  kTeamCommitted = 1,  // the proposed gain was team-certified and committed by every vehicle
+  kTeamSearched = 2,   // the local gain was rejected; a searched gain was team-certified and committed
+  kTeamRejected = 3,   // no team-certified gain found: the gain in force is kept
+  kTeamDropped = 4,    // the session was dropped (late proposal, lost vehicle, no convergence): gain kept
 };
 enum FdirEvent : int32_t { kFdirDetected = 1, kFdirIsolated = 2, kFdirReconfigured = 3, kFdirUncertified = 4, kFdirCleared = 5 };
 enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutage = 2, kChannelStuck = 3, kChannelAmbiguous = 4 };
@@ -254,6 +268,27 @@ struct GraphSwitchAck {
   double t_apply = 0.0;        // accepted: when it acts
   int32_t seq = 0;             // accepted: GraphState.seq of the new graph
   std::array<char, 160> reason{};  // rejected: why, NUL-terminated
+  uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
+};
+
+/// Agent i -> its communication neighbours (topic TeamCertTopic(i)): one chunk of one message of the
+/// team-certificate protocol (supervisor_free::TeamCertMessage); a message longer than
+/// kTeamCertChunkDoubles goes as several chunks in order (a writer's samples arrive in order).
+inline constexpr int kTeamCertChunkDoubles = 64;
+struct TeamCertChunk {
+  int32_t vehicle = 0;         // sender
+  int32_t to = 0;              // addressee
+  int64_t session = 0;
+  int32_t kind = 0;            // supervisor_free::TeamCertKind
+  int32_t phase = 0;           // supervisor_free::TeamCertPhase
+  int32_t step = 0;
+  int64_t commit_step = 0;
+  int32_t proposer = 0;
+  int64_t seq = 0;             // the sender's chunk counter
+  int32_t length = 0;          // doubles of the whole message
+  int32_t offset = 0;          // index of this chunk's first double
+  int32_t count = 0;           // doubles in this chunk
+  std::array<double, kTeamCertChunkDoubles> data{};
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 

@@ -23,5 +23,7 @@ inline std::string MeasurementTopic(int vehicle) { return "fdir_measurement_" + 
 inline std::string StateTopic(int vehicle) { return "fdir_state_" + std::to_string(vehicle); }
 inline std::string NeighbourSetTopic(int vehicle) { return "fdir_neighbours_" + std::to_string(vehicle); }
 inline std::string FdirStatusTopic(int vehicle) { return "fdir_fdir_status_" + std::to_string(vehicle); }
+// Team-certificate protocol messages of vehicle i, read by its communication neighbours only.
+inline std::string TeamCertTopic(int vehicle) { return "fdir_team_cert_" + std::to_string(vehicle); }
 
 }  // namespace fdir::transport

@@ -109,6 +109,7 @@ enum class MessageType {
   kMeasurement, kVehicleState, kCommand, kPlantTruth, kTelemetry,
   kParticipantStatus, kRunStatus, kFdirStatus, kFaultCommand, kFaultAck,
   kFaultApplied, kGraphState, kNeighbourSet, kGraphSwitchCommand, kGraphSwitchAck,
+  kTeamCertChunk,
 };
 template <typename T> struct MessageTypeOf;  // MessageTypeOf<Command>::value == kCommand
 template <MessageType V> struct MessageTypeConstant { static constexpr MessageType value = V; };
@@ -127,6 +128,7 @@ template <> struct MessageTypeOf<GraphState> : MessageTypeConstant<MessageType::
 template <> struct MessageTypeOf<NeighbourSet> : MessageTypeConstant<MessageType::kNeighbourSet> {};
 template <> struct MessageTypeOf<GraphSwitchCommand> : MessageTypeConstant<MessageType::kGraphSwitchCommand> {};
 template <> struct MessageTypeOf<GraphSwitchAck> : MessageTypeConstant<MessageType::kGraphSwitchAck> {};
+template <> struct MessageTypeOf<TeamCertChunk> : MessageTypeConstant<MessageType::kTeamCertChunk> {};
 
 class Participant {
  public:

@@ -11,7 +11,7 @@
 
 namespace fdir::agent {
 
-class Ch3FollowerLaw final : public VehicleLaw {
+class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
  public:
   /// @throws supervisor_free::DesignError when no certified healthy gain exists.
   Ch3FollowerLaw(const scenario::Scenario& scenario, int vehicle_id);
@@ -23,6 +23,12 @@ class Ch3FollowerLaw final : public VehicleLaw {
   runtime::LoopInForce Loop() const override;
   double certificate() const override { return designer_.certificate(); }
   void OnNeighbourLoop(int source, const runtime::NeighbourLoop& loop) override;
+  TeamCertifiable* team_certifiable() override { return this; }
+
+  supervisor_free::AgentLoop TeamLoop() const override;
+  supervisor_free::ReconfigurationResult Design(const fdi::FaultReport& report) const override;
+  void Adopt(const supervisor_free::ReconfigurationResult& result) override;
+  Eigen::MatrixXd HealthyGain() const override { return designer_.healthy().K; }
 
  private:
   GainDesigner designer_;

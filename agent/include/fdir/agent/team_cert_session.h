@@ -1,0 +1,104 @@
+// The team certificate (supervisor_free/team_certificate.h) over DDS: one vehicle's TeamCertNode,
+// its messages on the topic TeamCertTopic(i) (read only by its communication links), and the
+// agent's side of propose / verify / commit (docs/design/team_certificate.md).
+//
+// Links: the followers that vehicle i listens to (in-neighbours) and those that listen to it
+// (out-neighbours), both ways; the leader takes no part (its row of L is not in the team matrix).
+// Vehicle i subscribes to TeamCertTopic(j) of every link j and keeps the messages addressed to it.
+//
+// Execution: asynchronous. A vehicle runs TeamCertNode::Round whenever messages arrived; the
+// global sums are exact (fixed point), so the result does not depend on which messages arrive
+// first. In lockstep a proposal is made inside step k, before Command(k) exists: the plant cannot
+// integrate step k without that command, so it holds (kept from declaring the proposer lost by
+// ParticipantStatus kCertifying every 100 ms), every other vehicle is between steps and answers
+// from its step loop (Service), and the new gain acts from Command(k): the step at which the
+// gain was adopted before the team certificate existed.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "fdir/scenario/scenario.h"
+#include "fdir/transport/participant.h"
+#include "supervisor_free/reconfiguration.h"
+#include "supervisor_free/team_certificate.h"
+
+namespace fdir::agent {
+
+/// What the team decided about one re-design (the FDIR report's team fields carry it).
+struct TeamDecision {
+  int32_t code = 0;            ///< transport::TeamCertCode
+  double margin = 0.0;         ///< the team margin of the gain put in force (NaN: none)
+  int evaluations = 0;         ///< team certificates computed (the first proposal, the search, the commit)
+  std::string reason;          ///< what is in force and why
+  supervisor_free::ReconfigurationResult adopted;  ///< the result to adopt (status kCertified) or not
+  double wall_ms = 0.0;        ///< wall time of every session of this decision
+  long messages = 0;           ///< protocol messages this vehicle sent for it
+};
+
+/// Per certification, at the proposer: for the benchmark and the log.
+struct TeamCertTiming {
+  long sessions = 0;
+  double wall_ms_total = 0.0;
+  double wall_ms_max = 0.0;
+  long messages_total = 0;     ///< sent by the proposer
+  long chunks_sent = 0;        ///< DDS samples this vehicle wrote
+};
+
+class TeamCertSession {
+ public:
+  /// True when the team certificate applies to this scenario: chapter 3 (ch3_cost), a static
+  /// topology, one model for every follower, lockstep.
+  static bool AppliesTo(const scenario::Scenario& scenario);
+
+  /// Creates the writer of TeamCertTopic(id) and a reader per link.
+  TeamCertSession(const scenario::Scenario& scenario, int vehicle_id, transport::Participant* participant,
+                  const supervisor_free::AgentLoop& loop);
+
+  /// Every link's reader matched and the writer matched by every link (start-up handshake).
+  bool Matched() const;
+
+  /// Between and during steps: takes what arrived, runs a round, sends. `loop` is the loop in
+  /// force (a new session starts from it); `now_step` the last step the plant has integrated
+  /// (newest measurement - 1). A running session that hears nothing for the wall timeout is dropped.
+  void Service(long now_step, const supervisor_free::AgentLoop& loop);
+
+  /// The proposer's side, inside step `step` (the plant holds): certifies `local` (a locally
+  /// certified re-design) with the team; if the team rejects it, searches within bounded gains
+  /// (SearchTeamGain, each evaluation a trial session) and proposes the best; commits at `step`.
+  /// `keep_alive` is called about every 100 ms of wall time while sessions run.
+  TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
+                      const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);
+
+  const TeamCertTiming& timing() const { return timing_; }
+  const std::vector<int>& links() const { return links_; }
+
+ private:
+  /// One session rooted here, run to its end at this vehicle (or the wall timeout).
+  supervisor_free::TeamCertOutcome RunSession(const supervisor_free::TeamProposal& proposal, long now_step,
+                                              const std::function<void()>& keep_alive);
+  std::vector<supervisor_free::TeamCertMessage> TakeInbox();
+  void Send(const std::vector<supervisor_free::TeamCertMessage>& messages);
+
+  const int id_;
+  const std::chrono::nanoseconds timeout_;  // a session silent this long is dropped (lost vehicle)
+  transport::Participant* participant_;
+  std::vector<int> links_;
+  std::unique_ptr<supervisor_free::TeamCertNode> node_;
+  std::unique_ptr<transport::Writer<transport::TeamCertChunk>> writer_;
+  std::map<int, std::unique_ptr<transport::Reader<transport::TeamCertChunk>>> readers_;
+  std::map<int, supervisor_free::TeamCertMessage> partial_;  // per sender: the message being reassembled
+  std::chrono::steady_clock::time_point last_heard_;
+  long sessions_started_ = 0;
+  long seq_ = 0;
+  TeamCertTiming timing_;
+};
+
+}  // namespace fdir::agent
