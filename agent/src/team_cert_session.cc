@@ -162,7 +162,7 @@ void TeamCertSession::Service(long now_step, const sf::AgentLoop& loop) {
   const auto before = node_->outcome();
   Send(node_->Round(inbox, now_step));
   if (node_->Running() && now - last_heard_ > timeout_)
-    Send(node_->Abandon("silent " + Fixed(Ms(timeout_) / 1000.0) + " s: vehicle lost"));
+    Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
   const sf::TeamCertOutcome& o = node_->outcome();
   if (!node_->Running() && (before.state == sf::TeamCertState::kRunning || before.session != o.session) &&
       o.state != sf::TeamCertState::kAnswered)
@@ -196,7 +196,7 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
     if (!inbox.empty()) last_heard_ = now;
     Send(node_->Round(inbox, now_step));
     if (node_->Running() && now - last_heard_ > timeout_)
-      Send(node_->Abandon("silent " + Fixed(Ms(timeout_) / 1000.0) + " s: vehicle lost"));
+      Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
   }
   const double ms = Ms(Clock::now() - start);
   ++timing_.sessions;
@@ -270,6 +270,8 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   const std::string rejected = "local re-design rejected (team margin " +
                                (first.converged ? Fixed(first.margin) : std::string("not converged")) + ")";
   sf::TeamGainSearchResult found;
+  spdlog::info("vehicle {}: {}; searching a team-stable gain (|K| <= {:.4f}, at most {} team certificates)", id_, rejected,
+               so.bound, so.max_evaluations);
   if (!rows.empty()) {
     found = sf::SearchTeamGain(
         [&](const Eigen::MatrixXd& K) {
