@@ -594,6 +594,13 @@ int AgentNode::Run() {
   command_writer_->WaitForAcknowledgments(5s);
   if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
+  if (team_cert_) {
+    const TeamCertTiming& tc = team_cert_->timing();
+    spdlog::info("vehicle {}: team certificates proposed {}, wall per certificate mean {:.2f} ms, max {:.2f} ms; "
+                 "protocol messages sent as proposer {}; DDS samples written {}",
+                 id_, tc.sessions, tc.sessions ? tc.wall_ms_total / static_cast<double>(tc.sessions) : 0.0, tc.wall_ms_max,
+                 tc.messages_total, tc.chunks_sent);
+  }
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
   std::string per_source;
   for (const auto& [source, count] : samples_from_) per_source += " " + std::to_string(source) + ":" + std::to_string(count);

@@ -220,7 +220,7 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   };
   if (local.status != sf::DesignStatus::kCertified) {
     d.code = transport::kTeamNone;
-    d.reason = "no locally certified gain: gain in force kept, nothing proposed";
+    d.reason = "no locally certified gain (" + local.message.substr(0, 100) + "): gain in force kept";
     return finish();
   }
   node_->SetLoop(in_force);

@@ -9,7 +9,8 @@ Ch3FollowerLaw::Ch3FollowerLaw(const scenario::Scenario& scenario, int vehicle_i
       controller_(designer_.gains()),
       preferred_(scenario.design.reconfiguration == scenario::ReconfigurationMode::kThesis
                      ? supervisor_free::ReconfigurationMode::kThesis
-                     : supervisor_free::ReconfigurationMode::kLocal) {}
+                     : supervisor_free::ReconfigurationMode::kLocal),
+      u_max_(scenario.ModelOf(vehicle_id).u_max) {}
 
 std::string Ch3FollowerLaw::Describe() const {
   return fmt::format("healthy gain by {} in {:.2f} ms, certificate max Re eig = {:.5f}", designer_.healthy_method(),
@@ -29,7 +30,19 @@ supervisor_free::ReconfigurationResult Ch3FollowerLaw::Reconfigure(const fdi::Fa
 }
 
 supervisor_free::ReconfigurationResult Ch3FollowerLaw::Design(const fdi::FaultReport& report) const {
-  return designer_.Design(report.faults, preferred_);
+  supervisor_free::ReconfigurationResult result = designer_.Design(report.faults, preferred_);
+  // Actuator limits: the stuck compensation ubar is the constant command that cancels the stuck
+  // channels' offset at steady state; beyond u_max the plant clips it, the offset is not cancelled and
+  // the certified steady state does not exist. Refuse such a design (the gain in force is kept).
+  if (u_max_.size() == result.ubar.size() && result.status == supervisor_free::DesignStatus::kCertified)
+    for (Eigen::Index k = 0; k < u_max_.size(); ++k)
+      if (std::abs(result.ubar(k)) > u_max_(k)) {
+        result.status = supervisor_free::DesignStatus::kUncertified;
+        result.message = fmt::format("refused: stuck compensation |ubar_{}| = {:.4f} > u_max {:.4f} (infeasible within the limits)",
+                                     k + 1, std::abs(result.ubar(k)), u_max_(k));
+        break;
+      }
+  return result;
 }
 
 void Ch3FollowerLaw::Adopt(const supervisor_free::ReconfigurationResult& result) {

@@ -14,3 +14,8 @@ add_executable(ch6_regulation_law_test ch6_regulation_law_test.cc)
 target_link_libraries(ch6_regulation_law_test PRIVATE fdir_agent GTest::gtest_main)
 target_compile_definitions(ch6_regulation_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(ch6_regulation_law_test)
+# The chapter-3 law's Design / Adopt halves and its actuator-limit rule (team certificate, issue 14).
+add_executable(ch3_follower_law_test ch3_follower_law_test.cc)
+target_link_libraries(ch3_follower_law_test PRIVATE fdir_agent GTest::gtest_main)
+target_compile_definitions(ch3_follower_law_test PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(ch3_follower_law_test)

@@ -3,7 +3,9 @@
 // the healthy gain of Theorem 3.1 designed at start-up and, after a fault
 // report, the on-line re-design of GainDesigner (docs/design/ch3.md §5-§7),
 // which uses the reconfigured loops its neighbours reported. It shares its
-// real state x_i.
+// real state x_i. With actuator limits (models' u_max) a re-design whose stuck
+// compensation needs more than u_max on a usable channel is refused with the
+// reason (docs/design/team_certificate.md §5); without limits nothing changes.
 #pragma once
 
 #include "fdir/agent/gain_designer.h"
@@ -34,6 +36,7 @@ class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
   GainDesigner designer_;
   FollowerController controller_;
   supervisor_free::ReconfigurationMode preferred_;  // design.reconfiguration: the mode tried first
+  Eigen::VectorXd u_max_;  // the model's actuator limits (empty: none; docs/design/team_certificate.md §5)
 };
 
 }  // namespace fdir::agent
