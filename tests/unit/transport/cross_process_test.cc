@@ -126,6 +126,7 @@ TEST_P(CrossProcessTest, EveryTypeAndPingPong) {
   ExpectEchoed<NeighbourSet>("neighbour_set");
   ExpectEchoed<GraphSwitchCommand>("graph_switch_command");
   ExpectEchoed<GraphSwitchAck>("graph_switch_ack");
+  ExpectEchoed<TeamCertChunk>("team_cert");
   ExpectEchoed<Command>("command");
 
   // Ping-pong over the command channel: one write, wait, take per round.

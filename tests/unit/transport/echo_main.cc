@@ -59,6 +59,7 @@ int Run(Backend backend, int domain_id) {
       Channel<NeighbourSet>(*participant, "neighbour_set"),
       Channel<GraphSwitchCommand>(*participant, "graph_switch_command"),
       Channel<GraphSwitchAck>(*participant, "graph_switch_ack"),
+      Channel<TeamCertChunk>(*participant, "team_cert"),
   };
   std::atomic<bool> stop{false};
   std::thread stdin_watch([&] {

@@ -171,6 +171,10 @@ FdirStatus MakeFdirStatus(int seed) {
   s.certificate = Real(seed, 18);
   s.design_mode = Int32(seed, 19);
   s.certified = Int32(seed, 20);
+  s.team_margin = seed % 2 == 0 ? std::numeric_limits<double>::quiet_NaN() : Real(seed, 21);
+  s.team_state = Int32(seed, 22);
+  s.team_evaluations = Int32(seed, 23);
+  s.team_reason = Text<std::tuple_size_v<decltype(s.team_reason)>>(seed + 2);
   s.run_id = kSampleRun;
   return s;
 }
@@ -264,6 +268,25 @@ GraphSwitchAck MakeGraphSwitchAck(int seed) {
   return s;
 }
 
+TeamCertChunk MakeTeamCertChunk(int seed) {
+  TeamCertChunk s;
+  s.vehicle = Int32(seed, 0);
+  s.to = Int32(seed, 1);
+  s.session = Int64(seed, 2);
+  s.kind = Int32(seed, 3);
+  s.phase = Int32(seed, 4);
+  s.step = Int32(seed, 5);
+  s.commit_step = Int64(seed, 6);
+  s.proposer = Int32(seed, 7);
+  s.seq = Int64(seed, 8);
+  s.length = Int32(seed, 9);
+  s.offset = Int32(seed, 10);
+  s.count = Int32(seed, 11);
+  s.data = Array<kTeamCertChunkDoubles>(seed, 12);
+  s.run_id = kSampleRun;
+  return s;
+}
+
 template <> Measurement Make<Measurement>(int seed) { return MakeMeasurement(seed); }
 template <> VehicleState Make<VehicleState>(int seed) { return MakeVehicleState(seed); }
 template <> Command Make<Command>(int seed) { return MakeCommand(seed); }
@@ -279,6 +302,7 @@ template <> GraphState Make<GraphState>(int seed) { return MakeGraphState(seed);
 template <> NeighbourSet Make<NeighbourSet>(int seed) { return MakeNeighbourSet(seed); }
 template <> GraphSwitchCommand Make<GraphSwitchCommand>(int seed) { return MakeGraphSwitchCommand(seed); }
 template <> GraphSwitchAck Make<GraphSwitchAck>(int seed) { return MakeGraphSwitchAck(seed); }
+template <> TeamCertChunk Make<TeamCertChunk>(int seed) { return MakeTeamCertChunk(seed); }
 
 void ExpectSame(const Measurement& expected, const Measurement& actual) {
   EXPECT_EQ(expected.vehicle, actual.vehicle);
@@ -382,6 +406,10 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(Bits(expected.certificate), Bits(actual.certificate));
   EXPECT_EQ(expected.design_mode, actual.design_mode);
   EXPECT_EQ(expected.certified, actual.certified);
+  EXPECT_EQ(Bits(expected.team_margin), Bits(actual.team_margin));
+  EXPECT_EQ(expected.team_state, actual.team_state);
+  EXPECT_EQ(expected.team_evaluations, actual.team_evaluations);
+  EXPECT_EQ(expected.team_reason, actual.team_reason);
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
@@ -462,6 +490,23 @@ void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual) {
   EXPECT_EQ(Bits(expected.t_apply), Bits(actual.t_apply));
   EXPECT_EQ(expected.seq, actual.seq);
   EXPECT_EQ(expected.reason, actual.reason);
+  EXPECT_EQ(expected.run_id, actual.run_id);
+}
+
+void ExpectSame(const TeamCertChunk& expected, const TeamCertChunk& actual) {
+  EXPECT_EQ(expected.vehicle, actual.vehicle);
+  EXPECT_EQ(expected.to, actual.to);
+  EXPECT_EQ(expected.session, actual.session);
+  EXPECT_EQ(expected.kind, actual.kind);
+  EXPECT_EQ(expected.phase, actual.phase);
+  EXPECT_EQ(expected.step, actual.step);
+  EXPECT_EQ(expected.commit_step, actual.commit_step);
+  EXPECT_EQ(expected.proposer, actual.proposer);
+  EXPECT_EQ(expected.seq, actual.seq);
+  EXPECT_EQ(expected.length, actual.length);
+  EXPECT_EQ(expected.offset, actual.offset);
+  EXPECT_EQ(expected.count, actual.count);
+  for (size_t k = 0; k < expected.data.size(); ++k) EXPECT_EQ(Bits(expected.data[k]), Bits(actual.data[k])) << k;
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 

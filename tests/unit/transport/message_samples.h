@@ -30,6 +30,7 @@ GraphState MakeGraphState(int seed);
 NeighbourSet MakeNeighbourSet(int seed);
 GraphSwitchCommand MakeGraphSwitchCommand(int seed);
 GraphSwitchAck MakeGraphSwitchAck(int seed);
+TeamCertChunk MakeTeamCertChunk(int seed);
 
 // Make<T>(seed) for templated tests.
 template <typename T> T Make(int seed);
@@ -49,5 +50,6 @@ void ExpectSame(const GraphState& expected, const GraphState& actual);
 void ExpectSame(const NeighbourSet& expected, const NeighbourSet& actual);
 void ExpectSame(const GraphSwitchCommand& expected, const GraphSwitchCommand& actual);
 void ExpectSame(const GraphSwitchAck& expected, const GraphSwitchAck& actual);
+void ExpectSame(const TeamCertChunk& expected, const TeamCertChunk& actual);
 
 }  // namespace fdir::transport::testing

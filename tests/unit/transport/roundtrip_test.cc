@@ -59,6 +59,7 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<NeighbourSet>("rt_neighbour_set");
   ExpectRoundTrip<GraphSwitchCommand>("rt_graph_switch_command");
   ExpectRoundTrip<GraphSwitchAck>("rt_graph_switch_ack");
+  ExpectRoundTrip<TeamCertChunk>("rt_team_cert");
 }
 
 // Keep-all history (the record topics, here Telemetry): a burst far beyond any
