@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
-#include <thread>
+#include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
-#include "fdir/runtime/conversions.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/transport/topics.h"
 #include "supervisor_free/graph.h"
