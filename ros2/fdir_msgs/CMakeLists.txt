@@ -23,6 +23,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   msg/GraphState.msg
   msg/NeighbourSet.msg
   msg/GraphSwitchCommand.msg
-  msg/GraphSwitchAck.msg)
+  msg/GraphSwitchAck.msg
+  msg/TeamCertChunk.msg)
 
 ament_package()

@@ -21,4 +21,8 @@ float64[72] k  # 6 x 12; K in the IDL (ROS 2 field names are lower case; CDR car
 float64 certificate
 int32 design_mode
 int32 certified
+float64 team_margin  # the team certificate's margin of the gain in force (NaN: none)
+int32 team_state  # TeamCertCode
+int32 team_evaluations  # team certificates computed for this report (search included)
+uint8[160] team_reason  # text, NUL-terminated (char[] in the IDL): why the gain in force is in force
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)
