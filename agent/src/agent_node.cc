@@ -275,17 +275,19 @@ void AgentNode::AwaitMatched(long step) {
   const std::vector<int> needed = NeededAround(step, 0);  // the graph in force at `step`
   const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout / 2.0);
   auto unmatched = [&] {
+    std::string which;
     for (int j : needed) {
       const auto reader = state_readers_.find(j);
-      if (reader != state_readers_.end() && reader->second->MatchedWriters() < 1) return true;
+      if (reader != state_readers_.end() && reader->second->MatchedWriters() < 1) which += " state of " + std::to_string(j);
       const auto fdir = fdir_readers_.find(j);
-      if (fdir != fdir_readers_.end() && fdir->second->MatchedWriters() < 1) return true;
+      if (fdir != fdir_readers_.end() && fdir->second->MatchedWriters() < 1) which += " reports of " + std::to_string(j);
     }
-    return false;
+    return which;
   };
-  while (unmatched()) {
+  for (std::string which = unmatched(); !which.empty(); which = unmatched()) {
     if (Clock::now() > deadline || runtime::ShutdownRequested()) {
-      spdlog::warn("vehicle {}: readers for step {} not matched within {:.2f} s", id_, step, scenario_.timing.lost_timeout / 2.0);
+      spdlog::warn("vehicle {}: readers for step {} not matched within {:.2f} s:{}", id_, step, scenario_.timing.lost_timeout / 2.0,
+                   which);
       return;
     }
     std::this_thread::sleep_for(200us);

@@ -41,15 +41,15 @@ def test(domain, tmp):
                                         "in-neighbours" % (dds, v, foreign))
             harness.check(0 < received < STEPS * 6, "%s: vehicle %d received %d state samples (all-to-all: %d)"
                           % (dds, v, received, STEPS * 6))
-            # A volatile writer's history may be retransmitted to a new reader (Cyclone writer,
-            # Fast DDS reader): discarded, but on the wire; none within one vendor.
-            harness.check(dds == "mixed" or historical == 0, "%s: vehicle %d got %d retransmitted old states"
-                          % (dds, v, historical))
+            # A state writer hands a new reader its history (transient-local, the newest
+            # kStateHistoryDepth = 4 states): older than the reader's first step, discarded.
+            harness.check(historical <= 4 * created, "%s: vehicle %d got %d old states for %d new readers"
+                          % (dds, v, historical, created))
         harness.check(sum(a[3] for a in audit.values()) > 0 and sum(a[2] for a in audit.values()) > 0,
                       "%s: no reader was created or removed at the switches: %s" % (dds, audit))
         total = sum(a[0] for a in audit.values())
         print("%s: 0 foreign state samples; %.2f state samples per step received by the followers "
-              "(all-to-all: %d); readers created %d, removed %d; old states retransmitted to new readers %d "
+              "(all-to-all: %d); readers created %d, removed %d; old states handed to new readers %d "
               "(discarded); J = %.10g"
               % (dds, total / STEPS, 6 * 6, sum(a[2] for a in audit.values()), sum(a[3] for a in audit.values()),
                  sum(a[4] for a in audit.values()), summary["J"]))

@@ -28,17 +28,25 @@ namespace {
 // How long a write may block when a reader lags (writer history full).
 constexpr dds_duration_t kMaxBlockingTime = DDS_SECS(1);
 
-// Reliable, volatile, keep-all (depth 0) or keep-last(depth); resource limits
+// Reliable, keep-all (depth 0) or keep-last(depth), volatile or transient-local; resource limits
 // stay unlimited (Cyclone's default).
 class CycloneQos {
  public:
-  explicit CycloneQos(int32_t depth = 0) : qos_(dds_create_qos()) {
+  explicit CycloneQos(int32_t depth = 0, bool transient_local = false) : qos_(dds_create_qos()) {
     dds_qset_reliability(qos_, DDS_RELIABILITY_RELIABLE, kMaxBlockingTime);
     if (depth > 0)
       dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
     else
       dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
-    dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
+    if (transient_local) {
+      dds_qset_durability(qos_, DDS_DURABILITY_TRANSIENT_LOCAL);
+      // Cyclone serves late readers from the durability-service history, not the history QoS:
+      // the same depth, so that both vendors hand a new reader the same samples.
+      dds_qset_durability_service(qos_, 0, depth > 0 ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL, depth,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    } else {
+      dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
+    }
   }
   ~CycloneQos() { dds_delete_qos(qos_); }
   CycloneQos(const CycloneQos&) = delete;
@@ -128,7 +136,7 @@ class CycloneParticipant final : public BackendParticipant<CycloneParticipant, C
    public:
     TypedWriter(std::shared_ptr<CycloneCore> core, const std::string& topic)
         : core_(std::move(core)), topic_(topic) {
-      const CycloneQos qos(kHistoryDepth<Plain>);
+      const CycloneQos qos(kHistoryDepth<Plain>, kTransientLocal<Plain>);
       writer_ = dds_create_writer(core_->participant(), core_->GetTopic<Plain>(topic), qos.get(), nullptr);
       if (writer_ < 0) core_->Fail("dds_create_writer '" + topic + "'", writer_);
     }
@@ -173,7 +181,7 @@ class CycloneParticipant final : public BackendParticipant<CycloneParticipant, C
       // reset_on_invoke: every arriving sample raises the status anew, so every
       // one invokes the callback even if earlier ones are still unread.
       dds_lset_data_available_arg(listener, &OnDataAvailable, &core_->wake(), true);
-      const CycloneQos qos(kHistoryDepth<Plain>);
+      const CycloneQos qos(kHistoryDepth<Plain>, kTransientLocal<Plain>);
       reader_ = dds_create_reader(core_->participant(), core_->GetTopic<Plain>(topic), qos.get(), listener);
       dds_delete_listener(listener);  // the reader keeps its own copy
       if (reader_ < 0) core_->Fail("dds_create_reader '" + topic + "'", reader_);

@@ -134,7 +134,7 @@ class FastParticipant final : public BackendParticipant<FastParticipant, FastCor
     TypedWriter(std::shared_ptr<FastCore> core, const std::string& topic) : core_(std::move(core)) {
       std::lock_guard<std::mutex> lock(core_->mutex());
       writer_ = core_->publisher()->create_datawriter(core_->GetTopic<Plain>(topic),
-                                                      MakeFastWriterQos(kHistoryDepth<Plain>), nullptr,
+                                                      MakeFastWriterQos(kHistoryDepth<Plain>, kTransientLocal<Plain>), nullptr,
                                                       dds::StatusMask::none());
       if (writer_ == nullptr) core_->Fail("cannot create a writer on '" + topic + "'");
     }
@@ -182,7 +182,7 @@ class FastParticipant final : public BackendParticipant<FastParticipant, FastCor
         : core_(std::move(core)), listener_(&core_->wake()) {
       std::lock_guard<std::mutex> lock(core_->mutex());
       reader_ = core_->subscriber()->create_datareader(core_->GetTopic<Plain>(topic),
-                                                       MakeFastReaderQos(kHistoryDepth<Plain>), &listener_,
+                                                       MakeFastReaderQos(kHistoryDepth<Plain>, kTransientLocal<Plain>), &listener_,
                                                        dds::StatusMask::data_available());
       if (reader_ == nullptr) core_->Fail("cannot create a reader on '" + topic + "'");
     }

@@ -45,9 +45,10 @@ Locator_t UdpLocator(const std::string& host, const char* what) {
 }
 
 template <typename EndpointQos>
-void ApplyCommonQos(EndpointQos* qos, int32_t depth) {
+void ApplyCommonQos(EndpointQos* qos, int32_t depth, bool transient_local) {
   qos->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos->durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  // A transient-local writer hands its history (the `depth` newest samples) to a reader it matches.
+  qos->durability().kind = transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   if (depth > 0) {
     qos->history().kind = dds::KEEP_LAST_HISTORY_QOS;
     qos->history().depth = depth;
@@ -106,18 +107,18 @@ dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, 
   return qos;
 }
 
-dds::DataWriterQos MakeFastWriterQos(int32_t depth) {
+dds::DataWriterQos MakeFastWriterQos(int32_t depth, bool transient_local) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
-  ApplyCommonQos(&qos, depth);
+  ApplyCommonQos(&qos, depth, transient_local);
   qos.reliability().max_blocking_time = kMaxBlockingTime;
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // send from Write: lowest latency
   qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   return qos;
 }
 
-dds::DataReaderQos MakeFastReaderQos(int32_t depth) {
+dds::DataReaderQos MakeFastReaderQos(int32_t depth, bool transient_local) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  ApplyCommonQos(&qos, depth);
+  ApplyCommonQos(&qos, depth, transient_local);
   return qos;
 }
 

@@ -14,8 +14,9 @@ namespace fdir::transport::internal {
 // @throws std::invalid_argument on a bad address.
 eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const NetworkOptions& network, const SecurityOptions& security);
 
-// Reliable, keep-all, volatile, no data sharing (it would leave /dev/shm files).
-eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth);
-eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos(int32_t depth);
+// Reliable, keep-all (depth 0) or keep-last(depth), volatile or transient-local, no data sharing
+// (it would leave /dev/shm files).
+eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth, bool transient_local);
+eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos(int32_t depth, bool transient_local);
 
 }  // namespace fdir::transport::internal

@@ -17,14 +17,32 @@ namespace fdir::transport::internal {
 // block until its lease expires. Record topics (what the monitor stores, FDIR
 // reports, run control) keep every sample: none may be lost.
 inline constexpr int32_t kStreamHistoryDepth = 64;
+// The vehicle state topics are transient-local and keep only the newest sample. A reader created
+// at a graph switch is matched on its own side at once (its participant already knows the writer),
+// but the writer matches it only when that reader's discovery reaches the writer's process; a
+// volatile writer sends what it writes before then to nobody, and the listener waited
+// lost_timeout / 2 for that state and dropped its neighbour (under load, or with slow discovery:
+// tests/integration/test_slow_discovery.py). Transient-local, the writer hands its newest state
+// to a reader as soon as it matches it. The newest is all that lockstep needs: a writer writes the
+// state of step k + 1 only after the plant has every Command(k), which a listener that waits for it
+// sends only once it holds the state of step k; in realtime only the newest state is used. Four, so
+// that a live reader a few samples behind still loses none (as on the other stream topics), while
+// a new reader gets at most four old states (the inbox keys states by step and ignores them).
+inline constexpr int32_t kStateHistoryDepth = 4;
 template <typename Plain>
 inline constexpr int32_t kHistoryDepth = 0;  // 0: keep all
 template <>
 inline constexpr int32_t kHistoryDepth<Measurement> = kStreamHistoryDepth;
 template <>
-inline constexpr int32_t kHistoryDepth<VehicleState> = kStreamHistoryDepth;
+inline constexpr int32_t kHistoryDepth<VehicleState> = kStateHistoryDepth;
 template <>
 inline constexpr int32_t kHistoryDepth<Command> = kStreamHistoryDepth;
+// Transient-local topics (their writers keep kHistoryDepth samples for readers matched later);
+// every other topic is volatile.
+template <typename Plain>
+inline constexpr bool kTransientLocal = false;
+template <>
+inline constexpr bool kTransientLocal<VehicleState> = true;
 
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {

@@ -7,7 +7,9 @@
 //   auto r = p->CreateReader<Measurement>(MeasurementTopic(3));
 //   while (p->WaitForData(100ms)) { Measurement m; while (r->Take(&m)) { ... } }
 //
-// QoS is fixed for the whole project: reliable, keep-all, volatile. Topics are
+// QoS is fixed for the whole project: reliable, volatile, keep-all except the
+// lockstep stream topics (keep-last) and the vehicle states (transient-local,
+// keep-last 1: transport/src/message_types.h). Topics are
 // keyless; the vehicle id travels as a field. Discovery is unicast on
 // 127.0.0.1 only unless NetworkOptions opens other interfaces.
 #pragma once
