@@ -26,14 +26,16 @@ Eigen::VectorXd SensorNoiseStd(const scenario::Scenario& scenario, int n) {
 // One step of an estimator FDI (plain or set) on what the plant applied, not on what this agent
 // sent: in realtime a late command is not applied (the plant holds the previous one), and taking
 // the sent one for it looks like a fault. Lockstep: the plant holds exactly the command sent, bit
-// for bit. Empty before the first.
+// for bit. Before the first command arrives the plant holds zero and says so (held_step -1,
+// u_held 0): in realtime with slow links that is several measurements, not only the first (which
+// the FDI ignores anyway).
 template <class Fdi>
 FaultMonitorOutput ObserveApplied(Fdi& fdi, const transport::Measurement& m, const Eigen::VectorXd& x) {
-  if (m.held_step >= 0 && (m.m < 0 || m.m > transport::kMaxInputs))
+  if (m.m < 0 || m.m > transport::kMaxInputs)
     throw std::invalid_argument("Measurement.m: " + std::to_string(m.m) + " inputs held (0 to " +
                                 std::to_string(transport::kMaxInputs) + ")");
   FaultMonitorOutput out;
-  fdi.Observe(m.t, x, m.held_step >= 0 ? runtime::ToVector(m.u_held, m.m) : Eigen::VectorXd());
+  fdi.Observe(m.t, x, runtime::ToVector(m.u_held, m.m));
   for (const fdi::FdiEvent& event : fdi.TakeEvents())
     if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
   if (!out.news.empty()) out.channels = fdi.status();

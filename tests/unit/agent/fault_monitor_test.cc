@@ -1,0 +1,57 @@
+// The estimator fault monitor fed the command the plant says it held (agent/src/fault_monitor.cc).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "fdir/agent/fault_monitor.h"
+#include "fdir/runtime/conversions.h"
+#include "fdir/scenario/scenario.h"
+
+namespace fdir::agent {
+namespace {
+
+// Realtime with slow links: the first commands reach the plant late, so several measurements in a
+// row say "no command held yet" (held_step -1, u_held zero). The monitor takes that zero as the
+// applied command; it neither throws (it did: "u_commanded_prev has size 0") nor reports a fault.
+TEST(EstimatorMonitor, MeasurementsBeforeTheFirstHeldCommandUseTheZeroThePlantHeld) {
+  const scenario::Scenario s = scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
+  ASSERT_EQ(s.fdi.mode, scenario::FdiMode::kEstimator);
+  const int id = 3;
+  const auto monitor = MakeFaultMonitor(s, id);
+  const auto& model = s.ModelOf(id);
+  const Eigen::VectorXd x0 = s.vehicles[static_cast<size_t>(id)].x0;
+  const double h = s.timing.control_period;
+  int news = 0;
+  for (int k = 0; k < 5; ++k) {
+    transport::Measurement m;
+    m.vehicle = id;
+    m.step = k;
+    m.t = k * h;
+    m.held_step = -1;
+    m.m = static_cast<int32_t>(model.m());
+    runtime::CopyTo(Eigen::VectorXd::Zero(model.m()), &m.u_held);
+    // The motion of the free vehicle under u = 0 (exactly what the plant did).
+    const Eigen::VectorXd x = (model.A * (k * h)).exp() * x0;
+    FaultMonitorOutput out;
+    ASSERT_NO_THROW(out = monitor->Observe(m, x, {})) << "step " << k;
+    news += static_cast<int>(out.news.size());
+    EXPECT_FALSE(out.report.has_value()) << "step " << k;
+  }
+  EXPECT_EQ(news, 0);
+  // A wrong input count from the plant is refused, naming the field.
+  transport::Measurement bad;
+  bad.step = 5;
+  bad.t = 5 * h;
+  bad.m = -1;
+  try {
+    monitor->Observe(bad, x0, {});
+    FAIL() << "accepted Measurement.m = -1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Measurement.m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fdir::agent
