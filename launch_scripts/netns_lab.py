@@ -7,8 +7,10 @@ always removes (tests and benchmarks; root and iproute2 needed).
 Layout: one namespace per process ("host"), each with only its own loopback and one veth; every
 veth's other end is in a hub namespace, which routes every packet from a host through a TUN device
 into a link emulator (this file's __main__, run inside the hub) and from there to the destination
-host. The emulator drops each packet with probability `loss` and delivers the others `delay`
-seconds later (in order per destination). `discovery_delay` delays only the packets to even UDP
+host. The emulator drops each packet between two hosts of `impaired` (default: every host) with
+probability `loss` and delivers the others `delay` seconds later (in order); packets to or from
+another host pass at once. A team's impaired hosts are its vehicles: the plant stands for every
+vehicle's own sensors and actuators, and its links for each vehicle's on-board bus. `discovery_delay` delays only the packets to even UDP
 ports (the RTPS discovery ports of both vendors: 7400 + 250 d + 10 + 2 p) by that much: discovery
 is slow while the data flows.
 
@@ -27,6 +29,7 @@ import json
 import os
 import random
 import select
+import socket
 import struct
 import subprocess
 import sys
@@ -54,12 +57,15 @@ def link_counters(netns, device):
 class Lab:
     """`names`: one host namespace per name (the placement's keys). loss in [0, 1), delays >= 0 s."""
 
-    def __init__(self, names, loss=0.0, delay=0.0, discovery_delay=0.0, seed=1):
+    def __init__(self, names, loss=0.0, delay=0.0, discovery_delay=0.0, seed=1, impaired=None):
         if not AVAILABLE:
             raise RuntimeError("netns_lab needs root and /dev/net/tun")
         if not 0.0 <= loss < 1.0 or delay < 0.0 or discovery_delay < 0.0 or not names or len(names) > 250:
             raise ValueError("netns_lab: loss %r, delay %r, discovery_delay %r, %d hosts" % (loss, delay, discovery_delay, len(names)))
         self.names = list(names)
+        self.impaired = list(self.names if impaired is None else impaired)
+        if not set(self.impaired) <= set(self.names):
+            raise ValueError("netns_lab: impaired hosts %s are not hosts" % sorted(set(self.impaired) - set(self.names)))
         self.loss, self.delay, self.discovery_delay, self.seed = loss, delay, discovery_delay, seed
         tag = "%d" % os.getpid()
         self.hub = "fdirlab%s-hub" % tag
@@ -94,7 +100,7 @@ class Lab:
         self.emulator = subprocess.Popen(
             ["ip", "netns", "exec", self.hub, sys.executable, os.path.abspath(__file__), "--tun", "fdirtun",
              "--loss", repr(self.loss), "--delay", repr(self.delay), "--discovery-delay", repr(self.discovery_delay),
-             "--seed", str(self.seed), "--stats", stats],
+             "--seed", str(self.seed), "--stats", stats, "--impaired", ",".join(self.address[n] for n in self.impaired)],
             stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True)
         if self.emulator.stdout.readline().strip() != "ready":
             raise RuntimeError("netns_lab: the link emulator did not start")
@@ -181,7 +187,9 @@ def emulate(argv):
     p.add_argument("--discovery-delay", type=float, default=0.0)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--stats", required=True)
+    p.add_argument("--impaired", default="", help="comma-separated IPv4 addresses")
     args = p.parse_args(argv)
+    impaired = {socket.inet_aton(a) for a in args.impaired.split(",") if a}
     for key in ("net/ipv4/ip_forward", "net/ipv4/conf/all/rp_filter", "net/ipv4/conf/default/rp_filter"):
         with open("/proc/sys/" + key, "w") as f:
             f.write("1" if key.endswith("ip_forward") else "0")
@@ -191,7 +199,7 @@ def emulate(argv):
         f.write("0")
     rng = random.Random(args.seed)
     queue, serial = [], 0
-    stats = {"packets": 0, "dropped": 0, "delivered": 0, "discovery": 0}
+    stats = {"packets": 0, "impaired": 0, "dropped": 0, "delivered": 0, "discovery": 0}
     stop = []
     import signal
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
@@ -210,10 +218,13 @@ def emulate(argv):
             continue
         packet = os.read(fd, 65536)
         stats["packets"] += 1
-        if rng.random() < args.loss:
-            stats["dropped"] += 1
-            continue
-        delay = args.delay
+        delay = 0.0
+        if len(packet) >= 20 and packet[12:16] in impaired and packet[16:20] in impaired:
+            stats["impaired"] += 1
+            if rng.random() < args.loss:
+                stats["dropped"] += 1
+                continue
+            delay = args.delay
         if args.discovery_delay > 0 and _is_discovery(packet):
             delay += args.discovery_delay
             stats["discovery"] += 1

@@ -12,7 +12,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
              estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure scenario_injection
              design_file_containment neighbour_subscriptions ch4_recovery ch4_lockstep_determinism ch6_regulation
              ch6_mixed_dimensions killed_monitor topic_tool interrupt operator_switch_confirmed two_runs_one_domain
-             killed_plant slow_discovery)
+             killed_plant slow_discovery lossy_links)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
   set_tests_properties(integration.${name} PROPERTIES
@@ -23,7 +23,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 # Network-namespace tests need root and /dev/net/tun; without them they exit 77.
-set_tests_properties(integration.slow_discovery PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(integration.slow_discovery integration.lossy_links PROPERTIES SKIP_RETURN_CODE 77)
 
 # Secure mode (issue 13) on each vendor; fdir_forge is the attacker.
 foreach(dds cyclone fast)  # mixed: see README, Secure mode
