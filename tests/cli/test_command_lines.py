@@ -8,9 +8,11 @@ bad values of the flags it passes on before anything starts.
 GoogleTest binaries (*_test, *_tests) in BIN_DIR are skipped: their --help is GoogleTest's.
 Nothing here starts a team: every refused command line exits while parsing.
 """
+import json
 import os
 import subprocess
 import sys
+import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIO = os.path.join(REPO, "scenarios", "ch3_leader_follower.yaml")
@@ -159,6 +161,20 @@ def main(bin_dir):
     refused(rs, bin_dir, BASE[rs] + ["--bin", "/nonexistent-bin"], "--bin")
     refused(rs, bin_dir, BASE[rs] + ["--dds-peer", "a;b"], "--dds-peer")
     refused(rs, bin_dir, BASE[rs] + ["--dds", "opensplice"], "--dds")
+    # --placement: a missing or malformed file, a namespace name that is not one, with --dds-interface.
+    with tempfile.TemporaryDirectory() as tmp:
+        refused(rs, bin_dir, BASE[rs] + ["--placement", os.path.join(tmp, "none.json")], "--placement")
+        bad = os.path.join(tmp, "bad.json")
+        with open(bad, "w") as f:
+            json.dump({"sim_plant": {"netns": "a;b", "interface": "10.0.0.2", "peers": []}}, f)
+        refused(rs, bin_dir, BASE[rs] + ["--placement", bad], "--placement")
+        with open(bad, "w") as f:
+            json.dump({"sim_plant": {"netns": "lab-1", "interface": "10.0.0.2", "peers": ["x y"]}}, f)
+        refused(rs, bin_dir, BASE[rs] + ["--placement", bad], "--placement")
+        refused(rs, bin_dir, BASE[rs] + ["--placement", bad, "--dds-interface", "10.0.0.2"], "--placement")
+        with open(bad, "w") as f:  # well formed, but most processes have no placement
+            json.dump({"sim_plant": {"netns": "lab-1", "interface": "10.0.0.2", "peers": []}}, f)
+        refused(rs, bin_dir, BASE[rs] + ["--placement", bad], "--placement")
     check(not os.path.exists("/nonexistent-out"), "a refused run created its --out folder")
 
     print("%d failure(s)" % len(failures) if failures else "all command lines behave")
