@@ -162,15 +162,23 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
     const auto& steps = record.steps(id);
     const int n = ErrorSizeOf(s, id), m = s.ModelOf(id).m();
     const Eigen::MatrixXd& R = InputWeightOf(s, id);
-    // Stage cost from the agent's own report of e and of its feedback command.
+    // Stage cost from the agent's own report of e and of its feedback command. Realtime: a step the
+    // agent did not compute (it acted on a newer measurement) has no telemetry; the stage cost is
+    // interpolated linearly over such a gap (the trapezoid over the reported steps), instead of the
+    // integral stopping at the first gap. It ends at the last reported step (a lost vehicle's
+    // telemetry ends); lockstep reports every step, so its J is unchanged to the bit.
     std::vector<double> stage;
+    long gap_from = -1;  // first step of the current gap, -1: none
     for (long k = 0; k <= last; ++k) {
       const auto& r = steps[static_cast<size_t>(k)];
       if (from_truth) {
         stage.push_back(supervisor_free::StageCost(true_error.At(id, k), Eigen::VectorXd::Zero(m), s.design.Q, s.design.R));
         continue;
       }
-      if (!r.has_telemetry) break;
+      if (!r.has_telemetry) {
+        if (!stage.empty() && gap_from < 0) gap_from = k;
+        continue;
+      }
       const Eigen::Map<const Eigen::VectorXd> e(r.telemetry.e.data(), n);
       // The feedback the plant applied: when Command(k) came late (realtime) it held the command
       // of PlantTruth.command_step, whose feedback part that step's telemetry gives.
@@ -179,7 +187,13 @@ TeamFigures ComputeFigures(const RunRecord& record, uint64_t lost_mask) {
           steps[static_cast<size_t>(r.truth.command_step)].has_telemetry)
         applied = &steps[static_cast<size_t>(r.truth.command_step)].telemetry;
       const Eigen::Map<const Eigen::VectorXd> u(applied->u_feedback.data(), m);
-      stage.push_back(supervisor_free::StageCost(e, u, s.design.Q, R));
+      const double cost = supervisor_free::StageCost(e, u, s.design.Q, R);
+      if (gap_from >= 0) {
+        const double before = stage.back(), span = static_cast<double>(k - gap_from + 1);
+        for (long g = gap_from; g < k; ++g) stage.push_back(before + (cost - before) * static_cast<double>(g - gap_from + 1) / span);
+        gap_from = -1;
+      }
+      stage.push_back(cost);
     }
     figures.J_per_vehicle[id] = supervisor_free::TrapezoidIntegral(stage, dt);
     figures.J += figures.J_per_vehicle[id];

@@ -58,5 +58,40 @@ TEST(RunRecordCh6, CostUsesEachVehiclesOutputErrorAndOwnInputWeight) {
   EXPECT_NEAR(f.final_consensus_error, 2.0, 1e-12);
 }
 
+// Realtime: an agent that acted on a newer measurement reported no telemetry for the skipped step.
+// J integrates over the whole run, the stage cost interpolated over the gap, instead of stopping
+// at it; it ends at a vehicle's last report.
+TEST(RunRecordCh6, CostBridgesStepsWithoutTelemetry) {
+  const scenario::Scenario s = ScenarioB();
+  RunRecord record(s);
+  const int skipped = s.VehicleIds().front();
+  for (int id : s.VehicleIds())
+    for (long k = 0; k <= 2; ++k) {
+      transport::PlantTruth truth;
+      truth.vehicle = id;
+      truth.step = k;
+      truth.t = static_cast<double>(k) * s.timing.control_period;
+      truth.n = 4;
+      truth.command_step = k;
+      record.Add(truth);
+      if (id == skipped && k == 1) continue;  // no telemetry for step 1
+      transport::Telemetry t;
+      t.vehicle = id;
+      t.step = k;
+      t.t = truth.t;
+      t.n = 1;
+      t.e[0] = k == 0 ? 2.0 : 4.0;
+      t.m = 2;
+      record.Add(t);
+    }
+  const TeamFigures f = ComputeFigures(record, 0);
+  const double Q = s.design.Q(0, 0), h = s.timing.control_period;
+  const double s0 = 0.5 * Q * 4.0, s2 = 0.5 * Q * 16.0;
+  // Stage at step 1 interpolated: (s0 + s2) / 2; the trapezoid over 0..2.
+  EXPECT_NEAR(f.J_per_vehicle.at(skipped), 0.5 * h * (s0 + (s0 + s2) / 2) + 0.5 * h * ((s0 + s2) / 2 + s2), 1e-12);
+  const int other = s.VehicleIds().back();
+  EXPECT_NEAR(f.J_per_vehicle.at(other), 0.5 * h * (s0 + s2) + 0.5 * h * (s2 + s2), 1e-12);
+}
+
 }  // namespace
 }  // namespace fdir::monitor
