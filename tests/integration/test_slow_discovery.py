@@ -36,8 +36,8 @@ def processes():
 
 def test(domain, tmp):
     path = harness.write_scenario(tmp, switching_scenario.text(schedule=SCHEDULE, duration=DURATION))
-    # The loopback run, the reference.
-    status, reference, output = harness.run(path, tmp + "/loopback", domain, dds="cyclone")
+    # The loopback run, the reference (the test's domain is its own: no need to listen to it first).
+    status, reference, output = harness.run(path, tmp + "/loopback", domain, dds="cyclone", extra=["--shared-domain"])
     harness.check(status == 0 and reference and reference["status"] == "finished", "loopback run failed (%d):\n%s" % (status, output))
     shm_before = set(os.listdir("/dev/shm"))
     with netns_lab.Lab(processes(), discovery_delay=DISCOVERY_DELAY) as lab:
