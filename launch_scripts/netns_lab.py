@@ -29,11 +29,13 @@ import json
 import os
 import random
 import select
+import signal
 import socket
 import struct
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 AVAILABLE = os.geteuid() == 0 and os.path.exists("/dev/net/tun")
@@ -44,6 +46,10 @@ HUB_TABLE = "213"  # the hub's routing table that sends every packet from a host
 def _ip(*args, netns=None):
     argv = (["ip", "netns", "exec", netns] if netns else []) + ["ip"] + list(args)
     subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+
+
+def _terminate(signum, _frame):
+    raise KeyboardInterrupt("signal %d" % signum)
 
 
 def link_counters(netns, device):
@@ -79,6 +85,11 @@ class Lab:
         self.tun_dropped = None  # packets the hub could not queue for the emulator
 
     def __enter__(self):
+        # SIGTERM (a test runner's timeout, kill) ends the caller through this lab's cleanup too:
+        # Python's default would exit without running it and leave the namespaces behind.
+        self._previous_sigterm = None
+        if threading.current_thread() is threading.main_thread():
+            self._previous_sigterm = signal.signal(signal.SIGTERM, _terminate)
         try:
             self._create()
         except BaseException:
@@ -88,6 +99,8 @@ class Lab:
 
     def __exit__(self, *exc):
         self.close()
+        if self._previous_sigterm is not None:
+            signal.signal(signal.SIGTERM, self._previous_sigterm)
         return False
 
     def _create(self):
@@ -201,7 +214,6 @@ def emulate(argv):
     queue, serial = [], 0
     stats = {"packets": 0, "impaired": 0, "dropped": 0, "delivered": 0, "discovery": 0}
     stop = []
-    import signal
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     print("ready", flush=True)
     while not stop:
