@@ -17,8 +17,9 @@ namespace fdir::transport::internal {
 eprosima::fastdds::dds::DomainParticipantQos MakeFastParticipantQos(const eprosima::fastdds::dds::DomainParticipantQos& base,
                                                                     const NetworkOptions& network, const SecurityOptions& security);
 
-// Reliable, keep-all, volatile, no data sharing (it would leave /dev/shm files).
-eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth);
-eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos(int32_t depth);
+// Reliable, keep-all (depth 0) or keep-last(depth), volatile or transient-local, no data sharing
+// (it would leave /dev/shm files).
+eprosima::fastdds::dds::DataWriterQos MakeFastWriterQos(int32_t depth, bool transient_local);
+eprosima::fastdds::dds::DataReaderQos MakeFastReaderQos(int32_t depth, bool transient_local);
 
 }  // namespace fdir::transport::internal
