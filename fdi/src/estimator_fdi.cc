@@ -49,11 +49,12 @@ void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
   consistent(c.detection_post < c.detection_window, "detection_post", c.detection_post, "must be < detection_window");
   field("detection_threshold", c.detection_threshold, 3, 100, "below 3 sigma the healthy false-alarm rate is several per minute");
   field("change_search", c.change_search, dt, 600, one_sample);
+  field("change_search_max", c.change_search_max, dt, 600, one_sample);
+  consistent(c.change_search_max >= c.change_search, "change_search_max", c.change_search_max, "must be >= change_search");
   field("pre_window", c.pre_window, dt, 600, one_sample);
   field("isolation_threshold", c.isolation_threshold, 9, 1e4, "a chi^2 (2 dof); below 9 a healthy channel is isolated 1 time in 90");
   field("class_chi2", c.class_chi2, 4, 1e4, "a chi^2 (2 dof); below 4 the true class is rejected 1 time in 7");
   field("class_inflation", c.class_inflation, 1, 10, "");
-  field("class_z", c.class_z, 1, 20, "");
   field("loe_min", c.loe_min, 1e-3, 0.5, "");
   field("lost_max", c.lost_max, 0, 1, "");
   consistent(c.lost_max < 1 - c.loe_min, "lost_max", c.lost_max, "the LOE region [lost_max, 1 - loe_min] must not be empty");
@@ -153,6 +154,7 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   det_len_ = steps(c.detection_window);
   det_post_ = steps(c.detection_post);
   search_len_ = steps(c.change_search);
+  search_max_len_ = steps(c.change_search_max);
   pre_len_ = steps(c.pre_window);
   refine_len_ = steps(c.refine_window);
   gain_len_ = c.gain_window > 0 ? steps(c.gain_window) : 0;
@@ -161,7 +163,7 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   steps_per_s_ = steps(1.0);
   unflagged_len_ = steps(c.unflagged_persistence);
   class_min_len_ = steps(c.class_min_time);
-  buffer_len_ = std::max({det_len_, gain_len_, search_len_ + pre_len_ + steps(c.current_knot)}) + 2;
+  buffer_len_ = std::max({det_len_, gain_len_, search_max_len_ + pre_len_ + steps(c.current_knot)}) + 2;
   knot_len_ = steps(c.current_knot);
   nominal_.assign(m_, Nominal{});
   status_.assign(m_, ChannelStatus{});
@@ -457,10 +459,28 @@ void EstimatorFdi::Detect(double t) {
   if (any) StartEpisode(t, detected);
 }
 
-int EstimatorFdi::EstimateChangeTime() const {
+int EstimatorFdi::EstimateChangeTime(int oldest) const {
+  // A best tau within a coarse step of the search's far end is not an estimate but the edge of the
+  // search: the change may be older (an LOE at a small command is detected tens of seconds after it
+  // began). Then the search is repeated over change_search_max, on the longer window (the rss of
+  // two windows are not comparable). A change older than the search, taken for a recent one, leaves
+  // the channel's changed stretch before tau fitted by its old model, and that misfit leaks into
+  // the estimates: the true class was rejected and, in the next episode, a healthy channel given one.
+  // `oldest` (a tau found before) is always inside the search, so a later search cannot make tau
+  // younger only because the old one fell off its far end.
+  const int step = std::max(1, knot_len_ / 2);
+  const int len = std::clamp(Last() - oldest + step, search_len_, std::max(search_len_, search_max_len_));
+  int lo = 0;
+  const int tau = SearchChangeTime(len, &lo);
+  if (search_max_len_ <= len || tau - lo >= step) return tau;
+  if (std::max(first_ + 1, Last() - search_max_len_) >= lo) return tau;  // no older data
+  return SearchChangeTime(search_max_len_, &lo);
+}
+
+int EstimatorFdi::SearchChangeTime(int len, int* lowest) const {
   // Least-squares change point: the tau whose episode model fits the recent data best.
   const int last = Last();
-  const int start = std::max(first_, last - search_len_ - knot_len_);
+  const int start = std::max(first_, last - len - knot_len_);
   int best = last - det_post_;
   double best_rss = INFINITY;
   auto consider = [&](int tau) {
@@ -476,7 +496,8 @@ int EstimatorFdi::EstimateChangeTime() const {
   // a wrong tau far back. Then a coarse grid (every half knot) over the rest of the search and every
   // sample around its best: a slow onset (stuck at the held value, an LOE at a small command) is
   // detected late, its tau is far back, and its rss is smooth.
-  const int lo = std::max(start + 1, last - search_len_), step = std::max(1, knot_len_ / 2);
+  const int lo = std::max(start + 1, last - len), step = std::max(1, knot_len_ / 2);
+  *lowest = lo;
   const int dense_lo = std::max(lo, last - det_post_ - 1);
   for (int tau = last - 1; tau >= dense_lo; --tau) consider(tau);
   const int dense_best = best;
@@ -496,10 +517,10 @@ void EstimatorFdi::RefineChangeTime(bool full) {
     // tau of the constant stretch explaining those few samples (with exact data, to the rounding
     // of the normal equations): the data could not tell them apart yet, and tau +- a few samples
     // of an arbitrary one need not reach the true change.
-    const int tau = EstimateChangeTime();
+    const int tau = EstimateChangeTime(e.tau);
     if (tau != e.tau) {
       const int start = std::max(first_, tau - pre_len_);
-      const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
+      const Window w{Model::kEpisode, start, tau, KnotsFor(EpisodeEnd(tau, e.opened) - start + 1)};
       e.tau = tau;
       e.start = start;
       e.knots = w.knots;
@@ -541,7 +562,7 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   }
   const int tau = EstimateChangeTime();
   const int start = std::max(first_, tau - pre_len_);
-  const Window w{Model::kEpisode, start, tau, KnotsFor(tau - start + refine_len_ + 1)};
+  const Window w{Model::kEpisode, start, tau, KnotsFor(EpisodeEnd(tau, Last()) - start + 1)};
   episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_)};
   isolated_.assign(m_, false);
   isolation_run_.assign(m_, 0);
@@ -556,7 +577,7 @@ void EstimatorFdi::StepEpisode(double t) {
   Episode& e = *episode_;
   while (e.added < Last()) AddStep(e.regression, {Model::kEpisode, e.start, e.tau, e.knots}, e.added++, e.pre);
   const int post = Last() - e.tau;
-  const bool final_call = post >= refine_len_;
+  const bool final_call = Last() >= EpisodeEnd(e.tau, e.opened);
   const auto s = e.regression.Solve();
   if (s.ok && post >= 2) {
     for (int k = 0; k < m_; ++k) {
@@ -688,13 +709,15 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
   class_run_[k] = candidate == class_candidate_[k] ? class_run_[k] + 1 : 1;
   class_candidate_[k] = candidate;
   // At the episode's end a lost channel with both lost classes still open is not left undecided:
-  // it is reported as stuck at its estimate when that differs from 0 by class_z standard
-  // deviations, else as an outage.
+  // it is stuck at its estimate when the data reject the outage point (0, 0) by the same test as
+  // during the episode (D > class_chi2, without the persistence), else an outage (its frozen value,
+  // if any, is not told from 0 at that level). A weaker test here (3 sigma of the conditional c)
+  // turned a true outage whose offset the current had pulled to -0.024 +- 0.008 rad into "stuck".
   if (final_call && lost_only && undecided) {
-    const double sc0 = std::sqrt(std::max(1e-30, cov(1, 1) - cov(1, 0) * cov(1, 0) / cov(0, 0)));
-    const bool stuck = std::fabs(cs) > cf.class_z * cf.class_inflation * sc0;
+    const bool stuck = d2_zero > cf.class_chi2;
     Decide(k, t, stuck ? ChannelState::kStuck : ChannelState::kOutage,
-           TwoSidedConfidence(stuck ? std::fabs(cs) / sc0 : std::sqrt(d2[kLoeClass])), 0.0, 0.0, stuck ? cs : 0.0);
+           TwoSidedConfidence(std::sqrt(stuck ? std::min({d2[0], d2[kLoeClass], d2_zero}) : std::min(d2[0], d2[kLoeClass]))), 0.0,
+           0.0, stuck ? cs : 0.0);
     return;
   }
   if (candidate < 0 || class_run_[k] < persistence_len_ || Last() - episode_->tau < class_min_len_) {

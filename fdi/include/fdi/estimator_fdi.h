@@ -33,7 +33,11 @@
 //   abrupt change lies and the rss is sharp in tau (with exact measurements a grid steps over its
 //   minimum), then a coarse grid every half knot over the rest and every sample around its best: a
 //   slow onset, e.g. stuck at the held value while the command drifts away from it, is detected
-//   seconds after it began), and one growing regression starts `pre_window` seconds before tau:
+//   seconds after it began; when the best tau lies within a half knot of the search's far end, the
+//   change may be older, and the search is repeated over `change_search_max`: an LOE at a small
+//   command can be detected 20 s after it began, and a change taken for younger than it is leaves
+//   the changed stretch before tau fitted by the old model, a misfit that biases the estimates),
+//   and one growing regression starts `pre_window` seconds before tau:
 //   before tau each channel follows its nominal model, from tau on u_applied^k = a_k u^k + c_k
 //   (+ beta_k) with a_k, c_k free on every channel (with a weak N(0, 10^2) prior, so that an exactly
 //   constant command leaves the normal matrix regular; a_k, c_k are parametrized as their change
@@ -61,14 +65,15 @@
 //     border is shared: a value frozen near stuck_min can leave both open. Such a channel is lost
 //     for sure; when the data also reject the outage proper, the point (0, 0), by the same test
 //     (D > class_chi2), it is stuck at its estimate (decided with the same persistence); at the
-//     episode's end one with only those two open is reported stuck at its estimate if that is
-//     class_z sigma away from 0, else outage.
+//     episode's end one with only those two open is reported stuck at its estimate if the point
+//     (0, 0) is rejected by that test (without the persistence), else outage.
 //   - the estimates: Gamma_hat = a given c = 0, u_bar = c given a = 0 (conditional estimates).
 //   - LOE bound: xi_M = xi_inflation * xi_z * sigma(Gamma_hat) + xi_floor; when that exceeds
 //     Gamma_hat / 2 it is clipped to Gamma_hat / 2 (the designer needs Gamma_hat - 2 xi_M >= 0)
 //     and the confidence is scaled by the clipped fraction.
 //   A channel flagged by the detector but never isolated is released (back to its model in force)
-//   after isolation_time. The episode ends `refine_window` seconds after tau; until then estimates
+//   after isolation_time. The episode ends `refine_window` seconds after tau (and at least
+//   refine_window - change_search after the detection, for a tau from the longer search); until then estimates
 //   are refined (a class is revised if the data leave only another one) and a new report is
 //   issued when they moved by more than half their bound (or the stuck value by stuck_min).
 //
@@ -105,6 +110,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -128,10 +134,10 @@ struct EstimatorFdiConfig {
   double detection_post = 1.0;        ///< s, recent part of it tested for an input change
   double detection_threshold = 5.5;   ///< |c| / sigma(c) that raises a detection
   double change_search = 15.0;        ///< s before the detection scanned for the change time tau (coarse-to-fine)
+  double change_search_max = 30.0;    ///< s: the search again over this when its best tau is at the far end of change_search
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
-  double lost_max = 0.25;             ///< outage / stuck when |a| + class_z sigma(a) <= this (gamma < 0.25 counts as lost)
-  double class_z = 3.0;               ///< z of the class decisions
+  double lost_max = 0.25;             ///< the LOE region starts here: gamma < lost_max is an indifference zone towards outage / stuck
   double class_chi2 = 16.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
   double class_inflation = 1.0;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
   double decision_persistence = 0.25; ///< s an isolation or a class must hold before it is declared
@@ -289,7 +295,14 @@ class EstimatorFdi {
   void PrecomputeGainDetector();
   bool GainDetect(std::vector<bool>& detected) const;
   void Detect(double t);
-  int EstimateChangeTime() const;
+  /// The change time: the search over change_search (and at least back to `oldest`, an absolute
+  /// index), repeated over change_search_max when its best lies at the far end.
+  int EstimateChangeTime(int oldest = std::numeric_limits<int>::max()) const;
+  /// The change-point search over the last `len` samples; *lowest: the oldest tau it could return.
+  int SearchChangeTime(int len, int* lowest) const;
+  /// Absolute index at which an episode with change time tau, opened at `opened`, ends: refine_window
+  /// after tau, and never sooner after the detection than a change found within change_search allows.
+  int EpisodeEnd(int tau, int opened) const { return std::max(tau + refine_len_, opened + refine_len_ - search_len_); }
   /// tau again: the full search (EstimateChangeTime) when `full` (the first isolation), else +-3 samples.
   void RefineChangeTime(bool full);
   void StartEpisode(double t, const std::vector<bool>& detected);
@@ -316,7 +329,7 @@ class EstimatorFdi {
   double dt_;
   Eigen::VectorXd noise_std_;
   EstimatorFdiConfig config_;
-  int det_len_, det_post_, search_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
+  int det_len_, det_post_, search_len_, search_max_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 
   // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
   std::deque<double> t_;

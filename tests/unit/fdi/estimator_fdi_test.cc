@@ -138,6 +138,56 @@ TEST(EstimatorFdi, ConcurrentFaultsOnBothChannels) {
   EXPECT_EQ(last.faults[1].type, FaultType::kOutage);
 }
 
+// Two cases of bench/fdi_bench (seeds and phases as there) that were classified wrongly at 3x noise.
+// An LOE 0.3 of the stern plane at a small command during the ramp, detected 18.6 s after it began:
+// the change-time search covered only 15 s, took tau 7 s late, the changed stretch before it was
+// fitted as healthy and every class was rejected; in the next episode that misfit leaked into the
+// healthy bow plane, which was classified LOE 0.92. A best tau at the far end of the search now
+// repeats it over change_search_max.
+TEST(EstimatorFdi, AChangeOlderThanTheSearchIsFoundAndNothingElseIsBlamed) {
+  sim::SimConfig config;
+  config.noise_std = HighNoiseStd();
+  config.seed = 100 + 7 * 5 + 2;
+  config.t_start = 100.0;
+  config.faults = {Fault(120.0, 2, InjectedFault::Type::kLoe, 0.3)};
+  const auto record = sim::RunClosedLoop(config);
+  ExpectReportsValid(record);
+  const auto o = sim::Evaluate(record, config, 0);
+  ASSERT_TRUE(o.detection_delay);
+  EXPECT_GT(*o.detection_delay, EstimatorFdiConfig{}.change_search);  // the case: detected later than the search reaches
+  EXPECT_FALSE(o.wrong_channel);
+  ASSERT_TRUE(o.final_estimate);
+  EXPECT_EQ(o.final_estimate->type, FaultType::kLoe);
+  EXPECT_LE(o.severity_error, o.bound);
+  for (const auto& tr : record.reports)
+    for (const auto& f : tr.report.faults) EXPECT_EQ(f.actuator, 2) << "at " << tr.t;
+}
+
+// An outage of the stern plane concurrent with an LOE 0.5 of the bow plane, at rest: both lost
+// classes stayed open for the whole episode (offset -0.024 +- 0.008 rad, pulled by the current), and
+// the episode's end reported "stuck at -0.024" on a 3-sigma test, weaker than every other class
+// decision. At the end it is now stuck only when the point (0, 0) fails the class test (D > class_chi2).
+TEST(EstimatorFdi, AnOutageLeftOpenToTheEpisodesEndIsNotCalledStuckOnAWeakerTest) {
+  sim::SimConfig config;
+  config.noise_std = HighNoiseStd();
+  config.seed = 100 + 7 * 0 + 2 + 31 + 1000;
+  config.t_start = 400.0;
+  config.faults = {Fault(420.0, 2, InjectedFault::Type::kOutage), Fault(420.0, 1, InjectedFault::Type::kLoe, 0.5)};
+  const auto record = sim::RunClosedLoop(config);
+  ExpectReportsValid(record);
+  const auto outage = sim::Evaluate(record, config, 0), loe = sim::Evaluate(record, config, 1);
+  ASSERT_TRUE(outage.final_estimate);
+  EXPECT_EQ(outage.final_estimate->type, FaultType::kOutage);
+  for (const auto& tr : record.reports)
+    for (const auto& f : tr.report.faults) {
+      if (f.actuator == 2) {
+        EXPECT_NE(f.type, FaultType::kStuck) << "at " << tr.t;
+      }
+    }
+  ASSERT_TRUE(loe.final_estimate);
+  EXPECT_EQ(loe.final_estimate->type, FaultType::kLoe);
+}
+
 TEST(EstimatorFdi, SubsequentFaultAndClear) {
   sim::SimConfig config;
   config.duration = 150.0;
@@ -275,6 +325,7 @@ TEST(EstimatorFdi, RefusesABadConfigurationNamingTheField) {
   // Inconsistent with another field.
   names([](auto& c) { c.detection_post = 6.0; }, "detection_post");  // > detection_window
   names([](auto& c) { c.refine_window = 10.0; }, "refine_window");   // < change_search
+  names([](auto& c) { c.change_search_max = 10.0; }, "change_search_max");  // < change_search
   names([](auto& c) { c.lost_max = 0.97; }, "lost_max");             // no room for LOE below 1 - loe_min
   names([](auto& c) { c.gain_window = 2.0; }, "gain_window");         // shorter than detection_window
   names([](auto& c) { c.unflagged_persistence = 0.1; }, "unflagged_persistence");
