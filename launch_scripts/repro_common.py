@@ -113,3 +113,15 @@ def panel(dat, ids, title, ylabel, yrange=None, marks=()):
              for k, vid in enumerate(ids)]
     lines.append("plot " + ", ".join(parts))
     return lines
+
+
+def delays_of(summary):
+    """(detection delay, reconfiguration delay) of the first reconfiguration, measured."""
+    recs = (summary or {}).get("reconfigurations") or []
+    if not recs:
+        return None, None
+    first = min(recs, key=lambda r: r.get("t_detected", math.inf))
+    det = first.get("t_detected", math.nan) - first.get("t_fault", math.nan)
+    rec = first.get("t_reconfigured")
+    rec = (rec - first["t_fault"]) if isinstance(rec, (int, float)) and math.isfinite(rec) else None
+    return det, rec
