@@ -468,6 +468,9 @@ void AgentNode::Act(const transport::Measurement& m, const FaultMonitorOutput& f
                  event.set.empty() ? std::to_string(event.actuator) : "set {" + supervisor_free::SetName(event.set) + "}", event.t,
                  fdi::ToString(event.status.state), event.status.confidence);
   }
+  for (const fdi::DataGap& gap : found.gaps)
+    spdlog::warn("vehicle {}: FDI data gap {:.3f}-{:.3f} s ({}): nothing concluded from it, detection resumes after it", id_,
+                 gap.t_begin, gap.t_end, gap.reason);
   if (found.report) Reconfigure(m, *found.report);
 }
 

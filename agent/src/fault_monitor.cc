@@ -38,6 +38,7 @@ FaultMonitorOutput ObserveApplied(Fdi& fdi, const transport::Measurement& m, con
     if (event.kind != fdi::FdiEvent::Kind::kClassified) out.news.push_back(event);
   if (!out.news.empty()) out.channels = fdi.status();
   out.report = fdi.Update();
+  out.gaps = fdi.TakeDataGaps();
   return out;
 }
 

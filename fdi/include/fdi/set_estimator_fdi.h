@@ -67,6 +67,8 @@ class SetEstimatorFdi {
   std::optional<FaultReport> Update();
   /// Events since the last call, per actuator (a set's events name its first member and the set).
   std::vector<FdiEvent> TakeEvents();
+  /// The data gaps of the reduced FDI (EstimatorFdi::TakeDataGaps).
+  std::vector<DataGap> TakeDataGaps() { return inner_.TakeDataGaps(); }
   /// Per actuator (m).
   const std::vector<ChannelStatus>& status() const { return status_; }
   /// Dither on all m actuators (a set's dither split evenly between its members).

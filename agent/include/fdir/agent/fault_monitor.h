@@ -29,6 +29,9 @@ struct FaultMonitorOutput {
   std::vector<fdi::ChannelStatus> channels;
   /// The faults in force, when that set changed: the law re-designs for them.
   std::optional<fdi::FaultReport> report;
+  /// Stretches of the sensor stream the FDI could not use (NaN, samples missing) that ended at this
+  /// step (estimator only): nothing was concluded from them, the agent reports them.
+  std::vector<fdi::DataGap> gaps;
 };
 
 class FaultMonitor {
