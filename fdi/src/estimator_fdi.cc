@@ -55,6 +55,7 @@ void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
   field("isolation_threshold", c.isolation_threshold, 9, 1e4, "a chi^2 (2 dof); below 9 a healthy channel is isolated 1 time in 90");
   field("class_chi2", c.class_chi2, 4, 1e4, "a chi^2 (2 dof); below 4 the true class is rejected 1 time in 7");
   field("class_inflation", c.class_inflation, 1, 10, "");
+  field("class_z", c.class_z, 1, 20, "");
   field("loe_min", c.loe_min, 1e-3, 0.5, "");
   field("lost_max", c.lost_max, 0, 1, "");
   consistent(c.lost_max < 1 - c.loe_min, "lost_max", c.lost_max, "the LOE region [lost_max, 1 - loe_min] must not be empty");

@@ -138,6 +138,7 @@ struct EstimatorFdiConfig {
   double pre_window = 4.0;            ///< s of data before tau in the episode regression
   double isolation_threshold = 30.0;  ///< Wald chi^2 (2 dof) of a channel's change (P = 3e-7 healthy)
   double lost_max = 0.25;             ///< the LOE region starts here: gamma < lost_max is an indifference zone towards outage / stuck
+  double class_z = 3.0;               ///< z of the member test's "frozen value told from 0" (fdi/set_estimator_fdi.h)
   double class_chi2 = 16.0;           ///< a class region is rejected when its GLR distance exceeds this (P = exp(-chi2 / 2) per look)
   double class_inflation = 1.0;       ///< the (a, c) covariance is inflated by this^2 for the class tests (unmodelled)
   double decision_persistence = 0.25; ///< s an isolation or a class must hold before it is declared
