@@ -187,3 +187,15 @@ def duration_text(seconds):
     if seconds < 5400:
         return "%.0f min" % (seconds / 60)
     return "%d h %02d min" % (seconds // 3600, seconds % 3600 // 60)
+
+
+def delays_of(summary):
+    """(detection delay, reconfiguration delay) of the first reconfiguration, measured."""
+    recs = (summary or {}).get("reconfigurations") or []
+    if not recs:
+        return None, None
+    first = min(recs, key=lambda r: r.get("t_detected", math.inf))
+    det = first.get("t_detected", math.nan) - first.get("t_fault", math.nan)
+    rec = first.get("t_reconfigured")
+    rec = (rec - first["t_fault"]) if isinstance(rec, (int, float)) and math.isfinite(rec) else None
+    return det, rec
