@@ -10,6 +10,7 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
@@ -284,6 +285,8 @@ void AgentNode::AwaitMatched(long step) {
     return false;
   };
   while (unmatched()) {
+    SayAlive();
+    if (PlantLost()) return;  // Run() stops
     if (Clock::now() > deadline || runtime::ShutdownRequested()) {
       spdlog::warn("vehicle {}: readers for step {} not matched within {:.2f} s", id_, step, scenario_.timing.lost_timeout / 2.0);
       return;
@@ -297,8 +300,14 @@ bool AgentNode::Handshake() {
   while (!runtime::ShutdownRequested()) {
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
       if (run.state == transport::kRunning) return true;
       if (run.state == transport::kAborted || run.state == transport::kFinished) return false;
+    }
+    if (plant_watch_.Lost()) {
+      spdlog::error("vehicle {}: the plant is lost before the start: no run status for {:.2f} s", id_,
+                    plant_watch_.silent_seconds());
+      return false;
     }
     Drain();  // a fast neighbour may already be at step 0
     UpdateSubscriptions(0);  // the schedule arrives before the run starts
@@ -471,24 +480,57 @@ void AgentNode::Act(const transport::Measurement& m, const FaultMonitorOutput& f
   if (found.report) Reconfigure(m, *found.report);
 }
 
+void AgentNode::SayAlive() {
+  if (!lockstep_) return;
+  const auto now = Clock::now();
+  if (now - alive_sent_ < kAliveAfter) return;
+  transport::ParticipantStatus status;
+  status.vehicle = id_;
+  status.state = transport::kAlive;
+  status_writer_->Write(status);
+  alive_sent_ = now;
+}
+
+void AgentNode::TakeRunStatus() {
+  transport::RunStatus run;
+  while (run_reader_->Take(&run)) {
+    plant_watch_.Heard();
+    if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
+    if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
+    if (run.state == transport::kRunning || run.state == transport::kHeld)
+      for (int source : inbox_.DropLost(run.lost_mask & ~(uint64_t{1} << id_)))
+        spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant (at step {}); dropped", id_, source, run.step);
+  }
+}
+
+bool AgentNode::PlantLost() {
+  TakeRunStatus();  // a status that waited in the reader (a long re-design meanwhile) is a sign of life
+  if (!plant_watch_.Lost()) return false;
+  if (!plant_lost_logged_)
+    spdlog::error("vehicle {}: the plant is lost: no run status for {:.2f} s; stopping", id_, plant_watch_.silent_seconds());
+  plant_lost_logged_ = true;
+  return true;
+}
+
 int AgentNode::Run() {
   if (!Handshake()) {
     spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
     return exit_code::kFailed;
   }
-  const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout / 2.0)
+  // Lockstep: a neighbour's state is waited for until the plant declares it lost (it is silent for
+  // lost_timeout: the lost mask comes at once on RunStatus) and a margin more for that news; a
+  // stall shorter than lost_timeout changes nothing. Only a state that never comes while its
+  // sender lives (a lost sample) is skipped, at that step only.
+  const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout + kLossNoticeMargin)
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (PlantLost()) return exit_code::kFailed;
     if (neighbour_set_reader_) {  // a pending switch can arrive while no step is under way (plant held)
       Drain();
       ConfirmPendingMatches();
     }
-    transport::RunStatus run;
-    while (run_reader_->Take(&run)) {
-      if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
-      if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
-    }
+    TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) pending_.push_back(m);
     // In realtime a backlog is stale: act on the newest measurement only.
@@ -516,14 +558,18 @@ int AgentNode::Run() {
                      List(hood.in_neighbours), hood.pinned ? ", pinned" : "");
       }
       if (!gaps.complete()) {
-        if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
+        if (Clock::now() - *waiting_since_ < neighbour_timeout) {  // wait for more data
+          if (Clock::now() - *waiting_since_ >= kAliveAfter) SayAlive();
+          break;
+        }
         if (gaps.graph)
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
         if (lockstep_)
-          for (int source : inbox_.DropMissing(current.step))
-            spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s; dropped", id_, source,
-                         current.step, scenario_.timing.lost_timeout / 2.0);
+          for (int source : inbox_.SkipMissing(current.step))
+            spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s, and the plant has not declared "
+                         "it lost; computed without it at this step (waited for again from the next)", id_, source,
+                         current.step, std::chrono::duration<double>(neighbour_timeout).count());
       }
       // The plant says which command it held over the last step: an older one than the last sent
       // means that command came late (realtime), or was rejected.
@@ -536,8 +582,9 @@ int AgentNode::Run() {
       pending_.pop_front();
     }
     if (exit_code_ >= 0) break;
+    // At most 100 ms: the plant's liveliness and the alive signal are looked at meanwhile.
     const auto wait = pending_.empty() ? std::chrono::nanoseconds(100ms)
-                                       : std::max<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns);
+                                       : std::clamp<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns, 100ms);
     participant_->WaitForData(wait);
   }
   command_writer_->WaitForAcknowledgments(5s);

@@ -98,7 +98,7 @@ StepGaps StepInbox::Gaps(const transport::Measurement& m) {
     }
   }
   for (int source : sources_.states) {
-    if (dropped(source) || !IsWaited(source)) continue;
+    if (dropped(source) || skipped(source, m.step) || !IsWaited(source)) continue;
     const auto box = states_.find(source);
     if (box == states_.end() || !box->second.count(m.step)) gaps.states.push_back(source);
   }
@@ -119,13 +119,13 @@ StepGaps StepInbox::Gaps(const transport::Measurement& m) {
   return gaps;
 }
 
-std::vector<int> StepInbox::DropMissing(long step) {
+std::vector<int> StepInbox::SkipMissing(long step) {
   std::vector<int> newly;
   for (int source : sources_.states) {
-    if (dropped(source) || !IsWaited(source)) continue;
+    if (dropped(source) || skipped(source, step) || !IsWaited(source)) continue;
     const auto box = states_.find(source);
     if (box == states_.end() || !box->second.count(step)) {
-      dropped_.insert(source);
+      skipped_[source] = step;
       newly.push_back(source);
     }
   }
@@ -135,7 +135,7 @@ std::vector<int> StepInbox::DropMissing(long step) {
 bool StepInbox::TakeNeighbourhoodChange() { return std::exchange(neighbourhood_changed_, false); }
 
 const transport::VehicleState* StepInbox::StateAt(int source, long step) const {
-  if (dropped(source)) return nullptr;
+  if (dropped(source) || skipped(source, step)) return nullptr;
   const auto box = states_.find(source);
   if (box == states_.end()) return nullptr;
   const auto it = box->second.find(step);

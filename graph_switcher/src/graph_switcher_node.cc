@@ -54,6 +54,7 @@ bool GraphSwitcherNode::WaitForAcknowledgments(std::chrono::milliseconds timeout
 bool GraphSwitcherNode::DrainRunStatus() {
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
+    plant_watch_.Heard();
     if (run.state == transport::kRunning || run.state == transport::kHeld) running_ = true;
     if (run.state == transport::kHeld && pending_) pending_->plant_held = true;
     if (run.state == transport::kFinished || run.state == transport::kAborted) ended_ = true;
@@ -215,6 +216,13 @@ void GraphSwitcherNode::HandleCommands() {
   ServePending();
 }
 
+bool GraphSwitcherNode::PlantLost() {
+  if (!plant_watch_.Lost() || ended_) return false;
+  spdlog::error("graph_switcher: the plant is lost: no run status for {:.2f} s after step {}; stopping",
+                plant_watch_.silent_seconds(), run_.step);
+  return true;
+}
+
 int GraphSwitcherNode::Run() {
   const auto schedule = ScheduledSwitches(scenario_);
   spdlog::info("graph_switcher: {} graphs, {} scheduled switches over {} s, waiting for the team",
@@ -222,7 +230,7 @@ int GraphSwitcherNode::Run() {
   const auto deadline = Clock::now() + runtime::Seconds(scenario_.timing.start_timeout);
   // 1. Every reader of what we publish is matched (the plant, the monitor, each follower).
   while (!Matched()) {
-    if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (runtime::ShutdownRequested() || PlantLost()) return exit_code::kFailed;
     if (DrainRunStatus() || running_) {
       spdlog::error("graph_switcher: the run started (or ended) before the switcher was matched with the team");
       return exit_code::kFailed;
@@ -252,6 +260,7 @@ int GraphSwitcherNode::Run() {
   while (!running_ && !ended_) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
     DrainRunStatus();
+    if (PlantLost()) return exit_code::kFailed;
     HandleCommands();
     if (Clock::now() >= next_announce) {
       transport::ParticipantStatus status;
@@ -264,6 +273,7 @@ int GraphSwitcherNode::Run() {
   }
   if (running_) spdlog::info("graph_switcher: the run started");
   while (!DrainRunStatus() && !runtime::ShutdownRequested()) {
+    if (PlantLost()) return exit_code::kFailed;
     HandleCommands();
     participant_->WaitForData(50ms);
   }

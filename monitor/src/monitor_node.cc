@@ -1,6 +1,7 @@
 #include "fdir/monitor/monitor_node.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -96,7 +97,33 @@ void MonitorNode::Drain() {
   }
   transport::RunStatus run;
   while (run_reader_->Take(&run)) {
+    plant_watch_.Heard();
     if (run.state == transport::kRunning) running_ = true;
+    for (int id : scenario_.VehicleIds()) {
+      const uint64_t bit = uint64_t{1} << id;
+      if ((run.stalled_mask & bit) && !(stalled_mask_ & bit)) {
+        Stall st;
+        st.vehicle = id;
+        st.step = run.step;
+        st.t = run.t;
+        st.seconds = transport::kStallAfterSeconds;
+        st.end = "ongoing";
+        st.rejoined_step = -1;
+        open_stall_[id] = stalls_.size();
+        stalls_.push_back(st);
+        start_wall_[id] = run.wall_seconds - transport::kStallAfterSeconds;
+      }
+      const auto open = open_stall_.find(id);
+      if (open == open_stall_.end()) continue;
+      Stall& st = stalls_[open->second];
+      st.seconds = std::max(st.seconds, run.wall_seconds - start_wall_[id]);
+      if (!(run.stalled_mask & bit) || (run.lost_mask & bit)) {
+        st.end = (run.lost_mask & bit) ? "lost" : st.end == "rejoined" ? "rejoined" : "back";
+        events_->Note("stall", st.step, st.t, nlohmann::json{{"vehicle", id}, {"seconds", st.seconds}, {"end", st.end}});
+        open_stall_.erase(open);
+      }
+    }
+    stalled_mask_ = run.stalled_mask;
     if (run.state == transport::kFinished || run.state == transport::kAborted) final_status_ = run;
     for (int id : scenario_.VehicleIds()) {
       const uint64_t bit = uint64_t{1} << id;
@@ -127,6 +154,8 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
     outcome.last_status.t = heard_t_;
   }
   outcome.backends = options_.backends;
+  outcome.stalls = stalls_;
+  outcome.plant_lost = plant_lost_;
   outcome.provenance = options_.provenance;
   RecordingState& rec = outcome.recording;
   rec.steps_expected = scenario_.timing.Steps() + 1;
@@ -144,6 +173,8 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
     for (const auto& [a, b] : rec.missing_steps) note << " " << a << ".." << b;
     if (status == "running")
       note << " (the run is in progress: this summary is rewritten every few seconds and at the end)";
+    else if (!plant_lost_.empty())
+      note << " (plant lost: " << plant_lost_ << ")";
     else if (status != "finished")
       note << " (the run or the monitor was stopped before the end)";
     if (!gaps_.empty() || !resumed_.gaps.empty())
@@ -153,6 +184,18 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
     rec.note = note.str();
   }
   return outcome;
+}
+
+bool MonitorNode::PlantLost() {
+  if (!plant_lost_.empty()) return true;
+  if (!plant_watch_.Lost()) return false;
+  char why[160];
+  std::snprintf(why, sizeof why, "sim_plant not heard for %.2f s after step %ld (dead?): the run stopped there",
+                plant_watch_.silent_seconds(), heard_step_);
+  plant_lost_ = why;
+  spdlog::error("team_monitor: plant lost: {}; writing the partial results", plant_lost_);
+  events_->Note("plant_lost", std::max(heard_step_, 0L), heard_t_, nlohmann::json{{"reason", plant_lost_}});
+  return true;
 }
 
 int MonitorNode::Run() {
@@ -166,6 +209,10 @@ int MonitorNode::Run() {
       return exit_code::kFailed;
     }
     Drain();
+    if (PlantLost()) {
+      WriteSummary(record_, Outcome("aborted"), out_dir_ + "/summary.json");
+      return exit_code::kFailed;
+    }
     const bool ready = truth_reader_->MatchedWriters() >= 1 && telemetry_reader_->MatchedWriters() >= vehicles &&
                        run_reader_->MatchedWriters() >= 1 && status_writer_->MatchedReaders() >= 1 &&
                        fault_applied_reader_->MatchedWriters() >= 1 &&
@@ -189,6 +236,7 @@ int MonitorNode::Run() {
     if (runtime::ShutdownRequested()) break;
     std::this_thread::sleep_for(20ms);
     Drain();
+    if (PlantLost()) break;
     Stream(false);
     if (Clock::now() >= next_summary) {
       WriteSummary(record_, Outcome("running"), out_dir_ + "/summary.json");

@@ -202,6 +202,13 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
   j["lost_vehicles"] = nlohmann::json::array();
   for (int id : s.VehicleIds())
     if (lost & (uint64_t{1} << id)) j["lost_vehicles"].push_back(id);
+  j["stalls"] = nlohmann::json::array();
+  for (const Stall& st : outcome.stalls) {
+    nlohmann::json e = {{"vehicle", st.vehicle}, {"step", st.step}, {"t", st.t}, {"seconds", st.seconds}, {"end", st.end}};
+    if (st.rejoined_step >= 0) e["rejoined_step"] = st.rejoined_step;
+    j["stalls"].push_back(e);
+  }
+  if (!outcome.plant_lost.empty()) j["plant_lost"] = outcome.plant_lost;
   j["ignored_samples"] = record.ignored_samples();
   const RunProvenance& p = outcome.provenance;
   j["version"] = p.version;

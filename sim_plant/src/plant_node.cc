@@ -47,6 +47,8 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   last_answer_.assign(plant_.vehicles().size(), Clock::now());
   last_command_step_.assign(plant_.vehicles().size(), -1);
   held_step_.assign(plant_.vehicles().size(), -1);
+  stall_start_.assign(plant_.vehicles().size(), Clock::now());
+  stall_step_.assign(plant_.vehicles().size(), 0);
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -55,6 +57,8 @@ uint64_t PlantNode::lost_mask() const {
     if (v.lost) mask |= uint64_t{1} << v.id;
   return mask;
 }
+
+PlantNode::~PlantNode() { StopHeartbeat(); }
 
 void PlantNode::PublishRunStatus(int32_t state) {
   transport::RunStatus status;
@@ -65,7 +69,71 @@ void PlantNode::PublishRunStatus(int32_t state) {
   status.lost_mask = lost_mask();
   status.deadline_misses = deadline_misses_;
   status.wall_seconds = state == transport::kWaiting ? 0.0 : std::chrono::duration<double>(Clock::now() - run_start_).count();
+  status.stalled_mask = stalled_mask_;
+  const std::lock_guard lock(status_mutex_);
   status_writer_->Write(status);
+  last_status_ = status;
+  last_status_at_ = Clock::now();
+}
+
+void PlantNode::StartHeartbeat() {
+  heartbeat_ = std::thread([this] {
+    std::unique_lock lock(status_mutex_);
+    while (!heartbeat_stop_) {
+      heartbeat_wake_.wait_for(lock, kStatusPeriod);
+      if (heartbeat_stop_ || Clock::now() - last_status_at_ < kStatusPeriod) continue;
+      transport::RunStatus status = last_status_;
+      // Only the stepping thread says the plant holds for a switch (the switcher acts on kHeld).
+      if (status.state == transport::kHeld) status.state = transport::kRunning;
+      status_writer_->Write(status);
+      last_status_at_ = Clock::now();
+    }
+  });
+}
+
+void PlantNode::StopHeartbeat() {
+  {
+    const std::lock_guard lock(status_mutex_);
+    heartbeat_stop_ = true;
+  }
+  heartbeat_wake_.notify_all();
+  if (heartbeat_.joinable()) heartbeat_.join();
+}
+
+void PlantNode::DrainParticipants() {
+  transport::ParticipantStatus status;
+  while (participant_reader_->Take(&status)) {
+    if (status.state != transport::kAlive || !plant_.HasVehicle(status.vehicle)) continue;
+    last_answer_[static_cast<size_t>(plant_.index_of(status.vehicle))] = Clock::now();
+  }
+}
+
+void PlantNode::UpdateStalls(Clock::time_point step_start, Clock::time_point now) {
+  uint64_t mask = 0;
+  for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
+    const VehicleTruth& v = plant_.vehicles()[i];
+    if (v.lost || answered_.count(v.id)) continue;
+    const auto since = std::max(step_start, last_answer_[i]);
+    if (now - since < Seconds(transport::kStallAfterSeconds)) continue;
+    mask |= uint64_t{1} << v.id;
+    if (!(stalled_mask_ & (uint64_t{1} << v.id))) {
+      stall_start_[i] = since;
+      stall_step_[i] = plant_.step();
+      ++stalls_;
+      spdlog::warn("vehicle {} stalled at step {} (t = {:.3f} s): silent for {:.1f} s (lost after {} s)", v.id, plant_.step(),
+                   plant_.time(), std::chrono::duration<double>(now - since).count(), scenario_.timing.lost_timeout);
+    }
+  }
+  for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
+    const VehicleTruth& v = plant_.vehicles()[i];
+    const uint64_t bit = uint64_t{1} << v.id;
+    if ((stalled_mask_ & bit) && !(mask & bit))
+      spdlog::info("vehicle {} {} after a stall of {:.2f} s from step {}", v.id, v.lost ? "lost" : "back",
+                   std::chrono::duration<double>(now - stall_start_[i]).count(), stall_step_[i]);
+  }
+  if (mask == stalled_mask_) return;
+  stalled_mask_ = mask;
+  PublishRunStatus(transport::kRunning);  // at once: the monitor records the stall's start and end
 }
 
 bool PlantNode::WaitForTeam() {
@@ -244,7 +312,10 @@ void PlantNode::DrainCommands() {
 }
 
 bool PlantNode::CollectLockstep() {
-  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
+  // A vehicle is lost when silent for lost_timeout: no command for this step and no kAlive (an
+  // agent waiting for a stalled neighbour says it is alive), counted from the step's start.
+  const auto step_start = Clock::now();
+  const auto timeout = Seconds(scenario_.timing.lost_timeout);
   auto live_all_answered = [&] {
     for (const auto& v : plant_.vehicles())
       if (!v.lost && !answered_.count(v.id)) return false;
@@ -256,23 +327,34 @@ bool PlantNode::CollectLockstep() {
   auto next_status = Clock::now() + 100ms;
   while (!live_all_answered()) {
     if (runtime::ShutdownRequested()) return false;
+    DrainParticipants();
     const auto now = Clock::now();
-    if (now >= next_status) {
+    auto next_loss = now + 100ms;
+    bool lost_now = false;
+    for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
+      const VehicleTruth& v = plant_.vehicles()[i];
+      if (v.lost || answered_.count(v.id)) continue;
+      const auto loss_at = std::max(step_start, last_answer_[i]) + timeout;
+      if (now >= loss_at) {
+        spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): silent for {} s", v.id, plant_.step(), plant_.time(),
+                     scenario_.timing.lost_timeout);
+        plant_.MarkLost(v.id);
+        lost_now = true;
+      } else {
+        next_loss = std::min(next_loss, loss_at);
+      }
+    }
+    UpdateStalls(step_start, now);
+    // The vehicles waiting for the lost one learn of it at once, not at the next step.
+    if (lost_now || now >= next_status) {
       PublishRunStatus(transport::kRunning);
       next_status = now + 100ms;
     }
-    if (now >= deadline) {
-      for (const auto& v : plant_.vehicles())
-        if (!v.lost && !answered_.count(v.id)) {
-          spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
-                       scenario_.timing.lost_timeout);
-          plant_.MarkLost(v.id);
-        }
-      break;
-    }
-    participant_->WaitForData(std::min<std::chrono::nanoseconds>(deadline - now, 100ms));
+    if (live_all_answered()) break;
+    participant_->WaitForData(std::max<std::chrono::nanoseconds>(next_loss - Clock::now(), 1ms));
     DrainCommands();
   }
+  UpdateStalls(step_start, Clock::now());
   return true;
 }
 
@@ -284,6 +366,8 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
     DrainCommands();
   }
   const auto now = Clock::now();
+  DrainParticipants();
+  UpdateStalls(run_start_, now);  // realtime: silence counts from the last command
   for (size_t i = 0; i < plant_.vehicles().size(); ++i) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
@@ -348,7 +432,9 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
 int PlantNode::Run() {
   spdlog::info("sim_plant: {} vehicles, {} steps of {} s, mode {}, waiting for the team", plant_.vehicles().size(), steps_total_,
                plant_.control_period(), scenario::TimeModeName(scenario_.timing.mode));
+  StartHeartbeat();
   if (!WaitForTeam()) {
+    StopHeartbeat();  // from here on only kAborted goes out
     // A process that failed at start-up may have spoken before the others were discovered: keep
     // announcing the abort (volatile samples reach only matched readers) until everyone left
     // listens, for at most a second, so nobody waits for start_timeout.
@@ -416,6 +502,7 @@ int PlantNode::Run() {
       next_status = publish_start + 100ms;
     }
   }
+  StopHeartbeat();  // the end marker is the last status: no heartbeat after it
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
   // A command that came too late still gets an answer, so its operator is not left waiting.
   HandleFaultCommands(completed ? "the mission has ended" : "the mission was aborted");
@@ -425,6 +512,8 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (stalls_ > 0) spdlog::warn("sim_plant: {} stall(s) of a vehicle (silent for {} s or more, not lost)", stalls_,
+                                transport::kStallAfterSeconds);
   if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);
   const double steps = std::max<double>(1.0, static_cast<double>(plant_.step()));
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };

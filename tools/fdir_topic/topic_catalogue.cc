@@ -14,7 +14,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Command, vehicle, step, m, u)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlantTruth, vehicle, step, t, n, x, m, u_commanded, u_applied)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificate, reason)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds, stalled_mask)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode, m, fault_type, effectiveness, bound,
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
                                    certificate, design_mode, certified)

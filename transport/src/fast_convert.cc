@@ -123,6 +123,7 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.lost_mask, fast.lost_mask());
   visit(plain.deadline_misses, fast.deadline_misses());
   visit(plain.wall_seconds, fast.wall_seconds());
+  visit(plain.stalled_mask, fast.stalled_mask());
   visit(plain.run_id, fast.run_id());
 }
 

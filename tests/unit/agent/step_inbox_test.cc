@@ -118,12 +118,21 @@ TEST(StepInbox, LostNeighbourIsNotWaitedForAndNotUsed) {
   EXPECT_TRUE(inbox.dropped(1));
 }
 
-TEST(StepInbox, SilentNeighbourIsDroppedAfterTheWait) {
+TEST(StepInbox, SilentNeighbourIsSkippedAtThatStepOnlyAndTakenBack) {
   StepInbox inbox(2, Sources(), {0, true, {1}});
   inbox.AddState(0, State(0, 5));
   EXPECT_FALSE(inbox.Gaps(Step(5)).complete());
-  EXPECT_EQ(inbox.DropMissing(5), std::vector<int>{1});
+  EXPECT_EQ(inbox.SkipMissing(5), std::vector<int>{1});
   EXPECT_TRUE(inbox.Gaps(Step(5)).complete());
+  inbox.AddState(1, State(1, 5));  // late: not used at the step it was skipped at
+  EXPECT_EQ(inbox.StateAt(1, 5), nullptr);
+  EXPECT_FALSE(inbox.dropped(1));
+  inbox.Prune(6);
+  inbox.AddState(0, State(0, 6));
+  EXPECT_EQ(inbox.Gaps(Step(6)).states, std::vector<int>{1});  // waited for again
+  inbox.AddState(1, State(1, 6));
+  EXPECT_TRUE(inbox.Gaps(Step(6)).complete());
+  ASSERT_NE(inbox.StateAt(1, 6), nullptr);  // taken back
 }
 
 TEST(StepInbox, WaitsForTheFdirReportsAStateAnnounces) {
@@ -230,9 +239,9 @@ TEST(StepInbox, SwitchingWaitsOnlyForTheLeaderAndTheInNeighboursInForce) {
   inbox.AddState(1, State(1, 10));
   EXPECT_EQ(inbox.Gaps(Step(10, 0, 1)).states, std::vector<int>{3});
   EXPECT_EQ(inbox.Waited(), (std::vector<int>{0, 3}));
-  // Only a waited source can be dropped for silence.
-  EXPECT_EQ(inbox.DropMissing(10), std::vector<int>{3});
-  EXPECT_FALSE(inbox.dropped(1));
+  // Only a waited source is skipped for silence.
+  EXPECT_EQ(inbox.SkipMissing(10), std::vector<int>{3});
+  EXPECT_FALSE(inbox.skipped(1, 10));
 }
 
 TEST(StepInbox, LateHeardFollowerCountsOnlyReportsFromTheFirstStepItIsWaitedFor) {

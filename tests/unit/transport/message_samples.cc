@@ -144,6 +144,7 @@ RunStatus MakeRunStatus(int seed) {
   s.lost_mask = Mask(seed);
   s.deadline_misses = Int64(seed, 5);
   s.wall_seconds = Real(seed, 6);
+  s.stalled_mask = Mask(seed + 7);
   s.run_id = kSampleRun;
   return s;
 }
@@ -357,6 +358,7 @@ void ExpectSame(const RunStatus& expected, const RunStatus& actual) {
   EXPECT_EQ(expected.lost_mask, actual.lost_mask);
   EXPECT_EQ(expected.deadline_misses, actual.deadline_misses);
   EXPECT_EQ(expected.wall_seconds, actual.wall_seconds);
+  EXPECT_EQ(expected.stalled_mask, actual.stalled_mask);
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 

@@ -9,9 +9,12 @@
 // holds everything step k needs, applies its neighbours' FDIR reports, runs its
 // fault monitor (a classified fault re-designs the law), computes its command
 // and publishes Command(k) to the plant and Telemetry(k) to the monitor.
-//   lockstep: it waits for every neighbour's step-k state; a neighbour silent
-//             for half of timing.lost_timeout, or declared lost by the plant,
-//             is dropped from its neighbour set for the rest of the run.
+//   lockstep: it waits for every neighbour's step-k state until the plant
+//             declares that neighbour lost (silent for timing.lost_timeout), and
+//             then drops it for the rest of the run; meanwhile it tells the plant
+//             it is alive (ParticipantStatus kAlive), so a stall of one vehicle
+//             shorter than lost_timeout changes no number. A state that never
+//             comes while its sender lives is skipped at that step only.
 //   realtime: it waits at most half a (warped) control period, then uses the
 //             newest state it has of each neighbour.
 #pragma once
@@ -29,6 +32,7 @@
 #include "fdir/agent/fault_monitor.h"
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/vehicle_law.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
 
@@ -79,6 +83,15 @@ class AgentNode {
   /// A fault report: re-design, then an FDIR report of the outcome.
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
+  /// Lockstep, while it waits: ParticipantStatus kAlive to the plant, every kAliveAfter at most.
+  void SayAlive();
+  /// Running: takes the plant's RunStatus samples (the end of the run, the lost mask at once).
+  void TakeRunStatus();
+  /// Running: true (logged once) when the plant has not been heard for runtime::kPlantSilence.
+  bool PlantLost();
+  static constexpr std::chrono::milliseconds kAliveAfter{200};
+  /// Lockstep: how much longer than lost_timeout a neighbour is waited for (the plant's loss news).
+  static constexpr double kLossNoticeMargin = 1.0;
   LawInput InputFor(const transport::Measurement& m, const Eigen::VectorXd& x) const;
   /// Switching topology: makes the readers (states and FDIR reports) those of the vehicles needed
   /// from step `step` on: the leader, the in-neighbours of the graph in force at `step` and of the
@@ -144,6 +157,9 @@ class AgentNode {
   std::set<int> confirmed_pending_;  // seqs of pending switches confirmed to the switcher
   long subscribed_for_ = 0;          // the step of the last UpdateSubscriptions
   std::map<int, long> samples_from_;  // state samples taken per source (logged at the end)
+  runtime::PlantWatch plant_watch_;
+  bool plant_lost_logged_ = false;
+  std::chrono::steady_clock::time_point alive_sent_{};
 };
 
 }  // namespace fdir::agent

@@ -19,9 +19,11 @@
 //     The same in every process, whatever the timing of discovery;
 //   * oracle FDI: the plant's fault-log records of this vehicle up to step k
 //     (Measurement.faults_applied) have arrived.
-// A source is dropped when the plant declares it lost (Measurement.lost_mask)
-// or, in lockstep, when the agent's wait for step k runs out (DropMissing).
-// A dropped source is no longer waited for, and its states are not used.
+// A source is dropped when the plant declares it lost (Measurement.lost_mask or
+// RunStatus.lost_mask): it is no longer waited for, and its states are not used.
+// In lockstep, when the agent's wait for step k runs out (SkipMissing), a source
+// without a state for k is skipped at step k only: step k + 1 waits for it again,
+// so a neighbour that was late (or stalled) is taken back.
 #pragma once
 
 #include <cstdint>
@@ -94,9 +96,9 @@ class StepInbox {
   /// What step `m.step` still waits for. When the step's neighbour set has
   /// arrived it is put in force first (see `neighbourhood`).
   StepGaps Gaps(const transport::Measurement& m);
-  /// Lockstep, after the wait ran out: drops every source with no state for
-  /// `step`; returns them.
-  std::vector<int> DropMissing(long step);
+  /// Lockstep, after the wait ran out: every source with no state for `step` is skipped at that
+  /// step (not waited for, not used); later steps wait for it again. Returns them.
+  std::vector<int> SkipMissing(long step);
   /// True once Gaps put a neighbour set in force that differs from the previous one
   /// (cleared by the call).
   bool TakeNeighbourhoodChange();
@@ -120,6 +122,10 @@ class StepInbox {
   void Prune(long step);
 
   bool dropped(int source) const { return dropped_.count(source) > 0; }
+  bool skipped(int source, long step) const {
+    const auto it = skipped_.find(source);
+    return it != skipped_.end() && it->second == step;
+  }
   const std::set<int>& dropped_sources() const { return dropped_; }
 
  private:
@@ -136,6 +142,7 @@ class StepInbox {
   std::map<int, std::map<long, transport::VehicleState>> states_;  // per source, by step
   std::map<int, transport::VehicleState> newest_;                  // per source
   std::set<int> dropped_;
+  std::map<int, long> skipped_;  // per source: the step it was skipped at (SkipMissing)
   long pruned_before_ = 0;                                          // steps below this are computed
   std::map<int, std::deque<transport::FdirStatus>> fdir_pending_;  // per source, not yet applied
   std::map<int, int32_t> fdir_taken_;                               // per source, applied so far

@@ -12,6 +12,8 @@
 // not confirm.
 #pragma once
 
+#include "fdir/runtime/plant_watch.h"
+
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -38,6 +40,8 @@ class GraphSwitcherNode {
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout);
   /// Takes RunStatus samples; true once the plant has announced the end.
   bool DrainRunStatus();
+  /// Running or starting: true (logged) when the plant has not been heard for kPlantSilence.
+  bool PlantLost();
   void HandleCommands();
   /// The answer to `command` now (a refusal, or acceptance without confirmations to wait for), or
   /// none: it waits, pending, for its followers' confirmations (ServePending answers it).
@@ -58,6 +62,7 @@ class GraphSwitcherNode {
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Reader<transport::GraphSwitchCommand>> command_reader_;
+  runtime::PlantWatch plant_watch_;  // a dead plant is noticed by its silence (runtime/plant_watch.h)
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> confirm_reader_;  // followers' kMatched
   struct PendingSwitch {
     transport::GraphSwitchCommand command;

@@ -107,7 +107,13 @@ struct ParticipantStatus {
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 inline constexpr int32_t kMonitorId = -1;
-enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4 };
+/// kAlive (lockstep, agent -> plant): still there, waiting for its neighbours; the plant's silence
+/// clock for the vehicle restarts (a vehicle is lost when silent, not when it waits for one that is).
+/// kRejoined (agent restarted mid-run -> plant, monitor): its endpoints are matched, it takes up the
+/// step in progress; graph_seq carries the step its persisted state is of.
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4, kAlive = 5, kRejoined = 6 };
+/// How long a vehicle may be silent before the plant counts a stall (RunStatus.stalled_mask).
+inline constexpr double kStallAfterSeconds = 1.0;
 
 /// Plant -> everyone (topic kRunStatusTopic): the run's phase and clock.
 struct RunStatus {
@@ -118,6 +124,9 @@ struct RunStatus {
   uint64_t lost_mask = 0;
   int64_t deadline_misses = 0;
   double wall_seconds = 0.0; // wall time from start to finish of the stepping
+  // bit j set: vehicle j has been silent (no command, no kAlive) for kStallAfter or longer and is
+  // not (yet) lost: a stall, tolerated up to timing.lost_timeout.
+  uint64_t stalled_mask = 0;
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 /// kHeld (lockstep): running, but held before step `step` until a pending operator switch is given

@@ -9,6 +9,7 @@
 #include "fdir/monitor/results_writer.h"
 #include "fdir/monitor/run_record.h"
 #include "fdir/monitor/run_stream.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::monitor {
@@ -34,6 +35,8 @@ class MonitorNode {
  private:
   void Drain();
   void Stream(bool final);
+  /// True (and plant_lost_ says why, logged) once the plant has not been heard for kPlantSilence.
+  bool PlantLost();
   RunOutcome Outcome(const std::string& status) const;
 
   const scenario::Scenario& scenario_;
@@ -61,6 +64,12 @@ class MonitorNode {
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::optional<transport::RunStatus> final_status_;
   bool running_ = false;
+  uint64_t stalled_mask_ = 0;              // latest the plant announced
+  std::vector<Stall> stalls_;              // every stall so far (the open ones "ongoing")
+  std::map<int, size_t> open_stall_;       // vehicle -> its entry in stalls_ while it lasts
+  std::map<int, double> start_wall_;       // vehicle -> plant wall seconds its open stall's silence began
+  runtime::PlantWatch plant_watch_;
+  std::string plant_lost_;                 // set when the plant is no longer heard
 };
 
 }  // namespace fdir::monitor

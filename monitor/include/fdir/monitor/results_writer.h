@@ -30,6 +30,17 @@ struct RecordingState {
   std::string note;              // what is missing and why, in words (empty when complete)
 };
 
+/// A vehicle silent for kStallAfterSeconds or more (RunStatus.stalled_mask): tolerated up to
+/// timing.lost_timeout, after which the plant declares it lost.
+struct Stall {
+  int vehicle = 0;
+  long step = 0;         // the step the plant waited at when the silence became a stall
+  double t = 0.0;        // its simulated time
+  double seconds = 0.0;  // wall seconds silent, from the silence's start (the plant's clock)
+  std::string end;       // "back" (it answered again), "rejoined" (a restarted agent took over), "lost", "ongoing"
+  long rejoined_step = -1;  // "rejoined": the step the restarted agent took up
+};
+
 struct RunOutcome {
   std::string status;              // "finished" | "aborted" | "running" (a partial summary written during the run)
   transport::RunStatus last_status;  // the plant's final RunStatus
@@ -37,6 +48,8 @@ struct RunOutcome {
   std::vector<TeamCheck> team_checks;  // VerifyTeam(record): empty where it does not apply
   RunProvenance provenance;
   RecordingState recording;
+  std::vector<Stall> stalls;       // in the order they began
+  std::string plant_lost;          // the plant was not heard any more: why the run stopped (empty: it was)
 };
 
 /// Lowercase hex SHA-256 of the file's bytes. @throws std::runtime_error naming the file.

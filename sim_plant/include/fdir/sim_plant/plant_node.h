@@ -3,8 +3,12 @@
 // Per step k (both modes): apply the faults due at t_k, publish every
 // vehicle's Measurement(k), collect Command(k), publish PlantTruth(k), advance.
 //   lockstep: step k+1 starts only when every live vehicle's Command(k) has
-//             arrived; a vehicle silent for timing.lost_timeout wall seconds is
-//             declared lost (zero command from then on) and the run goes on;
+//             arrived; a vehicle silent for timing.lost_timeout wall seconds (no
+//             command, no ParticipantStatus kAlive: an agent that waits for a
+//             stalled neighbour says it is alive) is declared lost (zero command
+//             from then on), the lost mask goes out at once and the run goes on
+//             with the others; a shorter silence (kStallAfterSeconds or more) is
+//             a stall, flagged in RunStatus.stalled_mask while it lasts;
 //             with timing.max_warp, step k+1 also waits for wall time (k+1) dt / max_warp.
 //   realtime: step k+1 starts at wall time (k+1) dt / warp; a vehicle whose
 //             Command(k) is late keeps its previous command (zero-order hold)
@@ -12,7 +16,10 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,6 +34,7 @@ namespace fdir::sim_plant {
 class PlantNode {
  public:
   PlantNode(const scenario::Scenario& scenario, transport::Participant* participant);
+  ~PlantNode();
 
   /// Runs the whole mission. Returns 0 when the mission ran to its end (lost
   /// vehicles included), 1 when it was aborted (start-up timeout, signal).
@@ -35,6 +43,16 @@ class PlantNode {
  private:
   bool WaitForTeam();
   void PublishRunStatus(int32_t state);
+  /// The liveliness every other process watches (runtime/plant_watch.h): from start-up to the end a
+  /// thread of its own republishes the last RunStatus whenever the stepping thread has published
+  /// none for kStatusPeriod (a step blocked in a write to a dead monitor still says the plant lives).
+  void StartHeartbeat();
+  void StopHeartbeat();
+  /// Takes the ParticipantStatus samples of the run: kAlive restarts the vehicle's silence clock.
+  void DrainParticipants();
+  /// The vehicles silent for kStallAfterSeconds or more at `now` (not lost, not answered), given the
+  /// step's start; publishes RunStatus at once when the set changes and logs each stall's end.
+  void UpdateStalls(std::chrono::steady_clock::time_point step_start, std::chrono::steady_clock::time_point now);
   void PublishMeasurements();
   void DrainCommands();
   bool CollectLockstep();   // false when interrupted
@@ -90,6 +108,18 @@ class PlantNode {
   long rejected_commands_ = 0;
   long truth_dropped_ = 0;  // truth samples no monitor took (TryWrite timed out)
   std::chrono::steady_clock::time_point run_start_;
+  uint64_t stalled_mask_ = 0;
+  std::vector<std::chrono::steady_clock::time_point> stall_start_;  // per vehicle index: its silence's start
+  std::vector<long> stall_step_;                                     // per vehicle index: the step it stalled at
+  long stalls_ = 0;
+  // Heartbeat: the last RunStatus published (guarded with the writer by status_mutex_).
+  static constexpr std::chrono::milliseconds kStatusPeriod{100};
+  std::mutex status_mutex_;
+  std::condition_variable heartbeat_wake_;
+  bool heartbeat_stop_ = false;
+  transport::RunStatus last_status_{};
+  std::chrono::steady_clock::time_point last_status_at_{};
+  std::thread heartbeat_;
 };
 
 }  // namespace fdir::sim_plant
