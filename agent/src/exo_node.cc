@@ -46,6 +46,7 @@ int ExoNode::Run() {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
       if (run.state == transport::kRunning) running = true;
       if (run.state == transport::kAborted || run.state == transport::kFinished) {
         spdlog::error("exo node {}: the run did not start (aborted)", id_);
@@ -58,6 +59,10 @@ int ExoNode::Run() {
       status.state = transport::kReady;
       status_writer_->Write(status);
       next_announce = Clock::now() + 100ms;
+    }
+    if (!running && plant_watch_.Lost()) {
+      spdlog::error("exo node {}: the plant is lost before the start: no run status for {:.2f} s", id_, plant_watch_.silent_seconds());
+      return exit_code::kFailed;
     }
     if (!running) participant_->WaitForData(20ms);
   }
@@ -81,8 +86,13 @@ int ExoNode::Run() {
     }
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
       if (run.state == transport::kFinished) exit = exit_code::kOk;
       if (run.state == transport::kAborted) exit = exit_code::kFailed;
+    }
+    if (exit < 0 && plant_watch_.Lost()) {
+      spdlog::error("exo node {}: the plant is lost: no run status for {:.2f} s; stopping", id_, plant_watch_.silent_seconds());
+      return exit_code::kFailed;
     }
     if (exit < 0) participant_->WaitForData(100ms);
   }

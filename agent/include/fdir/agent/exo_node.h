@@ -11,6 +11,7 @@
 
 #include "fdir/agent/vehicle_law.h"
 #include "fdir/scenario/scenario.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::agent {
@@ -35,6 +36,7 @@ class ExoNode {
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Writer<transport::VehicleState>> state_writer_;
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
+  runtime::PlantWatch plant_watch_;  // a dead plant is noticed by its silence
 };
 
 }  // namespace fdir::agent
