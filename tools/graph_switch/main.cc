@@ -6,8 +6,9 @@
 //
 // --scenario (optional) checks the name against topology.graphs before anything is sent.
 // Exit status (exit_codes.h): 0 accepted (the seq and the time it acts from are printed), 1
-// rejected (the reason is printed; nothing changed), 2 bad command line, 3 no graph_switcher
-// answered (discovery within --timeout seconds, default 10, then 3 s for the answer).
+// rejected (the reason is printed; nothing changed), 2 bad command line, 3 "no switcher": no
+// graph_switcher answered (discovery within --timeout seconds, default 10, then 3 s for the answer;
+// a killed switcher is silent: at most --timeout + 4.5 s in all).
 #include <chrono>
 #include <iostream>
 
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   CLI::App app{"graph_switch: asks the graph_switcher of a running team to put one of the scenario's graphs in force"};
   runtime::ConfigureApp(app, "graph_switch",
                         "Exit status: 0 accepted, 1 rejected (the reason is printed; nothing changed), 2 bad command line,\n"
-                        "3 no graph_switcher answered (discovery within --timeout seconds, then 3 s for the answer).");
+                        "3 no switcher: no graph_switcher answered (discovery within --timeout seconds, then 3 s for the answer).");
   runtime::ProcessOptions options;
   runtime::AddSharedFlags(app, &options, runtime::kParticipantFlags | runtime::kScenarioFlag);
   app.get_option("--scenario")->description("optional: check the graph name against its topology.graphs first");
@@ -58,11 +59,13 @@ int main(int argc, char** argv) {
     switch (runtime::SendRequest(*participant, transport::kGraphSwitchCommandTopic, transport::kGraphSwitchAckTopic, command,
                                  timing, &ack)) {
       case runtime::RequestOutcome::kNoServer:
-        std::cerr << "graph_switch: no graph_switcher found in DDS domain " << options.participant.domain_id << " within "
-                  << timeout_s << " s\n";
+        std::cerr << "graph_switch: no switcher: no graph_switcher found in DDS domain " << options.participant.domain_id
+                  << " within " << timeout_s << " s; nothing was switched\n";
         return exit_code::kNoAnswer;
       case runtime::RequestOutcome::kNoAnswer:
-        std::cerr << "graph_switch: the graph_switcher did not answer within 3 s\n";
+        // A killed switcher stays matched until the DDS lease runs out: it is found, and is silent.
+        std::cerr << "graph_switch: no switcher: the graph_switcher did not answer within 3 s (dead or stopped?); "
+                     "nothing was switched\n";
         return exit_code::kNoAnswer;
       case runtime::RequestOutcome::kAnswered:
         break;
