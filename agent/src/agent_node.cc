@@ -348,7 +348,16 @@ void AgentNode::WriteFdir(const transport::FdirStatus& status) {
 }
 
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
-  const supervisor_free::ReconfigurationResult result = law_->Reconfigure(report);
+  supervisor_free::ReconfigurationResult result;
+  try {
+    result = law_->Reconfigure(report);
+  } catch (const std::exception& e) {
+    // A report the design cannot take (every actuator lost: nothing to reconfigure with, or a
+    // design that fails) leaves the law untouched: the gain in force stays, reported uncertified.
+    result = supervisor_free::ReconfigurationResult{};
+    result.status = supervisor_free::DesignStatus::kUncertified;
+    result.message = e.what();
+  }
   const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
     spdlog::info("vehicle {}: reconfigured at t = {:.3f} s ({} mode, {:.3f} ms), certificate max Re eig = {:.5f}", id_,
