@@ -342,6 +342,52 @@ void AgentNode::PublishState(const transport::Measurement& m) {
   state_writer_->Write(s);
 }
 
+void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
+  std::vector<int> lost;
+  for (int id : scenario_.VehicleIds())
+    if (topology_lost_ & (uint64_t{1} << id)) lost.push_back(id);
+  if (scenario_.topology.Switching()) {
+    // The graph in force changes with the schedule: the switched design covers every graph.
+    spdlog::info("vehicle {}: vehicle(s){} lost under a switching topology: no re-design", id_, List(lost));
+    return;
+  }
+  const supervisor_free::Graph remaining = supervisor_free::WithoutVehicles(scenario::GraphOf(scenario_), lost);
+  const bool tree = view_.leader ? supervisor_free::HasSpanningTreeRootedAt(remaining, *view_.leader)
+                                 : supervisor_free::HasSpanningTree(remaining);
+  if (!tree)
+    spdlog::error("vehicle {}: without vehicle(s){} the graph has no spanning tree{}: the team cannot reach consensus", id_,
+                  List(lost), view_.leader ? " rooted at the leader" : "");
+  if (!fault_monitor_) return;  // the leader designs nothing from the graph
+  std::optional<supervisor_free::ReconfigurationResult> result;
+  try {
+    result = law_->OnTopology(remaining);
+  } catch (const std::exception& e) {
+    result = supervisor_free::ReconfigurationResult{};
+    result->status = supervisor_free::DesignStatus::kUncertified;
+    result->message = e.what();
+  }
+  if (!result) return;  // its rows did not change
+  const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
+  if (certified)
+    spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
+                 "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
+                 result->solve_ms, result->certificate.margin);
+  else
+    spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
+                  "gain ({})", id_, List(lost), m.t, result->message);
+  // The same report as after a fault: the loop now in force, with the faults it was designed for.
+  transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
+                                                runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
+  fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
+  report.t_reported = m.t;
+  runtime::PackFaults(report, &s);
+  s.t_reconfigured = certified ? m.t : std::nan("");
+  s.solve_ms = result->solve_ms;
+  if (certified) s.design_mode = runtime::DesignModeCode(result->mode_used);
+  s.certified = certified ? 1 : 0;
+  WriteFdir(s);
+}
+
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
   fdir_writer_->Write(status);
   ++fdir_reports_published_;
@@ -358,6 +404,7 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
     result.status = supervisor_free::DesignStatus::kUncertified;
     result.message = e.what();
   }
+  last_report_ = report;
   const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
     spdlog::info("vehicle {}: reconfigured at t = {:.3f} s ({} mode, {:.3f} ms), certificate max Re eig = {:.5f}", id_,
@@ -552,6 +599,11 @@ int AgentNode::Run() {
       }
       for (int source : inbox_.DropLost(current.lost_mask))
         spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant; dropped", id_, source);
+      // Before this step's state goes out: its FDIR report count covers a re-design for the loss.
+      if (const uint64_t others = current.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
+        topology_lost_ = others;
+        OnVehiclesLost(current);
+      }
       if (state_published_step_ < current.step) {
         PublishState(current);
         state_published_step_ = current.step;

@@ -1,5 +1,8 @@
 #include "fdir/agent/gain_designer.h"
 
+#include <map>
+#include <utility>
+
 #include "fdir/scenario/graph_checks.h"
 #include "supervisor_free/design_error.h"
 #include "supervisor_free/riccati.h"
@@ -39,6 +42,12 @@ std::string GainDesigner::healthy_method() const {
 supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
                                                                  supervisor_free::ReconfigurationMode preferred) {
   auto result = supervisor_free::ReconfigureAgent(context_, faults, preferred);
+  faults_ = faults;
+  Adopt(result);
+  return result;
+}
+
+void GainDesigner::Adopt(const supervisor_free::ReconfigurationResult& result) {
   if (result.status == supervisor_free::DesignStatus::kCertified) {
     gains_ = {result.K, result.FF, result.ubar};
     certificate_ = result.certificate.margin;
@@ -48,6 +57,34 @@ supervisor_free::ReconfigurationResult GainDesigner::Reconfigure(const std::vect
     context_.ubar_current = result.ubar;
     B_eff_ = result.B_eff;
   }
+}
+
+std::optional<supervisor_free::ReconfigurationResult> GainDesigner::OnTopology(
+    const supervisor_free::Graph& remaining, supervisor_free::ReconfigurationMode preferred) {
+  const supervisor_free::LocalRows rows = supervisor_free::LocalRowsOf(remaining, context_.rows.self);
+  // Rows_i by (row vehicle, column vehicle): a lost vehicle no row touches only drops a zero column.
+  auto entries = [](const supervisor_free::LocalRows& r) {
+    std::map<std::pair<int, int>, double> out;
+    for (Eigen::Index k = 0; k < r.rows.rows(); ++k)
+      for (Eigen::Index c = 0; c < r.rows.cols(); ++c)
+        if (r.rows(k, c) != 0.0)
+          out[{k == 0 ? r.self : r.neighbours[static_cast<size_t>(k - 1)], r.columns[static_cast<size_t>(c)]}] = r.rows(k, c);
+    return out;
+  };
+  if (rows.neighbours == context_.rows.neighbours && rows.pinning == context_.rows.pinning &&
+      entries(rows) == entries(context_.rows))
+    return std::nullopt;
+  if (rows.degree <= 0.0)
+    throw supervisor_free::DesignError("vehicle " + std::to_string(rows.self) +
+                                       ": no in-neighbour and no leader left in the remaining graph");
+  std::vector<supervisor_free::NeighbourState> kept;
+  for (int id : rows.neighbours)
+    for (const auto& neighbour : context_.neighbours)
+      if (neighbour.id == id) kept.push_back(neighbour);
+  context_.rows = rows;  // the graph has changed, whatever the design below gives
+  context_.neighbours = std::move(kept);
+  auto result = supervisor_free::ReconfigureAgent(context_, faults_, preferred);
+  Adopt(result);
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -11,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fdir/monitor/team_verification.h"
+#include "fdir/scenario/graph_checks.h"
+#include "supervisor_free/graph.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
@@ -129,6 +132,7 @@ void MonitorNode::Drain() {
       const uint64_t bit = uint64_t{1} << id;
       if ((run.lost_mask & bit) && !(lost_mask_ & bit)) events_->Loss(id, run.step, run.t);
     }
+    if ((run.lost_mask | lost_mask_) != lost_mask_) CheckRemainingGraph(run.lost_mask | lost_mask_, run.step, run.t);
     lost_mask_ |= run.lost_mask;
     heard_step_ = std::max<long>(heard_step_, run.step);
     heard_t_ = std::max(heard_t_, run.t);
@@ -155,6 +159,7 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
   }
   outcome.backends = options_.backends;
   outcome.stalls = stalls_;
+  outcome.topology = topology_;
   outcome.plant_lost = plant_lost_;
   outcome.provenance = options_.provenance;
   RecordingState& rec = outcome.recording;
@@ -184,6 +189,27 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
     rec.note = note.str();
   }
   return outcome;
+}
+
+void MonitorNode::CheckRemainingGraph(uint64_t lost_mask, long step, double t) {
+  std::vector<int> lost;
+  for (int id : scenario_.VehicleIds())
+    if (lost_mask & (uint64_t{1} << id)) lost.push_back(id);
+  // The graph in force: the scenario's, or the newest switched-to graph recorded.
+  supervisor_free::Graph graph = scenario::GraphOf(scenario_);
+  const auto switches = record_.GraphSwitches();
+  if (!switches.empty()) {
+    const auto& g = switches.back();
+    graph = scenario_.GraphNamed(std::string(g.name.data(), strnlen(g.name.data(), g.name.size())));
+  }
+  const supervisor_free::Graph remaining = supervisor_free::WithoutVehicles(graph, lost);
+  const std::optional<int> root = scenario_.RootId();
+  const bool tree = root ? supervisor_free::HasSpanningTreeRootedAt(remaining, *root) : supervisor_free::HasSpanningTree(remaining);
+  topology_ = TopologyAfterLoss{lost, tree, step, t};
+  if (tree) return;
+  spdlog::error("team_monitor: from step {} (t = {:.3f} s) the graph without the lost vehicle(s) has no spanning tree{}: "
+                "the team cannot reach consensus", step, t, root ? " rooted at the leader" : "");
+  events_->Note("no_spanning_tree", step, t, nlohmann::json{{"lost", lost}});
 }
 
 bool MonitorNode::PlantLost() {

@@ -209,6 +209,9 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     j["stalls"].push_back(e);
   }
   if (!outcome.plant_lost.empty()) j["plant_lost"] = outcome.plant_lost;
+  if (outcome.topology)
+    j["topology_after_loss"] = {{"lost", outcome.topology->lost}, {"spanning_tree", outcome.topology->spanning_tree},
+                                {"step", outcome.topology->step}, {"t", outcome.topology->t}};
   j["ignored_samples"] = record.ignored_samples();
   const RunProvenance& p = outcome.provenance;
   j["version"] = p.version;

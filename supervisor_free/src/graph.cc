@@ -135,6 +135,18 @@ Graph WithoutLeader(const Graph& graph) {
   return out;
 }
 
+Graph WithoutVehicles(const Graph& graph, const std::vector<int>& gone) {
+  auto is_gone = [&](int id) { return std::find(gone.begin(), gone.end(), id) != gone.end(); };
+  Graph out;
+  out.undirected = graph.undirected;
+  out.leader = graph.leader;
+  for (int id : FollowerIds(graph))  // followers that were only pinned stay, as in WithoutLeader
+    if (!is_gone(id)) out.vehicles.push_back(id);
+  for (const Edge& e : graph.edges)
+    if (!is_gone(e.from) && !is_gone(e.to)) out.edges.push_back(e);
+  return out;
+}
+
 bool HasSpanningTreeRootedAt(const Graph& graph, int root) {
   const Topology t = Build(graph);
   if (!IsLeader(t, root) && !t.Has(root))

@@ -12,7 +12,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
              estimator_fdi ch3_oracle_ordering ch5_oracle_ordering startup_failure scenario_injection
              design_file_containment neighbour_subscriptions ch4_recovery ch4_lockstep_determinism ch6_regulation
              ch6_mixed_dimensions killed_monitor topic_tool interrupt operator_switch_confirmed two_runs_one_domain
-             killed_plant stalled_agent dead_switcher every_actuator_lost)
+             killed_plant stalled_agent dead_switcher every_actuator_lost lost_neighbour_topology)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
   set_tests_properties(integration.${name} PROPERTIES

@@ -32,6 +32,12 @@ runtime::LoopInForce Ch3FollowerLaw::Loop() const {
   return {designer_.gains().K, designer_.lyapunov(), designer_.certificate()};
 }
 
+std::optional<supervisor_free::ReconfigurationResult> Ch3FollowerLaw::OnTopology(const supervisor_free::Graph& remaining) {
+  auto result = designer_.OnTopology(remaining, preferred_);
+  if (result && result->status == supervisor_free::DesignStatus::kCertified) controller_.SetGains(designer_.gains());
+  return result;
+}
+
 void Ch3FollowerLaw::OnNeighbourLoop(int source, const runtime::NeighbourLoop& loop) {
   designer_.UpdateNeighbour(source, loop.B_eff, loop.K, Eigen::VectorXd());
 }

@@ -78,6 +78,11 @@ Eigen::MatrixXd LaplacianOf(const Graph& graph);
 /// The same graph with the leader and its edges removed (LL version of an LF team).
 Graph WithoutLeader(const Graph& graph);
 
+/// `graph` without the vehicles `gone` (lost ones): their edges go with them. A gone leader stays
+/// the graph's leader with no edges, so no spanning tree is rooted at it; ids not in the graph are
+/// ignored.
+Graph WithoutVehicles(const Graph& graph, const std::vector<int>& gone);
+
 /// True iff every follower/agent is reachable from `root` along directed edges (from -> to).
 /// `root` may be the leader. @throws DesignError if root is not in the graph.
 bool HasSpanningTreeRootedAt(const Graph& graph, int root);

@@ -141,3 +141,20 @@ TEST(Graph, RejectsInvalidInput) {
 
 }  // namespace
 }  // namespace fdir::supervisor_free
+
+TEST(Graph, WithoutLostVehicles) {
+  // Follower 5 hears only 3: losing 3 leaves 5 cut off; losing 5 leaves a spanning tree.
+  const Graph without5 = WithoutVehicles(CaseGraphLF(), {5});
+  EXPECT_EQ(FollowerIds(without5), (std::vector<int>{1, 2, 3, 4, 6}));
+  EXPECT_TRUE(HasSpanningTreeRootedAt(without5, 0));
+  EXPECT_EQ(LocalRowsOf(without5, 3).degree, 4.0);  // 0, 1, 2, 4 (was 5 with vehicle 5)
+  const Graph without3 = WithoutVehicles(CaseGraphLF(), {3});
+  EXPECT_EQ(without3.edges.size(), 4u);  // 1-4, 1-6, 2-6, 0-6
+  EXPECT_EQ(FollowerIds(without3), (std::vector<int>{1, 2, 4, 5, 6}));
+  EXPECT_FALSE(HasSpanningTreeRootedAt(without3, 0));
+  // A lost leader roots nothing; leaderless, the rest may still agree among themselves.
+  const Graph no_leader = WithoutVehicles(CaseGraphLF(), {0});
+  EXPECT_FALSE(HasSpanningTreeRootedAt(no_leader, 0));
+  EXPECT_TRUE(HasSpanningTree(WithoutLeader(no_leader)));
+  EXPECT_EQ(WithoutVehicles(CaseGraphLF(), {42}).edges.size(), CaseGraphLF().edges.size());
+}

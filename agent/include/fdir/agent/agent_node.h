@@ -83,6 +83,10 @@ class AgentNode {
   /// A fault report: re-design, then an FDIR report of the outcome.
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
+  /// The plant's lost mask changed (topology_lost_): the graph without the lost vehicles is this
+  /// vehicle's graph from step m on. Says when it has no spanning tree; a follower whose rows
+  /// change re-designs (VehicleLaw::OnTopology, certified only) and reports the loop in force.
+  void OnVehiclesLost(const transport::Measurement& m);
   /// Lockstep, while it waits: ParticipantStatus kAlive to the plant, every kAliveAfter at most.
   void SayAlive();
   /// Running: takes the plant's RunStatus samples (the end of the run, the lost mask at once).
@@ -159,6 +163,8 @@ class AgentNode {
   std::map<int, long> samples_from_;  // state samples taken per source (logged at the end)
   runtime::PlantWatch plant_watch_;
   bool plant_lost_logged_ = false;
+  uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
+  std::optional<fdi::FaultReport> last_report_;  // the faults the last re-design was for
   std::chrono::steady_clock::time_point alive_sent_{};
 };
 

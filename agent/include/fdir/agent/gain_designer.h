@@ -9,6 +9,7 @@
 // gain is kept and the result says `uncertified`.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,12 +45,25 @@ class GainDesigner {
   supervisor_free::ReconfigurationResult Reconfigure(const std::vector<supervisor_free::ActuatorFault>& faults,
                                                      supervisor_free::ReconfigurationMode preferred);
 
+  /// Vehicles were lost: `remaining` is the graph without them. When this agent's local rows
+  /// differ there (a lost in-neighbour, or a neighbour of its own lost one), its context takes them
+  /// (the lost neighbours' loops go) and it re-designs for the faults last reported, with the same
+  /// local certificate: certified, the new gains are in force on return; else the gain in force is
+  /// kept (the result says why). nullopt: its rows are unchanged, nothing done.
+  /// @throws supervisor_free::DesignError when no rows remain (no neighbour and not pinned).
+  std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining,
+                                                                   supervisor_free::ReconfigurationMode preferred);
+
  private:
+  /// A certified result's gains, certificate and loop go in force (the context follows).
+  void Adopt(const supervisor_free::ReconfigurationResult& result);
+
   supervisor_free::HealthyDesign healthy_;
   supervisor_free::AgentDesignContext context_;
   FollowerGains gains_;
   Eigen::MatrixXd B_eff_;
   double certificate_ = 0.0;
+  std::vector<supervisor_free::ActuatorFault> faults_;  // the faults last reported (in force)
 };
 
 /// Leader tracking gain K_L = -R^-1 B' Ric(A, B, Q, R) (m x n).

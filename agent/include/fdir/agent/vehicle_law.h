@@ -76,6 +76,14 @@ class VehicleLaw {
     (void)source;
     (void)loop;
   }
+  /// Vehicles were lost; `remaining` is the graph without them. A law whose design rests on its
+  /// local rows of the graph (chapter 3) re-designs for them (the new gain only when certified,
+  /// else the gain in force stays) and returns the result; nullopt: nothing to re-design (its rows
+  /// are unchanged, or the method's design covers the change: the default).
+  virtual std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining) {
+    (void)remaining;
+    return std::nullopt;
+  }
 };
 
 /// True when every follower takes the leader's shared state (x_0, u_0: the feed-forward k_i0 u_0 of

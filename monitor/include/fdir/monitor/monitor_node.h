@@ -37,6 +37,9 @@ class MonitorNode {
   void Stream(bool final);
   /// True (and plant_lost_ says why, logged) once the plant has not been heard for kPlantSilence.
   bool PlantLost();
+  /// Vehicles were lost: the graph in force without them; says (log, event) when it has no
+  /// spanning tree (rooted at the leader, in a leader-follower team). Kept for summary.json.
+  void CheckRemainingGraph(uint64_t lost_mask, long step, double t);
   RunOutcome Outcome(const std::string& status) const;
 
   const scenario::Scenario& scenario_;
@@ -70,6 +73,7 @@ class MonitorNode {
   std::map<int, double> start_wall_;       // vehicle -> plant wall seconds its open stall's silence began
   runtime::PlantWatch plant_watch_;
   std::string plant_lost_;                 // set when the plant is no longer heard
+  std::optional<TopologyAfterLoss> topology_;  // after the newest loss
 };
 
 }  // namespace fdir::monitor

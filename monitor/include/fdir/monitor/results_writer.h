@@ -2,6 +2,7 @@
 // summary.json, trajectory.csv and the PNG plots (drawn with gnuplot).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +42,14 @@ struct Stall {
   long rejoined_step = -1;  // "rejoined": the step the restarted agent took up
 };
 
+/// The graph that remains after vehicles were lost (the newest loss).
+struct TopologyAfterLoss {
+  std::vector<int> lost;      // every vehicle lost so far
+  bool spanning_tree = true;  // rooted at the leader (leader-follower), any root (leaderless)
+  long step = 0;              // of the newest loss
+  double t = 0.0;
+};
+
 struct RunOutcome {
   std::string status;              // "finished" | "aborted" | "running" (a partial summary written during the run)
   transport::RunStatus last_status;  // the plant's final RunStatus
@@ -50,6 +59,7 @@ struct RunOutcome {
   RecordingState recording;
   std::vector<Stall> stalls;       // in the order they began
   std::string plant_lost;          // the plant was not heard any more: why the run stopped (empty: it was)
+  std::optional<TopologyAfterLoss> topology;  // set once a vehicle was lost
 };
 
 /// Lowercase hex SHA-256 of the file's bytes. @throws std::runtime_error naming the file.

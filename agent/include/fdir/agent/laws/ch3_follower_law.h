@@ -2,8 +2,9 @@
 //   u_i = K_i e_i + FF_i u_0 + ubar_i,  e_i = g_i0 (x_i - x_0) + sum_{j in N_i} (x_i - x_j),
 // the healthy gain of Theorem 3.1 designed at start-up and, after a fault
 // report, the on-line re-design of GainDesigner (docs/design/ch3.md §5-§7),
-// which uses the reconfigured loops its neighbours reported. It shares its
-// real state x_i.
+// which uses the reconfigured loops its neighbours reported; after a lost
+// vehicle, the same re-design for its rows of the graph that remains. It
+// shares its real state x_i.
 #pragma once
 
 #include "fdir/agent/gain_designer.h"
@@ -23,6 +24,7 @@ class Ch3FollowerLaw final : public VehicleLaw {
   runtime::LoopInForce Loop() const override;
   double certificate() const override { return designer_.certificate(); }
   void OnNeighbourLoop(int source, const runtime::NeighbourLoop& loop) override;
+  std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining) override;
 
  private:
   GainDesigner designer_;
