@@ -7,4 +7,5 @@ float64 t
 uint64 lost_mask
 int64 deadline_misses
 float64 wall_seconds
+uint64 stalled_mask  # bit j: vehicle j silent for kStallAfterSeconds (1 s) or more, not yet lost
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)
