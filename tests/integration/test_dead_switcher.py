@@ -15,8 +15,8 @@ BOUND = 2.0 + 2.0 + 1.0 + 3.0 + 2.0  # the tool's waits, and 2 s to start a DDS 
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, switching_scenario.text(duration="200.0"))
-    proc = harness.start_run(path, tmp + "/out", domain, max_warp=15.0, extra=["--shared-domain"])
+    path = harness.write_scenario(tmp, switching_scenario.text(duration="120.0"))
+    proc = harness.start_run(path, tmp + "/out", domain, max_warp=20.0, extra=["--shared-domain"])
     harness.check(proc.poll() is None, "the run ended before the switcher could be killed")
     with open(tmp + "/out/pids.json") as f:
         os.kill(json.load(f)["graph_switcher"], signal.SIGKILL)
