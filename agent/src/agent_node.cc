@@ -11,6 +11,7 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
@@ -291,6 +292,8 @@ void AgentNode::AwaitMatched(long step) {
     return which;
   };
   for (std::string which = unmatched(); !which.empty(); which = unmatched()) {
+    SayAlive();
+    if (PlantLost()) return;  // Run() stops
     if (Clock::now() > deadline || runtime::ShutdownRequested()) {
       spdlog::warn("vehicle {}: readers for step {} not matched within {:.2f} s:{}", id_, step, scenario_.timing.lost_timeout / 2.0,
                    which);
@@ -305,8 +308,14 @@ bool AgentNode::Handshake() {
   while (!runtime::ShutdownRequested()) {
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
       if (run.state == transport::kRunning) return true;
       if (run.state == transport::kAborted || run.state == transport::kFinished) return false;
+    }
+    if (plant_watch_.Lost()) {
+      spdlog::error("vehicle {}: the plant is lost before the start: no run status for {:.2f} s", id_,
+                    plant_watch_.silent_seconds());
+      return false;
     }
     Drain();  // a fast neighbour may already be at step 0
     UpdateSubscriptions(0);  // the schedule arrives before the run starts
@@ -339,6 +348,52 @@ void AgentNode::PublishState(const transport::Measurement& m) {
   }
   s.fdir_reports = fdir_reports_published_;
   state_writer_->Write(s);
+}
+
+void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
+  std::vector<int> lost;
+  for (int id : scenario_.VehicleIds())
+    if (topology_lost_ & (uint64_t{1} << id)) lost.push_back(id);
+  if (scenario_.topology.Switching()) {
+    // The graph in force changes with the schedule: the switched design covers every graph.
+    spdlog::info("vehicle {}: vehicle(s){} lost under a switching topology: no re-design", id_, List(lost));
+    return;
+  }
+  const supervisor_free::Graph remaining = supervisor_free::WithoutVehicles(scenario::GraphOf(scenario_), lost);
+  const bool tree = view_.leader ? supervisor_free::HasSpanningTreeRootedAt(remaining, *view_.leader)
+                                 : supervisor_free::HasSpanningTree(remaining);
+  if (!tree)
+    spdlog::error("vehicle {}: without vehicle(s){} the graph has no spanning tree{}: the team cannot reach consensus", id_,
+                  List(lost), view_.leader ? " rooted at the leader" : "");
+  if (!fault_monitor_) return;  // the leader designs nothing from the graph
+  std::optional<supervisor_free::ReconfigurationResult> result;
+  try {
+    result = law_->OnTopology(remaining, last_report_ ? last_report_->faults : std::vector<supervisor_free::ActuatorFault>{});
+  } catch (const std::exception& e) {
+    result = supervisor_free::ReconfigurationResult{};
+    result->status = supervisor_free::DesignStatus::kUncertified;
+    result->message = e.what();
+  }
+  if (!result) return;  // its rows did not change
+  const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
+  if (certified)
+    spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
+                 "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
+                 result->solve_ms, result->certificate.margin);
+  else
+    spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
+                  "gain ({})", id_, List(lost), m.t, result->message);
+  // The same report as after a fault: the loop now in force, with the faults it was designed for.
+  transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
+                                                runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
+  fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
+  report.t_reported = m.t;
+  runtime::PackFaults(report, &s);
+  s.t_reconfigured = certified ? m.t : std::nan("");
+  s.solve_ms = result->solve_ms;
+  if (certified) s.design_mode = runtime::DesignModeCode(result->mode_used);
+  s.certified = certified ? 1 : 0;
+  WriteFdir(s);
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
@@ -394,11 +449,21 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
   if (report.probe_time > 0.0)
     spdlog::info("vehicle {}: FDI dither so far: {:.2f} s, energy {:.4g} (input units^2 s, in J through u_feedback)", id_,
                  report.probe_time, report.probe_energy);
-  if (TeamCertifiable* team = law_->team_certifiable(); team && team_cert_) {
-    ReconfigureWithTeam(m, report, *team);
-    return;
+  last_report_ = report;
+  supervisor_free::ReconfigurationResult result;
+  try {
+    if (TeamCertifiable* team = law_->team_certifiable(); team && team_cert_) {
+      ReconfigureWithTeam(m, report, *team);
+      return;
+    }
+    result = law_->Reconfigure(report);
+  } catch (const std::exception& e) {
+    // A report the design cannot take (every actuator lost: nothing to reconfigure with, or a
+    // design that fails) leaves the law untouched: the gain in force stays, reported uncertified.
+    result = supervisor_free::ReconfigurationResult{};
+    result.status = supervisor_free::DesignStatus::kUncertified;
+    result.message = e.what();
   }
-  const supervisor_free::ReconfigurationResult result = law_->Reconfigure(report);
   const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
     spdlog::info("vehicle {}: reconfigured at t = {:.3f} s ({} mode, {:.3f} ms), certificate max Re eig = {:.5f}", id_,
@@ -533,24 +598,57 @@ void AgentNode::Act(const transport::Measurement& m, const FaultMonitorOutput& f
   if (found.report) Reconfigure(m, *found.report);
 }
 
+void AgentNode::SayAlive() {
+  if (!lockstep_) return;
+  const auto now = Clock::now();
+  if (now - alive_sent_ < kAliveAfter) return;
+  transport::ParticipantStatus status;
+  status.vehicle = id_;
+  status.state = transport::kAlive;
+  status_writer_->Write(status);
+  alive_sent_ = now;
+}
+
+void AgentNode::TakeRunStatus() {
+  transport::RunStatus run;
+  while (run_reader_->Take(&run)) {
+    plant_watch_.Heard();
+    if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
+    if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
+    if (run.state == transport::kRunning || run.state == transport::kHeld)
+      for (int source : inbox_.DropLost(run.lost_mask & ~(uint64_t{1} << id_)))
+        spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant (at step {}); dropped", id_, source, run.step);
+  }
+}
+
+bool AgentNode::PlantLost() {
+  TakeRunStatus();  // a status that waited in the reader (a long re-design meanwhile) is a sign of life
+  if (!plant_watch_.Lost()) return false;
+  if (!plant_lost_logged_)
+    spdlog::error("vehicle {}: the plant is lost: no run status for {:.2f} s; stopping", id_, plant_watch_.silent_seconds());
+  plant_lost_logged_ = true;
+  return true;
+}
+
 int AgentNode::Run() {
   if (!Handshake()) {
     spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
     return exit_code::kFailed;
   }
-  const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout / 2.0)
+  // Lockstep: a neighbour's state is waited for until the plant declares it lost (it is silent for
+  // lost_timeout: the lost mask comes at once on RunStatus) and a margin more for that news; a
+  // stall shorter than lost_timeout changes nothing. Only a state that never comes while its
+  // sender lives (a lost sample) is skipped, at that step only.
+  const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout + kLossNoticeMargin)
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (PlantLost()) return exit_code::kFailed;
     if (neighbour_set_reader_) {  // a pending switch can arrive while no step is under way (plant held)
       Drain();
       ConfirmPendingMatches();
     }
-    transport::RunStatus run;
-    while (run_reader_->Take(&run)) {
-      if (run.state == transport::kFinished) exit_code_ = exit_code::kOk;
-      if (run.state == transport::kAborted) exit_code_ = exit_code::kFailed;
-    }
+    TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
       newest_measurement_step_ = std::max<long>(newest_measurement_step_, m.step);
@@ -568,6 +666,11 @@ int AgentNode::Run() {
       }
       for (int source : inbox_.DropLost(current.lost_mask))
         spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant; dropped", id_, source);
+      // Before this step's state goes out: its FDIR report count covers a re-design for the loss.
+      if (const uint64_t others = current.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
+        topology_lost_ = others;
+        OnVehiclesLost(current);
+      }
       if (state_published_step_ < current.step) {
         PublishState(current);
         state_published_step_ = current.step;
@@ -583,14 +686,18 @@ int AgentNode::Run() {
                      List(hood.in_neighbours), hood.pinned ? ", pinned" : "");
       }
       if (!gaps.complete()) {
-        if (Clock::now() - *waiting_since_ < neighbour_timeout) break;  // wait for more data
+        if (Clock::now() - *waiting_since_ < neighbour_timeout) {  // wait for more data
+          if (Clock::now() - *waiting_since_ >= kAliveAfter) SayAlive();
+          break;
+        }
         if (gaps.graph)
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
         if (lockstep_)
-          for (int source : inbox_.DropMissing(current.step))
-            spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s; dropped", id_, source,
-                         current.step, scenario_.timing.lost_timeout / 2.0);
+          for (int source : inbox_.SkipMissing(current.step))
+            spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s, and the plant has not declared "
+                         "it lost; computed without it at this step (waited for again from the next)", id_, source,
+                         current.step, std::chrono::duration<double>(neighbour_timeout).count());
       }
       // The plant says which command it held over the last step: an older one than the last sent
       // means that command came late (realtime), or was rejected.
@@ -603,8 +710,9 @@ int AgentNode::Run() {
       pending_.pop_front();
     }
     if (exit_code_ >= 0) break;
+    // At most 100 ms: the plant's liveliness and the alive signal are looked at meanwhile.
     const auto wait = pending_.empty() ? std::chrono::nanoseconds(100ms)
-                                       : std::max<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns);
+                                       : std::clamp<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns, 100ms);
     participant_->WaitForData(wait);
   }
   command_writer_->WaitForAcknowledgments(5s);

@@ -15,7 +15,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Command, vehicle, step, m, u, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlantTruth, vehicle, step, t, n, x, m, u_commanded, u_applied, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificate, reason, run_id)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds,
+                                   stalled_mask, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode, m, fault_type, effectiveness, bound,
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
                                    certificate, design_mode, certified, team_margin, team_state,

@@ -9,9 +9,12 @@
 // holds everything step k needs, applies its neighbours' FDIR reports, runs its
 // fault monitor (a classified fault re-designs the law), computes its command
 // and publishes Command(k) to the plant and Telemetry(k) to the monitor.
-//   lockstep: it waits for every neighbour's step-k state; a neighbour silent
-//             for half of timing.lost_timeout, or declared lost by the plant,
-//             is dropped from its neighbour set for the rest of the run.
+//   lockstep: it waits for every neighbour's step-k state until the plant
+//             declares that neighbour lost (silent for timing.lost_timeout), and
+//             then drops it for the rest of the run; meanwhile it tells the plant
+//             it is alive (ParticipantStatus kAlive), so a stall of one vehicle
+//             shorter than lost_timeout changes no number. A state that never
+//             comes while its sender lives is skipped at that step only.
 //   realtime: it waits at most half a (warped) control period, then uses the
 //             newest state it has of each neighbour.
 #pragma once
@@ -30,6 +33,7 @@
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
+#include "fdir/runtime/plant_watch.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
 
@@ -80,6 +84,19 @@ class AgentNode {
   /// A fault report: re-design, then an FDIR report of the outcome.
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
   void WriteFdir(const transport::FdirStatus& status);
+  /// The plant's lost mask changed (topology_lost_): the graph without the lost vehicles is this
+  /// vehicle's graph from step m on. Says when it has no spanning tree; a follower whose rows
+  /// change re-designs (VehicleLaw::OnTopology, certified only) and reports the loop in force.
+  void OnVehiclesLost(const transport::Measurement& m);
+  /// Lockstep, while it waits: ParticipantStatus kAlive to the plant, every kAliveAfter at most.
+  void SayAlive();
+  /// Running: takes the plant's RunStatus samples (the end of the run, the lost mask at once).
+  void TakeRunStatus();
+  /// Running: true (logged once) when the plant has not been heard for runtime::kPlantSilence.
+  bool PlantLost();
+  static constexpr std::chrono::milliseconds kAliveAfter{200};
+  /// Lockstep: how much longer than lost_timeout a neighbour is waited for (the plant's loss news).
+  static constexpr double kLossNoticeMargin = 1.0;
   LawInput InputFor(const transport::Measurement& m, const Eigen::VectorXd& x) const;
   /// Switching topology: makes the readers (states and FDIR reports) those of the vehicles needed
   /// from step `step` on: the leader, the in-neighbours of the graph in force at `step` and of the
@@ -151,6 +168,11 @@ class AgentNode {
   /// Reconfigure with the team certificate: design, let the team certify (search if rejected),
   /// adopt only what the team committed, report what is in force and why.
   void ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law);
+  runtime::PlantWatch plant_watch_;
+  bool plant_lost_logged_ = false;
+  uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
+  std::optional<fdi::FaultReport> last_report_;  // the faults the last re-design was for
+  std::chrono::steady_clock::time_point alive_sent_{};
 };
 
 }  // namespace fdir::agent

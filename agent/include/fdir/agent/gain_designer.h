@@ -9,6 +9,7 @@
 // gain is kept and the result says `uncertified`.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,16 @@ class GainDesigner {
   /// ... and putting a certified result in force (its K may be a team-searched gain; nothing
   /// changes for an uncertified result).
   void Adopt(const supervisor_free::ReconfigurationResult& result);
+
+  /// Vehicles were lost: `remaining` is the graph without them. When this agent's local rows
+  /// differ there (a lost in-neighbour, or a neighbour of its own lost one), its context takes them
+  /// (the lost neighbours' loops go) and it re-designs for `faults` (the faults last reported), with the same
+  /// local certificate: certified, the new gains are in force on return; else the gain in force is
+  /// kept (the result says why). nullopt: its rows are unchanged, nothing done.
+  /// @throws supervisor_free::DesignError when no rows remain (no neighbour and not pinned).
+  std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining,
+                                                                   const std::vector<supervisor_free::ActuatorFault>& faults,
+                                                                   supervisor_free::ReconfigurationMode preferred);
 
  private:
   supervisor_free::HealthyDesign healthy_;

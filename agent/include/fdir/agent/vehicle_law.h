@@ -94,6 +94,17 @@ class VehicleLaw {
   }
   /// Non-null for a law whose re-designs the team certifies before they act (chapter 3).
   virtual TeamCertifiable* team_certifiable() { return nullptr; }
+  /// Vehicles were lost; `remaining` is the graph without them, `faults` this vehicle's faults last
+  /// reported. A law whose design rests on its local rows of the graph (chapter 3) re-designs for
+  /// them (the new gain only when certified,
+  /// else the gain in force stays) and returns the result; nullopt: nothing to re-design (its rows
+  /// are unchanged, or the method's design covers the change: the default).
+  virtual std::optional<supervisor_free::ReconfigurationResult> OnTopology(
+      const supervisor_free::Graph& remaining, const std::vector<supervisor_free::ActuatorFault>& faults) {
+    (void)remaining;
+    (void)faults;
+    return std::nullopt;
+  }
 };
 
 /// True when every follower takes the leader's shared state (x_0, u_0: the feed-forward k_i0 u_0 of

@@ -2,8 +2,9 @@
 //   u_i = K_i e_i + FF_i u_0 + ubar_i,  e_i = g_i0 (x_i - x_0) + sum_{j in N_i} (x_i - x_j),
 // the healthy gain of Theorem 3.1 designed at start-up and, after a fault
 // report, the on-line re-design of GainDesigner (docs/design/ch3.md §5-§7),
-// which uses the reconfigured loops its neighbours reported. It shares its
-// real state x_i. With actuator limits (models' u_max) a re-design whose stuck
+// which uses the reconfigured loops its neighbours reported; after a lost
+// vehicle, the same re-design for its rows of the graph that remains. It
+// shares its real state x_i. With actuator limits (models' u_max) a re-design whose stuck
 // compensation needs more than u_max on a usable channel is refused with the
 // reason (docs/design/team_certificate.md §5); without limits nothing changes.
 #pragma once
@@ -31,6 +32,8 @@ class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
   supervisor_free::ReconfigurationResult Design(const fdi::FaultReport& report) const override;
   void Adopt(const supervisor_free::ReconfigurationResult& result) override;
   Eigen::MatrixXd HealthyGain() const override { return designer_.healthy().K; }
+  std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining,
+                                                                  const std::vector<supervisor_free::ActuatorFault>& faults) override;
 
  private:
   GainDesigner designer_;
