@@ -1,6 +1,8 @@
 # Unit tests (GoogleTest) per library, and distributed integration tests that
 # launch the real processes on localhost through launch_scripts/run_scenario.
 include(GoogleTest)
+# Listing a test binary's tests at build time may take more than the default 5 s on a loaded machine.
+set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_TIMEOUT 60)
 
 foreach(dir unit/supervisor_free unit/transport unit/runtime unit/scenario unit/sim_plant unit/agent unit/monitor unit/fdi unit/fdir_design unit/baseline unit/security integration ros2)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -139,9 +139,6 @@ TEST(Graph, RejectsInvalidInput) {
   EXPECT_FALSE(HasSpanningTreeRootedAt(g, 1));
 }
 
-}  // namespace
-}  // namespace fdir::supervisor_free
-
 TEST(Graph, WithoutLostVehicles) {
   // Follower 5 hears only 3: losing 3 leaves 5 cut off; losing 5 leaves a spanning tree.
   const Graph without5 = WithoutVehicles(CaseGraphLF(), {5});
@@ -158,3 +155,6 @@ TEST(Graph, WithoutLostVehicles) {
   EXPECT_TRUE(HasSpanningTree(WithoutLeader(no_leader)));
   EXPECT_EQ(WithoutVehicles(CaseGraphLF(), {42}).edges.size(), CaseGraphLF().edges.size());
 }
+
+}  // namespace
+}  // namespace fdir::supervisor_free
