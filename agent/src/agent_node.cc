@@ -198,11 +198,11 @@ std::vector<int> AgentNode::NeededAround(long step, long lead) const {
 
 bool AgentNode::Audit(int source, const transport::VehicleState& s) {
   if (!neighbour_set_reader_) return true;
-  // Lockstep: a reader created before Command(k) cannot have been written to, after it existed,
-  // with a state of a step before k: such a sample is the writer's history, retransmitted to the
-  // new (volatile) reader; it is not used.
+  // Lockstep: a reader is created for steps from reader_from_step_ on; a state of an earlier step
+  // is the writer's history, handed to the new reader (transient-local states) or written while it
+  // was created, and is never used.
   if (const auto from = reader_from_step_.find(source);
-      lockstep_ && from != reader_from_step_.end() && s.step < from->second - 1) {
+      lockstep_ && from != reader_from_step_.end() && s.step < from->second) {
     ++historical_states_;
     return false;
   }
