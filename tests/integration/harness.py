@@ -47,9 +47,18 @@ def write_scenario(directory, text, filename="scenario.yaml"):
     return path
 
 
-def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
+def own_domain(domain, extra, probe):
+    """Each test owns its DDS domain, so run_scenario need not listen 3 s for another run before each
+    launch (--shared-domain); probe=True keeps that listen (the tests of it)."""
+    if probe or domain == "auto" or "--shared-domain" in extra:
+        return list(extra)
+    return list(extra) + ["--shared-domain"]
+
+
+def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900, probe=False):
     """Runs run_scenario; returns (exit status, summary dict or None, stderr+stdout)."""
-    cmd = [sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain), "--dds", dds] + list(extra)
+    cmd = [sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain), "--dds", dds] + \
+        own_domain(domain, extra, probe)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     summary = None
     path = os.path.join(out_dir, "summary.json")
@@ -59,7 +68,7 @@ def run(scenario_path, out_dir, domain, dds="cyclone", extra=(), timeout=900):
     return proc.returncode, summary, proc.stdout + proc.stderr
 
 
-def start_run(scenario_path, out_dir, domain, max_warp, extra=()):
+def start_run(scenario_path, out_dir, domain, max_warp, extra=(), probe=False):
     """Starts run_scenario in the background; returns once the monitor records (the team runs).
 
     A lockstep run goes as fast as the machine allows, so a test that sends
@@ -67,7 +76,7 @@ def start_run(scenario_path, out_dir, domain, max_warp, extra=()):
     must still be going when the commands arrive, however fast or loaded the
     machine is."""
     proc = subprocess.Popen([sys.executable, RUN_SCENARIO, scenario_path, "--out", out_dir, "--domain", str(domain),
-                             "--max-warp", str(max_warp)] + list(extra),
+                             "--max-warp", str(max_warp)] + own_domain(domain, extra, probe),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = os.path.join(out_dir, "logs", "team_monitor.log")
     deadline = time.monotonic() + 120

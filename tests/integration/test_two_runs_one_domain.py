@@ -20,7 +20,7 @@ def solo_and_beside(domain, tmp):
         run_a = json.load(f)["run_id"]
 
     started = time.monotonic()
-    rc, _, out = harness.run(b, tmp + "/b_refused", domain)
+    rc, _, out = harness.run(b, tmp + "/b_refused", domain, probe=True)
     waited = time.monotonic() - started
     harness.check(rc == 2, "a second run on a domain in use exited %d, expected 2 (refused):\n%s" % (rc, out))
     harness.check("another run" in out and run_a in out, "the refusal does not name run A (%s):\n%s" % (run_a, out))
