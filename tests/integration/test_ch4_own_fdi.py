@@ -10,22 +10,10 @@ import os
 import re
 
 import harness
+from ch4_measures import surge_error
 
 T_FAULT = 15.0  # scenario 2 has them at 25 s: moved earlier to keep the test short (the team is at cruise from 10 s)
 DURATION = 30.0
-
-
-def surge_error(rows, t_from):
-    """max over followers and t >= t_from of |u_i - u_0| / |u_0|."""
-    lead = {r["t"]: r["x1"] for r in rows[0]}
-    worst = 0.0
-    for vid, series in rows.items():
-        if vid == 0:
-            continue
-        for r in series:
-            if r["t"] >= t_from and abs(lead.get(r["t"], 0.0)) > 1e-9:
-                worst = max(worst, abs(r["x1"] - lead[r["t"]]) / abs(lead[r["t"]]))
-    return worst
 
 
 def agent_log(out_dir, vehicle):

@@ -4,19 +4,7 @@ follower's surge within 10 % of the leader's at the end -- and scenario 1 (no re
 stays outside the criterion with its tracking errors growing. Missions shortened to 60 s
 (the reference is at 1.5 m/s from 50 s: the leader moves well away from rest)."""
 import harness
-
-
-def surge_error(rows, t_from):
-    """max over followers and t >= t_from of |u_i - u_0| / |u_0|."""
-    lead = {r["t"]: r["x1"] for r in rows[0]}
-    worst = 0.0
-    for vid, series in rows.items():
-        if vid == 0:
-            continue
-        for r in series:
-            if r["t"] >= t_from and abs(lead.get(r["t"], 0.0)) > 1e-9:
-                worst = max(worst, abs(r["x1"] - lead[r["t"]]) / abs(lead[r["t"]]))
-    return worst
+from ch4_measures import surge_error
 
 
 def xi_norm(rows, vid, t):

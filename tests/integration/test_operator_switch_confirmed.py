@@ -19,6 +19,13 @@ import switching_scenario
 H = 0.05  # the scenario's control period
 
 
+# In-neighbours of each follower in G2 (undirected: both ends of an edge hear each other).
+G2_IN = {}
+for a, b in ((0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 6), (6, 1)):
+    G2_IN.setdefault(a, set()).add(b)
+    G2_IN.setdefault(b, set()).add(a)
+
+
 def follower_logs(out):
     return {v: open(os.path.join(out, "logs", "auv_agent_%d.log" % v)).read() for v in range(1, 7)}
 
@@ -70,8 +77,12 @@ def test(domain, tmp):
         harness.check("readers of pending graph %d matched" % seq in text, "vehicle %d did not confirm:\n%s" % (v, text))
         changes = [int(k) for k in re.findall(r"graph %d in force from step (\d+)" % seq, text)]
         harness.check(changes == [step], "vehicle %d: graph %d in force from steps %s, acknowledged %d" % (v, seq, changes, step))
-        foreign = re.findall(r"from vehicles not in-neighbours \(current or announced\) (\d+)", text)
-        harness.check(foreign == ["0"], "vehicle %d: foreign state samples %s" % (v, foreign))
+        # A state of the switch's new in-neighbour (in G2) taken between the acknowledgement and the
+        # switch is early, not foreign: the transient-local writer hands it to the reader made for the
+        # pending switch. A state from any other vehicle, or after the switch, is foreign.
+        early = re.findall(r"state of step (\d+) received from vehicle (\d+), not an in-neighbour", text)
+        wrong = [(k, j) for k, j in early if int(k) >= step or int(j) not in G2_IN.get(v, set())]
+        harness.check(not wrong, "vehicle %d: foreign state samples (step, vehicle) %s" % (v, wrong))
     print("refused with follower 4 stopped (figures = undisturbed run); accepted: seq %d acts from step %d "
           "(t = %.2f s) in every follower" % (seq, step, t_apply))
 
