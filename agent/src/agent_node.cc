@@ -384,16 +384,9 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
     spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
                   "gain ({})", id_, List(lost), m.t, result->message);
   // The same report as after a fault: the loop now in force, with the faults it was designed for.
-  transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
-                                                runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
   fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
   report.t_reported = m.t;
-  runtime::PackFaults(report, &s);
-  s.t_reconfigured = certified ? m.t : std::nan("");
-  s.solve_ms = result->solve_ms;
-  if (certified) s.design_mode = runtime::DesignModeCode(result->mode_used);
-  s.certified = certified ? 1 : 0;
-  WriteFdir(s);
+  WriteFdir(RedesignStatus(m, report, *result));
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
@@ -423,13 +416,9 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
   else
     spdlog::error("vehicle {}: no team-certified gain for the reported faults at t = {:.3f} s: {} ({} team certificates, "
                   "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
-  transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
-                                                runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
-  runtime::PackFaults(report, &s);
-  s.t_reconfigured = certified ? report.t_reported : std::nan("");
-  s.solve_ms = local.solve_ms;
-  if (certified) s.design_mode = runtime::DesignModeCode(d.adopted.mode_used);
-  s.certified = certified ? 1 : 0;
+  supervisor_free::ReconfigurationResult reported = d.adopted;
+  reported.solve_ms = local.solve_ms;  // the local design's time; the team's is in the log
+  transport::FdirStatus s = RedesignStatus(m, report, reported);
   s.team_margin = d.margin;
   s.team_state = d.code;
   s.team_evaluations = d.evaluations;
@@ -471,7 +460,13 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
   else
     spdlog::error("vehicle {}: no certified gain for the reported faults at t = {:.3f} s; keeping the current gain ({})", id_,
                   report.t_reported, result.message);
+  WriteFdir(RedesignStatus(m, report, result));
+}
+
+transport::FdirStatus AgentNode::RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,
+                                                const supervisor_free::ReconfigurationResult& result) const {
   // The report carries the loop now in force: the new one (applied from this step's command) or the old.
+  const bool certified = result.status == supervisor_free::DesignStatus::kCertified;
   transport::FdirStatus s = runtime::FdirHeader(id_, m, certified ? transport::kFdirReconfigured : transport::kFdirUncertified,
                                                 runtime::FdiModeCode(fault_monitor_->mode()), m_, law_->Loop());
   runtime::PackFaults(report, &s);
@@ -479,7 +474,7 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
   s.solve_ms = result.solve_ms;
   if (certified) s.design_mode = runtime::DesignModeCode(result.mode_used);
   s.certified = certified ? 1 : 0;
-  WriteFdir(s);
+  return s;
 }
 
 Eigen::VectorXd AgentNode::SharedOf(const transport::VehicleState& s) const {

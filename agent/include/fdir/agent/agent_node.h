@@ -168,6 +168,10 @@ class AgentNode {
   /// Reconfigure with the team certificate: design, let the team certify (search if rejected),
   /// adopt only what the team committed, report what is in force and why.
   void ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law);
+  /// The FDIR report of a re-design (after a fault or a lost neighbour): the loop in force, the
+  /// faults it is for, certified or not.
+  transport::FdirStatus RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,
+                                       const supervisor_free::ReconfigurationResult& result) const;
   runtime::PlantWatch plant_watch_;
   bool plant_lost_logged_ = false;
   uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
