@@ -422,8 +422,11 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
   s.team_margin = d.margin;
   s.team_state = d.code;
   s.team_evaluations = d.evaluations;
-  const size_t len = std::min(d.reason.size(), s.team_reason.size() - 1);
-  std::copy(d.reason.begin(), d.reason.begin() + static_cast<long>(len), s.team_reason.begin());
+  // A long reason loses its middle, not its end: the end says what is in force.
+  std::string why = d.reason;
+  const size_t cap = s.team_reason.size() - 1;
+  if (why.size() > cap) why = why.substr(0, cap - 43) + "..." + why.substr(why.size() - 40);
+  std::copy(why.begin(), why.end(), s.team_reason.begin());
   WriteFdir(s);
 }
 

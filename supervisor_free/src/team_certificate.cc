@@ -21,7 +21,7 @@ enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertif
 std::string CodeText(int code) {
   switch (code) {
     case kLate: return "the proposal arrived for a step already past";
-    case kSilent: return "no message within the timeout (a vehicle lost during the round)";
+    case kSilent: return "a vehicle lost (no message within the timeout)";
     case kNotConverged: return "the certificate round did not converge";
     case kNotCertified: return "the team margin is not below -min_decay";
     case kRefused: return "a vehicle refused the commit (its commit step had passed)";
@@ -688,8 +688,9 @@ std::vector<TeamCertMessage> TeamCertNode::RoundOnce(const std::vector<TeamCertM
                   now_step, out);
         break;
       case TeamCertKind::kAbort:
-        Drop("session aborted by vehicle " + std::to_string(m.data.empty() ? m.from : static_cast<int>(m.data[0])) +
-                 " (" + CodeText(kSilent) + " or a late proposal)",
+        // Kept short: the proposer's report nests this text in a 160-character field.
+        Drop("aborted by vehicle " + std::to_string(m.data.empty() ? m.from : static_cast<int>(m.data[0])) +
+                 ": a vehicle lost or a late proposal",
              out);
         break;
     }
@@ -699,7 +700,7 @@ std::vector<TeamCertMessage> TeamCertNode::RoundOnce(const std::vector<TeamCertM
     ++outcome_.rounds;
     idle_rounds_ = (heard || !out.empty()) ? 0 : idle_rounds_ + 1;
     if (idle_rounds_ > cfg_.options.timeout_rounds)
-      Drop("no message for " + std::to_string(idle_rounds_) + " rounds: " + CodeText(kSilent), out);
+      Drop("silent for " + std::to_string(idle_rounds_) + " rounds: " + CodeText(kSilent), out);
   }
   return out;
 }
