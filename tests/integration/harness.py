@@ -154,11 +154,30 @@ def main(test):
             test(domain, tmp)
         except TestFailure as e:
             print("FAILED: %s" % e)
+            print_log_warnings(tmp)
             assert_quietly_clean(domain)
             print("0 passed, 1 failed")
             sys.exit(1)
         assert_no_process_left(domain)
     print("1 passed, 0 failed")
+
+
+def print_log_warnings(tmp, per_file=12):
+    """After a failure: the warnings and errors of every process log under tmp (the cause is in them,
+    and tmp is removed afterwards)."""
+    for root, _, files in sorted(os.walk(tmp)):
+        if os.path.basename(root) != "logs":
+            continue
+        for name in sorted(files):
+            try:
+                lines = [l.rstrip() for l in open(os.path.join(root, name), errors="replace")
+                         if "[warning]" in l or "[error]" in l or "[critical]" in l]
+            except OSError:
+                continue
+            if lines:
+                print("--- %s: %d warning/error line(s)%s" % (os.path.relpath(os.path.join(root, name), tmp), len(lines),
+                                                           ", the last %d" % per_file if len(lines) > per_file else ""))
+                print("\n".join(lines[-per_file:]))
 
 
 def assert_quietly_clean(domain):
