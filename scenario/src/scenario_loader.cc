@@ -169,7 +169,8 @@ Eigen::MatrixXd ReadWeight(const YAML::Node& node, const std::string& field, int
 }
 
 void ParseTiming(const YAML::Node& node, Timing* timing) {
-  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "max_warp", "lost_timeout", "start_timeout"},
+  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "max_warp", "lost_timeout", "start_timeout",
+                            "plant_timeout"},
             {"control_period", "duration"});
   timing->control_period = ReadNumber(node["control_period"], "timing.control_period");
   if (timing->control_period <= 0) throw ScenarioError("timing.control_period", "must be > 0");
@@ -191,6 +192,7 @@ void ParseTiming(const YAML::Node& node, Timing* timing) {
     timing->lost_timeout = ReadNumber(node["lost_timeout"], "timing.lost_timeout");
     if (timing->lost_timeout <= 0) throw ScenarioError("timing.lost_timeout", "must be > 0");
   }
+  if (node["plant_timeout"]) timing->plant_timeout = ReadNumber(node["plant_timeout"], "timing.plant_timeout");
   if (node["start_timeout"]) {
     timing->start_timeout = ReadNumber(node["start_timeout"], "timing.start_timeout");
     if (timing->start_timeout <= 0) throw ScenarioError("timing.start_timeout", "must be > 0");
@@ -919,6 +921,8 @@ void CheckTiming(const Timing& t, const std::string& prefix) {
   CheckRange(t.max_warp, 0, kMaxWarp, prefix + "max_warp");
   CheckRange(t.lost_timeout, 1e-3, kMaxWaitSeconds, prefix + "lost_timeout", "wall seconds");
   CheckRange(t.start_timeout, 1e-3, kMaxWaitSeconds, prefix + "start_timeout", "wall seconds");
+  // At least three of the plant's 0.1 s heartbeats.
+  CheckRange(t.plant_timeout, 0.3, kMaxWaitSeconds, prefix + "plant_timeout", "wall seconds, at least 0.3");
 }
 
 std::string CheckRelativeInside(const std::string& text, const std::string& field) {

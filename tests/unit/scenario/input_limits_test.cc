@@ -94,6 +94,10 @@ TEST(InputLimits, TimingIsCheckedAgainstTheRun) {
   ExpectError(Edited("  control_period: 0.05\n  duration: 1000.0", "  control_period: 20\n  duration: 10"),
               "timing.control_period", "at most timing.duration");
   ExpectError(Edited("  mode: lockstep", "  mode: lockstep\n  warp: 1e9"), "timing.warp", "must be in [0.001, 10000]");
+  ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  plant_timeout: 0.1"), "timing.plant_timeout",
+              "at least 0.3");
+  EXPECT_EQ(ParseScenario(Edited("  control_period: 0.05", "  control_period: 0.05\n  plant_timeout: 2.5")).timing.plant_timeout,
+            2.5);
   Scenario s = ParseScenario(testing::ReadFile(kDefault));
   s.timing.warp = 0;
   EXPECT_THROW(CheckTiming(s.timing, "timing."), ScenarioError);  // the overrides of a command line too

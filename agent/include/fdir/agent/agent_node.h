@@ -92,7 +92,7 @@ class AgentNode {
   void SayAlive();
   /// Running: takes the plant's RunStatus samples (the end of the run, the lost mask at once).
   void TakeRunStatus();
-  /// Running: true (logged once) when the plant has not been heard for runtime::kPlantSilence.
+  /// Running: true (logged once) when the plant has not been heard for timing.plant_timeout.
   bool PlantLost();
   static constexpr std::chrono::milliseconds kAliveAfter{200};
   /// Lockstep: how much longer than lost_timeout a neighbour is waited for (the plant's loss news).
@@ -172,7 +172,7 @@ class AgentNode {
   /// faults it is for, certified or not.
   transport::FdirStatus RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,
                                        const supervisor_free::ReconfigurationResult& result) const;
-  runtime::PlantWatch plant_watch_;
+  runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};
   bool plant_lost_logged_ = false;
   uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
   std::optional<fdi::FaultReport> last_report_;  // the faults the last re-design was for

@@ -36,7 +36,7 @@ class ExoNode {
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Writer<transport::VehicleState>> state_writer_;
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
-  runtime::PlantWatch plant_watch_;  // a dead plant is noticed by its silence
+  runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};  // a dead plant is noticed by its silence
 };
 
 }  // namespace fdir::agent

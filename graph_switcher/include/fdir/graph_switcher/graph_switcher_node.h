@@ -40,7 +40,7 @@ class GraphSwitcherNode {
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout);
   /// Takes RunStatus samples; true once the plant has announced the end.
   bool DrainRunStatus();
-  /// Running or starting: true (logged) when the plant has not been heard for kPlantSilence.
+  /// Running or starting: true (logged) when the plant has not been heard for timing.plant_timeout.
   bool PlantLost();
   void HandleCommands();
   /// The answer to `command` now (a refusal, or acceptance without confirmations to wait for), or
@@ -62,7 +62,7 @@ class GraphSwitcherNode {
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Reader<transport::GraphSwitchCommand>> command_reader_;
-  runtime::PlantWatch plant_watch_;  // a dead plant is noticed by its silence (runtime/plant_watch.h)
+  runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};  // a dead plant is noticed by its silence (runtime/plant_watch.h)
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> confirm_reader_;  // followers' kMatched
   struct PendingSwitch {
     transport::GraphSwitchCommand command;

@@ -35,7 +35,7 @@ class MonitorNode {
  private:
   void Drain();
   void Stream(bool final);
-  /// True (and plant_lost_ says why, logged) once the plant has not been heard for kPlantSilence.
+  /// True (and plant_lost_ says why, logged) once the plant has not been heard for timing.plant_timeout.
   bool PlantLost();
   /// Vehicles were lost: the graph in force without them; says (log, event) when it has no
   /// spanning tree (rooted at the leader, in a leader-follower team). Kept for summary.json.
@@ -71,7 +71,7 @@ class MonitorNode {
   std::vector<Stall> stalls_;              // every stall so far (the open ones "ongoing")
   std::map<int, size_t> open_stall_;       // vehicle -> its entry in stalls_ while it lasts
   std::map<int, double> start_wall_;       // vehicle -> plant wall seconds its open stall's silence began
-  runtime::PlantWatch plant_watch_;
+  runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};
   std::string plant_lost_;                 // set when the plant is no longer heard
   std::optional<TopologyAfterLoss> topology_;  // after the newest loss
 };

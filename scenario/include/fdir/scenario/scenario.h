@@ -52,6 +52,9 @@ struct Timing {
   double max_warp = 0.0;
   double lost_timeout = 5.0;    // lockstep: wall seconds without a command before a vehicle is lost
   double start_timeout = 60.0;  // wall seconds for every process to discover the others
+  // Wall seconds without the plant's RunStatus (a heartbeat every 0.1 s) before a process
+  // takes the plant for dead. Raise it on a machine so loaded that heartbeats come late.
+  double plant_timeout = 0.7;
   long Steps() const;           // number of control steps in the mission
   /// First control step at or after time t (the step a change at t acts from).
   long StepAt(double t) const;
