@@ -221,7 +221,7 @@ def healthy_design(team, gamma=None):
 
 
 def sampled_radii(team, d, h):
-    """Spectral radii of the three sampled loops (design note §10 / docs §5) at period h."""
+    """Spectral radii of the three sampled loops of docs/design/ch4.md §5 at period h."""
     N = len(team.ids)
     Ad, Bd = zoh(team.A, team.B, h)
     C2, C0 = np.diag(d["c2"]), np.diag(d["c0"])
