@@ -483,14 +483,17 @@ int EstimatorFdi::SearchChangeTime(int len, int* lowest) const {
   // Least-squares change point: the tau whose episode model fits the recent data best.
   const int last = Last();
   const int start = std::max(first_, last - len - knot_len_);
+  const int knots = KnotsFor(last - start);
   int best = last - det_post_;
   double best_rss = INFINITY;
-  auto consider = [&](int tau) {
-    const auto s = Build({Model::kEpisode, start, tau, KnotsFor(last - start)}, last, nominal_).Solve();
-    if (s.ok && s.rss < best_rss) {
-      best_rss = s.rss;
-      best = tau;
-    }
+  // The candidates of one pass, in the order they are considered (the first of equal rss wins).
+  auto consider = [&](const std::vector<int>& taus) {
+    const std::vector<std::optional<double>> rss = CandidateRss(start, knots, last, taus);
+    for (size_t i = 0; i < taus.size(); ++i)
+      if (rss[i] && *rss[i] < best_rss) {
+        best_rss = *rss[i];
+        best = taus[i];
+      }
   };
   // Every sample of the detector's recent part first: an abrupt change is detected within it, and
   // there the rss is not smooth in tau (a sample off on a large step is a large misfit, and with
@@ -501,14 +504,43 @@ int EstimatorFdi::SearchChangeTime(int len, int* lowest) const {
   const int lo = std::max(start + 1, last - len), step = std::max(1, knot_len_ / 2);
   *lowest = lo;
   const int dense_lo = std::max(lo, last - det_post_ - 1);
-  for (int tau = last - 1; tau >= dense_lo; --tau) consider(tau);
+  std::vector<int> taus;
+  for (int tau = last - 1; tau >= dense_lo; --tau) taus.push_back(tau);
+  consider(taus);
   const int dense_best = best;
-  for (int tau = dense_lo - 1; tau >= lo; tau -= step) consider(tau);
+  taus.clear();
+  for (int tau = dense_lo - 1; tau >= lo; tau -= step) taus.push_back(tau);
+  consider(taus);
   const int coarse = best;
-  if (coarse != dense_best)
+  if (coarse != dense_best) {
+    taus.clear();
     for (int tau = std::max(lo, coarse - step + 1); tau < std::min(dense_lo, coarse + step); ++tau)
-      if (tau != coarse) consider(tau);
+      if (tau != coarse) taus.push_back(tau);
+    consider(taus);
+  }
   return best;
+}
+
+std::vector<std::optional<double>> EstimatorFdi::CandidateRss(int start, int knots, int end,
+                                                              const std::vector<int>& taus) const {
+  std::vector<std::optional<double>> out(taus.size());
+  if (taus.empty()) return out;
+  std::vector<size_t> order(taus.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return taus[a] < taus[b]; });
+  // Build's priors and its samples before the earliest tau; before any tau InputModel does not
+  // depend on tau, so this one regression is every candidate's up to its tau.
+  OutputErrorRegression prefix = Build({Model::kEpisode, start, taus[order.front()], knots}, start, nominal_);
+  int next = start;  // first sample not yet in `prefix`
+  for (size_t i : order) {
+    const Window w{Model::kEpisode, start, taus[i], knots};
+    for (; next < w.tau; ++next) AddStep(prefix, w, next, nominal_);
+    OutputErrorRegression r = prefix;
+    for (int j = w.tau; j < end; ++j) AddStep(r, w, j, nominal_);
+    const auto s = r.Solve();
+    if (s.ok) out[i] = s.rss;
+  }
+  return out;
 }
 
 void EstimatorFdi::RefineChangeTime(bool full) {

@@ -308,6 +308,12 @@ class EstimatorFdi {
   int EstimateChangeTime(int oldest = std::numeric_limits<int>::max()) const;
   /// The change-point search over the last `len` samples; *lowest: the oldest tau it could return.
   int SearchChangeTime(int len, int* lowest) const;
+  /// The rss of the episode regression over samples [start, end] for each change time in `taus`
+  /// (nullopt where the normal matrix is singular), equal to the bit to Build(...).Solve() per tau.
+  /// Samples before tau follow the model in force whatever tau is, so that part is accumulated once
+  /// (in increasing tau) and copied at every candidate: a search costs O(window + sum of the
+  /// candidates' post-change lengths) sample updates instead of O(window x candidates).
+  std::vector<std::optional<double>> CandidateRss(int start, int knots, int end, const std::vector<int>& taus) const;
   /// Absolute index at which an episode with change time tau, opened at `opened`, ends: refine_window
   /// after tau, and never sooner after the detection than a change found within change_search allows.
   int EpisodeEnd(int tau, int opened) const { return std::max(tau + refine_len_, opened + refine_len_ - search_len_); }
