@@ -192,7 +192,7 @@ def test(domain, tmp):
     # It discriminates: the re-design one step late, or none, is far from the run.
     apart = {}
     for label, kw in (("the re-design one step late", {"late": 1}), ("no re-design", {"redesign": False})):
-        other, _ = ref.simulate(team, gains, runtime_laws, until=t_r + 5.0, **kw)
+        other, _ = ref.simulate(team, gains, runtime_laws, until=t_r + 2.0, **kw)
         apart[label] = max(float(np.max(np.abs(other[v]["x"] - sim[v]["x"][:len(other[v]["x"])]))) for v in FAULTY)
         table.holds("reference with %s: max |dx| from it" % label, apart[label], 0.0, apart[label] > 1e-6, "> 1e-6")
 
