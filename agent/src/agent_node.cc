@@ -542,8 +542,12 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   command_writer_->Write(c);
   if (fault_monitor_ && FdiAfterCommand()) {
     // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
-    // finds acts from the next step's command (one control period later than in lockstep).
-    Act(m, Observe(m, x));
+    // finds acts from the next step's command (one control period later than in lockstep). The
+    // measurements skipped since the last computed step go first, in step order.
+    const auto start = Clock::now();
+    const FaultMonitorOutput found = fdi_skipped_.ObserveThrough(*fault_monitor_, m, x);
+    fdi_time_ += Clock::now() - start;
+    Act(m, found);
   }
   transport::Telemetry t;
   t.vehicle = id_;
@@ -654,8 +658,12 @@ int AgentNode::Run() {
     }
     // Team certificate: answer the sessions of other vehicles (the plant holds while one runs).
     if (team_cert_) team_cert_->Service(newest_measurement_step_ - 1, law_->team_certifiable()->TeamLoop());
-    // In realtime a backlog is stale: act on the newest measurement only.
-    while (!lockstep_ && pending_.size() > 1) pending_.pop_front();
+    // In realtime a backlog is stale: act on the newest measurement only. The FDI still sees every
+    // skipped one, after the next command is out (SkippedMeasurements says why).
+    while (!lockstep_ && pending_.size() > 1) {
+      if (FdiAfterCommand()) fdi_skipped_.Skip(std::move(pending_.front()));
+      pending_.pop_front();
+    }
     while (!pending_.empty()) {
       const transport::Measurement& current = pending_.front();
       if (current.lost_mask & (uint64_t{1} << id_)) {

@@ -1,5 +1,6 @@
 #include "fdir/agent/fault_monitor.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -143,6 +144,31 @@ class OracleMonitor final : public FaultMonitor {
 };
 
 }  // namespace
+
+void Append(FaultMonitorOutput* into, FaultMonitorOutput&& later) {
+  into->news.insert(into->news.end(), later.news.begin(), later.news.end());
+  if (!later.channels.empty()) into->channels = std::move(later.channels);
+  if (later.report) into->report = std::move(later.report);
+  into->gaps.insert(into->gaps.end(), later.gaps.begin(), later.gaps.end());
+}
+
+FaultMonitorOutput SkippedMeasurements::ObserveThrough(FaultMonitor& monitor, const transport::Measurement& m,
+                                                       const Eigen::VectorXd& x) {
+  if (monitor.NeedsFaultLog())
+    throw std::invalid_argument(std::string("SkippedMeasurements: the ") + monitor.mode() +
+                                " monitor needs the plant's fault log with each step; only an estimator takes skipped steps");
+  FaultMonitorOutput found;
+  std::sort(skipped_.begin(), skipped_.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
+  long last = -1;
+  for (const transport::Measurement& skipped : skipped_) {
+    if (skipped.step >= m.step || skipped.step == last) continue;
+    last = skipped.step;
+    Append(&found, monitor.Observe(skipped, runtime::ToVector(skipped.x, static_cast<int>(x.size())), {}));
+  }
+  skipped_.clear();
+  Append(&found, monitor.Observe(m, x, {}));
+  return found;
+}
 
 std::unique_ptr<FaultMonitor> MakeFaultMonitor(const scenario::Scenario& scenario, int vehicle_id) {
   switch (scenario.fdi.mode) {

@@ -147,6 +147,7 @@ class AgentNode {
   std::unique_ptr<transport::Writer<transport::FdirStatus>> fdir_writer_;  // followers
 
   std::deque<transport::Measurement> pending_;
+  SkippedMeasurements fdi_skipped_;  // realtime, estimator: skipped by the control, not yet seen by the FDI
   std::optional<std::chrono::steady_clock::time_point> waiting_since_;
   long state_published_step_ = -1;
   int exit_code_ = -1;

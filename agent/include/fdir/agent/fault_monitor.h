@@ -34,6 +34,11 @@ struct FaultMonitorOutput {
   std::vector<fdi::DataGap> gaps;
 };
 
+/// Appends the output of a later step to `into` (several steps observed at once, acted on once):
+/// news and gaps in order; the later channel states and report, where it has them (a report is
+/// the whole set of faults in force, so the later one supersedes the earlier).
+void Append(FaultMonitorOutput* into, FaultMonitorOutput&& later);
+
 class FaultMonitor {
  public:
   virtual ~FaultMonitor() = default;
@@ -48,6 +53,27 @@ class FaultMonitor {
                                      const std::vector<transport::FaultApplied>& records) = 0;
   /// The dither to add to step k's command (m entries; zero unless a channel is being probed).
   virtual Eigen::VectorXd Probe(double /*t*/, int inputs) const { return Eigen::VectorXd::Zero(inputs); }
+};
+
+/// Realtime: the measurements the control skipped go to the FDI all the same. An agent that falls
+/// behind acts on the newest measurement only (a backlog is stale for control), but to the FDI a
+/// skipped sample is a data gap, and every gap restarts its windows (detection resumes 5 s after
+/// it): under load, gaps every few steps kept an outage undetected for 20-35 s and then
+/// misclassified it. Each skipped measurement carries its own state and the command the plant held
+/// over its step, so the FDI sees the same stream as in lockstep, only later.
+class SkippedMeasurements {
+ public:
+  /// The control skipped `m` (a newer measurement is waiting).
+  void Skip(transport::Measurement m) { skipped_.push_back(std::move(m)); }
+  /// The FDI through step `m` (the step just computed; `x` its state, n entries): every skipped
+  /// step before it in step order, then `m`, as one output (Append). Skipped steps at or after
+  /// `m.step` are dropped (never seen twice, never out of order). Estimator monitors only (no fault
+  /// log: NeedsFaultLog() false), else std::invalid_argument.
+  FaultMonitorOutput ObserveThrough(FaultMonitor& monitor, const transport::Measurement& m, const Eigen::VectorXd& x);
+  size_t size() const { return skipped_.size(); }
+
+ private:
+  std::vector<transport::Measurement> skipped_;
 };
 
 /// The scenario's fault monitor (fdi.mode) for follower `vehicle_id`.
