@@ -375,6 +375,10 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
     ++deadline_misses_;  // the previous command is held (zero-order hold): Measurement.held_step says so
+    // How old the held command is now (steps since the one it was sent for): a long hold is a long
+    // open loop, the figure that tells a loaded machine's stall from a control fault.
+    if (const long age = plant_.step() - held_step_[i]; held_step_[i] >= 0 && age > longest_hold_.steps)
+      longest_hold_ = {age, v.id, plant_.step()};
     if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
       spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
                    scenario_.timing.lost_timeout);
@@ -515,6 +519,10 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (longest_hold_.steps > 0)
+    spdlog::info("sim_plant: longest command hold {} steps ({:.2f} s simulated): vehicle {}, up to step {}", longest_hold_.steps,
+                 static_cast<double>(longest_hold_.steps) * scenario_.timing.control_period, longest_hold_.vehicle,
+                 longest_hold_.step);
   if (stalls_ > 0) spdlog::warn("sim_plant: {} stall(s) of a vehicle (silent for {} s or more, not lost)", stalls_,
                                 transport::kStallAfterSeconds);
   if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);

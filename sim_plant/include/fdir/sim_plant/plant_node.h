@@ -105,6 +105,9 @@ class PlantNode {
   std::set<int32_t> pending_switches_;                    // seqs of pending operator switches
   std::set<int> ready_;
   long deadline_misses_ = 0;
+  struct Hold {
+    long steps = 0, vehicle = -1, step = -1;
+  } longest_hold_;  // realtime: the oldest command held at a deadline (steps behind), whose, when
   long rejected_commands_ = 0;
   long truth_dropped_ = 0;  // truth samples no monitor took (TryWrite timed out)
   std::chrono::steady_clock::time_point run_start_;
