@@ -1,4 +1,5 @@
 #include "fdir/sim_plant/plant_node.h"
+#include "fdir/sim_plant/realtime_schedule.h"
 
 #include <algorithm>
 #include <cmath>
@@ -479,12 +480,15 @@ int PlantNode::Run() {
   };
   auto publish_start = Clock::now();
   auto next_status = publish_start + 100ms;
+  // Realtime: the team gets at least half a period after each step's measurements, and a plant late
+  // on its own schedule slips it instead of integrating a burst nobody could answer
+  // (realtime_schedule.h). Under load the burst held every command for up to 116 steps.
+  RealtimeSchedule schedule(run_start_, Seconds(wall_period), Seconds(0.5 * wall_period));
   begin_step();
   for (long k = 0; k <= steps_total_; ++k) {
     const auto wait_start = Clock::now();
     publish_time += wait_start - publish_start;
-    const bool ok = lockstep ? CollectLockstep()
-                             : CollectRealtime(run_start_ + Seconds(wall_period * static_cast<double>(k + 1)));
+    const bool ok = lockstep ? CollectLockstep() : CollectRealtime(schedule.Next(wait_start));
     if (!ok) {
       completed = false;
       break;
@@ -519,6 +523,10 @@ int PlantNode::Run() {
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (!lockstep && schedule.slipped_steps() > 0)
+    spdlog::info("sim_plant: schedule slipped at {} steps, {:.3f} s wall in all (the plant itself was late: each step still "
+                 "gave the team half a period to answer)", schedule.slipped_steps(),
+                 std::chrono::duration<double>(schedule.slipped()).count());
   if (longest_hold_.steps > 0)
     spdlog::info("sim_plant: longest command hold {} steps ({:.2f} s simulated): vehicle {}, up to step {}", longest_hold_.steps,
                  static_cast<double>(longest_hold_.steps) * scenario_.timing.control_period, longest_hold_.vehicle,
