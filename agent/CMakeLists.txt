@@ -12,6 +12,7 @@ add_library(fdir_agent STATIC
   src/switched_controller.cc
   src/step_inbox.cc
   src/fault_monitor.cc
+  src/fdi_worker.cc
   src/vehicle_law.cc
   src/laws/leader_law.cc
   src/laws/ch3_follower_law.cc

@@ -123,6 +123,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       lead_steps_(scenario::SubscriptionLeadSteps(scenario.timing.control_period)) {
   spdlog::info("vehicle {}{}: {}; pinned {}, {} in-neighbours, {} listeners", id_, law_->Reconfigurable() ? "" : " (leader)",
                law_->Describe(), view_.pinned, view_.in_neighbours.size(), view_.listeners);
+  if (FdiAfterCommand()) fdi_worker_ = std::make_unique<FdiWorker>(*fault_monitor_, n_);
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   for (int source : view_.sources)
@@ -522,11 +523,13 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       FaultMonitorOutput found = early_ && early_->first == m.step ? std::move(early_->second) : Observe(m, x);
       early_.reset();
       Act(m, found);
+    } else {
+      Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
   ControlOutput out = law_->Step(InputFor(m, x));
   if (fault_monitor_) {
-    const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
+    const Eigen::VectorXd probe = fdi_worker_ ? fdi_worker_->Probe(m.t, m_) : fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
   }
@@ -540,14 +543,10 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   c.m = m_;
   CopyTo(out.u, &c.u);
   command_writer_->Write(c);
-  if (fault_monitor_ && FdiAfterCommand()) {
-    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
-    // finds acts from the next step's command (one control period later than in lockstep). The
-    // measurements skipped since the last computed step go first, in step order.
-    const auto start = Clock::now();
-    const FaultMonitorOutput found = fdi_skipped_.ObserveThrough(*fault_monitor_, m, x);
-    fdi_time_ += Clock::now() - start;
-    Act(m, found);
+  if (fdi_worker_) {
+    // Realtime, estimator: the command is on the wire; the FDI thread takes this step (and the ones
+    // skipped before it, first) and what it finds acts on the first command after that (fdi_worker.h).
+    fdi_worker_->Post(std::exchange(fdi_skipped_, SkippedMeasurements{}), m);
   }
   transport::Telemetry t;
   t.vehicle = id_;
@@ -568,6 +567,7 @@ FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eig
   const auto start = Clock::now();
   FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
   fdi_time_ += Clock::now() - start;
+  fdi_max_ = std::max<std::chrono::nanoseconds>(fdi_max_, Clock::now() - start);
   return found;
 }
 
@@ -731,6 +731,12 @@ int AgentNode::Run() {
                  id_, tc.sessions, tc.sessions ? tc.wall_ms_total / static_cast<double>(tc.sessions) : 0.0, tc.wall_ms_max,
                  tc.messages_total, tc.chunks_sent);
   }
+  if (fdi_worker_) {
+    fdi_time_ = fdi_worker_->busy();
+    fdi_max_ = fdi_worker_->longest();
+    if (!fdi_worker_->lowered_priority())
+      spdlog::warn("vehicle {}: the FDI thread's priority could not be lowered; it competed with the commands", id_);
+  }
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
   std::string per_source;
   for (const auto& [source, count] : samples_from_) per_source += " " + std::to_string(source) + ":" + std::to_string(count);
@@ -745,6 +751,9 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
+  if (fault_monitor_)
+    spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,
+                 std::chrono::duration<double, std::milli>(fdi_max_).count());
   return exit_code_;
 }
 

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "fdir/agent/fault_monitor.h"
+#include "fdir/agent/fdi_worker.h"
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
@@ -75,8 +76,9 @@ class AgentNode {
   FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x);
   /// Lockstep, estimator: Observe(m) as soon as the state of step m is published, into early_.
   void ObserveEarly(const transport::Measurement& m);
-  /// Realtime with the estimator: the FDI of step k runs after Command(k) is written and acts from
-  /// step k + 1 (a command waits for no FDI). Lockstep, and the oracle (which needs the plant's
+  /// Realtime with the estimator: the FDI of step k is handed to the FDI thread (FdiWorker) after
+  /// Command(k) is written and acts on the first command after it is found (a command waits for no
+  /// FDI). Lockstep, and the oracle (which needs the plant's
   /// fault log of the step): it acts from step k, as the thesis' loop does.
   bool FdiAfterCommand() const { return !lockstep_ && fault_monitor_ && !fault_monitor_->NeedsFaultLog(); }
   /// Broadcasts the monitor's news and re-designs for its report.
@@ -131,6 +133,7 @@ class AgentNode {
   const int n_, m_;
   std::unique_ptr<VehicleLaw> law_;
   std::unique_ptr<FaultMonitor> fault_monitor_;  // followers only
+  std::unique_ptr<FdiWorker> fdi_worker_;        // realtime, estimator (FdiAfterCommand): the FDI's thread
   StepInbox inbox_;
   int32_t fdir_reports_published_ = 0;
 
@@ -152,6 +155,7 @@ class AgentNode {
   long state_published_step_ = -1;
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
+  std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours
