@@ -16,7 +16,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // Abort codes carried by kAbort (data = [origin, code]) and the decision (data = [commit, code, margin, ok, N]).
-enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertified = 4, kRefused = 5, kBadProposal = 6, kAnswered = 7 };
+enum Code : int { kOk = 0, kLate = 1, kSilent = 2, kNotConverged = 3, kNotCertified = 4, kRefused = 5, kBadProposal = 6, kAnswered = 7,
+                 kRetuneRefused = 8 };
 
 std::string CodeText(int code) {
   switch (code) {
@@ -27,6 +28,7 @@ std::string CodeText(int code) {
     case kRefused: return "a vehicle refused the commit (its commit step had passed)";
     case kBadProposal: return "the proposal's loops do not match the vehicle's dimensions";
     case kAnswered: return "query or trial answered (nothing committed)";
+    case kRetuneRefused: return "a re-tuned vehicle refused its gain (beyond its bound or its own block not stable)";
     default: return "unknown";
   }
 }
@@ -104,26 +106,57 @@ std::vector<double> EncodeProposal(const TeamProposal& p) {
   std::vector<double> d = EncodeLoops(p.loops);
   d.push_back(static_cast<double>(p.residual.size()));
   d.insert(d.end(), p.residual.data(), p.residual.data() + p.residual.size());
+  d.push_back(static_cast<double>(p.retune.size()));
+  for (const auto& [id, c] : p.retune) {
+    d.push_back(id);
+    d.push_back(c);
+  }
   d.push_back(p.trial ? 1.0 : 0.0);
   return d;
 }
 
-// The residual Pi of a query (empty for a certification), after the loops.
-VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
+// Start of the residual field (after the loops).
+size_t ResidualField(const std::vector<double>& d, Eigen::Index n) {
   size_t p = 1;
   const size_t count = static_cast<size_t>(d.at(0));
   for (size_t c = 0; c < count; ++c) {
     const size_t m = static_cast<size_t>(d.at(p + 1));
     p += 2 + 2 * static_cast<size_t>(n) * m;
   }
+  return p;
+}
+
+// The re-tuning factor of vehicle `id` (after the residual); nullopt if not listed; throws on a malformed field.
+std::optional<double> DecodeRetune(const std::vector<double>& d, int id, Eigen::Index n) {
+  size_t p = ResidualField(d, n);
+  p += 1 + static_cast<size_t>(d.at(p));
+  const double count = d.at(p);
+  if (!(count >= 0) || count > 1e6 || count != std::floor(count))
+    throw DesignError("TeamCertNode: proposal retune count " + std::to_string(count));
+  std::optional<double> out;
+  for (size_t k = 0; k < static_cast<size_t>(count); ++k) {
+    const double vid = d.at(p + 1 + 2 * k), c = d.at(p + 2 + 2 * k);
+    if (!std::isfinite(c) || !(c > 0)) throw DesignError("TeamCertNode: proposal retune factor " + std::to_string(c));
+    if (static_cast<int>(vid) == id) out = c;
+  }
+  return out;
+}
+
+// The residual Pi of a query (empty for a certification), after the loops.
+VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
+  const size_t p = ResidualField(d, n);
   if (p >= d.size()) throw DesignError("TeamCertNode: truncated proposal (no residual field)");
   const double r = d[p];
   if (r != 0 && r != static_cast<double>(n))
     throw DesignError("TeamCertNode: proposal residual has " + std::to_string(r) + " entries, expected 0 or " +
                       std::to_string(n));
-  if (p + 1 + static_cast<size_t>(r) + 1 != d.size())
+  const size_t retune = p + 1 + static_cast<size_t>(r);
+  if (retune >= d.size()) throw DesignError("TeamCertNode: truncated proposal (no retune field)");
+  const double pairs = d[retune];
+  if (!(pairs >= 0) || pairs > 1e6 || retune + 1 + 2 * static_cast<size_t>(pairs) + 1 != d.size())
     throw DesignError("TeamCertNode: proposal has " + std::to_string(d.size()) + " doubles, expected " +
-                      std::to_string(p + 2 + static_cast<size_t>(r)) + " (loops, residual, trial flag)");
+                      std::to_string(retune + 2 + 2 * static_cast<size_t>(std::max(0.0, std::min(pairs, 1e6)))) +
+                      " (loops, residual, retune, trial flag)");
   if (d.back() != 0.0 && d.back() != 1.0) throw DesignError("TeamCertNode: proposal trial flag " + std::to_string(d.back()));
   VectorXd res = Eigen::Map<const VectorXd>(d.data() + p + 1, static_cast<Eigen::Index>(r));
   if (!res.allFinite()) throw DesignError("TeamCertNode: non-finite proposal residual");
@@ -183,17 +216,8 @@ TeamCertNode::TeamCertNode(TeamCertNodeConfig config) : cfg_(std::move(config)) 
                       std::to_string(n_));
   internal::RequireFinite(cfg_.loop.B_eff, where, "loop.B_eff");
   internal::RequireFinite(cfg_.loop.K, where, "loop.K");
-  if (!std::isfinite(cfg_.l_self)) throw DesignError(where + ": l_self is " + std::to_string(cfg_.l_self));
-  for (size_t k = 0; k < cfg_.links.size(); ++k) {
-    if (cfg_.links[k] == cfg_.id) throw DesignError(where + ": links lists the vehicle itself");
-    if (k > 0 && cfg_.links[k] <= cfg_.links[k - 1])
-      throw DesignError(where + ": links not ascending or duplicated at " + std::to_string(cfg_.links[k]));
-  }
-  for (const auto& [j, l] : cfg_.in_weights) {
-    if (!std::binary_search(cfg_.links.begin(), cfg_.links.end(), j))
-      throw DesignError(where + ": in-neighbour " + std::to_string(j) + " is not in links");
-    if (!std::isfinite(l)) throw DesignError(where + ": in_weights of " + std::to_string(j) + " is " + std::to_string(l));
-  }
+  CheckRows(cfg_, where);
+  if (!(cfg_.retune_bound >= 0)) throw DesignError(where + ": retune_bound is " + std::to_string(cfg_.retune_bound));
   if (cfg_.Q.size() && (cfg_.Q.rows() != n_ || cfg_.Q.cols() != n_))
     throw DesignError(where + ": Q is " + std::to_string(cfg_.Q.rows()) + " x " + std::to_string(cfg_.Q.cols()) +
                       ", expected empty or n x n");
@@ -205,6 +229,31 @@ TeamCertNode::TeamCertNode(TeamCertNodeConfig config) : cfg_(std::move(config)) 
   if (o.max_steps < 0) throw DesignError(where + ": max_steps " + std::to_string(o.max_steps));
   if (o.timeout_rounds < 1) throw DesignError(where + ": timeout_rounds " + std::to_string(o.timeout_rounds));
   committed_ = cfg_.loop;
+}
+
+void TeamCertNode::CheckRows(const TeamCertNodeConfig& c, const std::string& where) {
+  if (!std::isfinite(c.l_self)) throw DesignError(where + ": l_self is " + std::to_string(c.l_self));
+  for (size_t k = 0; k < c.links.size(); ++k) {
+    if (c.links[k] == c.id) throw DesignError(where + ": links lists the vehicle itself");
+    if (k > 0 && c.links[k] <= c.links[k - 1])
+      throw DesignError(where + ": links not ascending or duplicated at " + std::to_string(c.links[k]));
+  }
+  for (const auto& [j, l] : c.in_weights) {
+    if (!std::binary_search(c.links.begin(), c.links.end(), j))
+      throw DesignError(where + ": in-neighbour " + std::to_string(j) + " is not in links");
+    if (!std::isfinite(l)) throw DesignError(where + ": in_weights of " + std::to_string(j) + " is " + std::to_string(l));
+  }
+}
+
+void TeamCertNode::SetRows(const TeamCertNodeConfig& rows) {
+  const std::string where = "TeamCertNode(vehicle " + std::to_string(cfg_.id) + ")::SetRows";
+  if (Running()) throw DesignError(where + ": during session " + std::to_string(outcome_.session));
+  if (rows.id != cfg_.id) throw DesignError(where + ": rows of vehicle " + std::to_string(rows.id));
+  CheckRows(rows, where);
+  cfg_.l_self = rows.l_self;
+  cfg_.in_weights = rows.in_weights;
+  cfg_.links = rows.links;
+  cfg_.leader_follower = rows.leader_follower;
 }
 
 const AgentLoop& TeamCertNode::LoopAt(long step) const {
@@ -311,6 +360,15 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
     const std::optional<AgentLoop> mine = DecodeLoop(tree.data, cfg_.id, n_);
     candidate_ = mine ? *mine : LoopAt(now_step);
     const VectorXd residual = DecodeResidual(tree.data, n_);
+    retune_refused_ = false;
+    if (const std::optional<double> c = DecodeRetune(tree.data, cfg_.id, n_); c && !mine) {
+      // Re-tuned by the proposal: accepted only within this vehicle's bound and with its own block
+      // stable (never apply a gain this vehicle cannot certify on its own rows).
+      candidate_.K *= *c;
+      const double largest = candidate_.K.size() ? candidate_.K.cwiseAbs().maxCoeff() : 0.0;
+      const MatrixXd own = cfg_.A + cfg_.l_self * candidate_.B_eff * candidate_.K;
+      retune_refused_ = !(largest <= cfg_.retune_bound) || !(internal::MaxRealEig(own) < -cfg_.options.min_decay);
+    }
     query_ = residual.size() > 0;
     trial_ = tree.data.back() == 1.0;
     if (query_) {
@@ -388,9 +446,11 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
     else if (!outcome_.certified) code = kNotCertified;
     else if (ok != n || n != outcome_.team_size) code = kRefused;
     if (query_ || trial_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query or a trial changes no loop
+    const int refused = static_cast<int>(total(3));
+    if (refused > 0) code = kRetuneRefused;  // also in a trial: the search must not pick a gain a vehicle refuses
     const double steady2 = total(2);
-    total = VectorXd(6);
-    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2;
+    total = VectorXd(7);
+    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2, refused;
     phase = TeamCertPhase::kDecision;
   }
   if (!total.allFinite() && phase != TeamCertPhase::kDecision) {
@@ -466,6 +526,7 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
       const bool commit = total(0) == 1.0;
       const int code = static_cast<int>(total(1));
       outcome_.margin = total(2);
+      outcome_.retune_refused = total.size() > 6 ? static_cast<int>(total(6)) : 0;
       if (code == kAnswered) {
         outcome_.state = TeamCertState::kAnswered;
         outcome_.steady_cost_rate = 0.5 * total(5);
@@ -485,6 +546,7 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
           why += " (" + std::to_string(static_cast<int>(total(3))) + " of " + std::to_string(static_cast<int>(total(4))) +
                  " agreed)";
         if (code == kNotConverged && !outcome_.reason.empty()) why += " (" + outcome_.reason + ")";
+        if (code == kRetuneRefused) why += " (" + std::to_string(outcome_.retune_refused) + " vehicle(s))";
         outcome_.reason = why;
       }
       return;
@@ -599,9 +661,9 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
     }
     if (step_ == -2 && !voted_) {
       voted_ = true;
-      VectorXd part(3);
-      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step) ? 1.0 : 0.0), 1.0,
-          (query_ && x_.size() == n_) ? SteadyStage(x_) : 0.0;
+      VectorXd part(4);
+      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step && !retune_refused_) ? 1.0 : 0.0),
+          1.0, (query_ && x_.size() == n_) ? SteadyStage(x_) : 0.0, retune_refused_ ? 1.0 : 0.0;
       ReducedUp(TeamCertPhase::kVote, 0, part, out);
       progress = true;
     }
@@ -855,6 +917,38 @@ TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen:
   best.message = std::to_string(best.evaluations) + " team certificates evaluated, best margin " +
                  std::to_string(best.margin) + (best.certified ? " (certified)" : " (not certified)");
   return best;
+}
+
+CooperativeSearchResult SearchCooperativeGain(const std::function<Certificate(const Eigen::MatrixXd&, double)>& certify,
+                                              const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
+                                              const CooperativeSearchOptions& options) {
+  for (double c : options.scales)
+    if (!std::isfinite(c) || !(c > 0) || c == 1.0)
+      throw DesignError("SearchCooperativeGain: scale " + std::to_string(c) + " (each must be finite, > 0 and != 1)");
+  if (options.per_scale_evaluations < 1)
+    throw DesignError("SearchCooperativeGain: per_scale_evaluations is " + std::to_string(options.per_scale_evaluations));
+  CooperativeSearchResult out;
+  out.search = SearchTeamGain([&](const MatrixXd& K) { return certify(K, 1.0); }, starts, rows, options.own);
+  int evaluations = out.search.evaluations;
+  for (size_t k = 0; k < options.scales.size() && !out.search.certified; ++k) {
+    const double c = options.scales[k];
+    TeamGainSearchOptions so = options.own;
+    so.max_evaluations = options.per_scale_evaluations;
+    std::vector<MatrixXd> from = {out.search.K.size() ? out.search.K : starts.front()};
+    const TeamGainSearchResult r = SearchTeamGain([&](const MatrixXd& K) { return certify(K, c); }, from, rows, so);
+    evaluations += r.evaluations;
+    ++out.stages;
+    if (r.certified || (!out.search.certified && r.margin < out.search.margin)) {
+      out.search = r;
+      out.scale = c;
+    }
+  }
+  out.search.evaluations = evaluations;
+  out.search.message = std::to_string(evaluations) + " team certificates in " + std::to_string(out.stages) +
+                       " stage(s), best margin " + std::to_string(out.search.margin) +
+                       (out.scale != 1.0 ? " with the neighbours re-tuned x" + std::to_string(out.scale) : std::string()) +
+                       (out.search.certified ? " (certified)" : " (not certified)");
+  return out;
 }
 
 }  // namespace fdir::supervisor_free

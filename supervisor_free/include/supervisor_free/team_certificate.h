@@ -118,6 +118,9 @@ struct TeamCertNodeConfig {
   AgentLoop loop;                            ///< the loop in force (B_eff n x m, K m x n)
   Eigen::MatrixXd Q;                         ///< n x n weight of e in a steady-error query (empty: I)
   Eigen::MatrixXd R;                         ///< m x m weight of u = K e in a query (empty: no u term)
+  /// Cooperative re-tuning (TeamProposal::retune): the largest |entry| this vehicle accepts for its
+  /// re-tuned gain c K (0: it accepts no re-tuning and votes against any proposal that re-tunes it).
+  double retune_bound = 0.0;
   bool leader_follower = true;
   TeamCertOptions options;
 };
@@ -134,6 +137,13 @@ struct TeamProposal {
   /// True: a trial (one evaluation of a gain search): the team computes and reports the margin
   /// (state Answered at every vehicle) and commits nothing.
   bool trial = false;
+  /// Cooperative re-tuning (issue 14 item 2): vehicle j -> c, j's candidate loop is its loop in force
+  /// with the gain scaled, (B_eff_j, c K_j). Vehicle j holds K_j (the proposer need not know it) and
+  /// accepts only if it may: max |c K_j| <= its retune_bound and its own block A + l_jj B_eff_j c K_j
+  /// has max Re eig < -min_decay (its local certificate with its neighbours' errors as inputs);
+  /// otherwise it votes no and the team refuses (also in a trial). A vehicle listed in both loops
+  /// and retune takes the loop. c must be finite and > 0.
+  std::map<int, double> retune = {};
 };
 
 enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped, kAnswered };
@@ -153,6 +163,7 @@ struct TeamCertOutcome {
   int rounds = 0;           ///< rounds from the proposal to the end of the session at this vehicle
   long messages_sent = 0;   ///< by this vehicle in this session
   std::string reason;       ///< why rejected / dropped (empty when committed)
+  int retune_refused = 0;   ///< vehicles that refused their re-tuned gain (a global sum, with the votes)
   double steady_cost_rate = 0.0;   ///< query: 1/2 sum_i (e_si' Q e_si + u_si' R u_si), u_si = K_i e_si:
                                    ///< the rate at which J grows at steady state (a global sum)
   Eigen::VectorXd steady_error;    ///< query: this vehicle's slice of e_s (n)
@@ -187,11 +198,19 @@ class TeamCertNode {
   void SetLoop(const AgentLoop& loop);
   const TeamCertOutcome& outcome() const { return outcome_; }
 
+  /// Vehicles were lost (issue 14): this vehicle's row of the remaining graph replaces its own, from
+  /// `rows` (MakeTeamCertConfigs of the graph without them, this vehicle's entry): l_ii, the
+  /// in-neighbour weights and the links. A lost vehicle is then no link: no session waits for it
+  /// and the tree and the global sums (N among them) are of the remaining team. Loops are kept.
+  /// @throws DesignError during a session, for another vehicle's rows or an inconsistent row.
+  void SetRows(const TeamCertNodeConfig& rows);
+
   /// The loop this vehicle applies at `step`: the committed proposal's from its commit step on,
   /// the loop in force before.
   const AgentLoop& LoopAt(long step) const;
 
  private:
+  static void CheckRows(const TeamCertNodeConfig& c, const std::string& where);
   std::vector<TeamCertMessage> RoundOnce(const std::vector<TeamCertMessage>& inbox, long now_step);
   void Drop(const std::string& reason, std::vector<TeamCertMessage>& out);
   void Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind kind, TeamCertPhase phase, int step,
@@ -239,6 +258,7 @@ class TeamCertNode {
   Eigen::VectorXd x_;               // query: slice of M^-1 b
   double norm0_ = 0.0;              // |b| (query) or |v_0|
   bool voted_ = false;
+  bool retune_refused_ = false;     // this vehicle refuses its re-tuned gain (TeamProposal::retune)
   std::vector<TeamCertMessage> deferred_;  // messages of a newer session that arrived while one ran
 };
 
@@ -303,6 +323,31 @@ struct TeamGainSearchResult {
 TeamGainSearchResult SearchTeamGain(const std::function<Certificate(const Eigen::MatrixXd&)>& certify,
                                     const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
                                     const TeamGainSearchOptions& options);
+
+/// Cooperative re-tuning (issue 14 item 2): when the proposer's own rows cannot reach a team-certified
+/// gain, its neighbours re-tune too. Deterministic: first SearchTeamGain over the own rows alone
+/// (scale 1: the neighbours keep their gains; the same evaluations as SearchTeamGain); if that finds
+/// no certified gain, for each scale c of `scales` in the given order the same search again, with
+/// every re-tuned neighbour on c times its gain in force (TeamProposal::retune) and the own rows
+/// starting from the best gain so far, `per_scale_evaluations` certificates each. Stops at the first
+/// stage whose best gain is certified (the own rows reaching target_margin end a stage early). The
+/// result is the first certified stage's, or the best margin of all if none is.
+/// `certify(K, c)`: the team certificate with this vehicle on K and the neighbours scaled by c (c = 1:
+/// not re-tuned); a neighbour refusing its re-tuned gain makes it uncertified (+inf).
+struct CooperativeSearchOptions {
+  TeamGainSearchOptions own;                  ///< the own-rows search (stage c = 1) and every stage's bound
+  std::vector<double> scales = {1.5, 2.0, 3.0};  ///< each finite and > 0, != 1
+  int per_scale_evaluations = 30;             ///< >= 1
+};
+struct CooperativeSearchResult {
+  TeamGainSearchResult search;  ///< the chosen stage's result (K, margin, certified); evaluations: all stages'
+  double scale = 1.0;           ///< the neighbours' factor of the chosen stage (1: own rows only)
+  int stages = 1;               ///< stages run
+};
+/// @throws DesignError on a bad scale or per_scale_evaluations < 1, and as SearchTeamGain.
+CooperativeSearchResult SearchCooperativeGain(const std::function<Certificate(const Eigen::MatrixXd&, double)>& certify,
+                                              const std::vector<Eigen::MatrixXd>& starts, const std::vector<int>& rows,
+                                              const CooperativeSearchOptions& options);
 
 /// Stuck compensation that minimises the team's predicted steady cost (issue 14 item 3).
 /// With Pi(u) = Bu u + c (Bu = B_S Gamma_hat_S on the usable channels, n x s; c = sum_k b^k u_hat^k

@@ -461,5 +461,178 @@ TEST(TeamCertificate, TrialAnswersTheMarginAndCommitsNothing) {
   EXPECT_FALSE(first.empty());
 }
 
+// Issue 14 item 2: a proposal re-tunes neighbours (K_j -> c K_j, held by j): accepted only within each
+// re-tuned vehicle's bound and with its own block stable; committed by every vehicle at the commit
+// step, or by none (one vehicle refusing stops everything, a trial included).
+TEST(TeamCertificate, CooperativeRetuningCommitsAtOneStepOrNotAtAll) {
+  const CaseD c = MakeCaseD();
+  TeamData before = c.team;
+  before.loops[2] = AgentLoop{c.B_eff, c.healthy.K};
+  const double hb = c.healthy.K.cwiseAbs().maxCoeff();
+  auto configs = [&](double bound_of_4) {
+    std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops);
+    for (auto& k : cfg) k.retune_bound = k.id == 4 ? bound_of_4 : 3 * hb;
+    return cfg;
+  };
+  TeamProposal p{11, 3, 4001, {{3, AgentLoop{c.B_eff, c.K_local}}}, {}};
+  p.retune = {{1, 2.0}, {2, 2.0}, {4, 2.0}, {5, 2.0}, {3, 5.0}};  // 3 is in loops: its loop wins
+  TeamData after = before;
+  after.loops[2].K = c.K_local;
+  for (int j : {1, 2, 4, 5}) after.loops[static_cast<size_t>(j - 1)].K = 2.0 * c.healthy.K;
+  const double central = Centralised(after);
+  {
+    TeamCertNetwork net(configs(3 * hb));
+    net.Certify(p, 4000);
+    for (int id : net.ids()) {
+      const TeamCertOutcome& o = net.node(id).outcome();
+      EXPECT_NEAR(o.margin, central, 1e-3) << id;
+      ASSERT_EQ(o.state, central < 0 ? TeamCertState::kCommitted : TeamCertState::kRejected) << id << " " << o.reason;
+      EXPECT_EQ(net.node(id).LoopAt(4000).K, before.loops[static_cast<size_t>(id - 1)].K) << id;  // none before
+      if (central < 0) {
+        EXPECT_EQ(net.node(id).LoopAt(4001).K, after.loops[static_cast<size_t>(id - 1)].K) << id;
+      }
+    }
+  }
+  // Vehicle 4 allows less than 2 x its gain: it refuses, nobody applies anything, a trial is refused too.
+  for (bool trial : {false, true}) {
+    TeamProposal q = p;
+    q.trial = trial;
+    TeamCertNetwork net(configs(1.5 * hb));
+    net.Certify(q, 4000);
+    for (int id : net.ids()) {
+      const TeamCertOutcome& o = net.node(id).outcome();
+      EXPECT_EQ(o.state, TeamCertState::kRejected) << id;
+      EXPECT_EQ(o.retune_refused, 1) << id;
+      EXPECT_NE(o.reason.find("re-tuned vehicle refused"), std::string::npos) << o.reason;
+      EXPECT_EQ(net.node(id).LoopAt(4001).K, before.loops[static_cast<size_t>(id - 1)].K) << id;
+    }
+  }
+  // A re-tune whose own block is not stable is refused even within the bound (c K with c tiny: A's
+  // integrators are left nearly open).
+  TeamProposal tiny = p;
+  tiny.retune = {{4, 1e-9}};
+  TeamCertNetwork net(configs(3 * hb));
+  net.Certify(tiny, 4000);
+  EXPECT_EQ(net.node(4).outcome().state, TeamCertState::kRejected);
+  EXPECT_EQ(net.node(4).outcome().retune_refused, 1);
+  // Malformed factors are bad proposals (dropped, nothing applied).
+  TeamProposal bad = p;
+  bad.retune = {{4, -1.0}};
+  TeamCertNetwork nb(configs(3 * hb));
+  nb.Certify(bad, 4000);
+  EXPECT_EQ(nb.node(4).outcome().state, TeamCertState::kDropped);
+  EXPECT_EQ(nb.node(4).LoopAt(4001).K, c.healthy.K);
+}
+
+// Issue 14 item 2, a case where the own rows cannot do it: scenario D with vehicle 3's search bounded
+// to a fifth of the healthy gain's largest entry and a required decay rate of 0.12 /s. The own-row
+// search stays above -0.12; with the neighbours (its links 1, 2, 4, 5) re-tuned the team reaches it.
+// Every evaluation is a distributed round; the result agrees with the centralised check.
+TEST(TeamCertificate, OwnRowsFailButCooperativeRetuningSucceeds) {
+  const CaseD c = MakeCaseD();
+  TeamData before = c.team;
+  before.loops[2] = AgentLoop{c.B_eff, c.healthy.K};
+  const double hb = c.healthy.K.cwiseAbs().maxCoeff();
+  TeamCertOptions opt;
+  opt.min_decay = 0.12;
+  std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), before.graph, before.loops, opt);
+  for (auto& k : cfg) k.retune_bound = 3 * hb;
+  const std::vector<int> links = cfg[2].links;
+  ASSERT_EQ(links, (std::vector<int>{1, 2, 4, 5}));
+  long id = 100;
+  auto certify = [&](const MatrixXd& K, double scale) {
+    TeamCertNetwork net(cfg);
+    TeamProposal p{id++, 3, 4001, {{3, AgentLoop{c.B_eff, K}}}, {}};
+    if (scale != 1.0)
+      for (int j : links) p.retune[j] = scale;
+    p.trial = true;
+    net.Certify(p, 4000);
+    const TeamCertOutcome& o = net.node(3).outcome();
+    Certificate cert;
+    cert.margin = (o.state == TeamCertState::kAnswered && o.converged) ? o.margin : std::numeric_limits<double>::infinity();
+    cert.certified = cert.margin < -opt.min_decay;
+    return cert;
+  };
+  MatrixXd Kh = c.healthy.K;
+  Kh.row(1).setZero();
+  CooperativeSearchOptions so;
+  so.own.bound = 0.2 * hb;
+  so.own.max_evaluations = 60;
+  so.own.target_margin = -opt.min_decay;
+  // The own rows alone: not enough.
+  const TeamGainSearchResult own = SearchTeamGain([&](const MatrixXd& K) { return certify(K, 1.0); }, {c.K_local, Kh}, {0},
+                                                  so.own);
+  EXPECT_FALSE(own.certified) << own.message;
+  EXPECT_GT(own.margin, -0.12);
+  const CooperativeSearchResult coop = SearchCooperativeGain(certify, {c.K_local, Kh}, {0}, so);
+  ASSERT_TRUE(coop.search.certified) << coop.search.message;
+  EXPECT_GT(coop.scale, 1.0);
+  EXPECT_LT(coop.search.margin, -0.12);
+  EXPECT_LE(coop.search.K.cwiseAbs().maxCoeff(), 0.2 * hb);
+  EXPECT_EQ(coop.search.K.row(1).norm(), 0.0);
+  TeamData after = before;
+  after.loops[2].K = coop.search.K;
+  for (int j : links) after.loops[static_cast<size_t>(j - 1)].K = coop.scale * c.healthy.K;
+  EXPECT_NEAR(Centralised(after), coop.search.margin, 1e-3);
+  // Deterministic: the same search again gives the same gain, scale and evaluations.
+  const CooperativeSearchResult again = SearchCooperativeGain(certify, {c.K_local, Kh}, {0}, so);
+  EXPECT_EQ(again.search.K, coop.search.K);
+  EXPECT_EQ(again.scale, coop.scale);
+  EXPECT_EQ(again.search.evaluations, coop.search.evaluations);
+  // The commit: the proposer's rows and the neighbours' re-tuned gains, at one step.
+  TeamProposal p{999, 3, 4001, {{3, AgentLoop{c.B_eff, coop.search.K}}}, {}};
+  for (int j : links) p.retune[j] = coop.scale;
+  TeamCertNetwork net(cfg);
+  net.Certify(p, 4000);
+  for (int v : net.ids()) {
+    EXPECT_EQ(net.node(v).outcome().state, TeamCertState::kCommitted) << v;
+    EXPECT_EQ(net.node(v).LoopAt(4001).K, after.loops[static_cast<size_t>(v - 1)].K) << v;
+  }
+  RecordProperty("own_margin", std::to_string(own.margin));
+  RecordProperty("coop_margin", std::to_string(coop.search.margin));
+  RecordProperty("coop_scale", std::to_string(coop.scale));
+  RecordProperty("evaluations", std::to_string(coop.search.evaluations));
+  EXPECT_THROW(SearchCooperativeGain(certify, {Kh}, {0}, [&] { auto o = so; o.scales = {1.0}; return o; }()), DesignError);
+}
+
+// Issue 14: a lost vehicle is no certificate link: after SetRows from the graph without it, a session
+// never waits for it, N excludes it and the margin is the remaining team's.
+TEST(TeamCertificate, LostVehicleIsNoLinkAfterSetRows) {
+  const TeamData t = CaseHealthyLF();
+  TeamCertNetwork net(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  net.LoseVehicle(5, 0);
+  const Graph remaining = WithoutVehicles(t.graph, {5});
+  const std::vector<AgentLoop> rem_loops(5, t.loops[0]);
+  for (const TeamCertNodeConfig& k : MakeTeamCertConfigs(testing::CaseA(), remaining, rem_loops))
+    if (k.id != 5) {
+      EXPECT_FALSE(std::binary_search(k.links.begin(), k.links.end(), 5)) << k.id;
+      net.node(k.id).SetRows(k);
+    }
+  const MatrixXd K2 = 0.9 * t.loops[0].K;
+  const auto run = net.Certify({21, 3, 1000, {{3, AgentLoop{testing::CaseB(), K2}}}, {}}, 0);
+  EXPECT_LT(run.rounds, 1000);
+  // The remaining team: vehicles 1, 2, 3, 4, 6 (vehicle 5 removed from the graph and the matrix).
+  Graph g;
+  g.leader = 0;
+  g.undirected = true;
+  g.edges = {{1, 3}, {1, 4}, {1, 5}, {2, 3}, {2, 5}, {3, 4}, {0, 3}, {0, 5}};  // vehicle 6 relabelled 5
+  std::vector<AgentLoop> loops(5, t.loops[0]);
+  loops[2].K = K2;
+  const double central = CertifyTeam(testing::CaseA(), FollowerLaplacianOf(g).L22, loops, true).margin;
+  for (int id : net.ids()) {
+    if (id == 5) continue;
+    const TeamCertOutcome& o = net.node(id).outcome();
+    EXPECT_EQ(o.state, TeamCertState::kCommitted) << id << " " << o.reason;
+    EXPECT_EQ(o.team_size, 5) << id;
+    EXPECT_NEAR(o.margin, central, 1e-6) << id;
+  }
+  // SetRows is refused during a session and for another vehicle's rows.
+  TeamCertNode& n3 = net.node(3);
+  EXPECT_THROW(n3.SetRows(MakeTeamCertConfigs(testing::CaseA(), remaining, rem_loops)[0]), DesignError);
+  n3.Propose({22, 3, 2000, {}, {}}, 0);
+  ASSERT_TRUE(n3.Running());
+  EXPECT_THROW(n3.SetRows(MakeTeamCertConfigs(testing::CaseA(), remaining, rem_loops)[2]), DesignError);
+}
+
 }  // namespace
 }  // namespace fdir::supervisor_free
