@@ -146,7 +146,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
   if (TeamCertifiable* team = fault_monitor_ ? law_->team_certifiable() : nullptr; team && TeamCertSession::AppliesTo(scenario)) {
-    team_cert_ = std::make_unique<TeamCertSession>(scenario, id_, participant_, team->TeamLoop());
+    team_cert_ = std::make_unique<TeamCertSession>(scenario, id_, participant_, team->TeamLoop(), team->HealthyGain());
     spdlog::info("vehicle {}: team certificate on, links{}", id_, List(team_cert_->links()));
   }
 }
@@ -365,6 +365,7 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
   if (!tree)
     spdlog::error("vehicle {}: without vehicle(s){} the graph has no spanning tree{}: the team cannot reach consensus", id_,
                   List(lost), view_.leader ? " rooted at the leader" : "");
+  if (team_cert_) team_cert_->OnVehiclesLost(remaining, lost);  // no certificate link to a lost vehicle
   if (!fault_monitor_) return;  // the leader designs nothing from the graph
   std::optional<supervisor_free::ReconfigurationResult> result;
   try {
@@ -406,6 +407,13 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
     status_writer_->Write(status);
   };
   const TeamDecision d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+  if (d.commit_step > m.step) {
+    // Cooperative: the re-tuned neighbours have sent Command(m.step); everyone switches at the next step.
+    spdlog::info("vehicle {}: team decision at t = {:.3f} s acts from step {}: {} ({} team certificates, {:.1f} ms, {} "
+                 "messages sent)", id_, report.t_reported, d.commit_step, d.reason, d.evaluations, d.wall_ms, d.messages);
+    pending_team_ = PendingTeamAdoption{d, report};
+    return;
+  }
   law.Adopt(d.adopted);
   const bool certified = d.adopted.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
@@ -418,16 +426,51 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
                   "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
   supervisor_free::ReconfigurationResult reported = d.adopted;
   reported.solve_ms = local.solve_ms;  // the local design's time; the team's is in the log
-  transport::FdirStatus s = RedesignStatus(m, report, reported);
-  s.team_margin = d.margin;
-  s.team_state = d.code;
-  s.team_evaluations = d.evaluations;
+  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason);
+}
+
+void AgentNode::WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
+                                const supervisor_free::ReconfigurationResult& result, double margin, int32_t code,
+                                int evaluations, const std::string& reason) {
+  transport::FdirStatus s = RedesignStatus(m, report, result);
+  s.team_margin = margin;
+  s.team_state = code;
+  s.team_evaluations = evaluations;
   // A long reason loses its middle, not its end: the end says what is in force.
-  std::string why = d.reason;
+  std::string why = reason;
   const size_t cap = s.team_reason.size() - 1;
   if (why.size() > cap) why = why.substr(0, cap - 43) + "..." + why.substr(why.size() - 40);
   std::copy(why.begin(), why.end(), s.team_reason.begin());
   WriteFdir(s);
+}
+
+void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
+  TeamCertifiable* law = law_->team_certifiable();
+  if (!team_cert_ || !law) return;
+  if (pending_team_ && m.step >= pending_team_->decision.commit_step) {
+    const TeamDecision& d = pending_team_->decision;
+    law->Adopt(d.adopted);
+    spdlog::info("vehicle {}: reconfigured from step {} (t = {:.3f} s), team certificate max Re eig = {:.5f}, links{} "
+                 "re-tuned x{:.2f}: {}", id_, m.step, m.t, d.margin, List(d.retuned), d.retune_scale, d.reason);
+    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason);
+    pending_team_.reset();
+  }
+  if (const std::optional<supervisor_free::AgentLoop> loop = team_cert_->TakeCommitted(m.step, law->TeamLoop())) {
+    const supervisor_free::TeamCertOutcome& o = team_cert_->outcome();
+    law->AdoptTeamGain(loop->K, o.margin);
+    const std::string why = "gain re-tuned x" + fmt::format("{:.2f}", o.retune_scale) + " by vehicle " +
+                            std::to_string(o.proposer) + "'s proposal (team margin " + fmt::format("{:+.4f}", o.margin) +
+                            "), committed at step " + std::to_string(o.commit_step);
+    spdlog::info("vehicle {}: {}", id_, why);
+    fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
+    report.t_reported = m.t;
+    supervisor_free::ReconfigurationResult result;
+    result.status = supervisor_free::DesignStatus::kCertified;
+    result.K = loop->K;
+    result.certificate.margin = o.margin;
+    result.certificate.certified = true;
+    WriteTeamReport(m, report, result, o.margin, transport::kTeamRetuned, 0, why);
+  }
 }
 
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
@@ -668,6 +711,11 @@ int AgentNode::Run() {
       if (const uint64_t others = current.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
         topology_lost_ = others;
         OnVehiclesLost(current);
+      }
+      if (team_cert_ && state_published_step_ < current.step) {
+        // A session that re-tunes this vehicle from this step: its decision first (the plant moved on).
+        if (team_cert_->Holds(current.step)) break;
+        ApplyTeamCommits(current);
       }
       if (state_published_step_ < current.step) {
         PublishState(current);

@@ -1,6 +1,8 @@
 #include "fdir/agent/gain_designer.h"
 
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "fdir/scenario/graph_checks.h"
@@ -61,6 +63,15 @@ void GainDesigner::Adopt(const supervisor_free::ReconfigurationResult& result) {
     context_.ubar_current = result.ubar;
     B_eff_ = result.B_eff;
   }
+}
+
+void GainDesigner::AdoptGain(const Eigen::MatrixXd& K, double certificate) {
+  if (K.rows() != gains_.K.rows() || K.cols() != gains_.K.cols())
+    throw std::invalid_argument("GainDesigner::AdoptGain: K is " + std::to_string(K.rows()) + " x " + std::to_string(K.cols()) +
+                                ", the gain in force " + std::to_string(gains_.K.rows()) + " x " + std::to_string(gains_.K.cols()));
+  gains_.K = K;
+  context_.K_current = K;
+  certificate_ = certificate;
 }
 
 std::optional<supervisor_free::ReconfigurationResult> GainDesigner::OnTopology(

@@ -24,6 +24,8 @@ using namespace std::chrono_literals;
 // legs), or after kSearchEvaluations team certificates, keeping the best.
 constexpr double kSearchTarget = -0.1;
 constexpr int kSearchEvaluations = 60;
+// Cooperative stages (the links re-tuned x1.5, 2, 3): this many team certificates each.
+constexpr int kRetuneEvaluations = 30;
 constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -54,10 +56,12 @@ bool TeamCertSession::AppliesTo(const scenario::Scenario& scenario) {
 }
 
 TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle_id, transport::Participant* participant,
-                                 const sf::AgentLoop& loop)
+                                 const sf::AgentLoop& loop, const Eigen::MatrixXd& K_healthy)
     : id_(vehicle_id),
       timeout_(std::chrono::duration_cast<std::chrono::nanoseconds>(
           std::chrono::duration<double>(scenario.timing.lost_timeout / 2.0))),
+      A_(scenario.ModelOf(vehicle_id).A),
+      design_(scenario.design.team_certificate),
       participant_(participant) {
   const sf::Graph graph = scenario::GraphOf(scenario);
   const std::vector<int> followers = sf::FollowerIds(graph);
@@ -65,9 +69,11 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
   // LocalRowsOf; this vehicle keeps its own only (the others' loops here are placeholders).
   sf::TeamCertOptions options;
   options.timeout_rounds = std::numeric_limits<int>::max();  // the wall clock times a session out (Service)
+  options.min_decay = design_.min_decay;
   const std::vector<sf::AgentLoop> loops(followers.size(), loop);
-  for (sf::TeamCertNodeConfig& c : sf::MakeTeamCertConfigs(scenario.ModelOf(vehicle_id).A, graph, loops, options))
+  for (sf::TeamCertNodeConfig& c : sf::MakeTeamCertConfigs(A_, graph, loops, options))
     if (c.id == vehicle_id) {
+      c.retune_bound = K_healthy.size() ? design_.retune_limit * K_healthy.cwiseAbs().maxCoeff() : 0.0;
       links_ = c.links;
       node_ = std::make_unique<sf::TeamCertNode>(std::move(c));
     }
@@ -158,7 +164,8 @@ void TeamCertSession::Service(long now_step, const sf::AgentLoop& loop) {
   if (inbox.empty() && !node_->Running()) return;
   const auto now = Clock::now();
   if (!inbox.empty()) last_heard_ = now;
-  if (!node_->Running()) node_->SetLoop(loop);  // a session this vehicle joins now starts from its loop in force
+  // A session this vehicle joins now starts from its loop in force; a commit not yet applied stays.
+  if (!node_->Running() && node_->CommittedFrom() < 0) node_->SetLoop(loop);
   const auto before = node_->outcome();
   Send(node_->Round(inbox, now_step));
   if (node_->Running() && now - last_heard_ > timeout_)
@@ -168,6 +175,40 @@ void TeamCertSession::Service(long now_step, const sf::AgentLoop& loop) {
       o.state != sf::TeamCertState::kAnswered)
     spdlog::info("vehicle {}: team certificate of vehicle {}'s proposal {} for step {}: {} (margin {:.5f}){}{}", id_, o.proposer,
                  o.session, o.commit_step, sf::ToString(o.state), o.margin, o.reason.empty() ? "" : ": ", o.reason);
+}
+
+bool TeamCertSession::Holds(long step) const {
+  const sf::TeamCertOutcome& o = node_->outcome();
+  return node_->Running() && o.retune_scale != 1.0 && o.commit_step <= step;
+}
+
+std::optional<sf::AgentLoop> TeamCertSession::TakeCommitted(long step, const sf::AgentLoop& in_force) {
+  if (node_->Running() || node_->CommittedFrom() < 0 || node_->CommittedFrom() > step) return std::nullopt;
+  const sf::AgentLoop loop = node_->LoopAt(step);
+  node_->SetLoop(loop);  // applied: the loop in force from now on
+  if (loop.K == in_force.K && loop.B_eff == in_force.B_eff) return std::nullopt;
+  return loop;
+}
+
+void TeamCertSession::OnVehiclesLost(const sf::Graph& remaining, const std::vector<int>& lost) {
+  std::string names;
+  for (int v : lost) names += fmt::format(" {}", v);
+  if (node_->Running()) Send(node_->Abandon("vehicle(s)" + names + " lost"));
+  const std::vector<int> followers = sf::FollowerIds(remaining);
+  if (!std::binary_search(followers.begin(), followers.end(), id_)) return;
+  const std::vector<sf::AgentLoop> loops(followers.size(), node_->LoopAt(0));
+  for (const sf::TeamCertNodeConfig& c : sf::MakeTeamCertConfigs(A_, remaining, loops))
+    if (c.id == id_) {
+      node_->SetRows(c);
+      links_ = c.links;
+    }
+  for (int v : lost) {
+    readers_.erase(v);
+    partial_.erase(v);
+  }
+  std::string now;
+  for (int l : links_) now += fmt::format(" {}", l);
+  spdlog::info("vehicle {}: team certificate links now{} (vehicle(s){} lost)", id_, now.empty() ? " none" : now, names);
 }
 
 sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal, long now_step,
@@ -212,6 +253,7 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   const long messages_before = timing_.messages_total;
   TeamDecision d;
   d.adopted = local;
+  d.commit_step = step;
   d.margin = std::numeric_limits<double>::quiet_NaN();
   auto finish = [&]() -> TeamDecision {
     d.wall_ms = Ms(Clock::now() - start);
@@ -229,12 +271,13 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   std::string drop_reason;
   // One session; commit at `step` (Command(step) is the first to use the gain), now = step - 1:
   // the plant has integrated up to step - 1 and cannot go further without this vehicle's command.
-  auto certify = [&](const Eigen::MatrixXd& K, bool trial) {
+  auto certify = [&](const Eigen::MatrixXd& K, bool trial, const std::map<int, double>& retune = {}, long commit = -1) {
     sf::TeamProposal p;
     p.id = ((step + 1) * 64 + id_) * 1024 + counter++;
     p.proposer = id_;
-    p.commit_step = step;
+    p.commit_step = commit >= 0 ? commit : step;
     p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
+    p.retune = retune;
     p.trial = trial;
     ++d.evaluations;
     const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
@@ -258,62 +301,80 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     d.reason = "proposal dropped (" + drop_reason + "): gain in force kept";
     return finish();
   }
-  // Rejected: bounded search over the usable channels' rows (zero rows stay zero).
+  // Rejected: bounded search over the usable channels' rows (zero rows stay zero); if the own rows
+  // cannot reach a certified gain, the links re-tune too (SearchCooperativeGain: deterministic).
   std::vector<int> rows;
   Eigen::MatrixXd Kh = K_healthy;
   for (Eigen::Index k = 0; k < local.B_eff.cols(); ++k)
     if (local.B_eff.col(k).norm() == 0) Kh.row(k).setZero(); else rows.push_back(static_cast<int>(k));
-  sf::TeamGainSearchOptions so;
-  so.bound = K_healthy.cwiseAbs().maxCoeff();
-  so.max_evaluations = kSearchEvaluations;
-  so.target_margin = kSearchTarget;
+  sf::CooperativeSearchOptions so;
+  so.own.bound = design_.gain_bound.value_or(K_healthy.cwiseAbs().maxCoeff());
+  so.own.max_evaluations = kSearchEvaluations;
+  so.own.target_margin = std::min(kSearchTarget, -design_.min_decay);
+  so.per_scale_evaluations = kRetuneEvaluations;
+  if (links_.empty()) so.scales.clear();
   const std::string rejected = "local re-design rejected (team margin " +
                                (first.converged ? Fixed(first.margin) : std::string("not converged")) + ")";
-  sf::TeamGainSearchResult found;
-  spdlog::info("vehicle {}: {}; searching a team-stable gain (|K| <= {:.4f}, at most {} team certificates)", id_, rejected,
-               so.bound, so.max_evaluations);
+  sf::CooperativeSearchResult found;
+  found.search.margin = std::numeric_limits<double>::infinity();
+  spdlog::info("vehicle {}: {}; searching a team-stable gain (|K| <= {:.4f}, at most {} team certificates, then with links "
+               "re-tuned)", id_, rejected, so.own.bound, so.own.max_evaluations);
+  auto retune_of = [&](double scale) {
+    std::map<int, double> r;
+    if (scale != 1.0)
+      for (int j : links_) r[j] = scale;
+    return r;
+  };
   if (!rows.empty()) {
-    found = sf::SearchTeamGain(
-        [&](const Eigen::MatrixXd& K) {
+    found = sf::SearchCooperativeGain(
+        [&](const Eigen::MatrixXd& K, double scale) {
           sf::Certificate c;
           c.margin = std::numeric_limits<double>::infinity();
           if (dropped) return c;  // a dropped trial ends the search: the gain in force is kept
-          const sf::TeamCertOutcome o = certify(K, true);
+          const sf::TeamCertOutcome o = certify(K, true, retune_of(scale));
           if (o.state == sf::TeamCertState::kAnswered && o.converged) {
             c.margin = o.margin;
-            c.certified = o.margin < -sf::kDefaultMinDecay;
+            c.certified = o.margin < -design_.min_decay;
           }
           return c;
         },
         {local.K, Kh}, rows, so);
   }
+  const std::string searched = "(|K| <= " + Fixed(so.own.bound) + ", " + std::to_string(found.search.evaluations) +
+                               " certificates" +
+                               (found.scale != 1.0 ? ", links re-tuned x" + Fixed(found.scale).substr(1) : std::string()) + ")";
   if (dropped) {
     d.code = transport::kTeamDropped;
     d.reason = rejected + "; search dropped (" + drop_reason + "): gain in force kept";
     return finish();
   }
-  if (rows.empty() || !found.certified) {
+  if (rows.empty() || !found.search.certified) {
     d.code = transport::kTeamRejected;
-    d.reason = rejected + "; search (|K| <= " + Fixed(so.bound) + ", " + std::to_string(found.evaluations) +
-               " certificates) found no team-stable gain" +
-               (std::isfinite(found.margin) ? " (best " + Fixed(found.margin) + ")" : std::string()) + ": gain in force kept";
+    d.reason = rejected + "; search " + searched + " found no team-stable gain" +
+               (std::isfinite(found.search.margin) ? " (best " + Fixed(found.search.margin) + ")" : std::string()) +
+               ": gain in force kept";
     return finish();
   }
-  const sf::TeamCertOutcome final_round = certify(found.K, false);
+  // Neighbours re-tuned: they have sent Command(step) already, so everyone commits at step + 1.
+  const long commit = found.scale != 1.0 ? step + 1 : step;
+  const sf::TeamCertOutcome final_round = certify(found.search.K, false, retune_of(found.scale), commit);
   if (final_round.state != sf::TeamCertState::kCommitted) {
     d.code = dropped ? transport::kTeamDropped : transport::kTeamRejected;
     d.reason = rejected + "; searched gain " + sf::ToString(final_round.state) + " (" + final_round.reason +
                "): gain in force kept";
     return finish();
   }
-  d.code = transport::kTeamSearched;
+  d.code = found.scale != 1.0 ? transport::kTeamCooperative : transport::kTeamSearched;
   d.margin = final_round.margin;
+  d.commit_step = commit;
+  d.retune_scale = found.scale;
+  if (found.scale != 1.0) d.retuned = links_;
   d.adopted.status = sf::DesignStatus::kCertified;
-  d.adopted.K = found.K;
+  d.adopted.K = found.search.K;
   d.adopted.certificate.margin = final_round.margin;  // the team certificate is this gain's certificate
   d.adopted.certificate.certified = true;
-  d.reason = rejected + "; searched gain (|K| <= " + Fixed(so.bound) + ", " + std::to_string(found.evaluations) +
-             " certificates) team margin " + Fixed(final_round.margin) + ", committed at step " + std::to_string(step);
+  d.reason = rejected + "; searched gain " + searched + " team margin " + Fixed(final_round.margin) + ", committed at step " +
+             std::to_string(commit);
   return finish();
 }
 

@@ -32,6 +32,8 @@ nlohmann::json TeamCertificateJson(const transport::FdirStatus& r) {
                       : r.team_state == transport::kTeamSearched ? "searched_and_committed"
                       : r.team_state == transport::kTeamRejected ? "rejected"
                       : r.team_state == transport::kTeamDropped  ? "dropped"
+                      : r.team_state == transport::kTeamCooperative ? "cooperative_committed"
+                      : r.team_state == transport::kTeamRetuned  ? "retuned"
                                                                  : "none";
   return {{"state", state},
           {"margin", std::isfinite(r.team_margin) ? nlohmann::json(r.team_margin) : nlohmann::json()},
@@ -203,7 +205,10 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
       if (r.event != transport::kFdirReconfigured && r.event != transport::kFdirUncertified) continue;
       nlohmann::json& v = in_force[std::to_string(r.vehicle)];
       if (r.event == transport::kFdirReconfigured) {
-        v = {{"gain", r.team_state == transport::kTeamSearched ? "team-searched re-design" : "re-design"},
+        v = {{"gain", r.team_state == transport::kTeamSearched       ? "team-searched re-design"
+                      : r.team_state == transport::kTeamCooperative ? "team-searched re-design, links re-tuned"
+                      : r.team_state == transport::kTeamRetuned     ? "re-tuned by the team"
+                                                                    : "re-design"},
              {"since_t", r.t_reconfigured}};
       } else {
         v["kept_at_t"] = r.t;  // the gain in force before this report stays

@@ -696,7 +696,7 @@ void CheckCh4Estimates(const Scenario& s) {
 }
 
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch4", "ch5", "ch6"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch4", "ch5", "ch6", "team_certificate"}, {});
   if (node["reconfiguration"]) {
     const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
     if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
@@ -724,6 +724,21 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   }
   if (s->design.method == "ch4_hinf") ParseCh4(node["ch4"] ? node["ch4"] : YAML::Node(YAML::NodeType::Map), s);
   else if (node["ch4"]) throw ScenarioError("design.ch4", "only method ch4_hinf takes ch4 design data");
+  if (const YAML::Node tc = node["team_certificate"]) {
+    if (s->design.method != "ch3_cost")
+      throw ScenarioError("design.team_certificate", "only method ch3_cost has a team certificate");
+    CheckKeys(tc, "design.team_certificate", {"min_decay", "gain_bound", "retune_limit"}, {});
+    TeamCertificateDesign& t = s->design.team_certificate;
+    auto positive = [&](const char* key) {
+      const std::string field = std::string("design.team_certificate.") + key;
+      const double v = ReadNumber(tc[key], field);
+      if (!(v > 0) || !std::isfinite(v)) throw ScenarioError(field, "must be finite and > 0, got " + tc[key].Scalar());
+      return v;
+    };
+    if (tc["min_decay"]) t.min_decay = positive("min_decay");
+    if (tc["gain_bound"]) t.gain_bound = positive("gain_bound");
+    if (tc["retune_limit"]) t.retune_limit = positive("retune_limit");
+  }
 }
 
 // Chapter 6 has no leader vehicle: the exo-system is the reference and the graph's root.

@@ -50,6 +50,11 @@ void Ch3FollowerLaw::Adopt(const supervisor_free::ReconfigurationResult& result)
   if (result.status == supervisor_free::DesignStatus::kCertified) controller_.SetGains(designer_.gains());
 }
 
+void Ch3FollowerLaw::AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin) {
+  designer_.AdoptGain(K, team_margin);
+  controller_.SetGains(designer_.gains());
+}
+
 supervisor_free::AgentLoop Ch3FollowerLaw::TeamLoop() const { return {designer_.effective_input(), designer_.gains().K}; }
 
 runtime::LoopInForce Ch3FollowerLaw::Loop() const {

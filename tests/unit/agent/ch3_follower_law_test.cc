@@ -47,6 +47,20 @@ TEST(Ch3FollowerLaw, DesignChangesNothingUntilAdopted) {
   EXPECT_EQ(law.TeamLoop().B_eff.col(1).norm(), 0.0);  // the stuck channel carries nothing
 }
 
+// Cooperative re-tuning (docs/design/team_certificate.md §5.1): a committed re-tuned gain replaces K
+// only; B_eff and the loop's other parts stay; the team margin becomes the certificate in force.
+TEST(Ch3FollowerLaw, AdoptTeamGainReplacesOnlyTheGain) {
+  Ch3FollowerLaw law(LeaderlessD(""), 2);
+  const supervisor_free::AgentLoop before = law.TeamLoop();
+  law.AdoptTeamGain(1.5 * before.K, -0.1286);
+  EXPECT_EQ(law.TeamLoop().K, 1.5 * before.K);
+  EXPECT_EQ(law.TeamLoop().B_eff, before.B_eff);
+  EXPECT_EQ(law.certificate(), -0.1286);
+  EXPECT_EQ(law.Loop().K, 1.5 * before.K);  // what its FDIR report carries
+  EXPECT_THROW(law.AdoptTeamGain(Eigen::MatrixXd::Zero(1, 4), -0.1), std::invalid_argument);
+  EXPECT_EQ(law.TeamLoop().K, 1.5 * before.K);
+}
+
 TEST(Ch3FollowerLaw, StuckCompensationBeyondTheLimitsIsRefused) {
   Ch3FollowerLaw free_law(LeaderlessD(""), 3);
   const auto free_result = free_law.Design(StuckStern());

@@ -168,6 +168,18 @@ class AgentNode {
   /// Reconfigure with the team certificate: design, let the team certify (search if rejected),
   /// adopt only what the team committed, report what is in force and why.
   void ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law);
+  /// Before step m.step's state goes out: puts in force what the team committed for this step (this
+  /// vehicle's cooperative decision, or a neighbour's proposal that re-tuned it) and reports it.
+  void ApplyTeamCommits(const transport::Measurement& m);
+  /// The FDIR report of a team decision: the loop in force with the team fields.
+  void WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
+                       const supervisor_free::ReconfigurationResult& result, double margin, int32_t code, int evaluations,
+                       const std::string& reason);
+  struct PendingTeamAdoption {
+    TeamDecision decision;
+    fdi::FaultReport report;
+  };
+  std::optional<PendingTeamAdoption> pending_team_;  // a cooperative decision acts from its commit step
   /// The FDIR report of a re-design (after a fault or a lost neighbour): the loop in force, the
   /// faults it is for, certified or not.
   transport::FdirStatus RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,

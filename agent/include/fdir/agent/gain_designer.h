@@ -50,6 +50,9 @@ class GainDesigner {
   /// ... and putting a certified result in force (its K may be a team-searched gain; nothing
   /// changes for an uncertified result).
   void Adopt(const supervisor_free::ReconfigurationResult& result);
+  /// Only the gain changes (a team-certified re-tuning: FF, ubar, P and B_eff stay); `certificate`
+  /// becomes the certificate in force. @throws std::invalid_argument on a K of another size.
+  void AdoptGain(const Eigen::MatrixXd& K, double certificate);
 
   /// Vehicles were lost: `remaining` is the graph without them. When this agent's local rows
   /// differ there (a lost in-neighbour, or a neighbour of its own lost one), its context takes them

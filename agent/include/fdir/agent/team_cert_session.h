@@ -41,6 +41,9 @@ struct TeamDecision {
   supervisor_free::ReconfigurationResult adopted;  ///< the result to adopt (status kCertified) or not
   double wall_ms = 0.0;        ///< wall time of every session of this decision
   long messages = 0;           ///< protocol messages this vehicle sent for it
+  long commit_step = 0;        ///< the step from which `adopted` acts (the proposal's step; +1 when neighbours re-tune)
+  double retune_scale = 1.0;   ///< cooperative: the factor of the re-tuned neighbours' gains (1: none re-tuned)
+  std::vector<int> retuned;    ///< cooperative: the re-tuned neighbours (this vehicle's links)
 };
 
 /// Per certification, at the proposer: for the benchmark and the log.
@@ -58,9 +61,10 @@ class TeamCertSession {
   /// topology, one model for every follower, lockstep.
   static bool AppliesTo(const scenario::Scenario& scenario);
 
-  /// Creates the writer of TeamCertTopic(id) and a reader per link.
+  /// Creates the writer of TeamCertTopic(id) and a reader per link. `K_healthy`: this vehicle's healthy
+  /// gain (its largest entry times design.team_certificate.retune_limit bounds a re-tuning of it).
   TeamCertSession(const scenario::Scenario& scenario, int vehicle_id, transport::Participant* participant,
-                  const supervisor_free::AgentLoop& loop);
+                  const supervisor_free::AgentLoop& loop, const Eigen::MatrixXd& K_healthy);
 
   /// Every link's reader matched and the writer matched by every link (start-up handshake).
   bool Matched() const;
@@ -72,10 +76,24 @@ class TeamCertSession {
 
   /// The proposer's side, inside step `step` (the plant holds): certifies `local` (a locally
   /// certified re-design) with the team; if the team rejects it, searches within bounded gains
-  /// (SearchTeamGain, each evaluation a trial session) and proposes the best; commits at `step`.
+  /// (SearchCooperativeGain, each evaluation a trial session: its own rows first, then with its links
+  /// re-tuned) and proposes the best; commits at `step`, or at `step + 1` when neighbours re-tune
+  /// (they have sent Command(step) already: TeamDecision::commit_step).
   /// `keep_alive` is called about every 100 ms of wall time while sessions run.
   TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
                       const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);
+
+  /// True while a session that re-tunes this vehicle from a step <= `step` runs here: Command(step)
+  /// must wait for its decision (the plant has already moved on: the proposer commits at once).
+  bool Holds(long step) const;
+  /// A committed loop for this vehicle acting from a step <= `step` that differs from `in_force`
+  /// (a neighbour's proposal re-tuned it); cleared once returned. nullopt: nothing to apply.
+  std::optional<supervisor_free::AgentLoop> TakeCommitted(long step, const supervisor_free::AgentLoop& in_force);
+  /// The outcome of the last session at this vehicle (proposer, margin, commit step, re-tune factor).
+  const supervisor_free::TeamCertOutcome& outcome() const { return node_->outcome(); }
+  /// Vehicles were lost: a running session is dropped, and the rows and links become those of
+  /// `remaining` (the graph without them): a lost vehicle is no certificate link any more.
+  void OnVehiclesLost(const supervisor_free::Graph& remaining, const std::vector<int>& lost);
 
   const TeamCertTiming& timing() const { return timing_; }
   const std::vector<int>& links() const { return links_; }
@@ -88,7 +106,9 @@ class TeamCertSession {
   void Send(const std::vector<supervisor_free::TeamCertMessage>& messages);
 
   const int id_;
-  const std::chrono::nanoseconds timeout_;  // a session silent this long is dropped (lost vehicle)
+  const std::chrono::nanoseconds timeout_;
+  const Eigen::MatrixXd A_;                      // the team's model (MakeTeamCertConfigs)
+  const scenario::TeamCertificateDesign design_;  // min_decay, gain_bound, retune_limit  // a session silent this long is dropped (lost vehicle)
   transport::Participant* participant_;
   std::vector<int> links_;
   std::unique_ptr<supervisor_free::TeamCertNode> node_;

@@ -64,6 +64,10 @@ class TeamCertifiable {
   virtual void Adopt(const supervisor_free::ReconfigurationResult& result) = 0;
   /// The healthy gain (start of the bounded search; its largest entry bounds the search).
   virtual Eigen::MatrixXd HealthyGain() const = 0;
+  /// Cooperative re-tuning: a neighbour's proposal, team-certified and committed, scaled this
+  /// vehicle's gain; K replaces the gain in force (everything else of the loop stays), and the
+  /// team's margin becomes its certificate.
+  virtual void AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin) = 0;
 };
 
 class VehicleLaw {

@@ -175,6 +175,8 @@ enum TeamCertCode : int32_t {
   kTeamSearched = 2,   // the local gain was rejected; a searched gain was team-certified and committed
   kTeamRejected = 3,   // no team-certified gain found: the gain in force is kept
   kTeamDropped = 4,    // the session was dropped (late proposal, lost vehicle, no convergence): gain kept
+  kTeamCooperative = 5,  // own rows could not: a searched gain with the links re-tuned was committed (next step)
+  kTeamRetuned = 6,    // this vehicle's gain was re-tuned by a neighbour's committed proposal
 };
 enum FdirEvent : int32_t { kFdirDetected = 1, kFdirIsolated = 2, kFdirReconfigured = 3, kFdirUncertified = 4, kFdirCleared = 5 };
 enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutage = 2, kChannelStuck = 3, kChannelAmbiguous = 4 };

@@ -189,6 +189,14 @@ struct Ch4Design {
 
 enum class ReconfigurationMode { kLocal, kThesis };
 
+/// Chapter 3's team certificate (docs/design/team_certificate.md §5): what a team-certified gain must
+/// reach and how far the search and the neighbours' re-tuning may go.
+struct TeamCertificateDesign {
+  double min_decay = 1e-6;           // certified iff the team margin < -min_decay (1/s)
+  std::optional<double> gain_bound;  // |K_ab| bound of the proposer's searched rows (none: the healthy gain's largest entry)
+  double retune_limit = 3.0;         // a re-tuned neighbour accepts |c K_ab| <= retune_limit x its healthy gain's largest entry
+};
+
 struct Design {
   std::string method = "ch3_cost";
   Eigen::MatrixXd Q;  // n x n SPD
@@ -199,6 +207,7 @@ struct Design {
   std::optional<Ch5Design> ch5;  // present iff method == "ch5_switched"
   std::optional<Ch4Design> ch4;  // present iff method == "ch4_hinf"
   std::optional<Ch6Design> ch6;  // present iff method == "ch6_output_regulation" (Q is then m x m)
+  TeamCertificateDesign team_certificate;  // ch3_cost only
 };
 
 using supervisor_free::FaultType;  // the project's one fault vocabulary (kNone: "clear")

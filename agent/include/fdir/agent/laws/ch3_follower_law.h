@@ -32,6 +32,7 @@ class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
   supervisor_free::ReconfigurationResult Design(const fdi::FaultReport& report) const override;
   void Adopt(const supervisor_free::ReconfigurationResult& result) override;
   Eigen::MatrixXd HealthyGain() const override { return designer_.healthy().K; }
+  void AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin) override;
   std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining,
                                                                   const std::vector<supervisor_free::ActuatorFault>& faults) override;
 
