@@ -358,13 +358,14 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   }
   try {
     const std::optional<AgentLoop> mine = DecodeLoop(tree.data, cfg_.id, n_);
-    candidate_ = mine ? *mine : LoopAt(now_step);
+    candidate_ = mine ? *mine : LoopAt(tree.commit_step);  // its loop at the commit step (a commit pending included)
     const VectorXd residual = DecodeResidual(tree.data, n_);
     retune_refused_ = false;
     if (const std::optional<double> c = DecodeRetune(tree.data, cfg_.id, n_); c && !mine) {
       // Re-tuned by the proposal: accepted only within this vehicle's bound and with its own block
       // stable (never apply a gain this vehicle cannot certify on its own rows).
       candidate_.K *= *c;
+      outcome_.retune_scale = *c;
       const double largest = candidate_.K.size() ? candidate_.K.cwiseAbs().maxCoeff() : 0.0;
       const MatrixXd own = cfg_.A + cfg_.l_self * candidate_.B_eff * candidate_.K;
       retune_refused_ = !(largest <= cfg_.retune_bound) || !(internal::MaxRealEig(own) < -cfg_.options.min_decay);

@@ -53,6 +53,12 @@
 // (a directed team needs its communication links to be bidirectional for the certificate even
 // if the control uses only in-edges).
 //
+// Cooperative re-tuning (issue 14 item 2): a proposal may re-tune vehicles by a factor c of their own
+// gain in force (TeamProposal::retune; the proposer need not know their gains). A re-tuned vehicle
+// accepts only within its retune_bound and with its own block A + l_jj B_eff_j c K_j stable (its local
+// certificate); a refusal is summed with the votes and refuses the proposal, trials included.
+// Lost vehicles: SetRows replaces a vehicle's row and links by those of the graph without them.
+//
 // Bad input: a proposal whose commit step is not after the current step (late), a vehicle silent
 // for timeout_rounds rounds during a session (lost), a round that does not converge: the session
 // ends Dropped or Rejected with the reason, the abort is flooded, the gain in force is kept.
@@ -164,6 +170,7 @@ struct TeamCertOutcome {
   long messages_sent = 0;   ///< by this vehicle in this session
   std::string reason;       ///< why rejected / dropped (empty when committed)
   int retune_refused = 0;   ///< vehicles that refused their re-tuned gain (a global sum, with the votes)
+  double retune_scale = 1.0;  ///< this vehicle re-tuned by the proposal: its factor c (1: not re-tuned)
   double steady_cost_rate = 0.0;   ///< query: 1/2 sum_i (e_si' Q e_si + u_si' R u_si), u_si = K_i e_si:
                                    ///< the rate at which J grows at steady state (a global sum)
   Eigen::VectorXd steady_error;    ///< query: this vehicle's slice of e_s (n)
@@ -208,6 +215,8 @@ class TeamCertNode {
   /// The loop this vehicle applies at `step`: the committed proposal's from its commit step on,
   /// the loop in force before.
   const AgentLoop& LoopAt(long step) const;
+  /// The commit step of the last committed proposal here (-1: none since the last SetLoop).
+  long CommittedFrom() const { return commit_from_; }
 
  private:
   static void CheckRows(const TeamCertNodeConfig& c, const std::string& where);

@@ -55,6 +55,22 @@ TEST(Scenario, ActuatorLimits) {
   ExpectError(Edited(c, c + "\n    u_max: [-1, 1]"), "models.sentry_diving.u_max[0]", "got -1");
 }
 
+// Issue 14 item 2: the team certificate's knobs (docs/scenario-format.md, design.team_certificate).
+TEST(Scenario, TeamCertificateDesign) {
+  const Scenario d = LoadScenario(kDefault);
+  EXPECT_EQ(d.design.team_certificate.min_decay, 1e-6);
+  EXPECT_FALSE(d.design.team_certificate.gain_bound);
+  EXPECT_EQ(d.design.team_certificate.retune_limit, 3.0);
+  const std::string r = "  R: identity";
+  const Scenario s = ParseScenario(Edited(r, r + "\n  team_certificate: {min_decay: 0.12, gain_bound: 1.6, retune_limit: 2}"));
+  EXPECT_EQ(s.design.team_certificate.min_decay, 0.12);
+  EXPECT_EQ(*s.design.team_certificate.gain_bound, 1.6);
+  EXPECT_EQ(s.design.team_certificate.retune_limit, 2.0);
+  ExpectError(Edited(r, r + "\n  team_certificate: {min_decay: -1}"), "design.team_certificate.min_decay", "got -1");
+  ExpectError(Edited(r, r + "\n  team_certificate: {gain_bound: 0}"), "design.team_certificate.gain_bound", "> 0");
+  ExpectError(Edited(r, r + "\n  team_certificate: {retune: 2}"), "design.team_certificate.retune", "unknown field");
+}
+
 TEST(Scenario, UnknownFieldIsNamed) {
   ExpectError(Edited("  control_period: 0.05", "  control_period: 0.05\n  contrl_period: 0.05"), "timing.contrl_period",
               "unknown field");
