@@ -4,7 +4,8 @@ lockstep run; once the plant declares it lost, every follower whose local rows o
 graph that remains, with the local certificate, and reports the loop in force. Follower 5 heard
 only 3: it has nothing left to design with and keeps its gain (reported uncertified), and the
 run says (event no_spanning_tree, summary.json topology_after_loss) that the remaining graph
-has no spanning tree rooted at the leader."""
+has no spanning tree rooted at the leader. The lost vehicle is no team-certificate link any more
+(issue 14): every follower logs its links without 3 (vehicle 5: none)."""
 import json
 import os
 import signal
@@ -43,6 +44,13 @@ def test(domain, tmp):
         harness.check("re-designed for the graph without vehicle(s) 3" in logs[v], "vehicle %d log:\n%s" % (v, logs[v][-1500:]))
     harness.check("no certified gain for the graph without vehicle(s) 3" in logs[5] and "no spanning tree" in logs[5],
                   "vehicle 5 log:\n%s" % logs[5][-1500:])
+    # Issue 14: the lost vehicle is no team-certificate link any more (no later session waits for it).
+    for v in (1, 2, 4, 5, 6):
+        line = [l for l in logs[v].splitlines() if "team certificate links now" in l]
+        harness.check(len(line) == 1 and "(vehicle(s) 3 lost)" in line[0], "vehicle %d: %s" % (v, line))
+        links = line[0].split("links now")[1].split("(")[0].split()
+        harness.check("3" not in links, "vehicle %d still links 3: %s" % (v, line[0]))
+    harness.check("team certificate links now none" in logs[5], "vehicle 5 (only 3 was its link): %s" % logs[5][-800:])
     print("vehicle %d lost at step %d: vehicles %s re-designed (certified) for the remaining graph; vehicle 5 kept its "
           "gain; no spanning tree reported (event and summary)" % (VICTIM, loss_step, redesigned))
 
