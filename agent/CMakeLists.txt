@@ -11,6 +11,7 @@ add_library(fdir_agent STATIC
   src/neighbour_set_tracker.cc
   src/switched_controller.cc
   src/step_inbox.cc
+  src/rejoin_state.cc
   src/fault_monitor.cc
   src/vehicle_law.cc
   src/laws/leader_law.cc
@@ -22,7 +23,7 @@ add_library(fdir_agent STATIC
   src/laws/ch6_exo_law.cc)
 target_include_directories(fdir_agent PUBLIC include)
 target_link_libraries(fdir_agent PUBLIC Eigen3::Eigen fdir_messages fdir_scenario fdir_supervisor_free fdir_fdi fdir_wire
-                      fdir_design_store PRIVATE fmt::fmt)
+                      fdir_design_store PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 add_library(fdir_agent_node STATIC src/agent_node.cc src/exo_node.cc src/team_cert_session.cc)
 target_link_libraries(fdir_agent_node PUBLIC fdir_agent fdir_runtime)

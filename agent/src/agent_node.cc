@@ -1,6 +1,7 @@
 #include "fdir/agent/agent_node.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <thread>
 #include <stdexcept>
@@ -390,22 +391,42 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
-  fdir_writer_->Write(status);
+  if (!replay_) fdir_writer_->Write(status);  // replaying: sent by the previous process
   ++fdir_reports_published_;
+  last_fdir_ = status;
+  checkpoint_due_ = true;
 }
 
 void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law) {
-  const supervisor_free::ReconfigurationResult local = law.Design(report);
-  // The plant holds at step m.step while the team certifies (it waits for Command(m.step)); this
-  // keeps it from declaring this vehicle lost.
-  auto keep_alive = [&] {
-    transport::ParticipantStatus status;
-    status.vehicle = id_;
-    status.state = transport::kCertifying;
-    status.certificate = law_->certificate();
-    status_writer_->Write(status);
-  };
-  const TeamDecision d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+  supervisor_free::ReconfigurationResult local;
+  TeamDecision d;
+  if (replay_) {
+    // Replaying: the team's decision is the journal's (the session ran with the previous process).
+    if (replay_adoption_ >= replay_->adoptions.size())
+      throw RejoinError(fmt::format("agent journal {}: step {}: a team-certified re-design the record does not hold (the "
+                                    "journal does not reproduce this vehicle)", JournalPath(state_dir_, id_), m.step));
+    const TeamAdoption& a = replay_->adoptions[replay_adoption_++];
+    d.adopted = a.ToResult();
+    d.code = a.team_code;
+    d.margin = a.team_margin;
+    d.reason = "replayed from the journal";
+  } else {
+    local = law.Design(report);
+    // The plant holds at step m.step while the team certifies (it waits for Command(m.step)); this
+    // keeps it from declaring this vehicle lost.
+    auto keep_alive = [&] {
+      transport::ParticipantStatus status;
+      status.vehicle = id_;
+      status.state = transport::kCertifying;
+      status.certificate = law_->certificate();
+      status_writer_->Write(status);
+    };
+    d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+    TeamAdoption adoption = TeamAdoption::Of(d.adopted);
+    adoption.team_code = d.code;
+    adoption.team_margin = d.margin;
+    record_.adoptions.push_back(std::move(adoption));
+  }
   law.Adopt(d.adopted);
   const bool certified = d.adopted.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
@@ -509,9 +530,18 @@ LawInput AgentNode::InputFor(const transport::Measurement& m, const Eigen::Vecto
 
 void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   const Eigen::VectorXd x = ToVector(m.x, n_);
+  record_.measurement = m;
   if (fault_monitor_) {
     // Neighbours' reports first: a re-design at this step uses the loops they reported before it.
-    for (const transport::FdirStatus& s : inbox_.TakeFdir(lockstep_ ? std::optional<long>(m.step) : std::nullopt)) {
+    std::vector<transport::FdirStatus> reports;
+    if (replay_) {
+      reports = replay_->neighbour_reports;
+      for (const transport::FdirStatus& s : reports) inbox_.CountTaken(s.vehicle, 1);
+    } else {
+      reports = inbox_.TakeFdir(lockstep_ ? std::optional<long>(m.step) : std::nullopt);
+      record_.neighbour_reports = reports;
+    }
+    for (const transport::FdirStatus& s : reports) {
       // Detection and isolation reports are news, not a new loop: only a certified gain changes it.
       if (s.event != transport::kFdirReconfigured || s.n != scenario_.ModelOf(s.vehicle).n()) continue;
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
@@ -524,27 +554,24 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       Act(m, found);
     }
   }
-  ControlOutput out = law_->Step(InputFor(m, x));
+  record_.input = replay_ ? replay_->input : InputFor(m, x);
+  ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {
     const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
   }
-  // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
-  UpdateSubscriptions(m.step + 1);
-  AwaitMatched(m.step + 1);
-  ConfirmPendingMatches();
+  if (!replay_) {
+    // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
+    UpdateSubscriptions(m.step + 1);
+    AwaitMatched(m.step + 1);
+    ConfirmPendingMatches();
+  }
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
   c.m = m_;
   CopyTo(out.u, &c.u);
-  command_writer_->Write(c);
-  if (fault_monitor_ && FdiAfterCommand()) {
-    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
-    // finds acts from the next step's command (one control period later than in lockstep).
-    Act(m, Observe(m, x));
-  }
   transport::Telemetry t;
   t.vehicle = id_;
   t.step = m.step;
@@ -554,15 +581,38 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
+  if (replay_) {
+    // The replayed step must give the command the previous process sent, bit for bit.
+    if (c.u != replay_->command.u || fdir_reports_published_ != replay_->fdir_reports)
+      throw RejoinError(fmt::format("agent journal {}: step {}: the replayed {} differs from the previous process's (the "
+                                    "journal does not reproduce this vehicle)", JournalPath(state_dir_, id_), m.step,
+                                    c.u != replay_->command.u ? "command" : "FDIR report count"));
+  } else {
+    Commit(c, t);  // on disk before the command is on the wire
+    command_writer_->Write(c);
+  }
+  if (fault_monitor_ && FdiAfterCommand()) {
+    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
+    // finds acts from the next step's command (one control period later than in lockstep).
+    Act(m, Observe(m, x));
+  }
   // Telemetry is for the monitor only: a dead or stalled monitor costs samples, never the mission.
-  if (!telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
+  if (!replay_ && !telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
     spdlog::warn("vehicle {}: telemetry of step {} dropped: the monitor does not take it (dead or stalled?)", id_, m.step);
   inbox_.Prune(m.step);  // earlier steps are never needed again
 }
 
 FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
   const auto start = Clock::now();
-  FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
+  std::vector<transport::FaultApplied> records;
+  if (replay_) {
+    records = replay_->fault_records;
+    inbox_.CountFaultRecordsTaken(static_cast<int32_t>(records.size()));
+  } else {
+    records = inbox_.TakeFaultRecords(m.faults_applied);
+    record_.fault_records = records;
+  }
+  FaultMonitorOutput found = fault_monitor_->Observe(m, x, records);
   fdi_time_ += Clock::now() - start;
   return found;
 }
@@ -629,7 +679,9 @@ bool AgentNode::PlantLost() {
 }
 
 int AgentNode::Run() {
-  if (!Handshake()) {
+  if (resend_) {
+    if (!Rejoin()) return exit_code_ >= 0 ? exit_code_ : exit_code::kFailed;
+  } else if (!Handshake()) {
     spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
     return exit_code::kFailed;
   }
@@ -649,9 +701,17 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
+      if (m.step < rejoin_step_) continue;  // rejoined: a step the previous process computed
+      if (!rejoin_confirmed_) {
+        rejoin_confirmed_ = true;
+        spdlog::info("vehicle {}: rejoined: the plant's measurement of step {} is here", id_, m.step);
+      }
       newest_measurement_step_ = std::max<long>(newest_measurement_step_, m.step);
       pending_.push_back(m);
     }
+    // Rejoined: the plant sends the current measurement again on each announcement (a volatile
+    // sample can precede the plant's match of this new reader).
+    if (!rejoin_confirmed_ && Clock::now() - rejoin_sent_ >= kAliveAfter) AnnounceRejoin();
     // Team certificate: answer the sessions of other vehicles (the plant holds while one runs).
     if (team_cert_) team_cert_->Service(newest_measurement_step_ - 1, law_->team_certifiable()->TeamLoop());
     // In realtime a backlog is stale: act on the newest measurement only.
@@ -738,6 +798,194 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
   return exit_code_;
+}
+
+void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
+  if (scenario_.topology.Switching())
+    throw std::invalid_argument("--persist: a restart is not supported under a switching topology (topology.graphs): the "
+                                "neighbour sets an agent followed are not persisted");
+  state_dir_ = out_dir;
+  who_ = {id_, participant_->run_id(), n_, m_};
+  if (!rejoin) {
+    journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), who_);
+    spdlog::info("vehicle {}: persisting its steps in {} (checkpoint {})", id_, JournalPath(out_dir, id_), StatePath(out_dir, id_));
+    return;
+  }
+  const AgentCheckpoint checkpoint = ReadCheckpoint(StatePath(out_dir, id_), who_);
+  const JournalContents journal = ReadJournal(JournalPath(out_dir, id_), who_);
+  if (static_cast<long>(journal.steps.size()) < checkpoint.records ||
+      journal.steps[static_cast<size_t>(checkpoint.records - 1)].measurement.step != checkpoint.step)
+    throw RejoinError(fmt::format("agent journal {}: holds {} steps, but the state file {} covers {} steps up to step {}",
+                                  JournalPath(out_dir, id_), journal.steps.size(), StatePath(out_dir, id_), checkpoint.records,
+                                  checkpoint.step));
+  if (journal.torn_bytes > 0)
+    spdlog::warn("vehicle {}: the journal's last record was torn ({} bytes, the process died inside its write): dropped; "
+                 "its command was never sent", id_, journal.torn_bytes);
+  const auto start = Clock::now();
+  Replay(journal, checkpoint);
+  spdlog::info("vehicle {}: rebuilt from {}: replayed {} steps (up to step {}) in {:.3f} s; the state of step {} equals "
+               "the state file's", id_, JournalPath(out_dir, id_), journal.steps.size(), journal.steps.back().measurement.step,
+               std::chrono::duration<double>(Clock::now() - start).count(), checkpoint.step);
+  resend_ = journal.steps.back();
+  journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), journal.bytes);
+  journal_->set_records(static_cast<long>(journal.steps.size()));
+}
+
+void AgentNode::Commit(const transport::Command& c, const transport::Telemetry& t) {
+  if (!journal_) return;
+  record_.command = c;
+  record_.telemetry = t;
+  record_.fdir_reports = fdir_reports_published_;
+  record_.wall_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  journal_->Append(record_);
+  const long step = record_.measurement.step;
+  record_ = JournalStep{};
+  if (checkpoint_due_ || Clock::now() - checkpoint_at_ >= kCheckpointPeriod) WriteCheckpointNow(step);
+}
+
+void AgentNode::WriteCheckpointNow(long step) {
+  AgentCheckpoint c;
+  c.who = who_;
+  c.step = step;
+  c.records = journal_->records();
+  c.fdir_reports = fdir_reports_published_;
+  c.lost_mask = topology_lost_;
+  const runtime::LoopInForce loop = law_->Loop();
+  c.K = loop.K;
+  c.certificate = loop.certificate;
+  c.last_report = last_fdir_;
+  WriteCheckpoint(StatePath(state_dir_, id_), c);
+  checkpoint_at_ = Clock::now();
+  checkpoint_due_ = false;
+}
+
+void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint) {
+  const std::string file = JournalPath(state_dir_, id_);
+  for (size_t i = 0; i < journal.steps.size(); ++i) {
+    const JournalStep& r = journal.steps[i];
+    replay_ = &r;
+    replay_adoption_ = 0;
+    const transport::Measurement& m = r.measurement;
+    inbox_.DropLost(m.lost_mask);
+    if (const uint64_t others = m.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
+      topology_lost_ = others;
+      OnVehiclesLost(m);
+    }
+    ComputeAndPublish(m);  // replay_ set: nothing is sent, the journal's inputs are used
+    if (replay_adoption_ != r.adoptions.size())
+      throw RejoinError(fmt::format("agent journal {}: step {}: {} team decisions recorded, {} replayed", file, m.step,
+                                    r.adoptions.size(), replay_adoption_));
+    if (static_cast<long>(i) + 1 != checkpoint.records) continue;
+    // The state file's step: the rebuilt agent must hold exactly the persisted state.
+    const runtime::LoopInForce loop = law_->Loop();
+    std::string differs;
+    if (loop.K.rows() != checkpoint.K.rows() || loop.K.cols() != checkpoint.K.cols() || loop.K != checkpoint.K) differs = "gain K";
+    else if (loop.certificate != checkpoint.certificate) differs = "certificate";
+    else if (fdir_reports_published_ != checkpoint.fdir_reports) differs = "fdir_reports";
+    else if (topology_lost_ != checkpoint.lost_mask) differs = "lost_mask";
+    else if (last_fdir_.has_value() != checkpoint.last_report.has_value()) differs = "last_report";
+    else if (last_fdir_) {
+      const transport::FdirStatus &a = *last_fdir_, &b = *checkpoint.last_report;
+      const bool same_margin = a.team_margin == b.team_margin || (std::isnan(a.team_margin) && std::isnan(b.team_margin));
+      bool same = a.event == b.event && a.step == b.step && a.t == b.t && a.certified == b.certified &&
+                  a.design_mode == b.design_mode && a.team_state == b.team_state && same_margin;
+      for (int k = 0; k < m_; ++k)
+        same = same && a.fault_type[static_cast<size_t>(k)] == b.fault_type[static_cast<size_t>(k)] &&
+               a.effectiveness[static_cast<size_t>(k)] == b.effectiveness[static_cast<size_t>(k)];
+      if (!same) differs = "last_report";
+    }
+    if (!differs.empty())
+      throw RejoinError(fmt::format("agent state file {}: after replaying {} journal steps (to step {}) the agent's {} differs "
+                                    "from the state file's: the journal does not reproduce it",
+                                    StatePath(state_dir_, id_), checkpoint.records, checkpoint.step, differs));
+  }
+  replay_ = nullptr;
+  record_ = JournalStep{};
+  early_.reset();
+}
+
+void AgentNode::AnnounceRejoin() {
+  transport::ParticipantStatus status;
+  status.vehicle = id_;
+  status.state = transport::kRejoined;
+  status.graph_seq = static_cast<int32_t>(rejoin_step_);
+  status.certificate = law_->certificate();
+  status_writer_->Write(status);
+  rejoin_sent_ = alive_sent_ = Clock::now();
+}
+
+bool AgentNode::Rejoin() {
+  // The previous process is gone; in lockstep the plant waits for this vehicle's command (up to
+  // lost_timeout of silence, kept alive meanwhile) and its listeners for its state.
+  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
+  bool running = false;
+  uint64_t lost = 0;
+  // Ready() without the vehicles the plant has declared lost (their processes are gone).
+  auto ready = [&] {
+    const int lost_count = std::popcount(lost & ~(uint64_t{1} << id_));
+    if (measurement_reader_->MatchedWriters() < 1 || run_reader_->MatchedWriters() < 1) return false;
+    for (const auto& [source, reader] : state_readers_)
+      if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
+    for (const auto& [source, reader] : fdir_readers_)
+      if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
+    if (state_writer_ && state_writer_->MatchedReaders() < view_.listeners - lost_count) return false;
+    if (fdir_writer_ && fdir_writer_->MatchedReaders() < view_.listeners + 1 - lost_count) return false;
+    if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
+    return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
+           status_writer_->MatchedReaders() >= 1;
+  };
+  while (!runtime::ShutdownRequested()) {
+    transport::RunStatus run;
+    while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
+      if (run.state == transport::kFinished || run.state == transport::kAborted) {
+        spdlog::error("vehicle {}: cannot rejoin: the run has {}", id_, run.state == transport::kFinished ? "finished" : "been aborted");
+        return false;
+      }
+      lost |= run.lost_mask;
+      if (run.lost_mask & (uint64_t{1} << id_)) {
+        spdlog::error("vehicle {}: cannot rejoin: the plant declared this vehicle lost (at step {} or before): a lost "
+                      "vehicle does not rejoin, its neighbours re-designed for the graph without it", id_, run.step);
+        exit_code_ = exit_code::kDeclaredLost;
+        return false;
+      }
+      running = running || run.state == transport::kRunning || run.state == transport::kHeld;
+    }
+    if (plant_watch_.Lost()) {
+      spdlog::error("vehicle {}: cannot rejoin: no run status from the plant for {:.2f} s", id_, plant_watch_.silent_seconds());
+      return false;
+    }
+    Drain();
+    SayAlive();
+    if (running && ready()) break;
+    if (Clock::now() > deadline) {
+      spdlog::error("vehicle {}: cannot rejoin: {} within lost_timeout = {} s", id_,
+                    running ? "not every endpoint matched" : "no running plant heard", scenario_.timing.lost_timeout);
+      return false;
+    }
+    participant_->WaitForData(20ms);
+  }
+  if (runtime::ShutdownRequested()) return false;
+  for (int source : inbox_.DropLost(lost & ~(uint64_t{1} << id_)))
+    spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant while this vehicle was out; dropped", id_, source);
+  const long last = resend_->measurement.step;
+  rejoin_step_ = last + 1;
+  state_published_step_ = last;
+  newest_measurement_step_ = last;
+  rejoin_confirmed_ = false;
+  AnnounceRejoin();
+  // The last step's command and telemetry again: the previous process may have died before
+  // sending them (the journal record goes first); a duplicate is ignored by the plant (a step
+  // already integrated) and overwrites the same values at the monitor.
+  command_writer_->Write(resend_->command);
+  telemetry_writer_->TryWrite(resend_->telemetry);
+  const double outage = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch()).count() - resend_->wall_unix_ns) * 1e-9;
+  spdlog::info("vehicle {}: rejoining at step {} ({:.3f} s after the previous process committed step {}), fdir reports {}",
+               id_, rejoin_step_, outage, last, fdir_reports_published_);
+  resend_.reset();
+  return true;
 }
 
 }  // namespace fdir::agent

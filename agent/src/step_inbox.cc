@@ -178,6 +178,8 @@ std::vector<transport::FaultApplied> StepInbox::TakeFaultRecords(int32_t count) 
   return out;
 }
 
+void StepInbox::CountTaken(int source, int32_t count) { fdir_taken_[source] += count; }
+
 void StepInbox::Prune(long step) {
   pruned_before_ = std::max(pruned_before_, step);
   for (auto& [source, box] : states_) box.erase(box.begin(), box.lower_bound(step));

@@ -47,13 +47,40 @@ MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Particip
   for (int id : scenario.FollowerIds())
     fdir_readers_.push_back(participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(id)));
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
+  participant_reader_ = participant_->CreateReader<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
 }
 
 void MonitorNode::Drain() {
   transport::PlantTruth truth;
   while (truth_reader_->Take(&truth)) record_.Add(truth);
+  // A restarted agent that took its vehicle back (it repeats the announcement until it runs); before
+  // the telemetry, whose newest step and time mark the outage's start.
+  transport::ParticipantStatus status;
+  while (participant_reader_->Take(&status)) {
+    if (status.state != transport::kRejoined || !rejoins_seen_.insert({status.vehicle, status.graph_seq}).second) continue;
+    Rejoin r;
+    r.vehicle = status.vehicle;
+    r.step = status.graph_seq;
+    r.t = static_cast<double>(r.step) * scenario_.timing.control_period;
+    const auto heard = heard_telemetry_.find(r.vehicle);
+    r.outage_step = heard == heard_telemetry_.end() ? 0 : heard->second.first + 1;
+    r.outage_seconds = heard == heard_telemetry_.end() ? 0.0 : std::chrono::duration<double>(Clock::now() - heard->second.second).count();
+    rejoins_.push_back(r);
+    spdlog::info("team_monitor: vehicle {} rejoined at step {} (a restarted agent); out from step {}, {:.2f} s", r.vehicle,
+                 r.step, r.outage_step, r.outage_seconds);
+    events_->Note("rejoin", r.step, r.t, nlohmann::json{{"vehicle", r.vehicle}, {"outage_step", r.outage_step},
+                                                        {"outage_seconds", r.outage_seconds}});
+    if (const auto open = open_stall_.find(r.vehicle); open != open_stall_.end()) {
+      stalls_[open->second].end = "rejoined";
+      stalls_[open->second].rejoined_step = r.step;
+    }
+  }
   transport::Telemetry telemetry;
-  while (telemetry_reader_->Take(&telemetry)) record_.Add(telemetry);
+  while (telemetry_reader_->Take(&telemetry)) {
+    record_.Add(telemetry);
+    auto heard = heard_telemetry_.try_emplace(telemetry.vehicle, -1, Clock::now()).first;
+    if (telemetry.step > heard->second.first) heard->second = {telemetry.step, Clock::now()};
+  }
   transport::FaultApplied applied;
   while (fault_applied_reader_->Take(&applied)) {
     try {
@@ -159,6 +186,7 @@ RunOutcome MonitorNode::Outcome(const std::string& status) const {
   }
   outcome.backends = options_.backends;
   outcome.stalls = stalls_;
+  outcome.rejoins = rejoins_;
   outcome.topology = topology_;
   outcome.plant_lost = plant_lost_;
   outcome.provenance = options_.provenance;

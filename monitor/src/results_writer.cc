@@ -255,6 +255,10 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
     if (st.rejoined_step >= 0) e["rejoined_step"] = st.rejoined_step;
     j["stalls"].push_back(e);
   }
+  j["rejoins"] = nlohmann::json::array();
+  for (const Rejoin& r : outcome.rejoins)
+    j["rejoins"].push_back({{"vehicle", r.vehicle}, {"step", r.step}, {"t", r.t},
+                            {"outage", {{"step", r.outage_step}, {"seconds", r.outage_seconds}}}});
   if (!outcome.plant_lost.empty()) j["plant_lost"] = outcome.plant_lost;
   if (outcome.topology)
     j["topology_after_loss"] = {{"lost", outcome.topology->lost}, {"spanning_tree", outcome.topology->spanning_tree},

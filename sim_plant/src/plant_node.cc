@@ -49,6 +49,8 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   held_step_.assign(plant_.vehicles().size(), -1);
   stall_start_.assign(plant_.vehicles().size(), Clock::now());
   stall_step_.assign(plant_.vehicles().size(), 0);
+  last_measurement_.assign(plant_.vehicles().size(), transport::Measurement{});
+  for (auto& m : last_measurement_) m.step = -1;
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -105,9 +107,21 @@ void PlantNode::DrainParticipants() {
   while (participant_reader_->Take(&status)) {
     // kAlive: waiting for a neighbour; kCertifying: running a team certificate inside this step
     // (every 100 ms). Either restarts the vehicle's silence clock; one that dies stops sending.
-    if ((status.state != transport::kAlive && status.state != transport::kCertifying) || !plant_.HasVehicle(status.vehicle))
+    // kRejoined: a restarted agent took its vehicle back (docs/design/restart.md); it needs this
+    // step's measurement again (the one its previous process got, or missed), the same sample.
+    if ((status.state != transport::kAlive && status.state != transport::kCertifying && status.state != transport::kRejoined) ||
+        !plant_.HasVehicle(status.vehicle))
       continue;
-    last_answer_[static_cast<size_t>(plant_.index_of(status.vehicle))] = Clock::now();
+    const auto index = static_cast<size_t>(plant_.index_of(status.vehicle));
+    if (status.state == transport::kRejoined && !plant_.vehicle(status.vehicle).lost) {
+      if (rejoin_logged_.insert({status.vehicle, status.graph_seq}).second)
+        spdlog::info("vehicle {} rejoined (a restarted agent) at step {} after {:.2f} s of silence; it resumes at step {}",
+                     status.vehicle, plant_.step(), std::chrono::duration<double>(Clock::now() - last_answer_[index]).count(),
+                     status.graph_seq);
+      if (last_measurement_[index].step == plant_.step() && !answered_.count(status.vehicle))
+        measurement_writers_[index]->Write(last_measurement_[index]);
+    }
+    last_answer_[index] = Clock::now();
   }
 }
 
@@ -273,6 +287,7 @@ void PlantNode::PublishMeasurements() {
     m.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
+    last_measurement_[i] = m;
   }
   if (exo_tick_writer_) {
     transport::Measurement tick;  // n = 0: the exo node has no plant, only the step and its time

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "fdir/agent/fault_monitor.h"
+#include "fdir/agent/rejoin_state.h"
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
@@ -63,6 +64,16 @@ class AgentNode {
   /// exit_code::kOk when the run finished, kFailed when it was aborted or the agent failed,
   /// kDeclaredLost when the plant declared this vehicle lost.
   int Run();
+
+  /// Before Run(): journal every computed step and checkpoint the agent's state into
+  /// `out_dir`/agent_state (rejoin_state.h, docs/design/restart.md). With `rejoin`, first rebuild
+  /// this agent from those files (the law and the FDI by replaying the journal, checked against
+  /// the checkpoint): Run() then rejoins the running team at the step the plant is at instead of
+  /// the start-up handshake.
+  /// @throws RejoinError naming the file (missing, corrupt, another vehicle or run, a journal that
+  /// does not reproduce the checkpoint); std::invalid_argument under a switching topology (the
+  /// neighbour sets followed are not persisted).
+  void Persist(const std::string& out_dir, bool rejoin);
 
  private:
   bool Handshake();
@@ -177,6 +188,33 @@ class AgentNode {
   uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
   std::optional<fdi::FaultReport> last_report_;  // the faults the last re-design was for
   std::chrono::steady_clock::time_point alive_sent_{};
+
+  // Restart (Persist): the journal of computed steps, the step being recorded, the checkpoint.
+  /// Lockstep or realtime: the journal record of the step (before its command goes out), and the
+  /// checkpoint when due (every kCheckpointPeriod, or after an FDIR report).
+  void Commit(const transport::Command& c, const transport::Telemetry& t);
+  void WriteCheckpointNow(long step);
+  /// Rebuilds the law, the fault monitor, the FDIR counts and the inbox's counts from the journal.
+  void Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint);
+  /// Instead of Handshake, after Replay: waits (bounded by lost_timeout, alive meanwhile) for the
+  /// running plant and every endpoint, announces kRejoined, sends the last step's command and
+  /// telemetry again (the plant and the monitor ignore a duplicate).
+  bool Rejoin();
+  /// kRejoined to the plant (it sends this vehicle's current measurement again) and the monitor.
+  void AnnounceRejoin();
+  std::string state_dir_;  // the output folder given to Persist
+  RejoinIdentity who_{};
+  std::unique_ptr<StepJournal> journal_;
+  JournalStep record_;                       // the step being computed
+  const JournalStep* replay_ = nullptr;      // replaying: the record of the step
+  size_t replay_adoption_ = 0;               // replaying: the next team adoption of the step
+  std::optional<transport::FdirStatus> last_fdir_;  // the last FDIR report written (checkpoint)
+  bool checkpoint_due_ = false;
+  std::chrono::steady_clock::time_point checkpoint_at_{};
+  std::optional<JournalStep> resend_;        // rejoining: the last step replayed (command sent again)
+  long rejoin_step_ = -1;                    // rejoined: the first step this process computes
+  bool rejoin_confirmed_ = true;             // rejoined: a measurement of rejoin_step_ or later came
+  std::chrono::steady_clock::time_point rejoin_sent_{};
 };
 
 }  // namespace fdir::agent

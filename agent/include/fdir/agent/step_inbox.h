@@ -120,6 +120,11 @@ class StepInbox {
   std::vector<transport::FaultApplied> TakeFaultRecords(int32_t count);
   /// Forgets the states of steps before `step` (they are never needed again).
   void Prune(long step);
+  /// A restarted agent that replayed its journal (rejoin_state.h): the FDIR reports `source`'s
+  /// previous process took (`count` more) and the fault-log records it took (`records` more)
+  /// count as taken, so the barrier waits only for those published after them.
+  void CountTaken(int source, int32_t count);
+  void CountFaultRecordsTaken(int32_t records) { fault_log_taken_ += records; }
 
   bool dropped(int source) const { return dropped_.count(source) > 0; }
   bool skipped(int source, long step) const {

@@ -103,7 +103,7 @@ struct ParticipantStatus {
   int32_t state = 0;         // ParticipantState
   double certificate = 0.0;  // max Re eig of the certified closed loop (agents)
   std::array<char, 160> reason{};  // kFailed: why the process could not start, NUL-terminated
-  int32_t graph_seq = 0;     // kMatched: NeighbourSet.seq of the pending switch
+  int32_t graph_seq = 0;     // kMatched: NeighbourSet.seq of the pending switch; kRejoined: the step it resumes at
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 inline constexpr int32_t kMonitorId = -1;
@@ -111,7 +111,11 @@ inline constexpr int32_t kMonitorId = -1;
 /// (docs/design/team_certificate.md); sent every 100 ms, it keeps the plant from declaring it lost.
 /// kAlive (lockstep, agent -> plant): still there, waiting for its neighbours; the plant's silence
 /// clock for the vehicle restarts (a vehicle is lost when silent, not when it waits for one that is).
-enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4, kCertifying = 5, kAlive = 6 };
+/// kRejoined (agent -> plant, monitor): a restarted agent rebuilt from its persisted state takes its
+/// vehicle back; `graph_seq` carries the first step it computes (docs/design/restart.md). The plant
+/// sends it the current measurement again; it is repeated every 200 ms until that measurement came.
+enum ParticipantState : int32_t { kStarting = 0, kReady = 1, kDone = 2, kFailed = 3, kMatched = 4, kCertifying = 5, kAlive = 6,
+                                  kRejoined = 7 };
 /// How long a vehicle may be silent before the plant counts a stall (RunStatus.stalled_mask).
 inline constexpr double kStallAfterSeconds = 1.0;
 

@@ -1,7 +1,9 @@
 // The team_monitor process: records the run from the topics and writes the results.
 #pragma once
 
+#include <chrono>
 #include <map>
+#include <set>
 #include <memory>
 #include <vector>
 #include <string>
@@ -71,6 +73,10 @@ class MonitorNode {
   std::vector<Stall> stalls_;              // every stall so far (the open ones "ongoing")
   std::map<int, size_t> open_stall_;       // vehicle -> its entry in stalls_ while it lasts
   std::map<int, double> start_wall_;       // vehicle -> plant wall seconds its open stall's silence began
+  std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;  // kRejoined
+  std::map<int, std::pair<long, std::chrono::steady_clock::time_point>> heard_telemetry_;  // vehicle -> newest step, when
+  std::vector<Rejoin> rejoins_;
+  std::set<std::pair<int, int32_t>> rejoins_seen_;  // (vehicle, step): an agent repeats its announcement
   runtime::PlantWatch plant_watch_;
   std::string plant_lost_;                 // set when the plant is no longer heard
   std::optional<TopologyAfterLoss> topology_;  // after the newest loss

@@ -42,6 +42,15 @@ struct Stall {
   long rejoined_step = -1;  // "rejoined": the step the restarted agent took up
 };
 
+/// A restarted agent that took its vehicle back (ParticipantStatus kRejoined, docs/design/restart.md).
+struct Rejoin {
+  int vehicle = 0;
+  long step = 0;                // the first step the restarted agent computes
+  double t = 0.0;               // its simulated time
+  long outage_step = 0;         // the first step without the vehicle's telemetry (the outage's start)
+  double outage_seconds = 0.0;  // wall seconds from the vehicle's last telemetry to the rejoin (the monitor's clock)
+};
+
 /// The graph that remains after vehicles were lost (the newest loss).
 struct TopologyAfterLoss {
   std::vector<int> lost;      // every vehicle lost so far
@@ -58,6 +67,7 @@ struct RunOutcome {
   RunProvenance provenance;
   RecordingState recording;
   std::vector<Stall> stalls;       // in the order they began
+  std::vector<Rejoin> rejoins;     // in the order they came
   std::string plant_lost;          // the plant was not heard any more: why the run stopped (empty: it was)
   std::optional<TopologyAfterLoss> topology;  // set once a vehicle was lost
 };

@@ -48,7 +48,8 @@ class PlantNode {
   /// none for kStatusPeriod (a step blocked in a write to a dead monitor still says the plant lives).
   void StartHeartbeat();
   void StopHeartbeat();
-  /// Takes the ParticipantStatus samples of the run: kAlive restarts the vehicle's silence clock.
+  /// Takes the ParticipantStatus samples of the run: kAlive restarts the vehicle's silence clock;
+  /// kRejoined (a restarted agent) too, and gets the vehicle's current measurement again.
   void DrainParticipants();
   /// The vehicles silent for kStallAfterSeconds or more at `now` (not lost, not answered), given the
   /// step's start; publishes RunStatus at once when the set changes and logs each stall's end.
@@ -112,6 +113,8 @@ class PlantNode {
   std::vector<std::chrono::steady_clock::time_point> stall_start_;  // per vehicle index: its silence's start
   std::vector<long> stall_step_;                                     // per vehicle index: the step it stalled at
   long stalls_ = 0;
+  std::vector<transport::Measurement> last_measurement_;  // per vehicle index: the last one published
+  std::set<std::pair<int, int32_t>> rejoin_logged_;       // (vehicle, resume step) of kRejoined logged
   // Heartbeat: the last RunStatus published (guarded with the writer by status_mutex_).
   static constexpr std::chrono::milliseconds kStatusPeriod{100};
   std::mutex status_mutex_;
