@@ -115,9 +115,8 @@ void PlantNode::DrainParticipants() {
     const auto index = static_cast<size_t>(plant_.index_of(status.vehicle));
     if (status.state == transport::kRejoined && !plant_.vehicle(status.vehicle).lost) {
       if (rejoin_logged_.insert({status.vehicle, status.graph_seq}).second)
-        spdlog::info("vehicle {} rejoined (a restarted agent) at step {} after {:.2f} s of silence; it resumes at step {}",
-                     status.vehicle, plant_.step(), std::chrono::duration<double>(Clock::now() - last_answer_[index]).count(),
-                     status.graph_seq);
+        spdlog::info("vehicle {} rejoined (a restarted agent) while the plant is at step {}: it resumes at step {} (last "
+                     "command received: step {})", status.vehicle, plant_.step(), status.graph_seq, last_command_step_[index]);
       if (last_measurement_[index].step == plant_.step() && !answered_.count(status.vehicle))
         measurement_writers_[index]->Write(last_measurement_[index]);
     }
