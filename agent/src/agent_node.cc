@@ -752,6 +752,11 @@ int AgentNode::Run() {
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
         if (lockstep_)
+          for (const auto& [source, count] : inbox_.GiveUpMissingReports(current.step))
+            spdlog::warn("vehicle {}: {} FDIR report(s) of neighbour {} announced by its state of step {} never arrived "
+                         "within {:.2f} s (published before this process's reader matched it?); not applied", id_, count,
+                         source, current.step, std::chrono::duration<double>(neighbour_timeout).count());
+        if (lockstep_)
           for (int source : inbox_.SkipMissing(current.step))
             spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s, and the plant has not declared "
                          "it lost; computed without it at this step (waited for again from the next)", id_, source,

@@ -180,6 +180,24 @@ std::vector<transport::FaultApplied> StepInbox::TakeFaultRecords(int32_t count) 
 
 void StepInbox::CountTaken(int source, int32_t count) { fdir_taken_[source] += count; }
 
+std::vector<std::pair<int, int32_t>> StepInbox::GiveUpMissingReports(long step) {
+  std::vector<std::pair<int, int32_t>> missed;
+  for (int source : sources_.fdir) {
+    const transport::VehicleState* state = IsWaited(source) ? StateAt(source, step) : nullptr;
+    if (!state) continue;
+    const auto from = fdir_from_.find(source);
+    const int32_t base = from == fdir_from_.end() ? 0 : from->second.second;
+    const auto pending = fdir_pending_.find(source);
+    int32_t& taken = fdir_taken_[source];
+    const auto have = taken + static_cast<int32_t>(pending == fdir_pending_.end() ? 0 : pending->second.size());
+    const int32_t announced = std::max<int32_t>(state->fdir_reports - base, 0);
+    if (have >= announced) continue;
+    taken += announced - have;
+    missed.emplace_back(source, announced - have);
+  }
+  return missed;
+}
+
 void StepInbox::Prune(long step) {
   pruned_before_ = std::max(pruned_before_, step);
   for (auto& [source, box] : states_) box.erase(box.begin(), box.lower_bound(step));

@@ -164,6 +164,32 @@ TEST(StepInbox, ReportPublishedAfterTheStatesStepWaitsForTheNextStep) {
   EXPECT_TRUE(inbox.TakeFdir(std::nullopt).empty());
 }
 
+// A restarted agent (rejoin_state.h): the reports its previous process took count as taken; one
+// published while it was out never comes, and is given up after the wait instead of blocking
+// every later step.
+TEST(StepInbox, RestartedAgentCountsTakenReportsAndGivesUpOnesThatNeverCome) {
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.CountTaken(1, 2);  // the previous process applied vehicle 1's first two reports
+  inbox.AddState(0, State(0, 40));
+  inbox.AddState(1, State(1, 40, 2));
+  EXPECT_TRUE(inbox.Gaps(Step(40)).complete());
+  inbox.Prune(41);
+  inbox.AddState(0, State(0, 41));
+  inbox.AddState(1, State(1, 41, 4));  // two more: the third was published while this agent was out
+  inbox.AddFdir(1, Report(1, transport::kFdirReconfigured), 2);  // the fourth arrives
+  EXPECT_EQ(inbox.Gaps(Step(41)).fdir, std::vector<int>{1});
+  const auto missed = inbox.GiveUpMissingReports(41);
+  ASSERT_EQ(missed.size(), 1u);
+  EXPECT_EQ(missed[0], (std::pair<int, int32_t>{1, 1}));
+  EXPECT_TRUE(inbox.Gaps(Step(41)).complete());
+  EXPECT_EQ(inbox.TakeFdir(41).size(), 1u);  // the one that came is applied
+  inbox.Prune(42);
+  inbox.AddState(0, State(0, 42));
+  inbox.AddState(1, State(1, 42, 4));
+  EXPECT_TRUE(inbox.Gaps(Step(42)).complete());  // not waited for again
+  EXPECT_TRUE(inbox.GiveUpMissingReports(42).empty());
+}
+
 TEST(StepInbox, OracleWaitsForThePlantsFaultLog) {
   StepInbox inbox(2, Sources(true), {0, true, {1}});
   inbox.AddState(0, State(0, 5));

@@ -99,6 +99,11 @@ class StepInbox {
   /// Lockstep, after the wait ran out: every source with no state for `step` is skipped at that
   /// step (not waited for, not used); later steps wait for it again. Returns them.
   std::vector<int> SkipMissing(long step);
+  /// Lockstep, after the wait ran out: the FDIR reports announced by a source's state of `step`
+  /// that never arrived (published before this agent's reader existed or matched: a restarted
+  /// agent, FDIR reports are volatile) count as taken without being applied, so later steps do
+  /// not wait for them again. Returns the sources and how many reports each missed.
+  std::vector<std::pair<int, int32_t>> GiveUpMissingReports(long step);
   /// True once Gaps put a neighbour set in force that differs from the previous one
   /// (cleared by the call).
   bool TakeNeighbourhoodChange();
