@@ -4,5 +4,5 @@ int32 vehicle
 int32 state
 float64 certificate
 uint8[160] reason  # kFailed: why the process could not start, NUL-terminated (char[] in the IDL)
-int32 graph_seq  # kMatched: the pending neighbour set whose in-neighbours are matched
+int32 graph_seq  # kMatched: the pending neighbour set whose in-neighbours are matched; kRejoined: the step it resumes at
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)
