@@ -813,6 +813,7 @@ void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
   who_ = {id_, participant_->run_id(), n_, m_};
   if (!rejoin) {
     journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), who_);
+    checkpointer_ = std::make_unique<CheckpointWriter>(StatePath(out_dir, id_));
     spdlog::info("vehicle {}: persisting its steps in {} (checkpoint {})", id_, JournalPath(out_dir, id_), StatePath(out_dir, id_));
     return;
   }
@@ -834,6 +835,7 @@ void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
   resend_ = journal.steps.back();
   journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), journal.bytes);
   journal_->set_records(static_cast<long>(journal.steps.size()));
+  checkpointer_ = std::make_unique<CheckpointWriter>(StatePath(out_dir, id_));
 }
 
 void AgentNode::Commit(const transport::Command& c, const transport::Telemetry& t) {
@@ -860,9 +862,11 @@ void AgentNode::WriteCheckpointNow(long step) {
   c.K = loop.K;
   c.certificate = loop.certificate;
   c.last_report = last_fdir_;
-  WriteCheckpoint(StatePath(state_dir_, id_), c);
+  checkpointer_->Submit(std::move(c));  // written by its own thread (an fsync can take seconds)
   checkpoint_at_ = Clock::now();
   checkpoint_due_ = false;
+  if (const std::string problem = checkpointer_->TakeError(); !problem.empty())
+    spdlog::error("vehicle {}: {}; a restart would rejoin from an older checkpoint", id_, problem);
 }
 
 void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -406,6 +407,49 @@ void WriteCheckpoint(const std::string& path, const AgentCheckpoint& c) {
   if (const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
     ::fsync(dir);
     ::close(dir);
+  }
+}
+
+CheckpointWriter::CheckpointWriter(std::string path) : path_(std::move(path)), thread_([this] { Loop(); }) {}
+
+CheckpointWriter::~CheckpointWriter() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void CheckpointWriter::Submit(AgentCheckpoint checkpoint) {
+  {
+    const std::lock_guard lock(mutex_);
+    pending_ = std::move(checkpoint);
+  }
+  wake_.notify_all();
+}
+
+std::string CheckpointWriter::TakeError() {
+  const std::lock_guard lock(mutex_);
+  return std::exchange(error_, std::string());
+}
+
+void CheckpointWriter::Loop() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
+    if (!pending_) return;  // stopping, nothing left to write
+    const AgentCheckpoint c = std::move(*pending_);
+    pending_.reset();
+    lock.unlock();
+    std::string problem;
+    try {
+      WriteCheckpoint(path_, c);
+    } catch (const RejoinError& e) {
+      problem = e.what();
+    }
+    lock.lock();
+    if (!problem.empty()) error_ = problem;
   }
 }
 

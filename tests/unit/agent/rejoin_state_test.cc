@@ -206,5 +206,35 @@ TEST(RejoinState, CheckpointReadsBackAndBadFilesAreRefusedNamingTheField) {
   ExpectRefused([&] { ReadCheckpoint(path, kWho); }, path, "not valid JSON");
 }
 
+TEST(RejoinState, CheckpointWriterWritesTheNewestOffTheCallersThread) {
+  const std::string dir = Folder("writer");
+  const std::string path = StatePath(dir, kWho.vehicle);
+  {
+    CheckpointWriter writer(path);
+    for (long step = 0; step < 50; ++step) {
+      AgentCheckpoint c;
+      c.who = kWho;
+      c.step = step;
+      c.records = step + 1;
+      c.K = Eigen::MatrixXd::Constant(2, 4, static_cast<double>(step));
+      writer.Submit(c);
+    }
+  }  // the last one is written before the writer goes
+  const AgentCheckpoint r = ReadCheckpoint(path, kWho);
+  EXPECT_EQ(r.step, 49);
+  EXPECT_EQ(r.K(1, 3), 49.0);
+  CheckpointWriter broken(dir + "/no/such/folder/vehicle_3.state");
+  AgentCheckpoint c;
+  c.who = kWho;
+  c.records = 1;
+  broken.Submit(c);
+  std::string error;
+  for (int k = 0; k < 200 && error.empty(); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    error = broken.TakeError();
+  }
+  EXPECT_NE(error.find("no/such/folder/vehicle_3.state"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace fdir::agent

@@ -205,6 +205,7 @@ class AgentNode {
   std::string state_dir_;  // the output folder given to Persist
   RejoinIdentity who_{};
   std::unique_ptr<StepJournal> journal_;
+  std::unique_ptr<CheckpointWriter> checkpointer_;
   JournalStep record_;                       // the step being computed
   const JournalStep* replay_ = nullptr;      // replaying: the record of the step
   size_t replay_adoption_ = 0;               // replaying: the next team adoption of the step

@@ -24,6 +24,9 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -135,6 +138,33 @@ void WriteCheckpoint(const std::string& path, const AgentCheckpoint& checkpoint)
 /// @throws RejoinError naming the file and the field (format, version, identity, dimensions,
 /// non-finite numbers, a report of another vehicle).
 AgentCheckpoint ReadCheckpoint(const std::string& path, const RejoinIdentity& who);
+
+/// Writes checkpoints on a thread of its own: an fsync can take seconds on a busy disk (2.3 s
+/// measured on the loaded development machine), and the step thread must not wait for it (a
+/// team-certificate session drops a vehicle silent for 2.5 s). The newest checkpoint handed in
+/// replaces one not yet written; each describes journal records already written, so whichever is
+/// on disk when the process dies is consistent with the journal.
+class CheckpointWriter {
+ public:
+  explicit CheckpointWriter(std::string path);
+  /// Writes the pending checkpoint, if any, and stops the thread.
+  ~CheckpointWriter();
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  void Submit(AgentCheckpoint checkpoint);
+  /// The newest write error, once (empty: none since the last call).
+  std::string TakeError();
+
+ private:
+  void Loop();
+  const std::string path_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<AgentCheckpoint> pending_;
+  bool stop_ = false;
+  std::string error_;
+  std::thread thread_;
+};
 
 /// The checkpoint is rewritten at most this often (and at every FDIR report): a re-design's
 /// state is on disk at once, a quiet run costs one fsync a second.
