@@ -47,7 +47,7 @@ def test(domain, tmp):
     harness.check(len(reference["reconfigurations"]) == 2, "reference reconfigurations: %s" % reference["reconfigurations"])
 
     out = tmp + "/out"
-    proc = harness.start_run(path, out, domain, max_warp=10.0, extra=["--restart"])
+    proc = harness.start_run(path, out, domain, max_warp=20.0, extra=["--restart"])
     state_path = os.path.join(out, "agent_state", "vehicle_%d.state" % KILLED)
     # Kill it once its re-design and its neighbour's are behind it (its state file says so).
     deadline = time.monotonic() + 60
