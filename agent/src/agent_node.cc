@@ -839,7 +839,10 @@ void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
 }
 
 void AgentNode::Commit(const transport::Command& c, const transport::Telemetry& t) {
-  if (!journal_) return;
+  if (!journal_) {
+    record_ = JournalStep{};  // not persisting: nothing is kept from step to step
+    return;
+  }
   record_.command = c;
   record_.telemetry = t;
   record_.fdir_reports = fdir_reports_published_;
