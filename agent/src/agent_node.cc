@@ -486,7 +486,7 @@ void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
   if (replay_) {
     if (replay_adoption_ < replay_->adoptions.size() && replay_->adoptions[replay_adoption_].team_code == transport::kTeamRetuned) {
       const TeamAdoption& a = replay_->adoptions[replay_adoption_++];
-      loop = supervisor_free::AgentLoop{law->TeamLoop().B, a.K};
+      loop = supervisor_free::AgentLoop{law->TeamLoop().B_eff, a.K};
       margin = a.team_margin;
       why = "re-tuned gain replayed from the journal";
     }
@@ -515,7 +515,6 @@ void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
   result.certificate.margin = margin;
   result.certificate.certified = true;
   WriteTeamReport(m, report, result, margin, transport::kTeamRetuned, 0, why);
-}
 }
 
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
