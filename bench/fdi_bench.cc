@@ -8,6 +8,7 @@
 //     --hours  healthy time per noise level for the false-alarm count (default 10)
 //     --seeds  vehicles (seed and initial state) per case (default 10)
 //     --quick  only the ramp phase and the faults of the original table (for iterating)
+//     --only   only the cases whose row starts with this text, e.g. "outage | 2 | rest" (for iterating)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -80,12 +81,24 @@ int main(int argc, char** argv) {
   double hours = 10.0;
   int seeds = 10;
   bool quick = false;
+  std::string only;
   fdir::runtime::AddNumberFlag(app, "--hours", &hours, fdir::runtime::NumberRule::kNonNegative,
                                "healthy hours per noise level (default 10)");
   fdir::runtime::AddIntFlag(app, "--seeds", &seeds, 1, 1000, "vehicles (seed and initial state) per case (default 10)");
   fdir::runtime::AddSwitch(app, "--quick", &quick, "only the cases of the issue-18 table");
+  app.add_option("--only", only, "only the cases whose row starts with this text, e.g. \"outage | 2 | rest\"");
+  fdi::EstimatorFdiConfig config;
+  app.add_option("--excitation-threshold", config.excitation_threshold, "EstimatorFdiConfig::excitation_threshold (0: no excitation on suspicion)");
+  app.add_option("--excitation-time", config.excitation_time, "EstimatorFdiConfig::excitation_time (s)");
+  app.add_option("--probe-snr", config.probe_snr, "EstimatorFdiConfig::probe_snr");
   if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
-  const fdi::EstimatorFdiConfig fdi_config;
+  try {
+    fdi::ValidateConfig(config, 0.05);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "fdi_bench: %s\n", e.what());
+    return fdir::exit_code::kBadInput;
+  }
+  const fdi::EstimatorFdiConfig fdi_config = config;
   const Kind kinds[] = {{"loe 0.3", InjectedFault::Type::kLoe, 0.3, std::nullopt, true},
                         {"loe 0.5", InjectedFault::Type::kLoe, 0.5, std::nullopt, true},
                         {"loe 0.7", InjectedFault::Type::kLoe, 0.7, std::nullopt, false},
@@ -103,7 +116,9 @@ int main(int argc, char** argv) {
   const struct { const char* name; Eigen::VectorXd std; bool high; } noises[] = {
       {"default", fdi::DefaultNoiseStd(), false}, {"3x", fdi::HighNoiseStd(), true}};
 
-  std::printf("## Estimator FDI (ch3 model, dt 0.05 s, current intensity 4e-4, fault 20 s into the run, %d vehicles per case)\n\n", seeds);
+  std::printf("## Estimator FDI (ch3 model, dt 0.05 s, current intensity 4e-4, fault 20 s into the run, %d vehicles per case; "
+              "excitation_threshold %g, excitation_time %g s, probe_snr %g)\n\n",
+              seeds, fdi_config.excitation_threshold, fdi_config.excitation_time, fdi_config.probe_snr);
   std::printf("Delays in s after the fault (stuck held: after it became visible, |u_cmd - u_bar| >= 0.05 rad), mean / max. "
               "visible: the applied input differed from the command by >= 0.05 rad at some step (an LOE or outage at a "
               "near-zero command is not, and cannot be detected). correct: the last report gives the actuator the "
@@ -128,6 +143,8 @@ int main(int argc, char** argv) {
 
   auto run_case = [&](const char* label, const char* act_label, const Phase& phase, const auto& noise,
                       const std::vector<InjectedFault>& pattern, bool held_case) {
+    const std::string row = std::string(label) + " | " + act_label + " | " + phase.name + " | " + noise.name;
+    if (row.compare(0, only.size(), only) != 0) return;
     Accumulator acc;
     for (int s = 0; s < seeds; ++s) {
       fdi::sim::SimConfig c;
@@ -272,9 +289,13 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
 
-  std::printf("| noise | healthy time [h] | detections | false alarms per hour |\n|---|---|---|---|\n");
+  std::printf("Healthy missions: detections are false alarms; an excitation (a suspicion, EstimatorFdiConfig::excitation_threshold) "
+              "is not an alarm but costs its dither: count, time and energy (rad^2 s, its direct share of J with R = I) per hour, "
+              "and the largest |dither| (rad).\n\n");
+  std::printf("| noise | healthy time [h] | detections | false alarms per hour | excitations per hour | dither s per hour | dither energy per hour | peak dither |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& noise : noises) {
-    int alarms = 0;
+    int alarms = 0, excitations = 0;
+    double dither_s = 0.0, dither_j = 0.0, peak = 0.0;
     const int missions = std::max(1, static_cast<int>(std::lround(hours * 3.6)));  // 1000 s missions
     for (int i = 0; i < missions; ++i) {
       fdi::sim::SimConfig c;
@@ -287,9 +308,14 @@ int main(int argc, char** argv) {
       observe_s += r.observe_seconds;
       steps += r.steps;
       alarms += fdi::sim::CountDetections(r);
+      excitations += r.excitations;
+      dither_s += r.probe_time;
+      dither_j += r.probe_energy;
+      peak = std::max(peak, r.probe_peak);
     }
     const double h = missions * 1000.0 / 3600.0;
-    std::printf("| %s | %.1f | %d | %.3f |\n", noise.name, h, alarms, alarms / h);
+    std::printf("| %s | %.1f | %d | %.3f | %.1f | %.1f | %.4f | %.3f |\n", noise.name, h, alarms, alarms / h, excitations / h,
+                dither_s / h, dither_j / h, peak);
   }
   std::printf("\nObserve + Update: %.1f us per call (mean over %ld calls; wall time on a shared machine).\n",
               1e6 * observe_s / steps, steps);

@@ -83,6 +83,13 @@ void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
   field("isolation_time", c.isolation_time, dt, 600, one_sample);
   consistent(c.isolation_time < c.refine_window, "isolation_time", c.isolation_time, "must be < refine_window");
   field("max_sample_interval", c.max_sample_interval, 1, 100, "in dt");
+  field("excitation_threshold", c.excitation_threshold, 0, 100, "0 switches the excitation on suspicion off");
+  consistent(c.excitation_threshold == 0 || (c.excitation_threshold >= 2 && c.excitation_threshold < c.detection_threshold),
+             "excitation_threshold", c.excitation_threshold, "must be 0 or in [2, detection_threshold)");
+  field("excitation_time", c.excitation_time, dt, 600, one_sample);
+  field("excitation_window", c.excitation_window, 2 * dt, 600, "at least two samples");
+  consistent(c.excitation_threshold == 0 || c.probe_snr > 0, "probe_snr", c.probe_snr,
+             "must be > 0 when excitation_threshold is on (the excitation is the ProbingSignal)");
   for (size_t k = 0; k < c.stuck_gain.size(); ++k)
     field(("stuck_gain[" + std::to_string(k) + "]").c_str(), c.stuck_gain[k], 0, 1 - 1e-9, "the gain a stuck channel keeps, below 1");
 }
@@ -159,18 +166,22 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   pre_len_ = steps(c.pre_window);
   refine_len_ = steps(c.refine_window);
   gain_len_ = c.gain_window > 0 ? steps(c.gain_window) : 0;
+  recent_len_ = steps(c.excitation_window);
   isolation_len_ = steps(c.isolation_time);
   persistence_len_ = steps(c.decision_persistence);
   steps_per_s_ = steps(1.0);
   unflagged_len_ = steps(c.unflagged_persistence);
   class_min_len_ = steps(c.class_min_time);
-  buffer_len_ = std::max({det_len_, gain_len_, search_max_len_ + pre_len_ + steps(c.current_knot)}) + 2;
+  buffer_len_ = std::max({det_len_, gain_len_, recent_len_, search_max_len_ + pre_len_ + steps(c.current_knot)}) + 2;
   knot_len_ = steps(c.current_knot);
   nominal_.assign(m_, Nominal{});
   status_.assign(m_, ChannelStatus{});
   in_force_.assign(m_, std::nullopt);
   in_force_confidence_.assign(m_, 0.0);
   probe_until_.assign(m_, -1.0);
+  probe_origin_.assign(m_, 0.0);
+  excite_until_.assign(m_, -1.0);
+  excite_after_.assign(m_, -std::numeric_limits<double>::infinity());
   // The probe's amplitude per channel: probe_snr times the input resolution of one sample, the
   // standard deviation of a one-step input estimate from the stated noise, 1 / sqrt(Bd_k' W Bd_k).
   // The information on (a, c) per second then does not depend on the noise level, nor the time to
@@ -183,12 +194,15 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   isolated_.assign(m_, false);
   imposed_.assign(m_, false);
   PrecomputeDetector();
-  if (gain_len_ > 0) PrecomputeGainDetector();
+  if (gain_len_ > 0) gain_ = PrecomputeGainTest(gain_len_);
+  if (config_.excitation_threshold > 0) recent_gain_ = PrecomputeGainTest(recent_len_);
 }
 
-void EstimatorFdi::PrecomputeGainDetector() {
+EstimatorFdi::GainTest EstimatorFdi::PrecomputeGainTest(int len) const {
   // theta = [dx0, beta, d, const current, knots]; all but d (F) have data-independent regressors.
-  const Window w{Model::kGain, 0, 0, KnotsFor(gain_len_)};
+  GainTest g;
+  g.len = len;
+  const Window w{Model::kGain, 0, 0, KnotsFor(len)};
   const int np = n_ + Params(w);
   const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
   std::vector<int> F;
@@ -196,11 +210,11 @@ void EstimatorFdi::PrecomputeGainDetector() {
     if (i < n_ + m_ || i >= n_ + 2 * m_) F.push_back(i);
   const int pf = static_cast<int>(F.size());
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(pf, pf);
-  for (const Eigen::MatrixXd& S : Sensitivities(w, gain_len_)) {
+  for (const Eigen::MatrixXd& S : Sensitivities(w, len)) {
     Eigen::MatrixXd SF(n_, pf);
     for (int i = 0; i < pf; ++i) SF.col(i) = S.col(F[i]);
     N.noalias() += SF.transpose() * W.asDiagonal() * SF;
-    gain_SF_.push_back(SF);
+    g.SF.push_back(SF);
   }
   // The current's random-walk prior on the F columns (F index of theta index i: i - m for i >= n + 2m).
   ForEachKnotPrior(w, [&](int a, int b, double var) {
@@ -213,20 +227,22 @@ void EstimatorFdi::PrecomputeGainDetector() {
   });
   const Eigen::VectorXd d = N.diagonal().cwiseSqrt().cwiseInverse();
   Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * N * d.asDiagonal());
-  Require(ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-13, "the gain detector's regression is singular (gain_window too short?)");
-  gain_FF_inv_ = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(pf, pf)) * d.asDiagonal();
+  Require(ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-13,
+          "the gain detector's regression over " + std::to_string(len) + " samples is singular (gain_window or excitation_window too short?)");
+  g.FF_inv = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(pf, pf)) * d.asDiagonal();
+  return g;
 }
 
-bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
+bool EstimatorFdi::GainDetect(const GainTest& g, std::vector<bool>& detected, Eigen::VectorXd* z, double t) const {
   const int last = Last();
-  if (gain_len_ <= 0 || last - first_ < gain_len_) return false;
-  const int start = last - gain_len_, pf = static_cast<int>(gain_FF_inv_.rows());
+  if (g.len <= 0 || last - first_ < g.len) return false;
+  const int start = last - g.len, pf = static_cast<int>(g.FF_inv.rows());
   const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
   Eigen::VectorXd xk = y_[Index(start)], next(n_), known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
   Eigen::MatrixXd sd = Eigen::MatrixXd::Zero(n_, m_), Wsd(n_, m_), tmp(n_, m_);
   Eigen::VectorXd rF = Eigen::VectorXd::Zero(pf), rD = Eigen::VectorXd::Zero(m_);
   Eigen::MatrixXd NFD = Eigen::MatrixXd::Zero(pf, m_), NDD = Eigen::MatrixXd::Zero(m_, m_);
-  for (int j = 0; j < gain_len_; ++j) {
+  for (int j = 0; j < g.len; ++j) {
     const Eigen::VectorXd& u = u_[Index(start + j)];
     for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
     next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
@@ -236,22 +252,29 @@ bool EstimatorFdi::GainDetect(std::vector<bool>& detected) const {
     for (int k = 0; k < m_; ++k) sd.col(k) = tmp.col(k) + Bd_.col(k) * u(k);
     We = W.cwiseProduct(y_[Index(start + j + 1)] - xk);
     Wsd = W.asDiagonal() * sd;
-    const Eigen::MatrixXd& SF = gain_SF_[j + 1];
+    const Eigen::MatrixXd& SF = g.SF[j + 1];
     rF.noalias() += SF.transpose() * We;
     rD.noalias() += sd.transpose() * We;
     NFD.noalias() += SF.transpose() * Wsd;
     NDD.noalias() += sd.transpose() * Wsd;
   }
   // Schur complement on d: cov(d) = (N_DD - N_DF N_FF^-1 N_FD)^-1.
-  const Eigen::MatrixXd FinvNFD = gain_FF_inv_ * NFD;
+  const Eigen::MatrixXd FinvNFD = g.FF_inv * NFD;
   const Eigen::MatrixXd M = NDD - NFD.transpose() * FinvNFD;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
   const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(m_, m_));
   const Eigen::VectorXd dhat = cov * (rD - FinvNFD.transpose() * rF);
   bool any = false;
-  for (int k = 0; k < m_; ++k)
-    if (std::fabs(dhat(k)) > config_.detection_threshold * std::sqrt(cov(k, k))) detected[k] = any = true;
+  for (int k = 0; k < m_; ++k) {
+    if (z) (*z)(k) = std::fabs(dhat(k)) / std::sqrt(cov(k, k));
+    // The recent-gain test (t given) flags only an excited channel whose response to its dither fell
+    // (every fault lowers the gain: gamma - 1, -1): a step on another channel inside its short window
+    // leaks into d of an excited one, with either sign.
+    const bool flag = t < 0 ? std::fabs(dhat(k)) > config_.detection_threshold * std::sqrt(cov(k, k))
+                            : Excited(k, t) && -dhat(k) > config_.detection_threshold * std::sqrt(cov(k, k));
+    if (flag) detected[k] = any = true;
+  }
   return any;
 }
 
@@ -331,6 +354,7 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
     const Eigen::VectorXd probe = ProbingSignal(t_.back());
     probe_energy_ += probe.squaredNorm() * (t_k - t_.back());
     if (probe.squaredNorm() > 0) probe_time_ += t_k - t_.back();
+    if (probe.size()) probe_peak_ = std::max(probe_peak_, probe.cwiseAbs().maxCoeff());
     u_.back() = u_commanded_prev;
   }
   ++accepted_;
@@ -344,6 +368,9 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
     u_.pop_front();
     ++first_;
   }
+  // A suspicion's excitation is over (no detection came of it): the hypothesis set closes as healthy.
+  for (int k = 0; k < m_; ++k)
+    if (status_[k].t_excited >= 0 && t_k > excite_until_[k]) status_[k].t_excited = -1.0;
   if (episode_) {
     StepEpisode(t_k);
   } else {
@@ -356,6 +383,7 @@ void EstimatorFdi::Restart(double t) {
   // An open episode ends as if its refine window had run out: decided channels keep their class,
   // undecided ones the model in force. Then the sample buffer is emptied.
   if (episode_) CloseEpisode(t);
+  for (int k = 0; k < m_; ++k) status_[k].t_excited = -1.0;  // an open suspicion ends with the data
   first_ += static_cast<int>(t_.size());
   t_.clear();
   y_.clear();
@@ -453,12 +481,44 @@ void EstimatorFdi::Detect(double t) {
   const Eigen::VectorXd c = det_c_rows_ * rhs;
   std::vector<bool> detected(m_, false);
   bool any = false;
-  for (int k = 0; k < m_; ++k)
-    if (std::fabs(c(k) / det_c_sigma_(k)) > config_.detection_threshold) detected[k] = any = true;
+  Eigen::VectorXd z(m_);
+  for (int k = 0; k < m_; ++k) {
+    z(k) = std::fabs(c(k) / det_c_sigma_(k));
+    if (z(k) > config_.detection_threshold) detected[k] = any = true;
+  }
   // The gain detector: a change proportional to the command (an LOE, or the clear of one, at a
   // command that moves but never steps) is fitted as d_k u_k over the last gain_window seconds.
-  if (!any) any = GainDetect(detected);
-  if (any) StartEpisode(t, detected);
+  if (!any) {
+    Eigen::VectorXd zg = Eigen::VectorXd::Zero(m_);
+    any = GainDetect(gain_, detected, &zg);
+    z = z.cwiseMax(zg);
+  }
+  // The recent-gain test, while a channel is excited: the same fit over excitation_window, where the
+  // known dither determines d_k even at a constant command (an outage, an LOE, a value frozen where
+  // the command rests: d = -1, gamma - 1, -1). Same threshold, hence the same false-alarm rate per look.
+  if (!any && config_.excitation_threshold > 0) {
+    bool excited = false;
+    for (int k = 0; k < m_; ++k) excited = excited || Excited(k, t);
+    if (excited) any = GainDetect(recent_gain_, detected, nullptr, t);
+  }
+  if (any) {
+    StartEpisode(t, detected);
+    return;
+  }
+  if (config_.excitation_threshold > 0) UpdateSuspicions(t, z);
+}
+
+void EstimatorFdi::UpdateSuspicions(double t, const Eigen::VectorXd& z) {
+  for (int k = 0; k < m_; ++k) {
+    if (status_[k].state != ChannelState::kHealthy && status_[k].state != ChannelState::kLoe) continue;
+    if (Excited(k, t) || t < excite_after_[k] || !(z(k) > config_.excitation_threshold)) continue;
+    // The hypothesis set {healthy, faulty} is open on k: excite it (ProbingSignal) for excitation_time.
+    status_[k].t_excited = t;
+    excite_until_[k] = t + config_.excitation_time;
+    excite_after_[k] = excite_until_[k] + config_.excitation_time;
+    probe_origin_[k] = t;
+    ++excitations_;
+  }
 }
 
 int EstimatorFdi::EstimateChangeTime(int oldest) const {
@@ -559,6 +619,7 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
     status_[k].confidence = 0.5;
     status_[k].t_detected = t;
     status_[k].t_isolated = -1.0;
+    if (!Excited(k, t)) probe_origin_[k] = t;  // an excited channel's square wave runs on
     probe_until_[k] = t + config_.probe_max_time;
     Emit(FdiEvent::Kind::kDetected, k, t);
   }
@@ -601,6 +662,7 @@ void EstimatorFdi::StepEpisode(double t) {
         isolated_[k] = true;
         if (status_[k].state != ChannelState::kSuspected) {  // isolated without having been detected
           status_[k].t_detected = t;
+          if (!Excited(k, t)) probe_origin_[k] = t;
           probe_until_[k] = t + config_.probe_max_time;
           Emit(FdiEvent::Kind::kDetected, k, t);
         }
@@ -817,6 +879,9 @@ FaultReport EstimatorFdi::CurrentEstimate() const {
     r.confidence.push_back(in_force_confidence_[k]);
     r.t_fault = std::max(r.t_fault, status_[k].t_fault_start);
   }
+  r.probe_energy = probe_energy_;
+  r.probe_time = probe_time_;
+  r.probe_peak = probe_peak_;
   return r;
 }
 
@@ -861,9 +926,10 @@ Eigen::VectorXd EstimatorFdi::ProbingSignal(double t) const {
   Eigen::VectorXd d = Eigen::VectorXd::Zero(m_);
   for (int k = 0; k < m_; ++k) {
     const auto s = status_[k].state;
-    if ((s != ChannelState::kSuspected && s != ChannelState::kAmbiguous) || t > probe_until_[k]) continue;
+    const bool episode = (s == ChannelState::kSuspected || s == ChannelState::kAmbiguous) && t <= probe_until_[k];
+    if (!episode && !Excited(k, t)) continue;
     const double period = config_.probe_period * (1.0 + 0.5 * k);  // distinct periods: channels separable
-    const double phase = std::fmod(t - status_[k].t_detected, period);
+    const double phase = std::fmod(t - probe_origin_[k], period);
     d(k) = phase < 0.5 * period ? probe_amplitude_(k) : -probe_amplitude_(k);
   }
   return d;

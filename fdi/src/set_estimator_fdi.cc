@@ -37,6 +37,11 @@ EstimatorFdiConfig ReducedConfig(EstimatorFdiConfig config, const std::vector<st
   if (!config.stuck_gain.empty())
     throw std::invalid_argument("SetEstimatorFdi: config.stuck_gain must be empty (it is set from the actuator sets)");
   for (const auto& s : sets) config.stuck_gain.push_back(static_cast<double>(s.size() - 1) / static_cast<double>(s.size()));
+  // The excitation on suspicion (EstimatorFdiConfig::excitation_threshold) is not used on sets: their
+  // excitation is the member test, after a detection (a common dither would move a healthy set). The
+  // common dither keeps the amplitude the member test was calibrated with (probe_snr at most 0.7).
+  config.excitation_threshold = 0.0;
+  config.probe_snr = std::min(config.probe_snr, 0.7);
   return config;
 }
 
@@ -142,6 +147,7 @@ void SetEstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, c
     const Eigen::VectorXd d = ProbingSignal(*last_t_);
     probe_energy_ += d.squaredNorm() * (t_k - *last_t_);
     if (d.squaredNorm() > 0.0) probe_time_ += t_k - *last_t_;
+    if (d.size()) probe_peak_ = std::max(probe_peak_, d.cwiseAbs().maxCoeff());
   }
   Eigen::VectorXd e;
   const bool usable = x_measured_k.allFinite() && (!last_t_ || t_k - *last_t_ <= max_interval_);
@@ -231,6 +237,7 @@ FaultReport SetEstimatorFdi::Expand(const FaultReport& reduced) const {
   }
   out.probe_energy = probe_energy_;
   out.probe_time = probe_time_;
+  out.probe_peak = probe_peak_;
   return out;
 }
 

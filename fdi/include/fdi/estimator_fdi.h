@@ -158,6 +158,13 @@ struct EstimatorFdiConfig {
   double probe_max_time = 20.0;       ///< s after a detection during which the channel is probed
   double gain_window = 20.0;          ///< s, sliding window of the gain-mismatch detector (0: off)
   double isolation_time = 6.0;        ///< s after tau: a detection nothing explains by then is a false alarm
+  /// The suspicion (see EXCITATION ON SUSPICION): a detector statistic above this z (below
+  /// detection_threshold) opens the hypothesis set {healthy, faulty} on the channel, which is then
+  /// excited with ProbingSignal for excitation_time while the recent-gain test runs. 0: off (the
+  /// default: measured with fdi_bench --excitation-threshold 2.5 --probe-snr 1.25, see docs/design/fdi.md).
+  double excitation_threshold = 0.0;
+  double excitation_time = 2.0;       ///< s a suspicion's excitation lasts; a channel's next one opens excitation_time after it ended at the earliest
+  double excitation_window = 4.0;     ///< s, window of the recent-gain test (run only while a channel is excited)
   double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
   /// Per channel (empty: 0 on every channel): the gain a channel keeps when it is stuck, i.e. the stuck
   /// class is {(stuck_gain_k, u): |u| >= stuck_min}. A channel that stands for a set of g identical
@@ -178,6 +185,7 @@ struct ChannelStatus {
   double t_detected = -1.0;    ///< s, newest detection on this channel (-1: never)
   double t_isolated = -1.0;    ///< s, when the newest episode isolated it (-1: not isolated)
   double t_fault_start = -1.0; ///< s, estimated start of the change (tau)
+  double t_excited = -1.0;     ///< s, start of the open suspicion's excitation (-1: none open); no event, no report
   double effectiveness = 1.0;  ///< Gamma_hat (kLoe), a estimate otherwise while in an episode
   double bound = 0.0;          ///< xi_M (kLoe)
   double stuck_value = 0.0;    ///< u_bar estimate (kStuck)
@@ -241,6 +249,10 @@ class EstimatorFdi {
   FaultReport CurrentEstimate() const;
   /// The ProbingSignal amplitude per channel (rad, m): designed from the noise, see probe_snr.
   const Eigen::VectorXd& probe_amplitude() const { return probe_amplitude_; }
+  /// The largest |ProbingSignal| entry added so far (rad; 0 when none was added).
+  double probe_peak() const { return probe_peak_; }
+  /// Suspicions opened so far (each excited its channel for at most excitation_time).
+  int excitations() const { return excitations_; }
   /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
   /// direct share of the LQR cost J) and the time during which it was non-zero (s).
   double probe_energy() const { return probe_energy_; }
@@ -300,8 +312,20 @@ class EstimatorFdi {
   void AddStep(OutputErrorRegression& r, const Window& w, int j, const std::vector<Nominal>& pre) const;
   void Restart(double t);
   void PrecomputeDetector();
-  void PrecomputeGainDetector();
-  bool GainDetect(std::vector<bool>& detected) const;
+  // A gain test over the last `len` samples: u_applied^k = nominal_k(u^k) + beta_k + d_k u^k, the
+  // data-independent part (everything but d) precomputed: sensitivities and the inverse normal matrix.
+  struct GainTest {
+    int len = 0;
+    std::vector<Eigen::MatrixXd> SF;  // len + 1 of n x pf
+    Eigen::MatrixXd FF_inv;           // pf x pf
+  };
+  GainTest PrecomputeGainTest(int len) const;
+  /// Flags the channels with |d_k| / sigma(d_k) > detection_threshold; *z (m, when given): those statistics.
+  /// t >= 0 (the recent-gain test at time t): only channels excited at t, and only a fall, -d_k / sigma.
+  bool GainDetect(const GainTest& g, std::vector<bool>& detected, Eigen::VectorXd* z = nullptr, double t = -1.0) const;
+  bool Excited(int k, double t) const { return status_[k].t_excited >= 0 && t <= excite_until_[k]; }
+  /// Opens suspicions on channels whose detector statistic z exceeds excitation_threshold, closes expired ones.
+  void UpdateSuspicions(double t, const Eigen::VectorXd& z);
   void Detect(double t);
   /// The change time: the search over change_search (and at least back to `oldest`, an absolute
   /// index), repeated over change_search_max when its best lies at the far end.
@@ -332,13 +356,12 @@ class EstimatorFdi {
   std::vector<Eigen::MatrixXd> det_S_;  // det_len + 1 of n x (n + p)
   Eigen::MatrixXd det_c_rows_;          // m x (n + p): rows of N^-1 giving c
   Eigen::VectorXd det_c_sigma_;         // m
-  // The gain detector's data-independent part (everything but d): sensitivities, inverse normal matrix.
-  std::vector<Eigen::MatrixXd> gain_SF_;  // gain_len + 1 of n x pf
-  Eigen::MatrixXd gain_FF_inv_;           // pf x pf
+  GainTest gain_;         // the gain detector (gain_window)
+  GainTest recent_gain_;  // the recent-gain test (excitation_window), run while a channel is excited
   double dt_;
   Eigen::VectorXd noise_std_;
   EstimatorFdiConfig config_;
-  int det_len_, det_post_, search_len_, search_max_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
+  int det_len_, det_post_, search_len_, search_max_len_, pre_len_, refine_len_, buffer_len_, gain_len_, recent_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 
   // Sample buffer: y[i] at t[i]; u[i] the command held over [t[i], t[i+1]) (u of the last sample unknown yet).
   std::deque<double> t_;
@@ -354,6 +377,10 @@ class EstimatorFdi {
   std::vector<std::optional<fdir::supervisor_free::ActuatorFault>> in_force_;  // classified, per channel
   std::vector<double> in_force_confidence_;
   std::vector<double> probe_until_;
+  std::vector<double> probe_origin_;              // per channel: the square wave's phase origin (s)
+  std::vector<double> excite_until_, excite_after_;  // per channel: the suspicion's end; the earliest next one
+  int excitations_ = 0;
+  double probe_peak_ = 0.0;
   Eigen::VectorXd probe_amplitude_;               // m, rad
   double probe_energy_ = 0.0, probe_time_ = 0.0;
   std::optional<Episode> episode_;

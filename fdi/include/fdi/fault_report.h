@@ -24,6 +24,7 @@ struct FaultReport {
   /// units^2 s, its direct share of J with R = I) and the time it was non-zero (s). 0 when it adds none.
   double probe_energy = 0.0;
   double probe_time = 0.0;
+  double probe_peak = 0.0;  ///< the largest |dither| entry added so far (input units)
 };
 
 }  // namespace fdi

@@ -104,7 +104,9 @@ class SetEstimatorFdi {
   /// As EstimatorFdi; config.stuck_gain must be empty (it is set per set here). `input_unit` (> 0) is
   /// the unit of the virtual channels in input units: config.stuck_min and config.probe_amplitude_max
   /// (bounded by 1 for the chapter-3 planes, in rad) are in this unit, reports and dither are not.
-  /// `member` configures the member test (MemberTestConfig, amplitude 0 turns it off).
+  /// `member` configures the member test (MemberTestConfig, amplitude 0 turns it off). The excitation
+  /// on suspicion is not used here (config.excitation_threshold is taken as 0: the member test is the
+  /// sets' excitation) and config.probe_snr is capped at 0.7, the amplitude the member test was tuned with.
   SetEstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Bw, double dt,
                   const Eigen::VectorXd& noise_std, const EstimatorFdiConfig& config = {}, double input_unit = 1.0,
                   const MemberTestConfig& member = {});
@@ -175,7 +177,7 @@ class SetEstimatorFdi {
   std::optional<double> last_member_t_;    // time of the regression's newest sample
   std::vector<FdiEvent> member_events_;
   std::optional<FaultReport> held_;        // the inner estimator's newest report, held while a member test runs
-  double probe_energy_ = 0.0, probe_time_ = 0.0;
+  double probe_energy_ = 0.0, probe_time_ = 0.0, probe_peak_ = 0.0;
 };
 
 }  // namespace fdi

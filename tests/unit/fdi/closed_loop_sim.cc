@@ -180,6 +180,8 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
   rec.steps = steps + 1;
   rec.probe_energy = fdi.probe_energy();
   rec.probe_time = fdi.probe_time();
+  rec.probe_peak = fdi.probe_peak();
+  rec.excitations = fdi.excitations();
   return rec;
 }
 

@@ -74,6 +74,8 @@ struct SimRecord {
   double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
   double probe_energy = 0.0;        // EstimatorFdi::probe_energy at the end (rad^2 s)
   double probe_time = 0.0;          // EstimatorFdi::probe_time at the end (s)
+  double probe_peak = 0.0;          // EstimatorFdi::probe_peak at the end (rad)
+  int excitations = 0;              // EstimatorFdi::excitations at the end (suspicions opened)
   int steps = 0;
 };
 

@@ -123,6 +123,62 @@ TEST(EstimatorFdi, NoAlarmOnHealthyMissions) {
   }
 }
 
+// The excitation on suspicion (EstimatorFdiConfig::excitation_threshold): an outage of the stern
+// plane at rest, where its command is small, is found sooner with it than without (the dither
+// makes the loss visible to the recent-gain test), and what it cost is reported with every report.
+TEST(EstimatorFdi, ExcitationOnSuspicionFindsAnOutageAtRestSooner) {
+  EstimatorFdiConfig on;
+  on.excitation_threshold = 2.5;
+  on.probe_snr = 1.25;
+  double sum_on = 0.0, sum_off = 0.0;
+  for (int seed = 0; seed < 3; ++seed) {
+    sim::SimConfig config;
+    config.seed = 1062 + 7 * seed;  // fdi_bench's rest-phase vehicles
+    config.t_start = 400.0;
+    config.faults = {Fault(420.0, 2, InjectedFault::Type::kOutage, 1.0, std::nullopt)};
+    const auto with = sim::RunClosedLoop(config, on);
+    const auto without = sim::RunClosedLoop(config);
+    const auto o_on = sim::Evaluate(with, config, 0), o_off = sim::Evaluate(without, config, 0);
+    ASSERT_TRUE(o_on.report_delay && o_off.report_delay) << seed;
+    EXPECT_TRUE(o_on.classified_right) << seed;
+    EXPECT_FALSE(o_on.wrong_channel) << seed;
+    sum_on += *o_on.report_delay, sum_off += *o_off.report_delay;
+    EXPECT_GT(with.excitations, 0);
+    EXPECT_EQ(without.excitations, 0);
+    EXPECT_LE(without.probe_peak, EstimatorFdiConfig{}.probe_amplitude_max);
+    EXPECT_LE(with.probe_peak, on.probe_amplitude_max);
+    ASSERT_FALSE(with.reports.empty());
+    EXPECT_GT(with.reports.back().report.probe_energy, 0.0);  // the cost travels with the report
+    EXPECT_GT(with.reports.back().report.probe_time, 0.0);
+    EXPECT_EQ(with.reports.back().report.probe_peak, with.probe_peak);
+  }
+  std::printf("outage of the stern plane at rest, mean classified report: %.2f s with the excitation on suspicion, %.2f s without\n",
+              sum_on / 3, sum_off / 3);
+  EXPECT_LT(sum_on, sum_off);
+}
+
+// Healthy missions with the excitation on: suspicions excite (bounded: at most excitation_time each,
+// and excitation_time apart), never an alarm.
+TEST(EstimatorFdi, ExcitationOnSuspicionRaisesNoAlarmOnHealthyMissions) {
+  EstimatorFdiConfig on;
+  on.excitation_threshold = 2.5;
+  on.probe_snr = 1.25;
+  for (const bool high : {false, true}) {
+    sim::SimConfig config;
+    config.noise_std = high ? HighNoiseStd() : DefaultNoiseStd();
+    config.t_start = 0.0;
+    config.duration = 400.0;
+    config.seed = 1000;
+    config.x0 = (Eigen::VectorXd(4) << 3, 0, 500, 2).finished();
+    const auto r = sim::RunClosedLoop(config, on);
+    EXPECT_EQ(sim::CountDetections(r), 0) << high;
+    EXPECT_GT(r.excitations, 0) << high;
+    // Each excitation lasts at most excitation_time (the dither is on only while one is open).
+    EXPECT_LE(r.probe_time, r.excitations * on.excitation_time + 1e-9) << high;
+    EXPECT_LE(r.probe_peak, on.probe_amplitude_max) << high;
+  }
+}
+
 TEST(EstimatorFdi, ConcurrentFaultsOnBothChannels) {
   sim::SimConfig config;
   config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage), Fault(120.0, 1, InjectedFault::Type::kLoe, 0.5)};
@@ -322,6 +378,11 @@ TEST(EstimatorFdi, RefusesABadConfigurationNamingTheField) {
   names([](auto& c) { c.current_knot = 0.01; }, "current_knot");  // shorter than a sample
   names([](auto& c) { c.probe_amplitude_max = -0.1; }, "probe_amplitude_max");
   names([](auto& c) { c.isolation_threshold = 2.0; }, "isolation_threshold");
+  names([](auto& c) { c.excitation_threshold = 6.0; }, "excitation_threshold");  // not below detection_threshold
+  names([](auto& c) { c.excitation_threshold = 1.0; }, "excitation_threshold");  // fires on every other look
+  names([](auto& c) { c.excitation_time = 0.0; }, "excitation_time");
+  names([](auto& c) { c.excitation_window = NAN; }, "excitation_window");
+  names([](auto& c) { c.excitation_threshold = 2.5, c.probe_snr = 0.0; }, "probe_snr");  // no dither to excite with
   // Inconsistent with another field.
   names([](auto& c) { c.detection_post = 6.0; }, "detection_post");  // > detection_window
   names([](auto& c) { c.refine_window = 10.0; }, "refine_window");   // < change_search
