@@ -439,8 +439,8 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
                  f.member ? fmt::format(", member {} (told by the dither)", f.member) : ", member not told", report.t_fault,
                  report.t_reported);
   if (report.probe_time > 0.0)
-    spdlog::info("vehicle {}: FDI dither so far: {:.2f} s, energy {:.4g} (input units^2 s, in J through u_feedback)", id_,
-                 report.probe_time, report.probe_energy);
+    spdlog::info("vehicle {}: FDI dither so far: {:.2f} s, energy {:.4g} (input units^2 s, in J through u_feedback), peak {:.4g}",
+                 id_, report.probe_time, report.probe_energy, report.probe_peak);
   last_report_ = report;
   supervisor_free::ReconfigurationResult result;
   try {
