@@ -1,6 +1,7 @@
 #include "fdir/agent/agent_node.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <thread>
 #include <stdexcept>
@@ -123,6 +124,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
       lead_steps_(scenario::SubscriptionLeadSteps(scenario.timing.control_period)) {
   spdlog::info("vehicle {}{}: {}; pinned {}, {} in-neighbours, {} listeners", id_, law_->Reconfigurable() ? "" : " (leader)",
                law_->Describe(), view_.pinned, view_.in_neighbours.size(), view_.listeners);
+  if (FdiAfterCommand()) fdi_worker_ = std::make_unique<FdiWorker>(*fault_monitor_, n_);
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   for (int source : view_.sources)
@@ -146,7 +148,7 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   telemetry_writer_ = participant_->CreateWriter<transport::Telemetry>(transport::kTelemetryTopic);
   status_writer_ = participant_->CreateWriter<transport::ParticipantStatus>(transport::kParticipantStatusTopic);
   if (TeamCertifiable* team = fault_monitor_ ? law_->team_certifiable() : nullptr; team && TeamCertSession::AppliesTo(scenario)) {
-    team_cert_ = std::make_unique<TeamCertSession>(scenario, id_, participant_, team->TeamLoop());
+    team_cert_ = std::make_unique<TeamCertSession>(scenario, id_, participant_, team->TeamLoop(), team->HealthyGain());
     spdlog::info("vehicle {}: team certificate on, links{}", id_, List(team_cert_->links()));
   }
 }
@@ -365,6 +367,7 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
   if (!tree)
     spdlog::error("vehicle {}: without vehicle(s){} the graph has no spanning tree{}: the team cannot reach consensus", id_,
                   List(lost), view_.leader ? " rooted at the leader" : "");
+  if (team_cert_) team_cert_->OnVehiclesLost(remaining, lost);  // no certificate link to a lost vehicle
   if (!fault_monitor_) return;  // the leader designs nothing from the graph
   std::optional<supervisor_free::ReconfigurationResult> result;
   try {
@@ -390,22 +393,51 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
-  fdir_writer_->Write(status);
+  if (!replay_) fdir_writer_->Write(status);  // replaying: sent by the previous process
   ++fdir_reports_published_;
+  last_fdir_ = status;
+  checkpoint_due_ = true;
 }
 
 void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law) {
-  const supervisor_free::ReconfigurationResult local = law.Design(report);
-  // The plant holds at step m.step while the team certifies (it waits for Command(m.step)); this
-  // keeps it from declaring this vehicle lost.
-  auto keep_alive = [&] {
-    transport::ParticipantStatus status;
-    status.vehicle = id_;
-    status.state = transport::kCertifying;
-    status.certificate = law_->certificate();
-    status_writer_->Write(status);
-  };
-  const TeamDecision d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+  supervisor_free::ReconfigurationResult local;
+  TeamDecision d;
+  if (replay_) {
+    // Replaying: the team's decision is the journal's (the session ran with the previous process).
+    if (replay_adoption_ >= replay_->adoptions.size())
+      throw RejoinError(fmt::format("agent journal {}: step {}: a team-certified re-design the record does not hold (the "
+                                    "journal does not reproduce this vehicle)", JournalPath(state_dir_, id_), m.step));
+    const TeamAdoption& a = replay_->adoptions[replay_adoption_++];
+    d.adopted = a.ToResult();
+    d.code = a.team_code;
+    d.margin = a.team_margin;
+    d.commit_step = a.commit_step;
+    d.reason = "replayed from the journal";
+  } else {
+    local = law.Design(report);
+    // The plant holds at step m.step while the team certifies (it waits for Command(m.step)); this
+    // keeps it from declaring this vehicle lost.
+    auto keep_alive = [&] {
+      transport::ParticipantStatus status;
+      status.vehicle = id_;
+      status.state = transport::kCertifying;
+      status.certificate = law_->certificate();
+      status_writer_->Write(status);
+    };
+    d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
+    TeamAdoption adoption = TeamAdoption::Of(d.adopted);
+    adoption.team_code = d.code;
+    adoption.team_margin = d.margin;
+    adoption.commit_step = d.commit_step;
+    record_.adoptions.push_back(std::move(adoption));
+  }
+  if (d.commit_step > m.step) {
+    // Cooperative: the re-tuned neighbours have sent Command(m.step); everyone switches at the next step.
+    spdlog::info("vehicle {}: team decision at t = {:.3f} s acts from step {}: {} ({} team certificates, {:.1f} ms, {} "
+                 "messages sent)", id_, report.t_reported, d.commit_step, d.reason, d.evaluations, d.wall_ms, d.messages);
+    pending_team_ = PendingTeamAdoption{d, report};
+    return;
+  }
   law.Adopt(d.adopted);
   const bool certified = d.adopted.status == supervisor_free::DesignStatus::kCertified;
   if (certified)
@@ -418,16 +450,72 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
                   "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
   supervisor_free::ReconfigurationResult reported = d.adopted;
   reported.solve_ms = local.solve_ms;  // the local design's time; the team's is in the log
-  transport::FdirStatus s = RedesignStatus(m, report, reported);
-  s.team_margin = d.margin;
-  s.team_state = d.code;
-  s.team_evaluations = d.evaluations;
+  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason);
+}
+
+void AgentNode::WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
+                                const supervisor_free::ReconfigurationResult& result, double margin, int32_t code,
+                                int evaluations, const std::string& reason) {
+  transport::FdirStatus s = RedesignStatus(m, report, result);
+  s.team_margin = margin;
+  s.team_state = code;
+  s.team_evaluations = evaluations;
   // A long reason loses its middle, not its end: the end says what is in force.
-  std::string why = d.reason;
+  std::string why = reason;
   const size_t cap = s.team_reason.size() - 1;
   if (why.size() > cap) why = why.substr(0, cap - 43) + "..." + why.substr(why.size() - 40);
   std::copy(why.begin(), why.end(), s.team_reason.begin());
   WriteFdir(s);
+}
+
+void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
+  TeamCertifiable* law = law_->team_certifiable();
+  if (!team_cert_ || !law) return;
+  if (pending_team_ && m.step >= pending_team_->decision.commit_step) {
+    const TeamDecision& d = pending_team_->decision;
+    law->Adopt(d.adopted);
+    spdlog::info("vehicle {}: reconfigured from step {} (t = {:.3f} s), team certificate max Re eig = {:.5f}, links{} "
+                 "re-tuned x{:.2f}: {}", id_, m.step, m.t, d.margin, List(d.retuned), d.retune_scale, d.reason);
+    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason);
+    pending_team_.reset();
+  }
+  // A neighbour's proposal that re-tunes this vehicle, committed for this step (replaying: the journal's).
+  std::optional<supervisor_free::AgentLoop> loop;
+  double margin = 0.0;
+  std::string why;
+  if (replay_) {
+    if (replay_adoption_ < replay_->adoptions.size() && replay_->adoptions[replay_adoption_].team_code == transport::kTeamRetuned) {
+      const TeamAdoption& a = replay_->adoptions[replay_adoption_++];
+      loop = supervisor_free::AgentLoop{law->TeamLoop().B, a.K};
+      margin = a.team_margin;
+      why = "re-tuned gain replayed from the journal";
+    }
+  } else if ((loop = team_cert_->TakeCommitted(m.step, law->TeamLoop()))) {
+    const supervisor_free::TeamCertOutcome& o = team_cert_->outcome();
+    margin = o.margin;
+    why = "gain re-tuned x" + fmt::format("{:.2f}", o.retune_scale) + " by vehicle " + std::to_string(o.proposer) +
+          "'s proposal (team margin " + fmt::format("{:+.4f}", o.margin) + "), committed at step " +
+          std::to_string(o.commit_step);
+    TeamAdoption adoption;
+    adoption.certified = true;
+    adoption.K = loop->K;
+    adoption.team_code = transport::kTeamRetuned;
+    adoption.team_margin = margin;
+    adoption.commit_step = m.step;
+    record_.adoptions.push_back(std::move(adoption));
+  }
+  if (!loop) return;
+  law->AdoptTeamGain(loop->K, margin);
+  spdlog::info("vehicle {}: {}", id_, why);
+  fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
+  report.t_reported = m.t;
+  supervisor_free::ReconfigurationResult result;
+  result.status = supervisor_free::DesignStatus::kCertified;
+  result.K = loop->K;
+  result.certificate.margin = margin;
+  result.certificate.certified = true;
+  WriteTeamReport(m, report, result, margin, transport::kTeamRetuned, 0, why);
+}
 }
 
 void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report) {
@@ -509,9 +597,18 @@ LawInput AgentNode::InputFor(const transport::Measurement& m, const Eigen::Vecto
 
 void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   const Eigen::VectorXd x = ToVector(m.x, n_);
+  record_.measurement = m;
   if (fault_monitor_) {
     // Neighbours' reports first: a re-design at this step uses the loops they reported before it.
-    for (const transport::FdirStatus& s : inbox_.TakeFdir(lockstep_ ? std::optional<long>(m.step) : std::nullopt)) {
+    std::vector<transport::FdirStatus> reports;
+    if (replay_) {
+      reports = replay_->neighbour_reports;
+      for (const transport::FdirStatus& s : reports) inbox_.CountTaken(s.vehicle, 1);
+    } else {
+      reports = inbox_.TakeFdir(lockstep_ ? std::optional<long>(m.step) : std::nullopt);
+      record_.neighbour_reports = reports;
+    }
+    for (const transport::FdirStatus& s : reports) {
       // Detection and isolation reports are news, not a new loop: only a certified gain changes it.
       if (s.event != transport::kFdirReconfigured || s.n != scenario_.ModelOf(s.vehicle).n()) continue;
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
@@ -522,29 +619,28 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       FaultMonitorOutput found = early_ && early_->first == m.step ? std::move(early_->second) : Observe(m, x);
       early_.reset();
       Act(m, found);
+    } else {
+      Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
-  ControlOutput out = law_->Step(InputFor(m, x));
+  record_.input = replay_ ? replay_->input : InputFor(m, x);
+  ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {
-    const Eigen::VectorXd probe = fault_monitor_->Probe(m.t, m_);
+    const Eigen::VectorXd probe = fdi_worker_ ? fdi_worker_->Probe(m.t, m_) : fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
   }
-  // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
-  UpdateSubscriptions(m.step + 1);
-  AwaitMatched(m.step + 1);
-  ConfirmPendingMatches();
+  if (!replay_) {
+    // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
+    UpdateSubscriptions(m.step + 1);
+    AwaitMatched(m.step + 1);
+    ConfirmPendingMatches();
+  }
   transport::Command c;
   c.vehicle = id_;
   c.step = m.step;
   c.m = m_;
   CopyTo(out.u, &c.u);
-  command_writer_->Write(c);
-  if (fault_monitor_ && FdiAfterCommand()) {
-    // Realtime, estimator: the command is on the wire before the FDI of this step runs; what it
-    // finds acts from the next step's command (one control period later than in lockstep).
-    Act(m, Observe(m, x));
-  }
   transport::Telemetry t;
   t.vehicle = id_;
   t.step = m.step;
@@ -554,16 +650,40 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
+  if (replay_) {
+    // The replayed step must give the command the previous process sent, bit for bit.
+    if (c.u != replay_->command.u || fdir_reports_published_ != replay_->fdir_reports)
+      throw RejoinError(fmt::format("agent journal {}: step {}: the replayed {} differs from the previous process's (the "
+                                    "journal does not reproduce this vehicle)", JournalPath(state_dir_, id_), m.step,
+                                    c.u != replay_->command.u ? "command" : "FDIR report count"));
+  } else {
+    Commit(c, t);  // on disk before the command is on the wire
+    command_writer_->Write(c);
+  }
+  if (fdi_worker_) {
+    // Realtime, estimator: the command is on the wire; the FDI thread takes this step (and the ones
+    // skipped before it, first) and what it finds acts on the first command after that (fdi_worker.h).
+    fdi_worker_->Post(std::exchange(fdi_skipped_, SkippedMeasurements{}), m);
+  }
   // Telemetry is for the monitor only: a dead or stalled monitor costs samples, never the mission.
-  if (!telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
+  if (!replay_ && !telemetry_writer_->TryWrite(t) && telemetry_dropped_++ == 0)
     spdlog::warn("vehicle {}: telemetry of step {} dropped: the monitor does not take it (dead or stalled?)", id_, m.step);
   inbox_.Prune(m.step);  // earlier steps are never needed again
 }
 
 FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
   const auto start = Clock::now();
-  FaultMonitorOutput found = fault_monitor_->Observe(m, x, inbox_.TakeFaultRecords(m.faults_applied));
+  std::vector<transport::FaultApplied> records;
+  if (replay_) {
+    records = replay_->fault_records;
+    inbox_.CountFaultRecordsTaken(static_cast<int32_t>(records.size()));
+  } else {
+    records = inbox_.TakeFaultRecords(m.faults_applied);
+    record_.fault_records = records;
+  }
+  FaultMonitorOutput found = fault_monitor_->Observe(m, x, records);
   fdi_time_ += Clock::now() - start;
+  fdi_max_ = std::max<std::chrono::nanoseconds>(fdi_max_, Clock::now() - start);
   return found;
 }
 
@@ -629,7 +749,9 @@ bool AgentNode::PlantLost() {
 }
 
 int AgentNode::Run() {
-  if (!Handshake()) {
+  if (resend_) {
+    if (!Rejoin()) return exit_code_ >= 0 ? exit_code_ : exit_code::kFailed;
+  } else if (!Handshake()) {
     spdlog::error("vehicle {}: the run did not start (aborted or interrupted)", id_);
     return exit_code::kFailed;
   }
@@ -649,13 +771,25 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
+      if (m.step < rejoin_step_) continue;  // rejoined: a step the previous process computed
+      if (!rejoin_confirmed_) {
+        rejoin_confirmed_ = true;
+        spdlog::info("vehicle {}: rejoined: the plant's measurement of step {} is here", id_, m.step);
+      }
       newest_measurement_step_ = std::max<long>(newest_measurement_step_, m.step);
       pending_.push_back(m);
     }
+    // Rejoined: the plant sends the current measurement again on each announcement (a volatile
+    // sample can precede the plant's match of this new reader).
+    if (!rejoin_confirmed_ && Clock::now() - rejoin_sent_ >= kAliveAfter) AnnounceRejoin();
     // Team certificate: answer the sessions of other vehicles (the plant holds while one runs).
     if (team_cert_) team_cert_->Service(newest_measurement_step_ - 1, law_->team_certifiable()->TeamLoop());
-    // In realtime a backlog is stale: act on the newest measurement only.
-    while (!lockstep_ && pending_.size() > 1) pending_.pop_front();
+    // In realtime a backlog is stale: act on the newest measurement only. The FDI still sees every
+    // skipped one, after the next command is out (SkippedMeasurements says why).
+    while (!lockstep_ && pending_.size() > 1) {
+      if (FdiAfterCommand()) fdi_skipped_.Skip(std::move(pending_.front()));
+      pending_.pop_front();
+    }
     while (!pending_.empty()) {
       const transport::Measurement& current = pending_.front();
       if (current.lost_mask & (uint64_t{1} << id_)) {
@@ -668,6 +802,11 @@ int AgentNode::Run() {
       if (const uint64_t others = current.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
         topology_lost_ = others;
         OnVehiclesLost(current);
+      }
+      if (team_cert_ && state_published_step_ < current.step) {
+        // A session that re-tunes this vehicle from this step: its decision first (the plant moved on).
+        if (team_cert_->Holds(current.step)) break;
+        ApplyTeamCommits(current);
       }
       if (state_published_step_ < current.step) {
         PublishState(current);
@@ -691,6 +830,11 @@ int AgentNode::Run() {
         if (gaps.graph)
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
+        if (lockstep_)
+          for (const auto& [source, count] : inbox_.GiveUpMissingReports(current.step))
+            spdlog::warn("vehicle {}: {} FDIR report(s) of neighbour {} announced by its state of step {} never arrived "
+                         "within {:.2f} s (published before this process's reader matched it?); not applied", id_, count,
+                         source, current.step, std::chrono::duration<double>(neighbour_timeout).count());
         if (lockstep_)
           for (int source : inbox_.SkipMissing(current.step))
             spdlog::warn("vehicle {}: no state from neighbour {} for step {} within {:.2f} s, and the plant has not declared "
@@ -723,6 +867,12 @@ int AgentNode::Run() {
                  id_, tc.sessions, tc.sessions ? tc.wall_ms_total / static_cast<double>(tc.sessions) : 0.0, tc.wall_ms_max,
                  tc.messages_total, tc.chunks_sent);
   }
+  if (fdi_worker_) {
+    fdi_time_ = fdi_worker_->busy();
+    fdi_max_ = fdi_worker_->longest();
+    if (!fdi_worker_->lowered_priority())
+      spdlog::warn("vehicle {}: the FDI thread's priority could not be lowered; it competed with the commands", id_);
+  }
   const double steps = std::max<double>(1.0, static_cast<double>(steps_computed_));
   std::string per_source;
   for (const auto& [source, count] : samples_from_) per_source += " " + std::to_string(source) + ":" + std::to_string(count);
@@ -737,7 +887,206 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
+  if (fault_monitor_)
+    spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,
+                 std::chrono::duration<double, std::milli>(fdi_max_).count());
   return exit_code_;
+}
+
+void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
+  if (scenario_.topology.Switching())
+    throw std::invalid_argument("--persist: a restart is not supported under a switching topology (topology.graphs): the "
+                                "neighbour sets an agent followed are not persisted");
+  state_dir_ = out_dir;
+  who_ = {id_, participant_->run_id(), n_, m_};
+  if (!rejoin) {
+    journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), who_);
+    checkpointer_ = std::make_unique<CheckpointWriter>(StatePath(out_dir, id_));
+    spdlog::info("vehicle {}: persisting its steps in {} (checkpoint {})", id_, JournalPath(out_dir, id_), StatePath(out_dir, id_));
+    return;
+  }
+  const AgentCheckpoint checkpoint = ReadCheckpoint(StatePath(out_dir, id_), who_);
+  const JournalContents journal = ReadJournal(JournalPath(out_dir, id_), who_);
+  if (static_cast<long>(journal.steps.size()) < checkpoint.records ||
+      journal.steps[static_cast<size_t>(checkpoint.records - 1)].measurement.step != checkpoint.step)
+    throw RejoinError(fmt::format("agent journal {}: holds {} steps, but the state file {} covers {} steps up to step {}",
+                                  JournalPath(out_dir, id_), journal.steps.size(), StatePath(out_dir, id_), checkpoint.records,
+                                  checkpoint.step));
+  if (journal.torn_bytes > 0)
+    spdlog::warn("vehicle {}: the journal's last record was torn ({} bytes, the process died inside its write): dropped; "
+                 "its command was never sent", id_, journal.torn_bytes);
+  const auto start = Clock::now();
+  Replay(journal, checkpoint);
+  spdlog::info("vehicle {}: rebuilt from {}: replayed {} steps (up to step {}) in {:.3f} s; the state of step {} equals "
+               "the state file's", id_, JournalPath(out_dir, id_), journal.steps.size(), journal.steps.back().measurement.step,
+               std::chrono::duration<double>(Clock::now() - start).count(), checkpoint.step);
+  resend_ = journal.steps.back();
+  journal_ = std::make_unique<StepJournal>(JournalPath(out_dir, id_), journal.bytes);
+  journal_->set_records(static_cast<long>(journal.steps.size()));
+  checkpointer_ = std::make_unique<CheckpointWriter>(StatePath(out_dir, id_));
+}
+
+void AgentNode::Commit(const transport::Command& c, const transport::Telemetry& t) {
+  if (!journal_) {
+    record_ = JournalStep{};  // not persisting: nothing is kept from step to step
+    return;
+  }
+  record_.command = c;
+  record_.telemetry = t;
+  record_.fdir_reports = fdir_reports_published_;
+  record_.wall_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  journal_->Append(record_);
+  const long step = record_.measurement.step;
+  record_ = JournalStep{};
+  if (checkpoint_due_ || Clock::now() - checkpoint_at_ >= kCheckpointPeriod) WriteCheckpointNow(step);
+}
+
+void AgentNode::WriteCheckpointNow(long step) {
+  AgentCheckpoint c;
+  c.who = who_;
+  c.step = step;
+  c.records = journal_->records();
+  c.fdir_reports = fdir_reports_published_;
+  c.lost_mask = topology_lost_;
+  const runtime::LoopInForce loop = law_->Loop();
+  c.K = loop.K;
+  c.certificate = loop.certificate;
+  c.last_report = last_fdir_;
+  checkpointer_->Submit(std::move(c));  // written by its own thread (an fsync can take seconds)
+  checkpoint_at_ = Clock::now();
+  checkpoint_due_ = false;
+  if (const std::string problem = checkpointer_->TakeError(); !problem.empty())
+    spdlog::error("vehicle {}: {}; a restart would rejoin from an older checkpoint", id_, problem);
+}
+
+void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint) {
+  const std::string file = JournalPath(state_dir_, id_);
+  for (size_t i = 0; i < journal.steps.size(); ++i) {
+    const JournalStep& r = journal.steps[i];
+    replay_ = &r;
+    replay_adoption_ = 0;
+    const transport::Measurement& m = r.measurement;
+    inbox_.DropLost(m.lost_mask);
+    if (const uint64_t others = m.lost_mask & ~(uint64_t{1} << id_); others != topology_lost_) {
+      topology_lost_ = others;
+      OnVehiclesLost(m);
+    }
+    ApplyTeamCommits(m);   // a cooperative decision of an earlier step acts from this one
+    ComputeAndPublish(m);  // replay_ set: nothing is sent, the journal's inputs are used
+    if (replay_adoption_ != r.adoptions.size())
+      throw RejoinError(fmt::format("agent journal {}: step {}: {} team decisions recorded, {} replayed", file, m.step,
+                                    r.adoptions.size(), replay_adoption_));
+    if (static_cast<long>(i) + 1 != checkpoint.records) continue;
+    // The state file's step: the rebuilt agent must hold exactly the persisted state.
+    const runtime::LoopInForce loop = law_->Loop();
+    std::string differs;
+    if (loop.K.rows() != checkpoint.K.rows() || loop.K.cols() != checkpoint.K.cols() || loop.K != checkpoint.K) differs = "gain K";
+    else if (loop.certificate != checkpoint.certificate) differs = "certificate";
+    else if (fdir_reports_published_ != checkpoint.fdir_reports) differs = "fdir_reports";
+    else if (topology_lost_ != checkpoint.lost_mask) differs = "lost_mask";
+    else if (last_fdir_.has_value() != checkpoint.last_report.has_value()) differs = "last_report";
+    else if (last_fdir_) {
+      const transport::FdirStatus &a = *last_fdir_, &b = *checkpoint.last_report;
+      const bool same_margin = a.team_margin == b.team_margin || (std::isnan(a.team_margin) && std::isnan(b.team_margin));
+      bool same = a.event == b.event && a.step == b.step && a.t == b.t && a.certified == b.certified &&
+                  a.design_mode == b.design_mode && a.team_state == b.team_state && same_margin;
+      for (int k = 0; k < m_; ++k)
+        same = same && a.fault_type[static_cast<size_t>(k)] == b.fault_type[static_cast<size_t>(k)] &&
+               a.effectiveness[static_cast<size_t>(k)] == b.effectiveness[static_cast<size_t>(k)];
+      if (!same) differs = "last_report";
+    }
+    if (!differs.empty())
+      throw RejoinError(fmt::format("agent state file {}: after replaying {} journal steps (to step {}) the agent's {} differs "
+                                    "from the state file's: the journal does not reproduce it",
+                                    StatePath(state_dir_, id_), checkpoint.records, checkpoint.step, differs));
+  }
+  replay_ = nullptr;
+  record_ = JournalStep{};
+  early_.reset();
+}
+
+void AgentNode::AnnounceRejoin() {
+  transport::ParticipantStatus status;
+  status.vehicle = id_;
+  status.state = transport::kRejoined;
+  status.graph_seq = static_cast<int32_t>(rejoin_step_);
+  status.certificate = law_->certificate();
+  status_writer_->Write(status);
+  rejoin_sent_ = alive_sent_ = Clock::now();
+}
+
+bool AgentNode::Rejoin() {
+  // The previous process is gone; in lockstep the plant waits for this vehicle's command (up to
+  // lost_timeout of silence, kept alive meanwhile) and its listeners for its state.
+  const auto deadline = Clock::now() + Seconds(scenario_.timing.lost_timeout);
+  bool running = false;
+  uint64_t lost = 0;
+  // Ready() without the vehicles the plant has declared lost (their processes are gone).
+  auto ready = [&] {
+    const int lost_count = std::popcount(lost & ~(uint64_t{1} << id_));
+    if (measurement_reader_->MatchedWriters() < 1 || run_reader_->MatchedWriters() < 1) return false;
+    for (const auto& [source, reader] : state_readers_)
+      if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
+    for (const auto& [source, reader] : fdir_readers_)
+      if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
+    if (state_writer_ && state_writer_->MatchedReaders() < view_.listeners - lost_count) return false;
+    if (fdir_writer_ && fdir_writer_->MatchedReaders() < view_.listeners + 1 - lost_count) return false;
+    if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
+    return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
+           status_writer_->MatchedReaders() >= 1;
+  };
+  while (!runtime::ShutdownRequested()) {
+    transport::RunStatus run;
+    while (run_reader_->Take(&run)) {
+      plant_watch_.Heard();
+      if (run.state == transport::kFinished || run.state == transport::kAborted) {
+        spdlog::error("vehicle {}: cannot rejoin: the run has {}", id_, run.state == transport::kFinished ? "finished" : "been aborted");
+        return false;
+      }
+      lost |= run.lost_mask;
+      if (run.lost_mask & (uint64_t{1} << id_)) {
+        spdlog::error("vehicle {}: cannot rejoin: the plant declared this vehicle lost (at step {} or before): a lost "
+                      "vehicle does not rejoin, its neighbours re-designed for the graph without it", id_, run.step);
+        exit_code_ = exit_code::kDeclaredLost;
+        return false;
+      }
+      running = running || run.state == transport::kRunning || run.state == transport::kHeld;
+    }
+    if (plant_watch_.Lost()) {
+      spdlog::error("vehicle {}: cannot rejoin: no run status from the plant for {:.2f} s", id_, plant_watch_.silent_seconds());
+      return false;
+    }
+    Drain();
+    SayAlive();
+    if (running && ready()) break;
+    if (Clock::now() > deadline) {
+      spdlog::error("vehicle {}: cannot rejoin: {} within lost_timeout = {} s", id_,
+                    running ? "not every endpoint matched" : "no running plant heard", scenario_.timing.lost_timeout);
+      return false;
+    }
+    participant_->WaitForData(20ms);
+  }
+  if (runtime::ShutdownRequested()) return false;
+  for (int source : inbox_.DropLost(lost & ~(uint64_t{1} << id_)))
+    spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant while this vehicle was out; dropped", id_, source);
+  const long last = resend_->measurement.step;
+  rejoin_step_ = last + 1;
+  state_published_step_ = last;
+  newest_measurement_step_ = last;
+  rejoin_confirmed_ = false;
+  AnnounceRejoin();
+  // The last step's command and telemetry again: the previous process may have died before
+  // sending them (the journal record goes first); a duplicate is ignored by the plant (a step
+  // already integrated) and overwrites the same values at the monitor.
+  command_writer_->Write(resend_->command);
+  telemetry_writer_->TryWrite(resend_->telemetry);
+  const double outage = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch()).count() - resend_->wall_unix_ns) * 1e-9;
+  spdlog::info("vehicle {}: rejoining at step {} ({:.3f} s after the previous process committed step {}), fdir reports {}",
+               id_, rejoin_step_, outage, last, fdir_reports_published_);
+  resend_.reset();
+  return true;
 }
 
 }  // namespace fdir::agent

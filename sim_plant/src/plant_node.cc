@@ -1,4 +1,5 @@
 #include "fdir/sim_plant/plant_node.h"
+#include "fdir/sim_plant/realtime_schedule.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +50,8 @@ PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant*
   held_step_.assign(plant_.vehicles().size(), -1);
   stall_start_.assign(plant_.vehicles().size(), Clock::now());
   stall_step_.assign(plant_.vehicles().size(), 0);
+  last_measurement_.assign(plant_.vehicles().size(), transport::Measurement{});
+  for (auto& m : last_measurement_) m.step = -1;
 }
 
 uint64_t PlantNode::lost_mask() const {
@@ -105,9 +108,20 @@ void PlantNode::DrainParticipants() {
   while (participant_reader_->Take(&status)) {
     // kAlive: waiting for a neighbour; kCertifying: running a team certificate inside this step
     // (every 100 ms). Either restarts the vehicle's silence clock; one that dies stops sending.
-    if ((status.state != transport::kAlive && status.state != transport::kCertifying) || !plant_.HasVehicle(status.vehicle))
+    // kRejoined: a restarted agent took its vehicle back (docs/design/restart.md); it needs this
+    // step's measurement again (the one its previous process got, or missed), the same sample.
+    if ((status.state != transport::kAlive && status.state != transport::kCertifying && status.state != transport::kRejoined) ||
+        !plant_.HasVehicle(status.vehicle))
       continue;
-    last_answer_[static_cast<size_t>(plant_.index_of(status.vehicle))] = Clock::now();
+    const auto index = static_cast<size_t>(plant_.index_of(status.vehicle));
+    if (status.state == transport::kRejoined && !plant_.vehicle(status.vehicle).lost) {
+      if (rejoin_logged_.insert({status.vehicle, status.graph_seq}).second)
+        spdlog::info("vehicle {} rejoined (a restarted agent) while the plant is at step {}: it resumes at step {} (last "
+                     "command received: step {})", status.vehicle, plant_.step(), status.graph_seq, last_command_step_[index]);
+      if (last_measurement_[index].step == plant_.step() && !answered_.count(status.vehicle))
+        measurement_writers_[index]->Write(last_measurement_[index]);
+    }
+    last_answer_[index] = Clock::now();
   }
 }
 
@@ -273,6 +287,7 @@ void PlantNode::PublishMeasurements() {
     m.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
+    last_measurement_[i] = m;
   }
   if (exo_tick_writer_) {
     transport::Measurement tick;  // n = 0: the exo node has no plant, only the step and its time
@@ -375,6 +390,10 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
     const VehicleTruth& v = plant_.vehicles()[i];
     if (v.lost || answered_.count(v.id)) continue;
     ++deadline_misses_;  // the previous command is held (zero-order hold): Measurement.held_step says so
+    // How old the held command is now (steps since the one it was sent for): a long hold is a long
+    // open loop, the figure that tells a loaded machine's stall from a control fault.
+    if (const long age = plant_.step() - held_step_[i]; held_step_[i] >= 0 && age > longest_hold_.steps)
+      longest_hold_ = {age, v.id, plant_.step()};
     if (now - last_answer_[i] > Seconds(scenario_.timing.lost_timeout)) {
       spdlog::warn("vehicle {} lost at step {} (t = {:.3f} s): no command for {} s", v.id, plant_.step(), plant_.time(),
                    scenario_.timing.lost_timeout);
@@ -475,12 +494,15 @@ int PlantNode::Run() {
   };
   auto publish_start = Clock::now();
   auto next_status = publish_start + 100ms;
+  // Realtime: the team gets at least half a period after each step's measurements, and a plant late
+  // on its own schedule slips it instead of integrating a burst nobody could answer
+  // (realtime_schedule.h). Under load the burst held every command for up to 116 steps.
+  RealtimeSchedule schedule(run_start_, Seconds(wall_period), Seconds(0.5 * wall_period));
   begin_step();
   for (long k = 0; k <= steps_total_; ++k) {
     const auto wait_start = Clock::now();
     publish_time += wait_start - publish_start;
-    const bool ok = lockstep ? CollectLockstep()
-                             : CollectRealtime(run_start_ + Seconds(wall_period * static_cast<double>(k + 1)));
+    const bool ok = lockstep ? CollectLockstep() : CollectRealtime(schedule.Next(wait_start));
     if (!ok) {
       completed = false;
       break;
@@ -510,11 +532,21 @@ int PlantNode::Run() {
   // A command that came too late still gets an answer, so its operator is not left waiting.
   HandleFaultCommands(completed ? "the mission has ended" : "the mission was aborted");
   truth_writer_->WaitForAcknowledgments(10s);
-  status_writer_->WaitForAcknowledgments(10s);
+  // After a restarted agent rejoined, the dead process's RunStatus reader stays matched until its
+  // DDS lease expires and never acknowledges: the live readers acknowledge within milliseconds.
+  status_writer_->WaitForAcknowledgments(rejoin_logged_.empty() ? 10s : 2s);
   fault_ack_writer_->WaitForAcknowledgments(2s);
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",
                completed ? "finished" : "aborted", plant_.step(), wall, deadline_misses_, rejected_commands_, lost_mask());
+  if (!lockstep && schedule.slipped_steps() > 0)
+    spdlog::info("sim_plant: schedule slipped at {} steps, {:.3f} s wall in all (the plant itself was late: each step still "
+                 "gave the team half a period to answer)", schedule.slipped_steps(),
+                 std::chrono::duration<double>(schedule.slipped()).count());
+  if (longest_hold_.steps > 0)
+    spdlog::info("sim_plant: longest command hold {} steps ({:.2f} s simulated): vehicle {}, up to step {}", longest_hold_.steps,
+                 static_cast<double>(longest_hold_.steps) * scenario_.timing.control_period, longest_hold_.vehicle,
+                 longest_hold_.step);
   if (stalls_ > 0) spdlog::warn("sim_plant: {} stall(s) of a vehicle (silent for {} s or more, not lost)", stalls_,
                                 transport::kStallAfterSeconds);
   if (truth_dropped_ > 0) spdlog::warn("sim_plant: {} truth samples dropped (no monitor took them)", truth_dropped_);
