@@ -10,3 +10,5 @@ target_compile_definitions(subscription_bench PRIVATE FDIR_SCENARIO_DIR="${PROJE
 add_executable(team_cert_bench team_cert_bench.cc)
 target_link_libraries(team_cert_bench PRIVATE fdir_supervisor_free fdir_scenario fdir_cli)
 target_compile_definitions(team_cert_bench PRIVATE FDIR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_executable(fdi_step_bench fdi_step_bench.cc)
+target_link_libraries(fdi_step_bench PRIVATE fdi_closed_loop_sim fdir_cli)

@@ -329,14 +329,23 @@ class EstimatorFdi {
   Eigen::MatrixXd G_;        // (m + q_) x qw_: the current in the regression's input space
   int knot_len_;
   // The detector's regressors do not depend on the data: sensitivities and covariance rows once.
-  std::vector<Eigen::MatrixXd> det_S_;  // det_len + 1 of n x (n + p)
+  std::vector<Eigen::MatrixXd> det_St_;  // det_len + 1 of (n + p) x n: S_j', stored transposed for Detect's loop
   Eigen::MatrixXd det_c_rows_;          // m x (n + p): rows of N^-1 giving c
   Eigen::VectorXd det_c_sigma_;         // m
   // The gain detector's data-independent part (everything but d): sensitivities, inverse normal matrix.
-  std::vector<Eigen::MatrixXd> gain_SF_;  // gain_len + 1 of n x pf
+  std::vector<Eigen::MatrixXd> gain_SFt_;  // gain_len + 1 of pf x n: SF_j', stored transposed for GainDetect's loop
   Eigen::MatrixXd gain_FF_inv_;           // pf x pf
   double dt_;
   Eigen::VectorXd noise_std_;
+  Eigen::VectorXd w_;  // n: 1 / noise_std^2, the measurement weights
+  // Work space of the detectors' per-sample loops (Detect, GainDetect), sized once in the constructor:
+  // a step allocates nothing. Mutable: it holds no state between calls.
+  struct Scratch {
+    Eigen::VectorXd xk, next, known, e, rhs, rF, rD;  // n, n, m + q, n, n + p (detector), pf, m
+    Eigen::VectorXd lane_e, lane_o;                   // max(n + p, pf): the two lanes of AddAtxStored
+    Eigen::MatrixXd sd, tmp, wsd, NFD, NDD;           // n x m (three), pf x m, m x m
+  };
+  mutable Scratch scratch_;
   EstimatorFdiConfig config_;
   int det_len_, det_post_, search_len_, search_max_len_, pre_len_, refine_len_, buffer_len_, gain_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 

@@ -1,6 +1,7 @@
 #include "closed_loop_sim.h"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -115,9 +116,13 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
     Eigen::VectorXd y = x;
     for (Eigen::Index i = 0; i < n; ++i) y(i) += c.noise_std(i) * normal(rng);
     const auto t0 = std::chrono::steady_clock::now();
+    timespec c0{}, c1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     fdi.Observe(t, y, u_prev);
     auto report = fdi.Update();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
     rec.observe_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.observe_cpu_seconds += static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
     if (report) {
       rec.reports.push_back({t, *report});
       if (c.reconfigure) {

@@ -72,6 +72,7 @@ struct SimRecord {
   double max_abs_command = 0.0;
   double mean_abs_command = 0.0;
   double observe_seconds = 0.0;     // wall time in Observe + Update (bench figure only)
+  double observe_cpu_seconds = 0.0; // this thread's CPU time in Observe + Update (bench figure only: not wall, so comparable under load)
   double probe_energy = 0.0;        // EstimatorFdi::probe_energy at the end (rad^2 s)
   double probe_time = 0.0;          // EstimatorFdi::probe_time at the end (s)
   int steps = 0;
