@@ -169,7 +169,8 @@ Eigen::MatrixXd ReadWeight(const YAML::Node& node, const std::string& field, int
 }
 
 void ParseTiming(const YAML::Node& node, Timing* timing) {
-  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "max_warp", "lost_timeout", "start_timeout"},
+  CheckKeys(node, "timing", {"control_period", "duration", "mode", "warp", "max_warp", "lost_timeout", "start_timeout",
+                            "plant_timeout"},
             {"control_period", "duration"});
   timing->control_period = ReadNumber(node["control_period"], "timing.control_period");
   if (timing->control_period <= 0) throw ScenarioError("timing.control_period", "must be > 0");
@@ -191,6 +192,7 @@ void ParseTiming(const YAML::Node& node, Timing* timing) {
     timing->lost_timeout = ReadNumber(node["lost_timeout"], "timing.lost_timeout");
     if (timing->lost_timeout <= 0) throw ScenarioError("timing.lost_timeout", "must be > 0");
   }
+  if (node["plant_timeout"]) timing->plant_timeout = ReadNumber(node["plant_timeout"], "timing.plant_timeout");
   if (node["start_timeout"]) {
     timing->start_timeout = ReadNumber(node["start_timeout"], "timing.start_timeout");
     if (timing->start_timeout <= 0) throw ScenarioError("timing.start_timeout", "must be > 0");
@@ -696,7 +698,7 @@ void CheckCh4Estimates(const Scenario& s) {
 }
 
 void ParseDesign(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch4", "ch5", "ch6"}, {});
+  CheckKeys(node, "design", {"method", "Q", "R", "reconfiguration", "ch4", "ch5", "ch6", "team_certificate"}, {});
   if (node["reconfiguration"]) {
     const std::string mode = ReadString(node["reconfiguration"], "design.reconfiguration");
     if (mode == "local") s->design.reconfiguration = ReconfigurationMode::kLocal;
@@ -724,6 +726,21 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   }
   if (s->design.method == "ch4_hinf") ParseCh4(node["ch4"] ? node["ch4"] : YAML::Node(YAML::NodeType::Map), s);
   else if (node["ch4"]) throw ScenarioError("design.ch4", "only method ch4_hinf takes ch4 design data");
+  if (const YAML::Node tc = node["team_certificate"]) {
+    if (s->design.method != "ch3_cost")
+      throw ScenarioError("design.team_certificate", "only method ch3_cost has a team certificate");
+    CheckKeys(tc, "design.team_certificate", {"min_decay", "gain_bound", "retune_limit"}, {});
+    TeamCertificateDesign& t = s->design.team_certificate;
+    auto positive = [&](const char* key) {
+      const std::string field = std::string("design.team_certificate.") + key;
+      const double v = ReadNumber(tc[key], field);
+      if (!(v > 0) || !std::isfinite(v)) throw ScenarioError(field, "must be finite and > 0, got " + tc[key].Scalar());
+      return v;
+    };
+    if (tc["min_decay"]) t.min_decay = positive("min_decay");
+    if (tc["gain_bound"]) t.gain_bound = positive("gain_bound");
+    if (tc["retune_limit"]) t.retune_limit = positive("retune_limit");
+  }
 }
 
 // Chapter 6 has no leader vehicle: the exo-system is the reference and the graph's root.
@@ -919,6 +936,8 @@ void CheckTiming(const Timing& t, const std::string& prefix) {
   CheckRange(t.max_warp, 0, kMaxWarp, prefix + "max_warp");
   CheckRange(t.lost_timeout, 1e-3, kMaxWaitSeconds, prefix + "lost_timeout", "wall seconds");
   CheckRange(t.start_timeout, 1e-3, kMaxWaitSeconds, prefix + "start_timeout", "wall seconds");
+  // At least three of the plant's 0.1 s heartbeats.
+  CheckRange(t.plant_timeout, 0.3, kMaxWaitSeconds, prefix + "plant_timeout", "wall seconds, at least 0.3");
 }
 
 std::string CheckRelativeInside(const std::string& text, const std::string& field) {

@@ -30,6 +30,8 @@
 #include <vector>
 
 #include "fdir/agent/fault_monitor.h"
+#include "fdir/agent/fdi_worker.h"
+#include "fdir/agent/rejoin_state.h"
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
@@ -64,6 +66,16 @@ class AgentNode {
   /// kDeclaredLost when the plant declared this vehicle lost.
   int Run();
 
+  /// Before Run(): journal every computed step and checkpoint the agent's state into
+  /// `out_dir`/agent_state (rejoin_state.h, docs/design/restart.md). With `rejoin`, first rebuild
+  /// this agent from those files (the law and the FDI by replaying the journal, checked against
+  /// the checkpoint): Run() then rejoins the running team at the step the plant is at instead of
+  /// the start-up handshake.
+  /// @throws RejoinError naming the file (missing, corrupt, another vehicle or run, a journal that
+  /// does not reproduce the checkpoint); std::invalid_argument under a switching topology (the
+  /// neighbour sets followed are not persisted).
+  void Persist(const std::string& out_dir, bool rejoin);
+
  private:
   bool Handshake();
   bool Ready() const;
@@ -75,8 +87,9 @@ class AgentNode {
   FaultMonitorOutput Observe(const transport::Measurement& m, const Eigen::VectorXd& x);
   /// Lockstep, estimator: Observe(m) as soon as the state of step m is published, into early_.
   void ObserveEarly(const transport::Measurement& m);
-  /// Realtime with the estimator: the FDI of step k runs after Command(k) is written and acts from
-  /// step k + 1 (a command waits for no FDI). Lockstep, and the oracle (which needs the plant's
+  /// Realtime with the estimator: the FDI of step k is handed to the FDI thread (FdiWorker) after
+  /// Command(k) is written and acts on the first command after it is found (a command waits for no
+  /// FDI). Lockstep, and the oracle (which needs the plant's
   /// fault log of the step): it acts from step k, as the thesis' loop does.
   bool FdiAfterCommand() const { return !lockstep_ && fault_monitor_ && !fault_monitor_->NeedsFaultLog(); }
   /// Broadcasts the monitor's news and re-designs for its report.
@@ -92,7 +105,7 @@ class AgentNode {
   void SayAlive();
   /// Running: takes the plant's RunStatus samples (the end of the run, the lost mask at once).
   void TakeRunStatus();
-  /// Running: true (logged once) when the plant has not been heard for runtime::kPlantSilence.
+  /// Running: true (logged once) when the plant has not been heard for timing.plant_timeout.
   bool PlantLost();
   static constexpr std::chrono::milliseconds kAliveAfter{200};
   /// Lockstep: how much longer than lost_timeout a neighbour is waited for (the plant's loss news).
@@ -131,6 +144,7 @@ class AgentNode {
   const int n_, m_;
   std::unique_ptr<VehicleLaw> law_;
   std::unique_ptr<FaultMonitor> fault_monitor_;  // followers only
+  std::unique_ptr<FdiWorker> fdi_worker_;        // realtime, estimator (FdiAfterCommand): the FDI's thread
   StepInbox inbox_;
   int32_t fdir_reports_published_ = 0;
 
@@ -147,10 +161,12 @@ class AgentNode {
   std::unique_ptr<transport::Writer<transport::FdirStatus>> fdir_writer_;  // followers
 
   std::deque<transport::Measurement> pending_;
+  SkippedMeasurements fdi_skipped_;  // realtime, estimator: skipped by the control, not yet seen by the FDI
   std::optional<std::chrono::steady_clock::time_point> waiting_since_;
   long state_published_step_ = -1;
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
+  std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours
@@ -168,15 +184,55 @@ class AgentNode {
   /// Reconfigure with the team certificate: design, let the team certify (search if rejected),
   /// adopt only what the team committed, report what is in force and why.
   void ReconfigureWithTeam(const transport::Measurement& m, const fdi::FaultReport& report, TeamCertifiable& law);
+  /// Before step m.step's state goes out: puts in force what the team committed for this step (this
+  /// vehicle's cooperative decision, or a neighbour's proposal that re-tuned it) and reports it.
+  void ApplyTeamCommits(const transport::Measurement& m);
+  /// The FDIR report of a team decision: the loop in force with the team fields.
+  void WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
+                       const supervisor_free::ReconfigurationResult& result, double margin, int32_t code, int evaluations,
+                       const std::string& reason);
+  struct PendingTeamAdoption {
+    TeamDecision decision;
+    fdi::FaultReport report;
+  };
+  std::optional<PendingTeamAdoption> pending_team_;  // a cooperative decision acts from its commit step
   /// The FDIR report of a re-design (after a fault or a lost neighbour): the loop in force, the
   /// faults it is for, certified or not.
   transport::FdirStatus RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,
                                        const supervisor_free::ReconfigurationResult& result) const;
-  runtime::PlantWatch plant_watch_;
+  runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};
   bool plant_lost_logged_ = false;
   uint64_t topology_lost_ = 0;                  // other vehicles lost (Measurement.lost_mask) so far
   std::optional<fdi::FaultReport> last_report_;  // the faults the last re-design was for
   std::chrono::steady_clock::time_point alive_sent_{};
+
+  // Restart (Persist): the journal of computed steps, the step being recorded, the checkpoint.
+  /// Lockstep or realtime: the journal record of the step (before its command goes out), and the
+  /// checkpoint when due (every kCheckpointPeriod, or after an FDIR report).
+  void Commit(const transport::Command& c, const transport::Telemetry& t);
+  void WriteCheckpointNow(long step);
+  /// Rebuilds the law, the fault monitor, the FDIR counts and the inbox's counts from the journal.
+  void Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint);
+  /// Instead of Handshake, after Replay: waits (bounded by lost_timeout, alive meanwhile) for the
+  /// running plant and every endpoint, announces kRejoined, sends the last step's command and
+  /// telemetry again (the plant and the monitor ignore a duplicate).
+  bool Rejoin();
+  /// kRejoined to the plant (it sends this vehicle's current measurement again) and the monitor.
+  void AnnounceRejoin();
+  std::string state_dir_;  // the output folder given to Persist
+  RejoinIdentity who_{};
+  std::unique_ptr<StepJournal> journal_;
+  std::unique_ptr<CheckpointWriter> checkpointer_;
+  JournalStep record_;                       // the step being computed
+  const JournalStep* replay_ = nullptr;      // replaying: the record of the step
+  size_t replay_adoption_ = 0;               // replaying: the next team adoption of the step
+  std::optional<transport::FdirStatus> last_fdir_;  // the last FDIR report written (checkpoint)
+  bool checkpoint_due_ = false;
+  std::chrono::steady_clock::time_point checkpoint_at_{};
+  std::optional<JournalStep> resend_;        // rejoining: the last step replayed (command sent again)
+  long rejoin_step_ = -1;                    // rejoined: the first step this process computes
+  bool rejoin_confirmed_ = true;             // rejoined: a measurement of rejoin_step_ or later came
+  std::chrono::steady_clock::time_point rejoin_sent_{};
 };
 
 }  // namespace fdir::agent
