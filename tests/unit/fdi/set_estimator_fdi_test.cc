@@ -185,8 +185,12 @@ TEST(SetEstimatorFdi, MemberTestTellsWhichThrusterOfThePairFailed) {
     ASSERT_EQ(ms.outcome, MemberTestStatus::Outcome::kMember) << ToString(ms.outcome);
     EXPECT_EQ(ms.member, c.actuator);
     EXPECT_EQ(ms.type, c.type);
-    if (c.type == FT::kLoe) EXPECT_NEAR(ms.effectiveness, c.gamma, 0.05);
-    if (c.type == FT::kStuck) EXPECT_NEAR(ms.stuck_value, *c.stuck, 1.0);
+    if (c.type == FT::kLoe) {
+      EXPECT_NEAR(ms.effectiveness, c.gamma, 0.05);
+    }
+    if (c.type == FT::kStuck) {
+      EXPECT_NEAR(ms.stuck_value, *c.stuck, 1.0);
+    }
     EXPECT_GT(ms.t_decided, kFaultAt + MemberTestConfig{}.min_time);
     EXPECT_LT(ms.t_decided, kFaultAt + MemberTestConfig{}.max_time);
     ASSERT_FALSE(run.reports.empty());
@@ -195,8 +199,12 @@ TEST(SetEstimatorFdi, MemberTestTellsWhichThrusterOfThePairFailed) {
     ASSERT_EQ(r.sets.size(), 1u);
     EXPECT_EQ(r.sets[0].member, c.actuator);
     EXPECT_EQ(r.sets[0].type, c.type == FT::kOutage ? FT::kLoe : c.type);  // one member out = the set at 1/2
-    if (c.type == FT::kOutage) EXPECT_DOUBLE_EQ(r.sets[0].effectiveness, 0.5);
-    if (c.type == FT::kLoe) EXPECT_NEAR(r.sets[0].effectiveness, (1.0 + c.gamma) / 2.0, 0.03);
+    if (c.type == FT::kOutage) {
+      EXPECT_DOUBLE_EQ(r.sets[0].effectiveness, 0.5);
+    }
+    if (c.type == FT::kLoe) {
+      EXPECT_NEAR(r.sets[0].effectiveness, (1.0 + c.gamma) / 2.0, 0.03);
+    }
     // The open hypotheses shrink to that member's.
     const auto hyps = fdir::supervisor_free::SetHypotheses(4, r.sets[0]);
     ASSERT_EQ(hyps.size(), 1u);
@@ -232,7 +240,9 @@ TEST(SetEstimatorFdi, MemberTestNamesNoMemberWhenTheMembersAreAlike) {
     fdi.Observe(t, x, sent);
     fdi.TakeEvents();
     if (auto r = fdi.Update())
-      for (const auto& set : r->sets) EXPECT_EQ(set.member, 0) << "named member " << set.member;
+      for (const auto& set : r->sets) {
+        EXPECT_EQ(set.member, 0) << "named member " << set.member;
+      }
     VectorXd u = VectorXd::Constant(4, 22.8) - K * (x - x_ref) + fdi.ProbingSignal(t);
     sent = u;
     VectorXd applied = u;
