@@ -22,6 +22,28 @@ scenario::Scenario ScenarioB() {
   return scenario::ParseScenario(text, "ch6_B.yaml");
 }
 
+// The plant's truth of vehicle id at step k (n = 4, state zero).
+transport::PlantTruth TruthAt(const scenario::Scenario& s, int id, long k) {
+  transport::PlantTruth truth;
+  truth.vehicle = id;
+  truth.step = k;
+  truth.t = static_cast<double>(k) * s.timing.control_period;
+  truth.n = 4;
+  return truth;
+}
+
+// Vehicle id's telemetry of step k: a one-entry error e0, two inputs (zero unless set by the caller).
+transport::Telemetry TelemetryAt(const transport::PlantTruth& truth, double e0) {
+  transport::Telemetry t;
+  t.vehicle = truth.vehicle;
+  t.step = truth.step;
+  t.t = truth.t;
+  t.n = 1;
+  t.e[0] = e0;
+  t.m = 2;
+  return t;
+}
+
 TEST(RunRecordCh6, CostUsesEachVehiclesOutputErrorAndOwnInputWeight) {
   const scenario::Scenario s = ScenarioB();
   ASSERT_TRUE(s.design.ch6.has_value());
@@ -29,21 +51,11 @@ TEST(RunRecordCh6, CostUsesEachVehiclesOutputErrorAndOwnInputWeight) {
   for (int id : s.VehicleIds()) {
     EXPECT_EQ(ErrorSizeOf(s, id), 1) << "vehicle " << id;  // depth only, not n = 4
     for (long k = 0; k <= 2; ++k) {
-      transport::PlantTruth truth;
-      truth.vehicle = id;
-      truth.step = k;
-      truth.t = static_cast<double>(k) * s.timing.control_period;
-      truth.n = 4;
+      transport::PlantTruth truth = TruthAt(s, id, k);
       truth.x[2] = 0.0;  // depth 0: the ramp's v(0.04) = 0.004 is the final output error
       record.Add(truth);
-      transport::Telemetry t;
-      t.vehicle = id;
-      t.step = k;
-      t.t = truth.t;
-      t.n = 1;
-      t.e[0] = 2.0;
+      transport::Telemetry t = TelemetryAt(truth, 2.0);
       t.e[1] = 1000.0;  // beyond the error's size: must not count
-      t.m = 2;
       t.u_feedback[0] = 1.0;
       record.Add(t);
     }
@@ -67,22 +79,11 @@ TEST(RunRecordCh6, CostBridgesStepsWithoutTelemetry) {
   const int skipped = s.VehicleIds().front();
   for (int id : s.VehicleIds())
     for (long k = 0; k <= 2; ++k) {
-      transport::PlantTruth truth;
-      truth.vehicle = id;
-      truth.step = k;
-      truth.t = static_cast<double>(k) * s.timing.control_period;
-      truth.n = 4;
+      transport::PlantTruth truth = TruthAt(s, id, k);
       truth.command_step = k;
       record.Add(truth);
       if (id == skipped && k == 1) continue;  // no telemetry for step 1
-      transport::Telemetry t;
-      t.vehicle = id;
-      t.step = k;
-      t.t = truth.t;
-      t.n = 1;
-      t.e[0] = k == 0 ? 2.0 : 4.0;
-      t.m = 2;
-      record.Add(t);
+      record.Add(TelemetryAt(truth, k == 0 ? 2.0 : 4.0));
     }
   const TeamFigures f = ComputeFigures(record, 0);
   const double Q = s.design.Q(0, 0), h = s.timing.control_period;
