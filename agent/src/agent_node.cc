@@ -450,16 +450,19 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
                   "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
   supervisor_free::ReconfigurationResult reported = d.adopted;
   reported.solve_ms = local.solve_ms;  // the local design's time; the team's is in the log
-  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason);
+  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason, d.stuck);
 }
 
 void AgentNode::WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
                                 const supervisor_free::ReconfigurationResult& result, double margin, int32_t code,
-                                int evaluations, const std::string& reason) {
+                                int evaluations, const std::string& reason, const StuckFigures& stuck) {
   transport::FdirStatus s = RedesignStatus(m, report, result);
   s.team_margin = margin;
   s.team_state = code;
   s.team_evaluations = evaluations;
+  s.stuck_choice = stuck.choice;
+  s.steady_rate_compensated = stuck.compensated;
+  s.steady_rate_uncompensated = stuck.uncompensated;
   // A long reason loses its middle, not its end: the end says what is in force.
   std::string why = reason;
   const size_t cap = s.team_reason.size() - 1;
@@ -476,7 +479,7 @@ void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
     law->Adopt(d.adopted);
     spdlog::info("vehicle {}: reconfigured from step {} (t = {:.3f} s), team certificate max Re eig = {:.5f}, links{} "
                  "re-tuned x{:.2f}: {}", id_, m.step, m.t, d.margin, List(d.retuned), d.retune_scale, d.reason);
-    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason);
+    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason, d.stuck);
     pending_team_.reset();
   }
   // A neighbour's proposal that re-tunes this vehicle, committed for this step (replaying: the journal's).

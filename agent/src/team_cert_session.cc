@@ -74,6 +74,9 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
   for (sf::TeamCertNodeConfig& c : sf::MakeTeamCertConfigs(A_, graph, loops, options))
     if (c.id == vehicle_id) {
       c.retune_bound = K_healthy.size() ? design_.retune_limit * K_healthy.cwiseAbs().maxCoeff() : 0.0;
+      // The weights of J: a steady-error query's cost rate is the rate at which J grows at steady state.
+      c.Q = scenario.design.Q;
+      c.R = scenario.design.R;
       links_ = c.links;
       node_ = std::make_unique<sf::TeamCertNode>(std::move(c));
     }
@@ -287,12 +290,52 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     }
     return o;
   };
+  // Stuck channels (issue 14 item 3): the team's predicted steady cost rate with the design's ubar and
+  // without it, for the gain K to commit (neighbours re-tuned by `retune`), and the choice. A query
+  // commits nothing; its answer is the same figure at every vehicle.
+  const bool stuck = local.stuck_method != sf::StuckMethod::kNone && local.ubar.size() == local.B_eff.cols();
+  auto choose_stuck = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit) {
+    const Eigen::VectorXd pi_design = local.Pi;
+    const Eigen::VectorXd pi_none = local.Pi - local.B_eff * local.ubar;  // c = sum_k b^k u_hat^k
+    auto rate = [&](const Eigen::VectorXd& pi) {
+      sf::TeamProposal p;
+      p.id = ((step + 1) * 64 + id_) * 1024 + counter++;
+      p.proposer = id_;
+      p.commit_step = commit;
+      p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
+      p.retune = retune;
+      p.residual = pi;
+      ++d.stuck.queries;
+      const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
+      return o.state == sf::TeamCertState::kAnswered && o.converged && std::isfinite(o.steady_cost_rate)
+                 ? o.steady_cost_rate
+                 : std::numeric_limits<double>::quiet_NaN();
+    };
+    d.stuck.compensated = rate(pi_design);
+    d.stuck.uncompensated = rate(pi_none);
+    using Policy = scenario::TeamCertificateDesign::StuckCompensation;
+    // kChoose: no compensation only when the team answered both and predicts strictly less without it;
+    // otherwise the design's ubar (the thesis' choice) stays.
+    const bool none = design_.stuck_compensation == Policy::kNever ||
+                      (design_.stuck_compensation == Policy::kChoose && std::isfinite(d.stuck.compensated) &&
+                       std::isfinite(d.stuck.uncompensated) && d.stuck.uncompensated < d.stuck.compensated);
+    d.stuck.choice = none ? transport::kStuckUncompensated : transport::kStuckCompensated;
+    if (none) {
+      d.adopted.ubar.setZero();
+      d.adopted.Pi = pi_none;
+    }
+    spdlog::info("vehicle {}: stuck compensation: predicted steady cost rate {:.6g} with the design's ubar, {:.6g} without "
+                 "({} queries); in force: {}", id_, d.stuck.compensated, d.stuck.uncompensated, d.stuck.queries,
+                 none ? "none" : "the design's ubar");
+  };
   const sf::TeamCertOutcome first = certify(local.K, false);
   if (first.state == sf::TeamCertState::kCommitted) {
     d.code = transport::kTeamCommitted;
     d.margin = first.margin;
     d.reason = "local re-design team-certified (team margin " + Fixed(first.margin) + "), committed at step " +
                std::to_string(step);
+    // Only this vehicle's loop changed, and Command(step) is not sent yet: the queries after the commit.
+    if (stuck) choose_stuck(local.K, {}, step);
     return finish();
   }
   d.adopted.status = sf::DesignStatus::kUncertified;  // from here on nothing is applied unless committed
@@ -357,8 +400,14 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   }
   // Neighbours re-tuned: they have sent Command(step) already, so everyone commits at step + 1.
   const long commit = found.scale != 1.0 ? step + 1 : step;
+  // The queries before the commit: a re-tuned vehicle then applies its gain at the commit step while
+  // no session runs (TakeCommitted); the query re-tunes it as the commit will.
+  if (stuck) choose_stuck(found.search.K, retune_of(found.scale), commit);
   const sf::TeamCertOutcome final_round = certify(found.search.K, false, retune_of(found.scale), commit);
   if (final_round.state != sf::TeamCertState::kCommitted) {
+    d.stuck = StuckFigures{};  // nothing is committed: the compensation in force stays too
+    d.adopted.ubar = local.ubar;
+    d.adopted.Pi = local.Pi;
     d.code = dropped ? transport::kTeamDropped : transport::kTeamRejected;
     d.reason = rejected + "; searched gain " + sf::ToString(final_round.state) + " (" + final_round.reason +
                "): gain in force kept";

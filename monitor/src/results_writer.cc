@@ -35,10 +35,18 @@ nlohmann::json TeamCertificateJson(const transport::FdirStatus& r) {
                       : r.team_state == transport::kTeamCooperative ? "cooperative_committed"
                       : r.team_state == transport::kTeamRetuned  ? "retuned"
                                                                  : "none";
-  return {{"state", state},
-          {"margin", std::isfinite(r.team_margin) ? nlohmann::json(r.team_margin) : nlohmann::json()},
-          {"evaluations", r.team_evaluations},
-          {"reason", std::string(r.team_reason.data(), strnlen(r.team_reason.data(), r.team_reason.size()))}};
+  nlohmann::json j = {{"state", state},
+                      {"margin", std::isfinite(r.team_margin) ? nlohmann::json(r.team_margin) : nlohmann::json()},
+                      {"evaluations", r.team_evaluations},
+                      {"reason", std::string(r.team_reason.data(), strnlen(r.team_reason.data(), r.team_reason.size()))}};
+  // Stuck compensation (issue 14 item 3): what is in force, and both candidates' predicted steady cost rates.
+  if (r.stuck_choice != transport::kStuckNotEvaluated) {
+    auto rate = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    j["stuck_compensation"] = {{"in_force", r.stuck_choice == transport::kStuckCompensated ? "design" : "none"},
+                               {"steady_rate_compensated", rate(r.steady_rate_compensated)},
+                               {"steady_rate_uncompensated", rate(r.steady_rate_uncompensated)}};
+  }
+  return j;
 }
 
 std::ofstream OpenOrThrow(const std::string& path) {

@@ -121,6 +121,10 @@ void EventLog::Fdir(const transport::FdirStatus& r) {
     j["team"] = {{"state", r.team_state}, {"margin", std::isfinite(r.team_margin) ? json(r.team_margin) : json()},
                  {"evaluations", r.team_evaluations},
                  {"reason", std::string(r.team_reason.data(), strnlen(r.team_reason.data(), r.team_reason.size()))}};
+  if (r.stuck_choice != transport::kStuckNotEvaluated)
+    j["stuck"] = {{"choice", r.stuck_choice},
+                  {"compensated", std::isfinite(r.steady_rate_compensated) ? json(r.steady_rate_compensated) : json()},
+                  {"uncompensated", std::isfinite(r.steady_rate_uncompensated) ? json(r.steady_rate_uncompensated) : json()}};
   j["fault_type"] = json::array();
   for (int k = 0; k < r.m && k < transport::kMaxInputs; ++k) j["fault_type"].push_back(r.fault_type[static_cast<size_t>(k)]);
   Line(j);
@@ -229,6 +233,13 @@ ResumedEvents LoadEvents(const std::string& path, RunRecord* record) {
           r.team_evaluations = t.at("evaluations").get<int32_t>();
           const std::string why = t.at("reason").get<std::string>();
           std::copy_n(why.begin(), std::min<size_t>(why.size(), r.team_reason.size() - 1), r.team_reason.begin());
+        }
+        if (j.contains("stuck")) {
+          const json& t = j.at("stuck");
+          auto rate = [](const json& x) { return x.is_null() ? std::nan("") : x.get<double>(); };
+          r.stuck_choice = t.at("choice").get<int32_t>();
+          r.steady_rate_compensated = rate(t.at("compensated"));
+          r.steady_rate_uncompensated = rate(t.at("uncompensated"));
         }
         record->Add(r);
       } else if (event == "graph_switch") {

@@ -729,7 +729,7 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
   if (const YAML::Node tc = node["team_certificate"]) {
     if (s->design.method != "ch3_cost")
       throw ScenarioError("design.team_certificate", "only method ch3_cost has a team certificate");
-    CheckKeys(tc, "design.team_certificate", {"min_decay", "gain_bound", "retune_limit"}, {});
+    CheckKeys(tc, "design.team_certificate", {"min_decay", "gain_bound", "retune_limit", "stuck_compensation"}, {});
     TeamCertificateDesign& t = s->design.team_certificate;
     auto positive = [&](const char* key) {
       const std::string field = std::string("design.team_certificate.") + key;
@@ -740,6 +740,14 @@ void ParseDesign(const YAML::Node& node, Scenario* s) {
     if (tc["min_decay"]) t.min_decay = positive("min_decay");
     if (tc["gain_bound"]) t.gain_bound = positive("gain_bound");
     if (tc["retune_limit"]) t.retune_limit = positive("retune_limit");
+    if (const YAML::Node sc = tc["stuck_compensation"]) {
+      const std::string v = sc.IsScalar() ? sc.Scalar() : std::string();
+      if (v == "choose") t.stuck_compensation = TeamCertificateDesign::StuckCompensation::kChoose;
+      else if (v == "always") t.stuck_compensation = TeamCertificateDesign::StuckCompensation::kAlways;
+      else if (v == "never") t.stuck_compensation = TeamCertificateDesign::StuckCompensation::kNever;
+      else
+        throw ScenarioError("design.team_certificate.stuck_compensation", "must be choose, always or never, got '" + Show(sc) + "'");
+    }
   }
 }
 

@@ -8,7 +8,9 @@ reporting it 10 s later, on a mixed team (vehicles 0, 2, 4, 6 on Cyclone DDS, th
   * vehicle 3 then searches within bounded gains (each evaluation one team certificate) and the
     gain it commits is team-stable: the monitor's centralised check after the gain (team_margin_final)
     is negative and agrees with the team's own margin to 1e-3;
-  * summary.json says, per vehicle, what is in force and why."""
+  * summary.json says, per vehicle, what is in force and why;
+  * the stuck compensation in force is the one with the smaller steady cost rate the team predicts
+    for the committed gain (here: none; issue 14 item 3)."""
 import json
 
 import harness
@@ -32,6 +34,14 @@ def test(domain, tmp):
     final = summary["team_margin_final"]
     harness.check(final < 0 and abs(final - team["margin"]) < 1e-3,
                   "monitor's check %s vs the team's own certificate %s" % (final, team["margin"]))
+    # Issue 14 item 3: the team predicted the steady cost rate with the design's stuck compensation and
+    # without it, for the committed gain; without is smaller in this row, so no compensation is in force.
+    stuck = team.get("stuck_compensation")
+    harness.check(stuck is not None and stuck["in_force"] == "none" and
+                  0 < stuck["steady_rate_uncompensated"] < stuck["steady_rate_compensated"],
+                  "stuck compensation: %s" % stuck)
+    harness.check(abs(stuck["steady_rate_uncompensated"] - 18394.9) < 1 and abs(stuck["steady_rate_compensated"] - 20112.1) < 1,
+                  "predicted steady cost rates (bench/stuck_compensation, row lf_D_d10: 18394.9 / 20112.1): %s" % stuck)
     # The rejected local gain never acted: the check right after the gain is the searched gain's.
     harness.check(e["team_margin"] is not None and e["team_margin"] < 0, "margin right after the gain: %s" % e)
     in_force = summary["gain_in_force"]

@@ -20,7 +20,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode, m, fault_type, effectiveness, bound,
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
                                    certificate, design_mode, certified, team_margin, team_state,
-                                   team_evaluations, team_reason, run_id)
+                                   team_evaluations, team_reason, stuck_choice,
+                                   steady_rate_compensated, steady_rate_uncompensated, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultCommand, request_id, vehicle, actuator, type, effectiveness, has_value, value,
                                    apply_now, t_apply, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultAck, request_id, accepted, t_apply, reason, run_id)

@@ -155,6 +155,9 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.team_state, fast.team_state());
   visit(plain.team_evaluations, fast.team_evaluations());
   visit(plain.team_reason, fast.team_reason());
+  visit(plain.stuck_choice, fast.stuck_choice());
+  visit(plain.steady_rate_compensated, fast.steady_rate_compensated());
+  visit(plain.steady_rate_uncompensated, fast.steady_rate_uncompensated());
   visit(plain.run_id, fast.run_id());
 }
 

@@ -123,6 +123,55 @@ TEST_F(RunStreamTest, ResumeReloadsEveryStepExactlyAndReportsTheGap) {
   (void)resumed;
 }
 
+// A resumed monitor reloads the team fields of an FDIR report, the stuck-compensation choice and both
+// predicted steady cost rates (issue 14 item 3) included, bit for bit (a NaN rate as NaN).
+TEST_F(RunStreamTest, ResumeReloadsTheTeamAndStuckFieldsOfAnFdirReport) {
+  const scenario::Scenario s = ShortTeam();
+  transport::FdirStatus r;
+  r.vehicle = 3;
+  r.step = 2;
+  r.t = 0.1;
+  r.event = transport::kFdirReconfigured;
+  r.m = 2;
+  r.n = 4;
+  r.t_reconfigured = 0.1;
+  r.certified = 1;
+  r.team_state = transport::kTeamCommitted;
+  r.team_margin = -0.15934712345678901;
+  r.team_evaluations = 3;
+  const std::string why = "local re-design team-certified";
+  std::copy(why.begin(), why.end(), r.team_reason.begin());
+  r.stuck_choice = transport::kStuckUncompensated;
+  r.steady_rate_compensated = 494.70123456789012;
+  r.steady_rate_uncompensated = std::nan("");
+  {
+    EventLog events(Path("events.jsonl"), false);
+    events.Fdir(r);
+    events.Flush();
+  }
+  RunRecord record(s);
+  LoadEvents(Path("events.jsonl"), &record);
+  ASSERT_EQ(record.fdir_reports().size(), 1u);
+  const transport::FdirStatus& b = record.fdir_reports()[0];
+  EXPECT_EQ(b.team_state, r.team_state);
+  EXPECT_EQ(b.team_margin, r.team_margin);
+  EXPECT_EQ(b.stuck_choice, transport::kStuckUncompensated);
+  EXPECT_EQ(b.steady_rate_compensated, r.steady_rate_compensated);
+  EXPECT_TRUE(std::isnan(b.steady_rate_uncompensated));
+  // A report without a stuck choice stays without one.
+  r.stuck_choice = transport::kStuckNotEvaluated;
+  {
+    EventLog events(Path("events2.jsonl"), false);
+    events.Fdir(r);
+    events.Flush();
+  }
+  RunRecord plain(s);
+  LoadEvents(Path("events2.jsonl"), &plain);
+  ASSERT_EQ(plain.fdir_reports().size(), 1u);
+  EXPECT_EQ(plain.fdir_reports()[0].stuck_choice, transport::kStuckNotEvaluated);
+  EXPECT_EQ(plain.fdir_reports()[0].steady_rate_compensated, 0.0);
+}
+
 TEST_F(RunStreamTest, ResumeRefusesAnotherScenariosTrajectory) {
   const scenario::Scenario s = ShortTeam();
   {

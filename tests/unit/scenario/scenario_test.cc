@@ -66,6 +66,14 @@ TEST(Scenario, TeamCertificateDesign) {
   EXPECT_EQ(s.design.team_certificate.min_decay, 0.12);
   EXPECT_EQ(*s.design.team_certificate.gain_bound, 1.6);
   EXPECT_EQ(s.design.team_certificate.retune_limit, 2.0);
+  using Stuck = TeamCertificateDesign::StuckCompensation;
+  EXPECT_EQ(d.design.team_certificate.stuck_compensation, Stuck::kChoose);
+  EXPECT_EQ(ParseScenario(Edited(r, r + "\n  team_certificate: {stuck_compensation: never}")).design.team_certificate.stuck_compensation,
+            Stuck::kNever);
+  EXPECT_EQ(ParseScenario(Edited(r, r + "\n  team_certificate: {stuck_compensation: always}")).design.team_certificate.stuck_compensation,
+            Stuck::kAlways);
+  ExpectError(Edited(r, r + "\n  team_certificate: {stuck_compensation: sometimes}"), "design.team_certificate.stuck_compensation",
+              "got 'sometimes'");
   ExpectError(Edited(r, r + "\n  team_certificate: {min_decay: -1}"), "design.team_certificate.min_decay", "got -1");
   ExpectError(Edited(r, r + "\n  team_certificate: {gain_bound: 0}"), "design.team_certificate.gain_bound", "> 0");
   ExpectError(Edited(r, r + "\n  team_certificate: {retune: 2}"), "design.team_certificate.retune", "unknown field");

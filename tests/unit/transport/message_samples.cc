@@ -176,6 +176,9 @@ FdirStatus MakeFdirStatus(int seed) {
   s.team_state = Int32(seed, 22);
   s.team_evaluations = Int32(seed, 23);
   s.team_reason = Text<std::tuple_size_v<decltype(s.team_reason)>>(seed + 2);
+  s.stuck_choice = Int32(seed, 24);
+  s.steady_rate_compensated = Real(seed, 25);
+  s.steady_rate_uncompensated = seed % 2 == 0 ? std::numeric_limits<double>::quiet_NaN() : Real(seed, 26);
   s.run_id = kSampleRun;
   return s;
 }
@@ -412,6 +415,9 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(expected.team_state, actual.team_state);
   EXPECT_EQ(expected.team_evaluations, actual.team_evaluations);
   EXPECT_EQ(expected.team_reason, actual.team_reason);
+  EXPECT_EQ(expected.stuck_choice, actual.stuck_choice);
+  EXPECT_EQ(Bits(expected.steady_rate_compensated), Bits(actual.steady_rate_compensated));
+  EXPECT_EQ(Bits(expected.steady_rate_uncompensated), Bits(actual.steady_rate_uncompensated));
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 

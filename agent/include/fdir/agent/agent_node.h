@@ -187,10 +187,11 @@ class AgentNode {
   /// Before step m.step's state goes out: puts in force what the team committed for this step (this
   /// vehicle's cooperative decision, or a neighbour's proposal that re-tuned it) and reports it.
   void ApplyTeamCommits(const transport::Measurement& m);
-  /// The FDIR report of a team decision: the loop in force with the team fields.
+  /// The FDIR report of a team decision: the loop in force with the team fields (and the stuck
+  /// compensation's choice and predicted rates, when evaluated).
   void WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
                        const supervisor_free::ReconfigurationResult& result, double margin, int32_t code, int evaluations,
-                       const std::string& reason);
+                       const std::string& reason, const StuckFigures& stuck = {});
   struct PendingTeamAdoption {
     TeamDecision decision;
     fdi::FaultReport report;

@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,6 +33,16 @@
 
 namespace fdir::agent {
 
+/// Stuck compensation of a team-certified re-design (issue 14 item 3, docs/design/team_certificate.md
+/// §5.2): the team's predicted steady cost rate 1/2 sum_i (e_si' Q e_si + u_si' R u_si) with the design's
+/// ubar and without it (two steady-error queries), and which is in force.
+struct StuckFigures {
+  int32_t choice = 0;  ///< transport::StuckChoiceCode (kStuckNotEvaluated: no stuck channel or no commit)
+  double compensated = std::numeric_limits<double>::quiet_NaN();    ///< with ubar (NaN: not computed / no answer)
+  double uncompensated = std::numeric_limits<double>::quiet_NaN();  ///< without
+  int queries = 0;     ///< steady-error query sessions run
+};
+
 /// What the team decided about one re-design (the FDIR report's team fields carry it).
 struct TeamDecision {
   int32_t code = 0;            ///< transport::TeamCertCode
@@ -44,6 +55,7 @@ struct TeamDecision {
   long commit_step = 0;        ///< the step from which `adopted` acts (the proposal's step; +1 when neighbours re-tune)
   double retune_scale = 1.0;   ///< cooperative: the factor of the re-tuned neighbours' gains (1: none re-tuned)
   std::vector<int> retuned;    ///< cooperative: the re-tuned neighbours (this vehicle's links)
+  StuckFigures stuck;          ///< stuck channels: the compensation in force and both predicted rates
 };
 
 /// Per certification, at the proposer: for the benchmark and the log.
@@ -79,6 +91,11 @@ class TeamCertSession {
   /// (SearchCooperativeGain, each evaluation a trial session: its own rows first, then with its links
   /// re-tuned) and proposes the best; commits at `step`, or at `step + 1` when neighbours re-tune
   /// (they have sent Command(step) already: TeamDecision::commit_step).
+  /// With stuck channels (local.stuck_method != kNone) and a gain to commit, the team also predicts the
+  /// steady cost rate with the design's ubar and without it (two steady-error queries, with the gain to
+  /// commit: after the commit of the local gain, before the commit of a searched one) and
+  /// design.team_certificate.stuck_compensation decides which goes in force (default: the smaller;
+  /// TeamDecision::adopted then has ubar = 0 and Pi the stuck offset when none is chosen).
   /// `keep_alive` is called about every 100 ms of wall time while sessions run.
   TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
                       const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);

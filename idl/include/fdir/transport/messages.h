@@ -170,6 +170,9 @@ struct FdirStatus {
   int32_t team_state = 0;      // TeamCertCode
   int32_t team_evaluations = 0;  // team certificates computed for this report (search included)
   std::array<char, 160> team_reason{};  // why the gain in force is in force, NUL-terminated
+  int32_t stuck_choice = 0;    // StuckChoiceCode (issue 14 item 3): what the team's steady-error prediction chose
+  double steady_rate_compensated = 0.0;    // team-predicted steady cost rate with the design's ubar (NaN: none)
+  double steady_rate_uncompensated = 0.0;  // ... without stuck compensation (NaN: none)
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 /// FdirStatus.team_state: what the team certificate (docs/design/team_certificate.md) decided.
@@ -181,6 +184,13 @@ enum TeamCertCode : int32_t {
   kTeamDropped = 4,    // the session was dropped (late proposal, lost vehicle, no convergence): gain kept
   kTeamCooperative = 5,  // own rows could not: a searched gain with the links re-tuned was committed (next step)
   kTeamRetuned = 6,    // this vehicle's gain was re-tuned by a neighbour's committed proposal
+};
+/// FdirStatus.stuck_choice: the stuck compensation put in force with a team-certified re-design
+/// (docs/design/team_certificate.md §5.2): both candidates' steady cost rates, predicted by the team.
+enum StuckChoiceCode : int32_t {
+  kStuckNotEvaluated = 0,  // no stuck channel, or no team-certified re-design
+  kStuckCompensated = 1,   // the design's ubar is in force
+  kStuckUncompensated = 2, // no ubar is in force
 };
 enum FdirEvent : int32_t { kFdirDetected = 1, kFdirIsolated = 2, kFdirReconfigured = 3, kFdirUncertified = 4, kFdirCleared = 5 };
 enum FaultTypeId : int32_t { kChannelHealthy = 0, kChannelLoe = 1, kChannelOutage = 2, kChannelStuck = 3, kChannelAmbiguous = 4 };

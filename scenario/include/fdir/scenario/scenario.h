@@ -198,6 +198,11 @@ struct TeamCertificateDesign {
   double min_decay = 1e-6;           // certified iff the team margin < -min_decay (1/s)
   std::optional<double> gain_bound;  // |K_ab| bound of the proposer's searched rows (none: the healthy gain's largest entry)
   double retune_limit = 3.0;         // a re-tuned neighbour accepts |c K_ab| <= retune_limit x its healthy gain's largest entry
+  /// Stuck compensation (issue 14 item 3, docs/design/team_certificate.md §5.2): kChoose applies the
+  /// design's ubar or none, whichever the team predicts the smaller steady cost rate for; kAlways the
+  /// design's ubar (the thesis); kNever no ubar. Both figures are computed and reported in every case.
+  enum class StuckCompensation { kChoose, kAlways, kNever };
+  StuckCompensation stuck_compensation = StuckCompensation::kChoose;
 };
 
 struct Design {
