@@ -625,6 +625,9 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
+  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
+  // own at this step was decided in Act); the sessions made at this step may have its vote.
+  if (team_cert_) team_cert_->StepReady(m.step);
   record_.input = replay_ ? replay_->input : InputFor(m, x);
   ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {

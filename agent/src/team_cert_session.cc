@@ -26,7 +26,11 @@ constexpr double kSearchTarget = -0.1;
 constexpr int kSearchEvaluations = 60;
 // Cooperative stages (the links re-tuned x1.5, 2, 3): this many team certificates each.
 constexpr int kRetuneEvaluations = 30;
-constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
+constexpr int kMaxMessageDoubles = 1 << 20;
+// Same-step proposals: a pre-empted proposal is retried once no session has run here for this long;
+// the session ids of one decision (counter below 1024, see NextId) bound the retries.
+constexpr auto kRetryQuiet = 50ms;
+constexpr long kMaxSessions = 1000;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -214,7 +218,31 @@ void TeamCertSession::OnVehiclesLost(const sf::Graph& remaining, const std::vect
   spdlog::info("vehicle {}: team certificate links now{} (vehicle(s){} lost)", id_, now.empty() ? " none" : now, names);
 }
 
-sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal, long now_step,
+long TeamCertSession::NextId(long step) { return ((step + 1) * 64 + id_) * 1024 + counter_++; }
+
+void TeamCertSession::StepReady(long step) {
+  if (declared_ < step) {
+    declared_ = step;
+    Send(node_->SetStepStatus(step, false, step - 1));
+  }
+}
+
+void TeamCertSession::AwaitIdle(long id, long now_step, const std::function<void()>& tick) {
+  // A session of another vehicle still running here: an older one (a lower id of this step, or an
+  // earlier step) ends with its decision or times out; a newer one (a higher id proposing at this
+  // step too) is pre-empted: the lower id goes first (docs/design/team_certificate.md §4).
+  while (node_->Running()) {
+    if (node_->outcome().session > id) {
+      Send(node_->Abandon("pre-empted by vehicle " + std::to_string(id_) + "'s proposal (lower id first)", true));
+      break;
+    }
+    tick();
+    participant_->WaitForData(1ms);
+    Service(now_step, node_->LoopAt(now_step));
+  }
+}
+
+sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal_in, long now_step,
                                                 const std::function<void()>& keep_alive) {
   const auto start = Clock::now();
   auto next_keep_alive = start;
@@ -224,23 +252,39 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
       next_keep_alive = Clock::now() + 100ms;
     }
   };
-  // A session of another vehicle still running here (it ends with its decision, or times out).
-  while (node_->Running()) {
-    tick();
-    participant_->WaitForData(1ms);
-    Service(now_step, node_->LoopAt(now_step));
-  }
-  last_heard_ = Clock::now();
-  Send(node_->Propose(proposal, now_step));
-  while (node_->Running()) {
-    tick();
-    participant_->WaitForData(1ms);
-    std::vector<sf::TeamCertMessage> inbox = TakeInbox();
-    const auto now = Clock::now();
-    if (!inbox.empty()) last_heard_ = now;
-    Send(node_->Round(inbox, now_step));
-    if (node_->Running() && now - last_heard_ > timeout_)
-      Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
+  sf::TeamProposal proposal = proposal_in;
+  for (;;) {
+    AwaitIdle(proposal.id, now_step, tick);
+    last_heard_ = Clock::now();
+    Send(node_->Propose(proposal, now_step));
+    // Runs until it ends here, or until the node dropped it for an older session of a lower id.
+    while (node_->Running() && node_->outcome().session == proposal.id) {
+      tick();
+      participant_->WaitForData(1ms);
+      std::vector<sf::TeamCertMessage> inbox = TakeInbox();
+      const auto now = Clock::now();
+      if (!inbox.empty()) last_heard_ = now;
+      Send(node_->Round(inbox, now_step));
+      if (node_->Running() && now - last_heard_ > timeout_)
+        Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
+    }
+    const bool preempted = node_->outcome().session != proposal.id || node_->outcome().preempted;
+    if (!preempted) break;
+    // Pre-empted: a lower-id vehicle proposes at this step. Take part in its sessions; retry once none
+    // has run here for kRetryQuiet (its sessions follow one another closely), with a new id.
+    ++preemptions_;
+    if (counter_ >= kMaxSessions) {
+      Send(node_->Abandon("pre-empted " + std::to_string(preemptions_) + " times: given up"));
+      break;
+    }
+    auto quiet_since = Clock::now();
+    while (Clock::now() - quiet_since < kRetryQuiet) {
+      tick();
+      participant_->WaitForData(1ms);
+      Service(now_step, node_->LoopAt(now_step));
+      if (node_->Running()) quiet_since = Clock::now();
+    }
+    proposal.id = NextId(proposal.barrier_step);
   }
   const double ms = Ms(Clock::now() - start);
   ++timing_.sessions;
@@ -268,16 +312,35 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     d.reason = "no locally certified gain (" + local.message.substr(0, 100) + "): gain in force kept";
     return finish();
   }
+  // The same-step barrier: this vehicle proposes at `step` (a higher id's session of this step is
+  // pre-empted, a lower id's goes first); declared not proposing again once decided.
+  counter_ = 0;
+  declared_ = step;
+  Send(node_->SetStepStatus(step, true, step - 1));
+  struct Declare {
+    TeamCertSession* self;
+    long step;
+    ~Declare() { self->Send(self->node_->SetStepStatus(step, false, step - 1)); }
+  } declare{this, step};
+  {
+    auto next_keep_alive = Clock::now();
+    AwaitIdle(((step + 1) * 64 + id_) * 1024, step - 1, [&] {
+      if (Clock::now() >= next_keep_alive) {
+        keep_alive();
+        next_keep_alive = Clock::now() + 100ms;
+      }
+    });
+  }
   node_->SetLoop(in_force);
-  long counter = 0;
   bool dropped = false;
   std::string drop_reason;
   // One session; commit at `step` (Command(step) is the first to use the gain), now = step - 1:
   // the plant has integrated up to step - 1 and cannot go further without this vehicle's command.
   auto certify = [&](const Eigen::MatrixXd& K, bool trial, const std::map<int, double>& retune = {}, long commit = -1) {
     sf::TeamProposal p;
-    p.id = ((step + 1) * 64 + id_) * 1024 + counter++;
+    p.id = NextId(step);
     p.proposer = id_;
+    p.barrier_step = step;
     p.commit_step = commit >= 0 ? commit : step;
     p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
     p.retune = retune;
@@ -299,8 +362,9 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     const Eigen::VectorXd pi_none = local.Pi - local.B_eff * local.ubar;  // c = sum_k b^k u_hat^k
     auto rate = [&](const Eigen::VectorXd& pi) {
       sf::TeamProposal p;
-      p.id = ((step + 1) * 64 + id_) * 1024 + counter++;
+      p.id = NextId(step);
       p.proposer = id_;
+      p.barrier_step = step;
       p.commit_step = commit;
       p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
       p.retune = retune;

@@ -111,8 +111,16 @@ std::vector<double> EncodeProposal(const TeamProposal& p) {
     d.push_back(id);
     d.push_back(c);
   }
+  d.push_back(static_cast<double>(p.barrier_step));
   d.push_back(p.trial ? 1.0 : 0.0);
   return d;
+}
+
+// The barrier step of an encoded proposal (before the trial flag; DecodeResidual checked the size).
+long DecodeBarrier(const std::vector<double>& d) {
+  const double b = d.at(d.size() - 2);
+  if (!(b >= -1) || b > 1e15 || b != std::floor(b)) throw DesignError("TeamCertNode: proposal barrier step " + std::to_string(b));
+  return static_cast<long>(b);
 }
 
 // Start of the residual field (after the loops).
@@ -153,10 +161,10 @@ VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
   const size_t retune = p + 1 + static_cast<size_t>(r);
   if (retune >= d.size()) throw DesignError("TeamCertNode: truncated proposal (no retune field)");
   const double pairs = d[retune];
-  if (!(pairs >= 0) || pairs > 1e6 || retune + 1 + 2 * static_cast<size_t>(pairs) + 1 != d.size())
+  if (!(pairs >= 0) || pairs > 1e6 || retune + 1 + 2 * static_cast<size_t>(pairs) + 2 != d.size())
     throw DesignError("TeamCertNode: proposal has " + std::to_string(d.size()) + " doubles, expected " +
-                      std::to_string(retune + 2 + 2 * static_cast<size_t>(std::max(0.0, std::min(pairs, 1e6)))) +
-                      " (loops, residual, retune, trial flag)");
+                      std::to_string(retune + 3 + 2 * static_cast<size_t>(std::max(0.0, std::min(pairs, 1e6)))) +
+                      " (loops, residual, retune, barrier step, trial flag)");
   if (d.back() != 0.0 && d.back() != 1.0) throw DesignError("TeamCertNode: proposal trial flag " + std::to_string(d.back()));
   VectorXd res = Eigen::Map<const VectorXd>(d.data() + p + 1, static_cast<Eigen::Index>(r));
   if (!res.allFinite()) throw DesignError("TeamCertNode: non-finite proposal residual");
@@ -276,15 +284,25 @@ void TeamCertNode::Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind 
   ++outcome_.messages_sent;
 }
 
-void TeamCertNode::Drop(const std::string& reason, std::vector<TeamCertMessage>& out) {
+void TeamCertNode::Drop(const std::string& reason, std::vector<TeamCertMessage>& out, bool preempted) {
   outcome_.state = TeamCertState::kDropped;
   outcome_.reason = reason;
-  for (int l : cfg_.links) Send(out, l, TeamCertKind::kAbort, TeamCertPhase::kNone, 0, {static_cast<double>(cfg_.id)});
+  outcome_.preempted = preempted;
+  for (int l : cfg_.links)
+    Send(out, l, TeamCertKind::kAbort, TeamCertPhase::kNone, 0, {static_cast<double>(cfg_.id), preempted ? 1.0 : 0.0});
 }
 
-std::vector<TeamCertMessage> TeamCertNode::Abandon(const std::string& reason) {
+std::vector<TeamCertMessage> TeamCertNode::Abandon(const std::string& reason, bool preempted) {
   std::vector<TeamCertMessage> out;
-  if (Running()) Drop(reason, out);
+  if (Running()) Drop(reason, out, preempted);
+  return out;
+}
+
+std::vector<TeamCertMessage> TeamCertNode::SetStepStatus(long step, bool proposing, long now_step) {
+  ready_step_ = step;
+  proposing_step_ = proposing ? step : -1;
+  std::vector<TeamCertMessage> out;
+  if (Running()) Advance(now_step, out);  // a vote that waited for this declaration (or the pre-emption)
   return out;
 }
 
@@ -328,6 +346,8 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   outcome_.session = tree.session;
   outcome_.proposer = tree.proposer;
   outcome_.commit_step = tree.commit_step;
+  joined_.insert(tree.session);
+  barrier_ = -1;
   parent_ = tree.from == cfg_.id ? -1 : tree.from;
   children_.clear();
   pending_replies_.clear();
@@ -358,8 +378,11 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   }
   try {
     const std::optional<AgentLoop> mine = DecodeLoop(tree.data, cfg_.id, n_);
-    candidate_ = mine ? *mine : LoopAt(tree.commit_step);  // its loop at the commit step (a commit pending included)
+    // Its loop at the commit step, a commit pending included (also one from a later step: a same-step
+    // proposal decided before this one, whose neighbours re-tune at the next step).
+    candidate_ = mine ? *mine : LoopAt(std::max(tree.commit_step, commit_from_));
     const VectorXd residual = DecodeResidual(tree.data, n_);
+    barrier_ = DecodeBarrier(tree.data);
     retune_refused_ = false;
     if (const std::optional<double> c = DecodeRetune(tree.data, cfg_.id, n_); c && !mine) {
       // Re-tuned by the proposal: accepted only within this vehicle's bound and with its own block
@@ -661,6 +684,15 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
       }
     }
     if (step_ == -2 && !voted_) {
+      // The same-step barrier: the vote waits until this vehicle has declared the proposal's step; a
+      // vehicle that proposes at it with a lower id pre-empts the session (the lower id goes first).
+      if (barrier_ >= 0 && ready_step_ < barrier_) break;
+      if (barrier_ >= 0 && proposing_step_ == barrier_ && cfg_.id < outcome_.proposer) {
+        Drop("pre-empted: vehicle " + std::to_string(cfg_.id) + " proposes at step " + std::to_string(barrier_) +
+                 " too (lower id first)",
+             out, true);
+        break;
+      }
       voted_ = true;
       VectorXd part(4);
       part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step && !retune_refused_) ? 1.0 : 0.0),
@@ -672,35 +704,49 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
 }
 
 std::vector<TeamCertMessage> TeamCertNode::Round(const std::vector<TeamCertMessage>& inbox, long now_step) {
-  // Asynchronous delivery: the proposer's next session can reach this vehicle (over a shorter path)
-  // before the decision of the previous one does. Messages of a newer session that arrive while one
-  // runs are kept and delivered once it has ended here.
-  if (Running())
+  std::vector<TeamCertMessage> out;
+  if (Running()) {
+    // An older session of another proposer that this vehicle has not joined (a lower-id vehicle's
+    // proposal of the same step, made after this one started): it goes first. The running one is
+    // dropped as pre-empted (its proposer retries it) and the older one is joined below.
     for (const auto& m : inbox)
-      if (m.session > outcome_.session) deferred_.push_back(m);
-  std::vector<TeamCertMessage> out = RoundOnce(inbox, now_step);
-  if (!Running() && !deferred_.empty()) {
-    std::vector<TeamCertMessage> newer;
-    for (auto& m : deferred_)
-      if (m.session > outcome_.session) newer.push_back(std::move(m));
+      if (m.kind == TeamCertKind::kTree && m.session < outcome_.session && m.proposer != outcome_.proposer &&
+          !joined_.count(m.session)) {
+        Drop("pre-empted by vehicle " + std::to_string(m.proposer) + "'s proposal " + std::to_string(m.session) +
+                 " (lower id first)",
+             out, true);
+        break;
+      }
+  }
+  // Asynchronous delivery: the proposer's next session can reach this vehicle (over a shorter path)
+  // before the decision of the previous one does, and another proposer's session can arrive while one
+  // runs. Messages of a session never joined here are kept and delivered once the running one has
+  // ended; then the oldest such session starts (and, if it ends at once, e.g. aborted, the next).
+  std::vector<TeamCertMessage> batch = inbox;
+  for (int pass = 0; pass < 64; ++pass) {
+    std::vector<TeamCertMessage> more = RoundOnce(batch, now_step);
+    out.insert(out.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    for (auto& m : batch)
+      if (!joined_.count(m.session)) deferred_.push_back(std::move(m));
+    if (Running()) break;
+    bool tree = false;
+    for (const auto& m : deferred_) tree = tree || m.kind == TeamCertKind::kTree;
+    if (!tree) break;
+    batch = std::move(deferred_);
     deferred_.clear();
-    if (!newer.empty()) {
-      std::vector<TeamCertMessage> more = RoundOnce(newer, now_step);
-      out.insert(out.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    }
   }
   return out;
 }
 
 std::vector<TeamCertMessage> TeamCertNode::RoundOnce(const std::vector<TeamCertMessage>& inbox, long now_step) {
   std::vector<TeamCertMessage> out;
-  // A new session: the newest session's kTree (newer than the last one here), lowest sender id first.
+  // A new session: the oldest session's kTree among those never joined here, lowest sender id first.
   bool joined = false;
   if (!Running()) {
     const TeamCertMessage* first = nullptr;
     for (const auto& m : inbox)
-      if (m.kind == TeamCertKind::kTree && m.session > outcome_.session &&
-          (!first || m.session > first->session || (m.session == first->session && m.from < first->from)))
+      if (m.kind == TeamCertKind::kTree && !joined_.count(m.session) &&
+          (!first || m.session < first->session || (m.session == first->session && m.from < first->from)))
         first = &m;
     if (first) {
       const TeamCertMessage tree = *first;
@@ -750,12 +796,15 @@ std::vector<TeamCertMessage> TeamCertNode::RoundOnce(const std::vector<TeamCertM
           OnTotal(m.phase, m.step, Eigen::Map<const VectorXd>(m.data.data(), static_cast<Eigen::Index>(m.data.size())),
                   now_step, out);
         break;
-      case TeamCertKind::kAbort:
+      case TeamCertKind::kAbort: {
         // Kept short: the proposer's report nests this text in a 160-character field.
-        Drop("aborted by vehicle " + std::to_string(m.data.empty() ? m.from : static_cast<int>(m.data[0])) +
-                 ": a vehicle lost or a late proposal",
-             out);
+        const int by = m.data.empty() ? m.from : static_cast<int>(m.data[0]);
+        if (m.data.size() >= 2 && m.data[1] == 1.0)
+          Drop("pre-empted (via vehicle " + std::to_string(by) + "): a lower-id vehicle proposes at the same step", out, true);
+        else
+          Drop("aborted by vehicle " + std::to_string(by) + ": a vehicle lost or a late proposal", out);
         break;
+      }
     }
   }
   if (Running()) Advance(now_step, out);

@@ -72,6 +72,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,11 @@ struct TeamProposal {
   /// otherwise it votes no and the team refuses (also in a trial). A vehicle listed in both loops
   /// and retune takes the loop. c must be finite and > 0.
   std::map<int, double> retune = {};
+  /// Same-step barrier (docs/design/team_certificate.md §4): the control step at which the proposer
+  /// made this proposal (-1: none). A vehicle votes in such a session only once it has declared that
+  /// step (TeamCertNode::SetStepStatus), and a vehicle that proposes at that step too with a lower id
+  /// pre-empts it: the proposals of one step are decided in ascending proposer id.
+  long barrier_step = -1;
 };
 
 enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped, kAnswered };
@@ -171,6 +177,7 @@ struct TeamCertOutcome {
   std::string reason;       ///< why rejected / dropped (empty when committed)
   int retune_refused = 0;   ///< vehicles that refused their re-tuned gain (a global sum, with the votes)
   double retune_scale = 1.0;  ///< this vehicle re-tuned by the proposal: its factor c (1: not re-tuned)
+  bool preempted = false;   ///< dropped because a lower-id vehicle proposes at the same step (retry it later)
   double steady_cost_rate = 0.0;   ///< query: 1/2 sum_i (e_si' Q e_si + u_si' R u_si), u_si = K_i e_si:
                                    ///< the rate at which J grows at steady state (a global sum)
   Eigen::VectorXd steady_error;    ///< query: this vehicle's slice of e_s (n)
@@ -189,15 +196,24 @@ class TeamCertNode {
   std::vector<TeamCertMessage> Propose(const TeamProposal& proposal, long now_step);
 
   /// One synchronous round at control step now_step: consumes the delivered messages, returns the
-  /// messages to send. Messages of other sessions than the running one are dropped (a late kTree
-  /// of an already ended session is ignored).
+  /// messages to send. Messages of a session never joined here wait until the running one has
+  /// ended, then the oldest such session starts; those of sessions joined before are dropped (a late
+  /// kTree of an ended session is answered, not joined). A kTree of an older session of another
+  /// proposer pre-empts the running one (lower ids first, TeamProposal::barrier_step).
   std::vector<TeamCertMessage> Round(const std::vector<TeamCertMessage>& inbox, long now_step);
 
   bool Running() const { return outcome_.state == TeamCertState::kRunning; }
 
   /// Ends the running session here as Dropped with `reason` (the runtime's wall-clock timeout: a
   /// vehicle lost during the session) and returns the abort messages for the links. No-op when idle.
-  std::vector<TeamCertMessage> Abandon(const std::string& reason);
+  /// `preempted`: the abort says the session is pre-empted (its proposer retries it later).
+  std::vector<TeamCertMessage> Abandon(const std::string& reason, bool preempted = false);
+
+  /// The same-step barrier (TeamProposal::barrier_step): this vehicle has run its FDI of `step` and
+  /// proposes at it (`proposing`) or not. Until it is called the first time, every session gets this
+  /// vehicle's vote without waiting (no barrier). `now_step` as in Round. Returns the messages to send
+  /// (a vote that waited for it, or the abort of a session it pre-empts).
+  std::vector<TeamCertMessage> SetStepStatus(long step, bool proposing, long now_step);
 
   /// The loop in force changed outside a session (this vehicle applied a committed gain, or a
   /// re-design that needs no team certificate). @throws DesignError during a session or on a
@@ -221,7 +237,7 @@ class TeamCertNode {
  private:
   static void CheckRows(const TeamCertNodeConfig& c, const std::string& where);
   std::vector<TeamCertMessage> RoundOnce(const std::vector<TeamCertMessage>& inbox, long now_step);
-  void Drop(const std::string& reason, std::vector<TeamCertMessage>& out);
+  void Drop(const std::string& reason, std::vector<TeamCertMessage>& out, bool preempted = false);
   void Send(std::vector<TeamCertMessage>& out, int to, TeamCertKind kind, TeamCertPhase phase, int step,
             std::vector<double> data);
   void JoinSession(const TeamCertMessage& tree_msg, long now_step, const std::vector<int>& skip,
@@ -268,7 +284,11 @@ class TeamCertNode {
   double norm0_ = 0.0;              // |b| (query) or |v_0|
   bool voted_ = false;
   bool retune_refused_ = false;     // this vehicle refuses its re-tuned gain (TeamProposal::retune)
-  std::vector<TeamCertMessage> deferred_;  // messages of a newer session that arrived while one ran
+  std::vector<TeamCertMessage> deferred_;  // messages of sessions never joined here, kept while one runs
+  std::set<long> joined_;           // every session this vehicle has joined (never joined twice)
+  long barrier_ = -1;               // the running session's barrier step (-1: none)
+  long ready_step_ = std::numeric_limits<long>::max();  // SetStepStatus: the last step declared
+  long proposing_step_ = -1;        // SetStepStatus: the step this vehicle proposes at (-1: none)
 };
 
 /// Node configurations of every follower (LF) / agent (LL) of `graph` from their own rows

@@ -429,6 +429,150 @@ TEST(TeamCertificate, MarginDoesNotDependOnTheTreeOrTheDeliveryOrder) {
   }
 }
 
+// Two proposals made at the same control step (vehicles 3 and 4, each a trial then a commit), over
+// asynchronous delivery, with every vehicle declaring the step (SetStepStatus: its FDI has run) at a
+// random tick and each proposer starting when it is ready. With the barrier the outcome is that of
+// the proposals decided in ascending proposer id: 3 against 4's old loop, then 4 against 3's
+// committed one, bit for bit, whatever the timing. `barrier` false: the same runs without it.
+struct SameStepRun {
+  std::map<int, std::vector<TeamCertOutcome>> decided;  // per proposer: its non-pre-empted outcomes
+  std::map<int, MatrixXd> loop_at_commit;               // every vehicle's LoopAt(5).K
+  int preempted = 0;
+  bool finished = false;
+};
+SameStepRun SameStep(const TeamData& t, const std::map<int, MatrixXd>& gains, unsigned seed, bool barrier) {
+  TeamCertOptions o;
+  o.timeout_rounds = 1 << 30;
+  std::map<int, TeamCertNode> nodes;
+  for (const auto& c : MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o)) nodes.emplace(c.id, TeamCertNode(c));
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> delay(1, 6), ready(1, 3000);
+  std::map<std::pair<int, int>, long> link_clock;
+  std::multimap<long, TeamCertMessage> flight;
+  long tick = 0;
+  auto post = [&](std::vector<TeamCertMessage> msgs) {
+    for (auto& m : msgs) {
+      long& last = link_clock[{m.from, m.to}];
+      last = std::max(last, tick + delay(rng));
+      flight.emplace(last, std::move(m));
+    }
+  };
+  constexpr long kStep = 5, kNow = 4;
+  struct Proposer {
+    std::vector<TeamProposal> todo;
+    size_t next = 0;
+    long counter = 0;
+    bool mine = false;  // its own session runs
+    long session = 0;   // its id
+  };
+  std::map<int, Proposer> proposers;
+  std::map<int, long> ready_at;
+  for (auto& [id, node] : nodes) {
+    ready_at[id] = ready(rng);
+    node.SetStepStatus(kStep - 1, false, kNow);  // every vehicle has declared the previous step
+  }
+  for (const auto& [id, K] : gains)
+    for (bool trial : {true, false}) {
+      TeamProposal p;
+      p.proposer = id;
+      p.commit_step = kStep;
+      p.loops = {{id, AgentLoop{testing::CaseB(), K}}};
+      p.trial = trial;
+      p.barrier_step = barrier ? kStep : -1;
+      proposers[id].todo.push_back(p);
+    }
+  SameStepRun run;
+  auto start = [&](int id) {  // as TeamCertSession::RunSession: pre-empt a newer session, else wait
+    Proposer& pr = proposers.at(id);
+    TeamCertNode& n = nodes.at(id);
+    TeamProposal p = pr.todo[pr.next];
+    p.id = ((kStep + 1) * 64 + id) * 1024 + pr.counter;
+    if (n.Running() && n.outcome().session > p.id) post(n.Abandon("pre-empted", true));
+    if (n.Running()) return;
+    ++pr.counter;
+    post(n.Propose(p, kNow));
+    pr.mine = true;
+    pr.session = p.id;
+  };
+  while (tick < 200000) {
+    ++tick;
+    for (auto& [id, n] : nodes)
+      if (tick == ready_at[id]) post(n.SetStepStatus(kStep, proposers.count(id) > 0, kNow));
+    std::map<int, std::vector<TeamCertMessage>> inbox;
+    while (!flight.empty() && flight.begin()->first <= tick) {
+      inbox[flight.begin()->second.to].push_back(flight.begin()->second);
+      flight.erase(flight.begin());
+    }
+    for (auto& [id, msgs] : inbox) post(nodes.at(id).Round(msgs, kNow));
+    bool all_done = true;
+    for (auto& [id, pr] : proposers) {
+      TeamCertNode& n = nodes.at(id);
+      if (pr.mine && (!n.Running() || n.outcome().session != pr.session)) {  // its own session ended here
+        pr.mine = false;
+        if (n.outcome().session != pr.session || n.outcome().preempted) {  // pre-empted (another session joined since)
+          ++run.preempted;
+        } else {
+          run.decided[id].push_back(n.outcome());
+          if (++pr.next == pr.todo.size()) post(n.SetStepStatus(kStep, false, kNow));  // decided: no longer proposing
+        }
+      }
+      if (pr.next < pr.todo.size()) {
+        all_done = false;
+        if (tick >= ready_at[id] && !pr.mine && tick % 7 == 0) start(id);  // retries are not immediate
+      }
+    }
+    if (all_done && flight.empty()) {
+      run.finished = true;
+      break;
+    }
+  }
+  for (const auto& [id, n] : nodes) run.loop_at_commit[id] = n.LoopAt(kStep).K;
+  return run;
+}
+
+TEST(TeamCertificate, SameStepProposalsAreDecidedInProposerOrder) {
+  const TeamData t = CaseHealthyLF();
+  const std::map<int, MatrixXd> gains = {{3, 0.8 * t.loops[2].K}, {4, 1.3 * t.loops[3].K}};
+  // Reference: 3's trial and commit, then 4's, one after the other on one synchronous network.
+  TeamCertNetwork ref(MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops));
+  std::map<int, std::vector<TeamCertOutcome>> expected;
+  long id = 1;
+  for (const auto& [v, K] : gains)
+    for (bool trial : {true, false}) {
+      TeamProposal p{id++, v, 5, {{v, AgentLoop{testing::CaseB(), K}}}, {}};
+      p.trial = trial;
+      ref.Certify(p, 4);
+      expected[v].push_back(ref.node(v).outcome());
+    }
+  ASSERT_EQ(expected[3][1].state, TeamCertState::kCommitted) << expected[3][1].reason;
+  ASSERT_EQ(expected[4][1].state, TeamCertState::kCommitted) << expected[4][1].reason;
+  ASSERT_NE(expected[4][0].margin, Centralised(t)) << "4's margin must depend on 3's commit";
+  int preempted = 0, differs_without = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const SameStepRun run = SameStep(t, gains, seed, true);
+    ASSERT_TRUE(run.finished) << "seed " << seed << ": a session stalled";
+    preempted += run.preempted;
+    for (int v : {3, 4}) {
+      ASSERT_EQ(run.decided.at(v).size(), 2u) << "seed " << seed << " vehicle " << v;
+      for (size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(run.decided.at(v)[k].state, expected[v][k].state) << "seed " << seed << " vehicle " << v << ": "
+                                                                     << run.decided.at(v)[k].reason;
+        EXPECT_EQ(run.decided.at(v)[k].margin, expected[v][k].margin) << "seed " << seed << " vehicle " << v;  // bit for bit
+      }
+    }
+    for (const auto& [v, K] : run.loop_at_commit) EXPECT_EQ(K, ref.node(v).LoopAt(5).K) << "seed " << seed << " vehicle " << v;
+    // Without the barrier the outcome depends on who is ready first.
+    const SameStepRun free = SameStep(t, gains, seed, false);
+    bool same = free.finished && free.decided.count(4) && free.decided.at(4).size() == 2 &&
+                free.decided.at(4)[0].margin == expected[4][0].margin;
+    if (!same) ++differs_without;
+  }
+  EXPECT_GT(preempted, 0) << "no seed exercised a pre-emption";
+  EXPECT_GT(differs_without, 0) << "without the barrier every seed gave the ordered result: the test shows nothing";
+  RecordProperty("preempted_sessions", std::to_string(preempted));
+  RecordProperty("seeds_differing_without_barrier", std::to_string(differs_without));
+}
+
 // A trial (one evaluation of the search) reports the margin everywhere and commits nothing.
 TEST(TeamCertificate, TrialAnswersTheMarginAndCommitsNothing) {
   const TeamData t = CaseHealthyLF();

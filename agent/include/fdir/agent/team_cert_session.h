@@ -100,6 +100,11 @@ class TeamCertSession {
   TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
                       const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);
 
+  /// The same-step barrier (docs/design/team_certificate.md §4): this vehicle's FDI of `step` has run
+  /// and it does not propose at it (Decide declares the steps it proposes at itself). Sessions made at
+  /// `step` get this vehicle's vote only from then on.
+  void StepReady(long step);
+
   /// True while a session that re-tunes this vehicle from a step <= `step` runs here: Command(step)
   /// must wait for its decision (the plant has already moved on: the proposer commits at once).
   bool Holds(long step) const;
@@ -119,6 +124,11 @@ class TeamCertSession {
   /// One session rooted here, run to its end at this vehicle (or the wall timeout).
   supervisor_free::TeamCertOutcome RunSession(const supervisor_free::TeamProposal& proposal, long now_step,
                                               const std::function<void()>& keep_alive);
+  /// Waits while another vehicle's session older than `id` runs here; pre-empts a newer one.
+  void AwaitIdle(long id, long now_step, const std::function<void()>& tick);
+  /// The next session id of a proposal made at `step`: ((step + 1) 64 + id) 1024 + counter, so ids
+  /// order sessions by step, then proposer id (the barrier's order), then within a decision.
+  long NextId(long step);
   std::vector<supervisor_free::TeamCertMessage> TakeInbox();
   void Send(const std::vector<supervisor_free::TeamCertMessage>& messages);
 
@@ -134,6 +144,9 @@ class TeamCertSession {
   std::map<int, supervisor_free::TeamCertMessage> partial_;  // per sender: the message being reassembled
   std::chrono::steady_clock::time_point last_heard_;
   long sessions_started_ = 0;
+  long counter_ = 0;       // sessions of the decision running (NextId)
+  long declared_ = -1;     // the last step declared to the barrier
+  long preemptions_ = 0;   // this vehicle's proposals pre-empted by a lower id's (all decisions)
   long seq_ = 0;
   TeamCertTiming timing_;
 };
