@@ -25,4 +25,7 @@ float64 team_margin  # the team certificate's margin of the gain in force (NaN: 
 int32 team_state  # TeamCertCode
 int32 team_evaluations  # team certificates computed for this report (search included)
 uint8[160] team_reason  # text, NUL-terminated (char[] in the IDL): why the gain in force is in force
+int32 stuck_choice  # StuckChoiceCode: what the team's steady-error prediction chose
+float64 steady_rate_compensated  # the team's predicted steady cost rate with the design's ubar (NaN: none)
+float64 steady_rate_uncompensated  # ... without stuck compensation (NaN: none)
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)
