@@ -202,15 +202,23 @@ void GraphSwitcherNode::ServePending() {
   }
   if (!ack) return;
   if (!ack->accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", ack->request_id, ack->reason.data());
+  replies_.Remember(*ack);
   ack_writer_->Write(*ack);
 }
 
 void GraphSwitcherNode::HandleCommands() {
   transport::GraphSwitchCommand command;
   while (command_reader_->Take(&command)) {
+    // A resent request (its answer was not heard): the first answer again, or, still pending, none yet.
+    if (const transport::GraphSwitchAck* answered = replies_.Find(command.request_id)) {
+      ack_writer_->Write(*answered);
+      continue;
+    }
+    if (pending_ && pending_->command.request_id == command.request_id) continue;
     const auto ack = Answer(command);
     if (!ack) continue;  // pending: ServePending answers
     if (!ack->accepted) spdlog::warn("graph_switcher: rejected switch request {}: {}", command.request_id, ack->reason.data());
+    replies_.Remember(*ack);
     ack_writer_->Write(*ack);
   }
   ServePending();

@@ -101,12 +101,15 @@ void MonitorNode::Drain() {
       }
     }
   transport::FaultCommand command;
+  // An operator resends a command it heard no answer to, and the plant answers it again
+  // (operator_request.h): each is recorded once.
   while (fault_command_reader_->Take(&command)) {
+    if (!commands_.emplace(command.request_id, command).second) continue;
     record_.Add(command);
-    commands_[command.request_id] = command;
   }
   transport::FaultAck ack;
   while (fault_ack_reader_->Take(&ack)) {
+    if (!acked_.insert(ack.request_id).second) continue;
     record_.Add(ack);
     unlogged_acks_.push_back(ack);
   }

@@ -406,6 +406,10 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
 void PlantNode::HandleFaultCommands(const std::string& closed) {
   transport::FaultCommand command;
   while (fault_reader_->Take(&command)) {
+    if (const transport::FaultAck* answered = fault_replies_.Find(command.request_id)) {
+      fault_ack_writer_->Write(*answered);  // resent: its first answer was not heard; applied once
+      continue;
+    }
     std::string problem;
     scenario::Fault fault;
     try {
@@ -429,6 +433,7 @@ void PlantNode::HandleFaultCommands(const std::string& closed) {
       std::copy_n(problem.begin(), length, ack.reason.begin());
       ack.reason[length] = '\0';
     }
+    fault_replies_.Remember(ack);
     fault_ack_writer_->Write(ack);
   }
 }

@@ -34,6 +34,11 @@ std::string MakeCycloneConfig(const NetworkOptions& network, VendorLog log) {
     xml << "</Peers>";
   }
   xml << "</Discovery>";
+  // A reliable writer deleted with samples unacknowledged (its reader's process died, and stays
+  // matched until its lease runs out) postpones its deletion by this much (Cyclone: 1 s). Every
+  // process waits for the acknowledgements it needs before it ends (WaitForAcknowledgments), so
+  // the linger only ever waits for the dead: a process that saw the plant die exits at once.
+  xml << "<Internal><WriterLingerDuration>100 ms</WriterLingerDuration></Internal>";
   // Writer-history watermarks stay at Cyclone's defaults: raising them to let
   // keep-all writers buffer for a dead reader tripled the lockstep step time.
   // The lockstep stream topics are keep-last instead (message_types.h), so a

@@ -3,3 +3,8 @@
 add_executable(runtime_cli_test cli_test.cc)
 target_link_libraries(runtime_cli_test PRIVATE fdir_runtime GTest::gtest_main)
 gtest_discover_tests(runtime_cli_test)
+
+# The operator's request/reply (runtime/operator_request.h) over both backends: DDS domains 198-199.
+add_executable(runtime_operator_request_test operator_request_test.cc)
+target_link_libraries(runtime_operator_request_test PRIVATE fdir_runtime fdir_transport GTest::gtest_main)
+gtest_discover_tests(runtime_operator_request_test PROPERTIES TIMEOUT 120 LABELS "transport")

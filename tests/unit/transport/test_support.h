@@ -29,7 +29,8 @@ inline constexpr int kDiscoveryCheck = 175;  // ctest run of transport_discovery
 inline constexpr int kHostNamePeers = 176;   // + backend index
 inline constexpr int kUnreadSamples = 178;   // + backend index
 inline constexpr int kRunFilter = 180;       // + pair index (4 pairs)
-// 184..199: by-hand runs (40-participant discovery check, latency).
+// 184..197: by-hand runs (40-participant discovery check, latency).
+// 198..199: runtime_operator_request_test (tests/unit/runtime), + backend index.
 }  // namespace domains
 
 inline int BackendIndex(Backend backend) { return backend == Backend::kFastDds ? 0 : 1; }

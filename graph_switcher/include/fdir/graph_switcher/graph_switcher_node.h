@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "fdir/graph_switcher/graph_schedule.h"
+#include "fdir/runtime/operator_request.h"
 #include "fdir/transport/participant.h"
 
 namespace fdir::graph_switcher {
@@ -59,6 +60,7 @@ class GraphSwitcherNode {
   std::unique_ptr<transport::Writer<transport::GraphState>> graph_writer_;
   std::vector<std::unique_ptr<transport::Writer<transport::NeighbourSet>>> neighbour_writers_;  // FollowerIds order
   std::unique_ptr<transport::Writer<transport::GraphSwitchAck>> ack_writer_;
+  runtime::ReplyCache<transport::GraphSwitchAck> replies_;  // an operator's resent request gets its first answer
   std::unique_ptr<transport::Writer<transport::ParticipantStatus>> status_writer_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Reader<transport::GraphSwitchCommand>> command_reader_;

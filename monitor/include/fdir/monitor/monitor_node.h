@@ -59,6 +59,7 @@ class MonitorNode {
   std::unique_ptr<transport::Reader<transport::FaultApplied>> fault_applied_reader_;
   std::map<int64_t, transport::FaultCommand> commands_;  // by request id, for the event log
   std::vector<transport::FaultAck> unlogged_acks_;       // answers whose command has not arrived yet
+  std::set<int64_t> acked_;                              // request ids answered (a resend is answered again)
   std::unique_ptr<transport::Reader<transport::PlantTruth>> truth_reader_;
   std::unique_ptr<transport::Reader<transport::Telemetry>> telemetry_reader_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;

@@ -6,11 +6,20 @@
 // matched when it is written. So the request goes out only once the server is
 // matched, and, within a short grace, a second reader too (the team_monitor),
 // so that the request is on record in the run's results.
+//
+// Matching is not symmetric: our reader can be matched to the server's reply
+// writer before that writer has matched our reader, and a volatile writer sends
+// to nobody it has not matched (the same holds for the request the other way).
+// So a request unanswered after `resend` goes out again with the same
+// request_id; a server answers a request id it has answered before with that
+// first answer (ReplyCache) and never acts on it twice.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -30,6 +39,31 @@ struct RequestTiming {
   std::chrono::duration<double> find{10.0};          // for the server to be matched
   std::chrono::duration<double> monitor_grace{2.0};  // then for a second reader (the monitor)
   std::chrono::duration<double> answer{3.0};         // then for the reply
+  std::chrono::duration<double> resend{1.0};         // the request again, while no reply came
+};
+
+/// A server's memory of the replies it gave, by request_id: a repeated request (the operator's
+/// resend) gets the first reply again. Holds the newest kCapacity replies.
+template <class Reply>
+class ReplyCache {
+ public:
+  static constexpr size_t kCapacity = 256;
+  const Reply* Find(int64_t request_id) const {
+    const auto it = replies_.find(request_id);
+    return it == replies_.end() ? nullptr : &it->second;
+  }
+  void Remember(const Reply& reply) {
+    if (!replies_.emplace(reply.request_id, reply).second) return;
+    order_.push_back(reply.request_id);
+    if (order_.size() > kCapacity) {
+      replies_.erase(order_.front());
+      order_.pop_front();
+    }
+  }
+
+ private:
+  std::map<int64_t, Reply> replies_;
+  std::deque<int64_t> order_;
 };
 
 /// Unique enough across operators on one host: process id and clock.
@@ -99,10 +133,15 @@ RequestOutcome SendRequest(transport::Participant& participant, const std::strin
   while (writer->MatchedReaders() < 2 && Clock::now() < grace) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   writer->Write(request);
   const auto deadline = after(timing.answer);
+  auto resend_at = after(timing.resend);
   while (Clock::now() < deadline) {
     participant.WaitForData(std::chrono::milliseconds(100));
     while (reader->Take(reply))
       if (reply->request_id == request.request_id) return RequestOutcome::kAnswered;
+    if (Clock::now() >= resend_at) {
+      writer->Write(request);
+      resend_at = after(timing.resend);
+    }
   }
   return RequestOutcome::kNoAnswer;
 }

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fdir/runtime/operator_request.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/sim_plant/team_plant.h"
@@ -88,6 +89,7 @@ class PlantNode {
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;
   std::unique_ptr<transport::Reader<transport::FaultCommand>> fault_reader_;
   std::unique_ptr<transport::Writer<transport::FaultAck>> fault_ack_writer_;
+  runtime::ReplyCache<transport::FaultAck> fault_replies_;  // an operator's resent command gets its first answer
   std::unique_ptr<transport::Writer<transport::FaultApplied>> fault_applied_writer_;
   std::unique_ptr<transport::Reader<transport::GraphState>> graph_reader_;  // only with topology.graphs
   // Chapter 6: the exo-system's clock, an empty Measurement per step on MeasurementTopic(exo.id).
