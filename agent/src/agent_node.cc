@@ -17,6 +17,7 @@
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/graph_in_force.h"
+#include "fdir/transport/text_field.h"
 #include "fdir/transport/topics.h"
 #include "supervisor_free/graph.h"
 #include "supervisor_free/actuator_sets.h"
@@ -460,11 +461,7 @@ void AgentNode::WriteTeamReport(const transport::Measurement& m, const fdi::Faul
   s.team_margin = margin;
   s.team_state = code;
   s.team_evaluations = evaluations;
-  // A long reason loses its middle, not its end: the end says what is in force.
-  std::string why = reason;
-  const size_t cap = s.team_reason.size() - 1;
-  if (why.size() > cap) why = why.substr(0, cap - 43) + "..." + why.substr(why.size() - 40);
-  std::copy(why.begin(), why.end(), s.team_reason.begin());
+  transport::SetText(s.team_reason, reason);  // a long reason loses its middle: its end says what is in force
   WriteFdir(s);
 }
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "fdir/scenario/graph_checks.h"
 #include "fdir/scenario/graph_in_force.h"
+#include "fdir/transport/text_field.h"
 
 namespace fdir::graph_switcher {
 
@@ -70,7 +70,7 @@ transport::GraphState MakeGraphState(const scenario::Scenario& s, const PlannedS
   transport::GraphState out;
   out.seq = change.seq;
   out.graph_index = change.graph;
-  std::strncpy(out.name.data(), g.name.c_str(), out.name.size() - 1);  // loader: <= 31 characters
+  transport::SetText(out.name, g.name);  // loader: <= 31 characters
   out.step_from = change.step_from;
   out.t_switch = change.t_switch;
   out.directed = s.topology.directed ? 1 : 0;

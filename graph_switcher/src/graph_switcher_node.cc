@@ -1,13 +1,13 @@
 #include "fdir/graph_switcher/graph_switcher_node.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include <spdlog/spdlog.h>
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/shutdown.h"
+#include "fdir/transport/text_field.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::graph_switcher {
@@ -15,9 +15,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-void SetReason(transport::GraphSwitchAck* ack, const std::string& reason) {
-  std::strncpy(ack->reason.data(), reason.c_str(), ack->reason.size() - 1);
-}
 }  // namespace
 
 GraphSwitcherNode::GraphSwitcherNode(const scenario::Scenario& scenario, transport::Participant* participant)
@@ -79,19 +76,19 @@ std::optional<transport::GraphSwitchAck> GraphSwitcherNode::Answer(const transpo
   ack.request_id = command.request_id;
   const auto name = NameOf(command.graph);
   if (!name) {
-    SetReason(&ack, "malformed graph name: not NUL-terminated within " + std::to_string(transport::kGraphNameLength) + " characters");
+    transport::SetText(ack.reason, "malformed graph name: not NUL-terminated within " + std::to_string(transport::kGraphNameLength) + " characters");
     return ack;
   }
   if (name->empty()) {
-    SetReason(&ack, "empty graph name");
+    transport::SetText(ack.reason, "empty graph name");
     return ack;
   }
   if (ended_) {
-    SetReason(&ack, "the run has ended");
+    transport::SetText(ack.reason, "the run has ended");
     return ack;
   }
   if (pending_) {
-    SetReason(&ack, "operator switch request " + std::to_string(pending_->command.request_id) + " (graph " + pending_->name +
+    transport::SetText(ack.reason, "operator switch request " + std::to_string(pending_->command.request_id) + " (graph " + pending_->name +
                         ") still waits for its followers' match confirmations; try again");
     return ack;
   }
@@ -99,7 +96,7 @@ std::optional<transport::GraphSwitchAck> GraphSwitcherNode::Answer(const transpo
   const double t_apply = command.apply_now ? now : command.t_apply;
   const std::string problem = SwitchProblem(scenario_, *name, t_apply, now);
   if (!problem.empty()) {
-    SetReason(&ack, problem);
+    transport::SetText(ack.reason, problem);
     return ack;
   }
   const double h = scenario_.timing.control_period;
@@ -110,7 +107,7 @@ std::optional<transport::GraphSwitchAck> GraphSwitcherNode::Answer(const transpo
   change.step_from = OperatorStepFrom(scenario_.timing, current, t_apply);
   change.t_switch = static_cast<double>(change.step_from) * h;
   if (change.step_from > scenario_.timing.Steps()) {
-    SetReason(&ack, "too late: the earliest step it could act from (t = " + std::to_string(change.t_switch) +
+    transport::SetText(ack.reason, "too late: the earliest step it could act from (t = " + std::to_string(change.t_switch) +
                         " s) is after the end of the mission");
     return ack;
   }
@@ -154,7 +151,7 @@ transport::GraphSwitchAck GraphSwitcherNode::Commit() {
     withdrawn.step_from = transport::kWithdrawnStep;
     graph_writer_->Write(MakeGraphState(scenario_, withdrawn));
     for (const auto& set : MakeNeighbourSets(scenario_, withdrawn)) neighbour_writers_[IndexOf(set.vehicle)]->Write(set);
-    SetReason(&ack, "too late: once its followers had matched, the earliest step it could act from (t = " +
+    transport::SetText(ack.reason, "too late: once its followers had matched, the earliest step it could act from (t = " +
                         std::to_string(p.change.t_switch) + " s) is after the end of the mission");
     return ack;
   }
@@ -176,7 +173,7 @@ transport::GraphSwitchAck GraphSwitcherNode::Withdraw(const std::string& reason)
   for (const auto& set : MakeNeighbourSets(scenario_, p.change)) neighbour_writers_[IndexOf(set.vehicle)]->Write(set);
   transport::GraphSwitchAck ack;
   ack.request_id = p.command.request_id;
-  SetReason(&ack, reason);
+  transport::SetText(ack.reason, reason);
   return ack;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fdir/runtime/wire_codec.h"
+#include "fdir/transport/text_field.h"
 
 namespace fdir::monitor {
 namespace {
@@ -227,16 +228,14 @@ ResumedEvents LoadEvents(const std::string& path, RunRecord* record) {
           r.team_state = t.at("state").get<int32_t>();
           r.team_margin = t.at("margin").is_null() ? std::nan("") : t.at("margin").get<double>();
           r.team_evaluations = t.at("evaluations").get<int32_t>();
-          const std::string why = t.at("reason").get<std::string>();
-          std::copy_n(why.begin(), std::min<size_t>(why.size(), r.team_reason.size() - 1), r.team_reason.begin());
+          transport::SetText(r.team_reason, t.at("reason").get<std::string>());
         }
         record->Add(r);
       } else if (event == "graph_switch") {
         transport::GraphState g;
         g.seq = j.at("seq").get<int32_t>();
         g.graph_index = j.at("graph_index").get<int32_t>();
-        const std::string name = j.at("graph").get<std::string>();
-        std::copy_n(name.begin(), std::min<size_t>(name.size(), g.name.size() - 1), g.name.begin());
+        transport::SetText(g.name, j.at("graph").get<std::string>());
         g.step_from = j.at("step").get<int64_t>();
         g.t_switch = j.at("t").get<double>();
         g.directed = j.at("directed").get<bool>() ? 1 : 0;

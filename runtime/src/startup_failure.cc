@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "fdir/transport/text_field.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::runtime {
@@ -26,9 +27,7 @@ void ReportStartupFailure(transport::Participant& participant, int32_t id, const
   transport::ParticipantStatus status;
   status.vehicle = id;
   status.state = transport::kFailed;
-  const size_t length = std::min(reason.size(), status.reason.size() - 1);
-  std::copy_n(reason.begin(), length, status.reason.begin());
-  status.reason[length] = '\0';
+  transport::SetText(status.reason, reason);
   WriteWhenMatched(*writer, status, match_timeout);
 }
 

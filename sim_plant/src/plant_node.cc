@@ -13,6 +13,7 @@
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/sim_plant/fault_validation.h"
+#include "fdir/transport/text_field.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::sim_plant {
@@ -429,9 +430,7 @@ void PlantNode::HandleFaultCommands(const std::string& closed) {
                    fault.actuator, supervisor_free::ToString(fault.type), fault.t);
     } else {
       spdlog::warn("fault command {} rejected: {}", command.request_id, problem);
-      const size_t length = std::min(problem.size(), ack.reason.size() - 1);
-      std::copy_n(problem.begin(), length, ack.reason.begin());
-      ack.reason[length] = '\0';
+      transport::SetText(ack.reason, problem);
     }
     fault_replies_.Remember(ack);
     fault_ack_writer_->Write(ack);

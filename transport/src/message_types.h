@@ -29,6 +29,13 @@ inline constexpr int32_t kStreamHistoryDepth = 64;
 // that a live reader a few samples behind still loses none (as on the other stream topics), while
 // a new reader gets at most four old states (the inbox keys states by step and ignores them).
 inline constexpr int32_t kStateHistoryDepth = 4;
+// The operators' requests (FaultCommand, GraphSwitchCommand) are transient-local too, for the same
+// reason: a reader can be matched on the writer's side (the request goes out) before the reader's
+// side has matched the writer, and drops the sample; volatile, the plant, the switcher or the
+// monitor then never had it. Transient-local, the reader asks the writer for its history once it
+// matches it. Eight: an operator resends an unanswered request every second (operator_request.h),
+// and every copy is the same request.
+inline constexpr int32_t kRequestHistoryDepth = 8;
 template <typename Plain>
 inline constexpr int32_t kHistoryDepth = 0;  // 0: keep all
 template <>
@@ -37,12 +44,20 @@ template <>
 inline constexpr int32_t kHistoryDepth<VehicleState> = kStateHistoryDepth;
 template <>
 inline constexpr int32_t kHistoryDepth<Command> = kStreamHistoryDepth;
+template <>
+inline constexpr int32_t kHistoryDepth<FaultCommand> = kRequestHistoryDepth;
+template <>
+inline constexpr int32_t kHistoryDepth<GraphSwitchCommand> = kRequestHistoryDepth;
 // Transient-local topics (their writers keep kHistoryDepth samples for readers matched later);
 // every other topic is volatile.
 template <typename Plain>
 inline constexpr bool kTransientLocal = false;
 template <>
 inline constexpr bool kTransientLocal<VehicleState> = true;
+template <>
+inline constexpr bool kTransientLocal<FaultCommand> = true;
+template <>
+inline constexpr bool kTransientLocal<GraphSwitchCommand> = true;
 
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {

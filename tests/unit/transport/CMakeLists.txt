@@ -13,7 +13,8 @@ add_executable(transport_unit_tests
   options_test.cc
   roundtrip_test.cc
   wakeup_test.cc
-  cross_process_test.cc)
+  cross_process_test.cc
+  text_field_test.cc)
 target_link_libraries(transport_unit_tests PRIVATE fdir_transport GTest::gtest_main)
 target_compile_definitions(transport_unit_tests PRIVATE
   FDIR_TRANSPORT_ECHO_PATH="$<TARGET_FILE:transport_echo>")

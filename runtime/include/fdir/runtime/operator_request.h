@@ -2,17 +2,20 @@
 // graph_switch) make it: find the server, write the request, wait for the
 // reply that carries the same request_id (other operators' replies are skipped).
 //
-// Request and reply topics are volatile: a request reaches only the readers
-// matched when it is written. So the request goes out only once the server is
-// matched, and, within a short grace, a second reader too (the team_monitor),
-// so that the request is on record in the run's results.
+// A request reaches only the readers its writer has matched when it is written.
+// So the request goes out only once the server is matched, and, within a short
+// grace, a second reader too (the team_monitor), so that the request is on
+// record in the run's results.
 //
 // Matching is not symmetric: our reader can be matched to the server's reply
 // writer before that writer has matched our reader, and a volatile writer sends
-// to nobody it has not matched (the same holds for the request the other way).
-// So a request unanswered after `resend` goes out again with the same
-// request_id; a server answers a request id it has answered before with that
-// first answer (ReplyCache) and never acts on it twice.
+// to nobody it has not matched; a reader matched on the writer's side only
+// drops what it gets. So a request unanswered after `resend` goes out again
+// with the same request_id, and a server answers a request id it has answered
+// before with that first answer (ReplyCache) and never acts on it twice. The
+// request topics are transient-local (transport/src/message_types.h): a reader
+// that matches the request's writer late gets it from the writer's history, and
+// the operator stays until every matched reader has acknowledged it.
 #pragma once
 
 #include <algorithm>
@@ -136,8 +139,13 @@ RequestOutcome SendRequest(transport::Participant& participant, const std::strin
   auto resend_at = after(timing.resend);
   while (Clock::now() < deadline) {
     participant.WaitForData(std::chrono::milliseconds(100));
-    while (reader->Take(reply))
-      if (reply->request_id == request.request_id) return RequestOutcome::kAnswered;
+    while (reader->Take(reply)) {
+      if (reply->request_id != request.request_id) continue;
+      // The monitor may match the request's writer only now: it is served from the writer's
+      // history (transient-local) while this process lives, so stay until it has acknowledged.
+      writer->WaitForAcknowledgments(std::chrono::duration_cast<std::chrono::milliseconds>(timing.monitor_grace));
+      return RequestOutcome::kAnswered;
+    }
     if (Clock::now() >= resend_at) {
       writer->Write(request);
       resend_at = after(timing.resend);
