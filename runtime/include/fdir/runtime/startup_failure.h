@@ -21,12 +21,13 @@ class StartupFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Publishes ParticipantStatus{id, kFailed, reason} once the plant listens (waits at most
-/// `match_timeout` for it) and waits for its acknowledgment.
+/// Publishes ParticipantStatus{id, kFailed, reason} every 100 ms until the plant aborts the run
+/// (RunStatus kAborted), at most for `match_timeout`: a reader matched on one side only drops a
+/// single sample (a CI run waited for start_timeout that way), then waits for the acknowledgments.
 void ReportStartupFailure(transport::Participant& participant, int32_t id, const std::string& reason,
                           std::chrono::milliseconds match_timeout = std::chrono::seconds(5));
 
-/// Publishes RunStatus kAborted (the plant could not start) to whoever listens within `match_timeout`.
+/// Publishes RunStatus kAborted (the plant could not start) every 100 ms for `match_timeout`.
 void ReportPlantFailure(transport::Participant& participant, std::chrono::milliseconds match_timeout = std::chrono::seconds(2));
 
 }  // namespace fdir::runtime
