@@ -13,6 +13,7 @@
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/sim_plant/fault_validation.h"
+#include "fdir/transport/text_field.h"
 #include "fdir/transport/topics.h"
 
 namespace fdir::sim_plant {
@@ -406,6 +407,10 @@ bool PlantNode::CollectRealtime(Clock::time_point tick_end) {
 void PlantNode::HandleFaultCommands(const std::string& closed) {
   transport::FaultCommand command;
   while (fault_reader_->Take(&command)) {
+    if (const transport::FaultAck* answered = fault_replies_.Find(command.request_id)) {
+      fault_ack_writer_->Write(*answered);  // resent: its first answer was not heard; applied once
+      continue;
+    }
     std::string problem;
     scenario::Fault fault;
     try {
@@ -425,10 +430,9 @@ void PlantNode::HandleFaultCommands(const std::string& closed) {
                    fault.actuator, supervisor_free::ToString(fault.type), fault.t);
     } else {
       spdlog::warn("fault command {} rejected: {}", command.request_id, problem);
-      const size_t length = std::min(problem.size(), ack.reason.size() - 1);
-      std::copy_n(problem.begin(), length, ack.reason.begin());
-      ack.reason[length] = '\0';
+      transport::SetText(ack.reason, problem);
     }
+    fault_replies_.Remember(ack);
     fault_ack_writer_->Write(ack);
   }
 }
