@@ -26,11 +26,11 @@ constexpr double kSearchTarget = -0.1;
 constexpr int kSearchEvaluations = 60;
 // Cooperative stages (the links re-tuned x1.5, 2, 3): this many team certificates each.
 constexpr int kRetuneEvaluations = 30;
-constexpr int kMaxMessageDoubles = 1 << 20;
+constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
 // Same-step proposals: a pre-empted proposal is retried once no session has run here for this long;
 // the session ids of one decision (counter below 1024, see NextId) bound the retries.
 constexpr auto kRetryQuiet = 50ms;
-constexpr long kMaxSessions = 1000;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
+constexpr long kMaxSessions = 1000;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -253,6 +253,7 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
     }
   };
   sf::TeamProposal proposal = proposal_in;
+  bool given_up = false;
   for (;;) {
     AwaitIdle(proposal.id, now_step, tick);
     last_heard_ = Clock::now();
@@ -274,7 +275,7 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
     // has run here for kRetryQuiet (its sessions follow one another closely), with a new id.
     ++preemptions_;
     if (counter_ >= kMaxSessions) {
-      Send(node_->Abandon("pre-empted " + std::to_string(preemptions_) + " times: given up"));
+      given_up = true;
       break;
     }
     auto quiet_since = Clock::now();
@@ -291,6 +292,15 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
   timing_.wall_ms_total += ms;
   timing_.wall_ms_max = std::max(timing_.wall_ms_max, ms);
   timing_.messages_total += node_->outcome().messages_sent;
+  if (given_up) {  // the node may run another vehicle's session now: this proposal's outcome is its own
+    sf::TeamCertOutcome o;
+    o.state = sf::TeamCertState::kDropped;
+    o.session = proposal.id;
+    o.proposer = id_;
+    o.commit_step = proposal.commit_step;
+    o.reason = "pre-empted " + std::to_string(kMaxSessions) + " times at this step: given up";
+    return o;
+  }
   return node_->outcome();
 }
 
