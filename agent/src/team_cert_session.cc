@@ -27,6 +27,10 @@ constexpr int kSearchEvaluations = 60;
 // Cooperative stages (the links re-tuned x1.5, 2, 3): this many team certificates each.
 constexpr int kRetuneEvaluations = 30;
 constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N = 64, n = 12 needs < 2^14)
+// Same-step proposals: a pre-empted proposal is retried once no session has run here for this long;
+// the session ids of one decision (counter below 1024, see NextId) bound the retries.
+constexpr auto kRetryQuiet = 50ms;
+constexpr long kMaxSessions = 1000;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -74,6 +78,9 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
   for (sf::TeamCertNodeConfig& c : sf::MakeTeamCertConfigs(A_, graph, loops, options))
     if (c.id == vehicle_id) {
       c.retune_bound = K_healthy.size() ? design_.retune_limit * K_healthy.cwiseAbs().maxCoeff() : 0.0;
+      // The weights of J: a steady-error query's cost rate is the rate at which J grows at steady state.
+      c.Q = scenario.design.Q;
+      c.R = scenario.design.R;
       links_ = c.links;
       node_ = std::make_unique<sf::TeamCertNode>(std::move(c));
     }
@@ -211,7 +218,31 @@ void TeamCertSession::OnVehiclesLost(const sf::Graph& remaining, const std::vect
   spdlog::info("vehicle {}: team certificate links now{} (vehicle(s){} lost)", id_, now.empty() ? " none" : now, names);
 }
 
-sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal, long now_step,
+long TeamCertSession::NextId(long step) { return ((step + 1) * 64 + id_) * 1024 + counter_++; }
+
+void TeamCertSession::StepReady(long step) {
+  if (declared_ < step) {
+    declared_ = step;
+    Send(node_->SetStepStatus(step, false, step - 1));
+  }
+}
+
+void TeamCertSession::AwaitIdle(long id, long now_step, const std::function<void()>& tick) {
+  // A session of another vehicle still running here: an older one (a lower id of this step, or an
+  // earlier step) ends with its decision or times out; a newer one (a higher id proposing at this
+  // step too) is pre-empted: the lower id goes first (docs/design/team_certificate.md §4).
+  while (node_->Running()) {
+    if (node_->outcome().session > id) {
+      Send(node_->Abandon("pre-empted by vehicle " + std::to_string(id_) + "'s proposal (lower id first)", true));
+      break;
+    }
+    tick();
+    participant_->WaitForData(1ms);
+    Service(now_step, node_->LoopAt(now_step));
+  }
+}
+
+sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal_in, long now_step,
                                                 const std::function<void()>& keep_alive) {
   const auto start = Clock::now();
   auto next_keep_alive = start;
@@ -221,29 +252,55 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
       next_keep_alive = Clock::now() + 100ms;
     }
   };
-  // A session of another vehicle still running here (it ends with its decision, or times out).
-  while (node_->Running()) {
-    tick();
-    participant_->WaitForData(1ms);
-    Service(now_step, node_->LoopAt(now_step));
-  }
-  last_heard_ = Clock::now();
-  Send(node_->Propose(proposal, now_step));
-  while (node_->Running()) {
-    tick();
-    participant_->WaitForData(1ms);
-    std::vector<sf::TeamCertMessage> inbox = TakeInbox();
-    const auto now = Clock::now();
-    if (!inbox.empty()) last_heard_ = now;
-    Send(node_->Round(inbox, now_step));
-    if (node_->Running() && now - last_heard_ > timeout_)
-      Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
+  sf::TeamProposal proposal = proposal_in;
+  bool given_up = false;
+  for (;;) {
+    AwaitIdle(proposal.id, now_step, tick);
+    last_heard_ = Clock::now();
+    Send(node_->Propose(proposal, now_step));
+    // Runs until it ends here, or until the node dropped it for an older session of a lower id.
+    while (node_->Running() && node_->outcome().session == proposal.id) {
+      tick();
+      participant_->WaitForData(1ms);
+      std::vector<sf::TeamCertMessage> inbox = TakeInbox();
+      const auto now = Clock::now();
+      if (!inbox.empty()) last_heard_ = now;
+      Send(node_->Round(inbox, now_step));
+      if (node_->Running() && now - last_heard_ > timeout_)
+        Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
+    }
+    const bool preempted = node_->outcome().session != proposal.id || node_->outcome().preempted;
+    if (!preempted) break;
+    // Pre-empted: a lower-id vehicle proposes at this step. Take part in its sessions; retry once none
+    // has run here for kRetryQuiet (its sessions follow one another closely), with a new id.
+    ++preemptions_;
+    if (counter_ >= kMaxSessions) {
+      given_up = true;
+      break;
+    }
+    auto quiet_since = Clock::now();
+    while (Clock::now() - quiet_since < kRetryQuiet) {
+      tick();
+      participant_->WaitForData(1ms);
+      Service(now_step, node_->LoopAt(now_step));
+      if (node_->Running()) quiet_since = Clock::now();
+    }
+    proposal.id = NextId(proposal.barrier_step);
   }
   const double ms = Ms(Clock::now() - start);
   ++timing_.sessions;
   timing_.wall_ms_total += ms;
   timing_.wall_ms_max = std::max(timing_.wall_ms_max, ms);
   timing_.messages_total += node_->outcome().messages_sent;
+  if (given_up) {  // the node may run another vehicle's session now: this proposal's outcome is its own
+    sf::TeamCertOutcome o;
+    o.state = sf::TeamCertState::kDropped;
+    o.session = proposal.id;
+    o.proposer = id_;
+    o.commit_step = proposal.commit_step;
+    o.reason = "pre-empted " + std::to_string(kMaxSessions) + " times at this step: given up";
+    return o;
+  }
   return node_->outcome();
 }
 
@@ -265,16 +322,35 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     d.reason = "no locally certified gain (" + local.message.substr(0, 100) + "): gain in force kept";
     return finish();
   }
+  // The same-step barrier: this vehicle proposes at `step` (a higher id's session of this step is
+  // pre-empted, a lower id's goes first); declared not proposing again once decided.
+  counter_ = 0;
+  declared_ = step;
+  Send(node_->SetStepStatus(step, true, step - 1));
+  struct Declare {
+    TeamCertSession* self;
+    long step;
+    ~Declare() { self->Send(self->node_->SetStepStatus(step, false, step - 1)); }
+  } declare{this, step};
+  {
+    auto next_keep_alive = Clock::now();
+    AwaitIdle(((step + 1) * 64 + id_) * 1024, step - 1, [&] {
+      if (Clock::now() >= next_keep_alive) {
+        keep_alive();
+        next_keep_alive = Clock::now() + 100ms;
+      }
+    });
+  }
   node_->SetLoop(in_force);
-  long counter = 0;
   bool dropped = false;
   std::string drop_reason;
   // One session; commit at `step` (Command(step) is the first to use the gain), now = step - 1:
   // the plant has integrated up to step - 1 and cannot go further without this vehicle's command.
   auto certify = [&](const Eigen::MatrixXd& K, bool trial, const std::map<int, double>& retune = {}, long commit = -1) {
     sf::TeamProposal p;
-    p.id = ((step + 1) * 64 + id_) * 1024 + counter++;
+    p.id = NextId(step);
     p.proposer = id_;
+    p.barrier_step = step;
     p.commit_step = commit >= 0 ? commit : step;
     p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
     p.retune = retune;
@@ -287,12 +363,53 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     }
     return o;
   };
+  // Stuck channels (issue 14 item 3): the team's predicted steady cost rate with the design's ubar and
+  // without it, for the gain K to commit (neighbours re-tuned by `retune`), and the choice. A query
+  // commits nothing; its answer is the same figure at every vehicle.
+  const bool stuck = local.stuck_method != sf::StuckMethod::kNone && local.ubar.size() == local.B_eff.cols();
+  auto choose_stuck = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit) {
+    const Eigen::VectorXd pi_design = local.Pi;
+    const Eigen::VectorXd pi_none = local.Pi - local.B_eff * local.ubar;  // c = sum_k b^k u_hat^k
+    auto rate = [&](const Eigen::VectorXd& pi) {
+      sf::TeamProposal p;
+      p.id = NextId(step);
+      p.proposer = id_;
+      p.barrier_step = step;
+      p.commit_step = commit;
+      p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
+      p.retune = retune;
+      p.residual = pi;
+      ++d.stuck.queries;
+      const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
+      return o.state == sf::TeamCertState::kAnswered && o.converged && std::isfinite(o.steady_cost_rate)
+                 ? o.steady_cost_rate
+                 : std::numeric_limits<double>::quiet_NaN();
+    };
+    d.stuck.compensated = rate(pi_design);
+    d.stuck.uncompensated = rate(pi_none);
+    using Policy = scenario::TeamCertificateDesign::StuckCompensation;
+    // kChoose: no compensation only when the team answered both and predicts strictly less without it;
+    // otherwise the design's ubar (the thesis' choice) stays.
+    const bool none = design_.stuck_compensation == Policy::kNever ||
+                      (design_.stuck_compensation == Policy::kChoose && std::isfinite(d.stuck.compensated) &&
+                       std::isfinite(d.stuck.uncompensated) && d.stuck.uncompensated < d.stuck.compensated);
+    d.stuck.choice = none ? transport::kStuckUncompensated : transport::kStuckCompensated;
+    if (none) {
+      d.adopted.ubar.setZero();
+      d.adopted.Pi = pi_none;
+    }
+    spdlog::info("vehicle {}: stuck compensation: predicted steady cost rate {:.6g} with the design's ubar, {:.6g} without "
+                 "({} queries); in force: {}", id_, d.stuck.compensated, d.stuck.uncompensated, d.stuck.queries,
+                 none ? "none" : "the design's ubar");
+  };
   const sf::TeamCertOutcome first = certify(local.K, false);
   if (first.state == sf::TeamCertState::kCommitted) {
     d.code = transport::kTeamCommitted;
     d.margin = first.margin;
     d.reason = "local re-design team-certified (team margin " + Fixed(first.margin) + "), committed at step " +
                std::to_string(step);
+    // Only this vehicle's loop changed, and Command(step) is not sent yet: the queries after the commit.
+    if (stuck) choose_stuck(local.K, {}, step);
     return finish();
   }
   d.adopted.status = sf::DesignStatus::kUncertified;  // from here on nothing is applied unless committed
@@ -357,8 +474,14 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   }
   // Neighbours re-tuned: they have sent Command(step) already, so everyone commits at step + 1.
   const long commit = found.scale != 1.0 ? step + 1 : step;
+  // The queries before the commit: a re-tuned vehicle then applies its gain at the commit step while
+  // no session runs (TakeCommitted); the query re-tunes it as the commit will.
+  if (stuck) choose_stuck(found.search.K, retune_of(found.scale), commit);
   const sf::TeamCertOutcome final_round = certify(found.search.K, false, retune_of(found.scale), commit);
   if (final_round.state != sf::TeamCertState::kCommitted) {
+    d.stuck = StuckFigures{};  // nothing is committed: the compensation in force stays too
+    d.adopted.ubar = local.ubar;
+    d.adopted.Pi = local.Pi;
     d.code = dropped ? transport::kTeamDropped : transport::kTeamRejected;
     d.reason = rejected + "; searched gain " + sf::ToString(final_round.state) + " (" + final_round.reason +
                "): gain in force kept";
