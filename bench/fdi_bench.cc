@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
               fdi_config.stuck_min);
   std::printf("| fault | act | phase | noise | visible | ideal | detected | detection | isolation | classified report | correct | wrong | in time | identifiable: in time | severity error | bound xi_M | probe J / s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  double observe_s = 0;
+  double observe_s = 0, observe_cpu_s = 0;
   long steps = 0;
   std::map<std::string, std::vector<std::vector<int>>> confusion;  // per noise: [true][reported]
   for (const auto& noise : noises) confusion[noise.name].assign(kCols, std::vector<int>(kCols, 0));
@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
       }
       const auto r = fdi::sim::RunClosedLoop(c, fdi_config);
       observe_s += r.observe_seconds;
+      observe_cpu_s += r.observe_cpu_seconds;
       steps += r.steps;
       acc.probe_j.push_back(r.probe_energy);
       acc.probe_t.push_back(r.probe_time);
@@ -306,6 +307,7 @@ int main(int argc, char** argv) {
       c.x0 = (Eigen::VectorXd(4) << 3, 0, 500, 2).finished();
       const auto r = fdi::sim::RunClosedLoop(c, fdi_config);
       observe_s += r.observe_seconds;
+      observe_cpu_s += r.observe_cpu_seconds;
       steps += r.steps;
       alarms += fdi::sim::CountDetections(r);
       excitations += r.excitations;
@@ -317,7 +319,8 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f | %d | %.3f | %.1f | %.1f | %.4f | %.3f |\n", noise.name, h, alarms, alarms / h, excitations / h,
                 dither_s / h, dither_j / h, peak);
   }
-  std::printf("\nObserve + Update: %.1f us per call (mean over %ld calls; wall time on a shared machine).\n",
-              1e6 * observe_s / steps, steps);
+  std::printf("\nObserve + Update: %.1f us per call (mean over %ld calls; wall time on a shared machine), %.1f us of CPU "
+              "(this thread's, comparable under load).\n",
+              1e6 * observe_s / steps, steps, 1e6 * observe_cpu_s / steps);
   return fdir::exit_code::kOk;
 }

@@ -579,7 +579,7 @@ void EstimatorFdi::UpdateSuspicions(double t, const Eigen::VectorXd& z) {
   }
 }
 
-int EstimatorFdi::EstimateChangeTime(int oldest) const {
+int EstimatorFdi::EstimateChangeTime(int oldest, int detected_at) const {
   // A best tau within a coarse step of the search's far end is not an estimate but the edge of the
   // search: the change may be older (an LOE at a small command is detected tens of seconds after it
   // began). Then the search is repeated over change_search_max, on the longer window (the rss of
@@ -591,13 +591,13 @@ int EstimatorFdi::EstimateChangeTime(int oldest) const {
   const int step = std::max(1, knot_len_ / 2);
   const int len = std::clamp(Last() - oldest + step, search_len_, std::max(search_len_, search_max_len_));
   int lo = 0;
-  const int tau = SearchChangeTime(len, &lo);
+  const int tau = SearchChangeTime(len, &lo, detected_at);
   if (search_max_len_ <= len || tau - lo >= step) return tau;
   if (std::max(first_ + 1, Last() - search_max_len_) >= lo) return tau;  // no older data
-  return SearchChangeTime(search_max_len_, &lo);
+  return SearchChangeTime(search_max_len_, &lo, detected_at);
 }
 
-int EstimatorFdi::SearchChangeTime(int len, int* lowest) const {
+int EstimatorFdi::SearchChangeTime(int len, int* lowest, int detected_at) const {
   // Least-squares change point: the tau whose episode model fits the recent data best.
   const int last = Last();
   const int start = std::max(first_, last - len - knot_len_);
@@ -624,6 +624,10 @@ int EstimatorFdi::SearchChangeTime(int len, int* lowest) const {
   const int dense_lo = std::max(lo, last - det_post_ - 1);
   std::vector<int> taus;
   for (int tau = last - 1; tau >= dense_lo; --tau) taus.push_back(tau);
+  // A search after a detection raised under a dither (detected_at >= 0): the abrupt change lies in
+  // the detector's recent part at the detection, which the last second no longer covers.
+  if (detected_at >= 0)
+    for (int tau = std::min(detected_at, dense_lo - 1); tau >= std::max(lo, detected_at - det_post_ - 1); --tau) taus.push_back(tau);
   consider(taus);
   const int dense_best = best;
   taus.clear();
@@ -669,7 +673,7 @@ void EstimatorFdi::RefineChangeTime(bool full) {
     // tau of the constant stretch explaining those few samples (with exact data, to the rounding
     // of the normal equations): the data could not tell them apart yet, and tau +- a few samples
     // of an arbitrary one need not reach the true change.
-    const int tau = EstimateChangeTime(e.tau);
+    const int tau = EstimateChangeTime(e.tau, e.gated ? e.opened : -1);
     if (tau != e.tau) {
       const int start = std::max(first_, tau - pre_len_);
       const Window w{Model::kEpisode, start, tau, KnotsFor(EpisodeEnd(tau, e.opened) - start + 1)};
@@ -716,7 +720,10 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   const int tau = EstimateChangeTime();
   const int start = std::max(first_, tau - pre_len_);
   const Window w{Model::kEpisode, start, tau, KnotsFor(EpisodeEnd(tau, Last()) - start + 1)};
-  episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_)};
+  bool gated = false;  // raised while a dither was on (excitation on suspicion)
+  for (int k = 0; k < m_; ++k) gated = gated || Excited(k, t);
+  episode_ = Episode{tau, start, Last(), Last(), w.knots, -1, nominal_, Build(w, Last(), nominal_), gated, -1, std::nullopt};
+  PlaceAlternative();
   isolated_.assign(m_, false);
   imposed_.assign(m_, false);
   isolation_run_.assign(m_, 0);
@@ -727,27 +734,87 @@ void EstimatorFdi::StartEpisode(double t, const std::vector<bool>& detected) {
   StepEpisode(t);
 }
 
+void EstimatorFdi::PlaceAlternative() {
+  Episode& e = *episode_;
+  e.alt.reset();
+  e.alt_tau = -1;
+  if (!e.gated) return;
+  // The best change time within the detector's recent part at the detection (where a change the
+  // dither exposed lies), on the episode's window (same start and knots: the rss are comparable).
+  std::vector<int> taus;
+  for (int tau = std::min(e.opened, Last() - 1); tau >= std::max(e.start + 1, e.opened - det_post_ - 1); --tau) taus.push_back(tau);
+  const std::vector<std::optional<double>> rss = CandidateRss(e.start, e.knots, Last(), taus);
+  double best_rss = INFINITY;
+  for (size_t i = 0; i < taus.size(); ++i)
+    if (rss[i] && *rss[i] < best_rss) best_rss = *rss[i], e.alt_tau = taus[i];
+  if (e.alt_tau < 0 || e.alt_tau == e.tau) {
+    e.alt_tau = -1;
+    return;
+  }
+  e.alt = Build({Model::kEpisode, e.start, e.alt_tau, e.knots}, Last(), e.pre);
+}
+
 void EstimatorFdi::StepEpisode(double t) {
   Episode& e = *episode_;
-  while (e.added < Last()) AddStep(e.regression, {Model::kEpisode, e.start, e.tau, e.knots}, e.added++, e.pre);
+  for (; e.added < Last(); ++e.added) {
+    AddStep(e.regression, {Model::kEpisode, e.start, e.tau, e.knots}, e.added, e.pre);
+    if (e.alt) AddStep(*e.alt, {Model::kEpisode, e.start, e.alt_tau, e.knots}, e.added, e.pre);
+  }
+  // Under a dither the detection came a few samples after the change, and the tau found then may be
+  // an earlier excursion (often the one that raised the suspicion): until a channel is isolated, the
+  // change time is searched again in full (with the detection's recent part) every decision_persistence.
+  if (e.gated && e.refine_at < 0 && Last() > e.opened && (Last() - e.opened) % std::max(1, persistence_len_) == 0) {
+    RefineChangeTime(true);
+    PlaceAlternative();
+  }
   const int post = Last() - e.tau;
   const bool final_call = Last() >= EpisodeEnd(e.tau, e.opened);
   const auto s = e.regression.Solve();
+  // Under a dither (gated episode) the alternative change time's fit: isolation and class tests are
+  // then joint GLRs over both taus (each statistic with its tau's excess rss over the better one).
+  std::optional<OutputErrorRegression::Solution> sa;
+  if (e.alt && s.ok) {
+    sa = e.alt->Solve();
+    if (!sa->ok) sa.reset();
+  }
+  const double rss_min = sa ? std::min(s.rss, sa->rss) : s.rss;
   if (s.ok && post >= 2) {
     for (int k = 0; k < m_; ++k) {
       if (imposed_[k]) continue;  // decided from outside (Impose): the episode leaves it alone
       const int ia = n_ + m_ + k, ic = n_ + 2 * m_ + k;
-      const Eigen::Vector2d change(s.theta(ia), s.theta(ic));  // from the model in force
-      const double a = e.pre[k].gain + change(0), c = e.pre[k].offset + change(1);
+      auto fit = [&](const OutputErrorRegression::Solution& so, Eigen::Vector2d& change, Eigen::Matrix2d& cov) {
+        change << so.theta(ia), so.theta(ic);  // from the model in force
+        cov << so.covariance(ia, ia), so.covariance(ia, ic), so.covariance(ic, ia), so.covariance(ic, ic);
+        return change.dot(cov.ldlt().solve(change));
+      };
+      Eigen::Vector2d change;
       Eigen::Matrix2d cov;
-      cov << s.covariance(ia, ia), s.covariance(ia, ic), s.covariance(ic, ia), s.covariance(ic, ic);
-      const double wald = change.dot(cov.ldlt().solve(change));
+      double wald = fit(s, change, cov);
+      std::optional<AlternativeFit> alt;
+      if (sa) {
+        Eigen::Vector2d change_a;
+        Eigen::Matrix2d cov_a;
+        const double wald_a = fit(*sa, change_a, cov_a);
+        wald = std::min(s.rss - rss_min + wald, sa->rss - rss_min + wald_a);
+        // Classify gets the better fit's (a, c) and the other one as the alternative.
+        AlternativeFit other{e.pre[k].gain + change_a(0), e.pre[k].offset + change_a(1), cov_a, sa->rss - rss_min};
+        if (sa->rss < s.rss) {
+          other = {e.pre[k].gain + change(0), e.pre[k].offset + change(1), cov, s.rss - rss_min};
+          change = change_a, cov = cov_a;
+        }
+        alt = other;
+      }
+      const double a = e.pre[k].gain + change(0), c = e.pre[k].offset + change(1);
       // Isolation and class decisions must hold for decision_persistence: right after tau the
       // few post samples and a slightly misplaced tau make transient excursions of the estimates.
       isolation_run_[k] = wald > config_.isolation_threshold ? isolation_run_[k] + 1 : 0;
       // A channel the detector did not flag is isolated only on longer evidence: right after tau the
       // misfit of a slightly misplaced tau on the faulty channel leaks into the others' parameters.
-      const bool flagged = status_[k].state == ChannelState::kSuspected;
+      // Under a dither (gated) the detector's flag is no attribution: the recent-gain test of an excited
+      // channel also falls when another channel steps inside its short window, and the square wave
+      // of a dithered channel that stops responding leaks into the other's step. Every channel then
+      // needs the episode's own evidence for unflagged_persistence, on a tau searched again meanwhile.
+      const bool flagged = status_[k].state == ChannelState::kSuspected && !e.gated;
       if (!isolated_[k] && isolation_run_[k] >= (flagged ? persistence_len_ : unflagged_len_)) {
         isolated_[k] = true;
         if (status_[k].state != ChannelState::kSuspected) {  // isolated without having been detected
@@ -763,7 +830,7 @@ void EstimatorFdi::StepEpisode(double t) {
         Emit(FdiEvent::Kind::kIsolated, k, t);
       }
       if (isolated_[k]) {
-        Classify(k, t, a, c, cov, final_call);
+        Classify(k, t, a, c, cov, final_call, alt ? &*alt : nullptr);
       } else if (status_[k].state == ChannelState::kSuspected && post >= isolation_len_ &&
                  Last() - e.opened >= unflagged_len_ + steps_per_s_) {
         // Flagged by the detector, never isolated: not this channel. Back to its model in force (and no more probing).
@@ -778,7 +845,10 @@ void EstimatorFdi::StepEpisode(double t) {
   if (any_isolated && (e.refine_at < 0 || Last() == e.refine_at)) {
     const bool first = e.refine_at < 0;
     if (first) e.refine_at = Last() + steps_per_s_;
-    RefineChangeTime(first);
+    // Under a dither (gated) the detection comes a few samples after the change, too early to tell
+    // tau from an earlier excursion (often the one that raised the suspicion): the second search is full too.
+    RefineChangeTime(first || e.gated);
+    if (e.gated) PlaceAlternative();  // on the (possibly moved) window
   }
   // A detection that nothing explains within the isolation time is a false alarm: back to the model in force.
   const bool none_isolated = std::none_of(isolated_.begin(), isolated_.end(), [](bool b) { return b; });
@@ -818,7 +888,8 @@ void EstimatorFdi::CloseEpisode(double t) {
   imposed_.assign(m_, false);
 }
 
-void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call) {
+void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call,
+                            const AlternativeFit* alt) {
   const auto& cf = config_;
   // The class decision is a set of GLR tests on (a, c): the regression is linear and Gaussian, so
   // the profile likelihood of a hypothesis region R is the Mahalanobis distance D_R of (a, c) to
@@ -842,7 +913,26 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
   const double stuck_c = std::fabs(cs) >= cf.stuck_min ? cs : (cs >= 0 ? cf.stuck_min : -cf.stuck_min);
   const double outage_c = std::clamp(c0, -cf.stuck_min, cf.stuck_min);
   const double loe_a = std::clamp(a0, cf.lost_max, 1.0 - cf.loe_min);
-  const std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(s0, stuck_c)};
+  std::array<double, kClasses> d2 = {dist(1.0, 0.0), dist(loe_a, 0.0), dist(0.0, outage_c), dist(s0, stuck_c)};
+  double d2_zero = dist(0.0, 0.0);
+  if (alt) {
+    // The joint GLR over the two change times (AlternativeFit): a class is rejected only when it is
+    // rejected at both, each distance counted with its change time's excess rss. (a, c) and cov are
+    // those of the better-fitting tau; `alt` carries the other one.
+    const Eigen::Matrix2d Sa = cf.class_inflation * cf.class_inflation * alt->cov;
+    const Eigen::Matrix2d Sai = Sa.inverse();
+    auto dist_alt = [&](double ha, double hc) {
+      const Eigen::Vector2d e(alt->a - ha, alt->c - hc);
+      return e.dot(Sai * e);
+    };
+    const double ac0 = alt->c - Sa(1, 0) / Sa(0, 0) * alt->a, aa0 = alt->a - Sa(0, 1) / Sa(1, 1) * alt->c;
+    const double acs = alt->c - Sa(1, 0) / Sa(0, 0) * (alt->a - s0);
+    const double astuck_c = std::fabs(acs) >= cf.stuck_min ? acs : (acs >= 0 ? cf.stuck_min : -cf.stuck_min);
+    const std::array<double, kClasses> d2a = {dist_alt(1.0, 0.0), dist_alt(std::clamp(aa0, cf.lost_max, 1.0 - cf.loe_min), 0.0),
+                                              dist_alt(0.0, std::clamp(ac0, -cf.stuck_min, cf.stuck_min)), dist_alt(s0, astuck_c)};
+    for (int i = 0; i < kClasses; ++i) d2[i] = std::min(d2[i], alt->excess_rss + d2a[i]);
+    d2_zero = std::min(d2_zero, alt->excess_rss + dist_alt(0.0, 0.0));
+  }
   int open = 0, last_open = -1;
   ChannelStatus& st = status_[k];
   st.open.clear();
@@ -865,7 +955,6 @@ void EstimatorFdi::Classify(int k, double t, double a, double c, const Eigen::Ma
   // designer gets as it is. So a value frozen just above or below stuck_min is decided as soon as
   // it is a few sigma from 0, not at the episode's end.
   const bool lost_only = open == 2 && d2[kOutageClass] <= cf.class_chi2 && d2[kStuckClass] <= cf.class_chi2;
-  const double d2_zero = dist(0.0, 0.0);
   if (lost_only && d2_zero > cf.class_chi2) candidate = kStuckClass;
   class_run_[k] = candidate == class_candidate_[k] ? class_run_[k] + 1 : 1;
   class_candidate_[k] = candidate;

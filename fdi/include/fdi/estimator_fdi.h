@@ -94,6 +94,27 @@
 // u_commanded_prev. Without probing the FDI still classifies, from the closed loop's own
 // reaction to the fault.
 //
+// EXCITATION ON SUSPICION (excitation_threshold > 0, docs/design/fdi.md section 5.1). A channel
+// whose detector statistic exceeds excitation_threshold is dithered with ProbingSignal for
+// excitation_time while a recent-gain test (GainTest over excitation_window, one-sided) runs on it.
+// A FAULT DURING A DITHER: an episode opened while a channel was excited ("gated") comes a few
+// samples after the change, and two things then differ from a passive episode:
+// - attribution: the detector's flag is not taken as the faulty channel (the recent-gain test of a
+//   dithered channel also falls when the other channel steps inside its short window, and a
+//   dithered channel that stops responding leaves a square-wave misfit the step model projects onto
+//   the other channel): every channel needs unflagged_persistence of the episode's own Wald evidence;
+// - the change time: with so few post-change samples the search can place tau on an earlier
+//   excursion (often the one that raised the suspicion, about detection_post before it), the misfit
+//   of the real change then biases (a, c) (an LOE was reported stuck at 0.06 rad). Until a channel
+//   is isolated tau is searched again in full every decision_persistence, every search (and the
+//   second one, 1 s after the isolation, full too) also covers every sample of the detector's recent
+//   part at the detection, and the episode keeps a second fit at the best tau of that part
+//   (Episode::alt). Isolation and classes are then joint GLRs over both change times:
+//   D_R = min over tau in {tau_best, tau_alt} of (rss(tau) - min rss + D_R(tau)), and the same for
+//   the Wald statistic: a class is rejected only when both change times reject it, so a class that
+//   depends on which of the two is true stays open (ambiguous) instead of being guessed.
+// An episode opened with no dither on runs exactly as before (bit for bit).
+//
 // Confidence of a classification: 2 Phi(z) - 1 where z is the square root of the smallest D of
 // the rejected classes, scaled down when xi_M was clipped.
 //
@@ -280,7 +301,24 @@ class EstimatorFdi {
     int refine_at = -1;          // absolute index of the second tau refinement (-1: none isolated yet)
     std::vector<Nominal> pre;    // nominal models before tau
     OutputErrorRegression regression;
+    /// Opened while a dither was on (excitation on suspicion): the detection came a few samples
+    /// after the change, too soon for the change-time search to tell it from an earlier excursion
+    /// (often the one that raised the suspicion). Such an episode keeps a second fit, `alt`, at the
+    /// best tau within the detector's recent part at the detection (alt_tau, on the same window), and
+    /// its isolation and class tests are joint over both taus.
+    bool gated = false;
+    int alt_tau = -1;
+    std::optional<OutputErrorRegression> alt;
   };
+  /// The other change time's estimate of a channel (a, c), its covariance and that tau's rss in
+  /// excess of the better one: a class is rejected only if it is rejected at both taus (joint GLR).
+  struct AlternativeFit {
+    double a, c;
+    Eigen::Matrix2d cov;
+    double excess_rss;
+  };
+  /// The gated episode's alternative fit (Episode::alt), placed anew after every change-time search.
+  void PlaceAlternative();
   enum class Model { kDetector, kEpisode, kGain };
   int Index(int absolute) const { return absolute - first_; }
   int Last() const { return first_ + static_cast<int>(t_.size()) - 1; }
@@ -332,9 +370,9 @@ class EstimatorFdi {
   void Detect(double t);
   /// The change time: the search over change_search (and at least back to `oldest`, an absolute
   /// index), repeated over change_search_max when its best lies at the far end.
-  int EstimateChangeTime(int oldest = std::numeric_limits<int>::max()) const;
+  int EstimateChangeTime(int oldest = std::numeric_limits<int>::max(), int detected_at = -1) const;
   /// The change-point search over the last `len` samples; *lowest: the oldest tau it could return.
-  int SearchChangeTime(int len, int* lowest) const;
+  int SearchChangeTime(int len, int* lowest, int detected_at = -1) const;
   /// The rss of the episode regression over samples [start, end] for each change time in `taus`
   /// (nullopt where the normal matrix is singular), equal to the bit to Build(...).Solve() per tau.
   /// Samples before tau follow the model in force whatever tau is, so that part is accumulated once
@@ -351,7 +389,8 @@ class EstimatorFdi {
   void CloseEpisode(double t);
   Nominal InForceNominal(int k) const;  // channel k's model in force as the detector assumes it
   void RestoreInForce(int k, double t);  // an undecided channel back to its model in force ("cleared")
-  void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call);
+  void Classify(int k, double t, double a, double c, const Eigen::Matrix2d& cov, bool final_call,
+                const AlternativeFit* alt = nullptr);
   void Decide(int k, double t, ChannelState state, double confidence, double gamma, double bound, double stuck);
   void Emit(FdiEvent::Kind kind, int k, double t);
   void CheckReport();

@@ -179,6 +179,59 @@ TEST(EstimatorFdi, ExcitationOnSuspicionRaisesNoAlarmOnHealthyMissions) {
   }
 }
 
+// A fault striking while the excitation on suspicion dithers a channel (fdi_bench's vehicles, ramp,
+// fault 20 s in; each case was classified wrongly before the episode accounted for the dither):
+// * stuck 0.3 of the bow plane while the stern plane is dithered, both noise levels: the stern
+//   plane's recent-gain test fell with the bow plane's step and the stern plane was isolated;
+// * LOE 0.3 / 0.5 and an outage of the stern plane, its own dither begun 0.1 s before: the change
+//   time was placed on the excursion that raised the suspicion, 1.15 s early, and the fault was
+//   reported stuck at 0.06 (LOE) or the healthy bow plane isolated.
+// Each must be attributed to the right channel and classified right, or left open: never guessed.
+struct DitherCase {
+  const char* name;
+  int actuator;
+  InjectedFault::Type type;
+  double effectiveness;
+  std::optional<double> stuck;
+  std::uint64_t seed;
+  bool high_noise;
+};
+class FaultDuringADither : public ::testing::TestWithParam<DitherCase> {};
+TEST_P(FaultDuringADither, IsAttributedToItsChannelOrLeftOpen) {
+  const DitherCase& dc = GetParam();
+  EstimatorFdiConfig on;
+  on.excitation_threshold = 2.5;
+  on.probe_snr = 1.25;
+  sim::SimConfig config;
+  config.seed = dc.seed;
+  config.noise_std = dc.high_noise ? HighNoiseStd() : DefaultNoiseStd();
+  config.faults = {Fault(120.0, dc.actuator, dc.type, dc.effectiveness, dc.stuck)};
+  const auto record = sim::RunClosedLoop(config, on);
+  ExpectReportsValid(record);
+  // The case is what it says: a dither was on when the fault struck.
+  bool dithered = false;
+  for (const auto& e : record.events)
+    if (e.kind == FdiEvent::Kind::kDetected && e.status.t_excited >= 0 && e.status.t_excited <= 120.0 + 1e-9) dithered = true;
+  EXPECT_TRUE(dithered) << dc.name;
+  const auto o = sim::Evaluate(record, config, 0);
+  EXPECT_FALSE(o.wrong_channel) << dc.name;
+  // Right, or no class at all (open): never another class.
+  if (o.final_estimate) {
+    EXPECT_TRUE(o.classified_right) << dc.name << ": reported " << fdir::supervisor_free::ToString(o.final_estimate->type);
+  }
+  if (o.final_estimate && dc.type == InjectedFault::Type::kLoe) {
+    EXPECT_LE(o.severity_error, o.bound) << dc.name;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(
+    Excitation, FaultDuringADither,
+    ::testing::Values(DitherCase{"stuck03_bow_stern_dithered", 1, InjectedFault::Type::kStuck, 1.0, 0.3, 108, false},
+                      DitherCase{"stuck05_bow_stern_dithered_3x", 1, InjectedFault::Type::kStuck, 1.0, 0.5, 108, true},
+                      DitherCase{"loe03_stern_own_dither", 2, InjectedFault::Type::kLoe, 0.3, std::nullopt, 102, false},
+                      DitherCase{"loe05_stern_own_dither", 2, InjectedFault::Type::kLoe, 0.5, std::nullopt, 102, false},
+                      DitherCase{"outage_stern_own_dither_3x", 2, InjectedFault::Type::kOutage, 1.0, std::nullopt, 102, true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 TEST(EstimatorFdi, ConcurrentFaultsOnBothChannels) {
   sim::SimConfig config;
   config.faults = {Fault(120.0, 2, InjectedFault::Type::kOutage), Fault(120.0, 1, InjectedFault::Type::kLoe, 0.5)};
