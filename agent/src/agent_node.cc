@@ -893,9 +893,6 @@ int AgentNode::Run() {
 }
 
 void AgentNode::Persist(const std::string& out_dir, bool rejoin) {
-  if (scenario_.topology.Switching())
-    throw std::invalid_argument("--persist: a restart is not supported under a switching topology (topology.graphs): the "
-                                "neighbour sets an agent followed are not persisted");
   state_dir_ = out_dir;
   who_ = {id_, participant_->run_id(), n_, m_};
   if (!rejoin) {
@@ -933,6 +930,11 @@ void AgentNode::Commit(const transport::Command& c, const transport::Telemetry& 
   record_.command = c;
   record_.telemetry = t;
   record_.fdir_reports = fdir_reports_published_;
+  if (neighbour_set_reader_) {
+    // Switching: what it follows of the graph, when it changed (neighbour sets, readers, counts).
+    FollowedTopology now{inbox_.Followed(), {reader_from_step_.begin(), reader_from_step_.end()}};
+    if (!followed_ || *followed_ != now) record_.followed = followed_ = std::move(now);
+  }
   record_.wall_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count();
   journal_->Append(record_);
@@ -973,6 +975,7 @@ void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& ch
     }
     ApplyTeamCommits(m);   // a cooperative decision of an earlier step acts from this one
     ComputeAndPublish(m);  // replay_ set: nothing is sent, the journal's inputs are used
+    if (r.followed) followed_ = r.followed;
     if (replay_adoption_ != r.adoptions.size())
       throw RejoinError(fmt::format("agent journal {}: step {}: {} team decisions recorded, {} replayed", file, m.step,
                                     r.adoptions.size(), replay_adoption_));
@@ -1003,6 +1006,35 @@ void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& ch
   replay_ = nullptr;
   record_ = JournalStep{};
   early_.reset();
+  if (neighbour_set_reader_) {
+    if (!followed_)
+      throw RejoinError(fmt::format("agent journal {}: no record holds the neighbour sets this vehicle followed (a "
+                                    "switching topology)", file));
+    RestoreFollowed(*followed_, journal.steps.back().measurement.step);
+  }
+}
+
+void AgentNode::RestoreFollowed(const FollowedTopology& f, long last) {
+  try {
+    inbox_.Restore(f.inbox);
+  } catch (const std::invalid_argument& e) {
+    throw RejoinError(fmt::format("agent journal {}: the neighbour sets followed: {}", JournalPath(state_dir_, id_), e.what()));
+  }
+  inbox_.DropLost(topology_lost_);
+  reader_from_step_ = {f.reader_from_step.begin(), f.reader_from_step.end()};
+  auto listed = [](const std::vector<int>& ids, int j) { return std::find(ids.begin(), ids.end(), j) != ids.end(); };
+  std::erase_if(state_readers_, [&](const auto& entry) { return !listed(f.inbox.states, entry.first); });
+  std::erase_if(fdir_readers_, [&](const auto& entry) { return !listed(f.inbox.fdir, entry.first); });
+  for (int j : f.inbox.states)
+    if (!state_readers_.count(j))
+      state_readers_[j] = participant_->CreateReader<transport::VehicleState>(transport::StateTopic(j));
+  for (int j : f.inbox.fdir)
+    if (!fdir_readers_.count(j)) fdir_readers_[j] = participant_->CreateReader<transport::FdirStatus>(transport::FdirStatusTopic(j));
+  subscribed_for_ = last + 1;  // the previous process subscribed for the next step before its command
+  const NeighbourSet* in_force = inbox_.tracker().InForce();
+  spdlog::info("vehicle {}: follows graph {} as the previous process left it after step {}: in-neighbours{}{}; "
+               "subscribed to{}", id_, in_force ? in_force->seq : -1, last, List(inbox_.neighbourhood().in_neighbours),
+               inbox_.neighbourhood().pinned ? ", pinned" : "", List(f.inbox.states));
 }
 
 void AgentNode::AnnounceRejoin() {
@@ -1029,8 +1061,11 @@ bool AgentNode::Rejoin() {
       if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
     for (const auto& [source, reader] : fdir_readers_)
       if (!(lost & (uint64_t{1} << source)) && reader->MatchedWriters() < 1) return false;
-    if (state_writer_ && state_writer_->MatchedReaders() < view_.listeners - lost_count) return false;
-    if (fdir_writer_ && fdir_writer_->MatchedReaders() < view_.listeners + 1 - lost_count) return false;
+    // Switching: the listeners now are not step 0's (view_.listeners), and no vehicle knows
+    // another's neighbour set; a listener matched late still gets the newest states (transient-local).
+    const int listeners = neighbour_set_reader_ ? 0 : view_.listeners - lost_count;
+    if (state_writer_ && state_writer_->MatchedReaders() < listeners) return false;
+    if (fdir_writer_ && fdir_writer_->MatchedReaders() < listeners + 1) return false;
     if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
     return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
            status_writer_->MatchedReaders() >= 1;

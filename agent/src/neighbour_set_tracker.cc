@@ -1,6 +1,8 @@
 #include "fdir/agent/neighbour_set_tracker.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "fdir/scenario/graph_in_force.h"
@@ -69,6 +71,36 @@ std::vector<int> NeighbourSetTracker::InNeighboursAround(long step, long lead) c
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+std::vector<NeighbourSet> NeighbourSetTracker::Stored() const {
+  std::vector<NeighbourSet> out;
+  for (const auto& [seq, set] : sets_) out.push_back(set);
+  return out;
+}
+
+std::vector<NeighbourSet> NeighbourSetTracker::PendingSets() const {
+  std::vector<NeighbourSet> out;
+  for (const auto& [seq, set] : pending_) out.push_back(set);
+  return out;
+}
+
+void NeighbourSetTracker::Restore(const std::vector<NeighbourSet>& stored, const std::vector<NeighbourSet>& pending,
+                                  int in_force) {
+  auto check = [](const NeighbourSet& set) {
+    for (int j : set.in_neighbours)
+      if (j < 0 || j >= transport::kMaxVehicles)
+        throw std::invalid_argument("neighbour set " + std::to_string(set.seq) + ": in-neighbour " + std::to_string(j) +
+                                    " (0 to " + std::to_string(transport::kMaxVehicles - 1) + ")");
+  };
+  std::map<int, NeighbourSet> sets, waiting;
+  for (const NeighbourSet& set : stored) check(set), sets[set.seq] = set;
+  for (const NeighbourSet& set : pending) check(set), waiting[set.seq] = set;
+  if (in_force >= 0 && !sets.count(in_force))
+    throw std::invalid_argument("neighbour set in force " + std::to_string(in_force) + " is not among the stored sets");
+  sets_ = std::move(sets);
+  pending_ = std::move(waiting);
+  in_force_ = in_force >= 0 ? std::optional<int>(in_force) : std::nullopt;
 }
 
 }  // namespace fdir::agent

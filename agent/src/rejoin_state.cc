@@ -19,7 +19,7 @@ namespace fdir::agent {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'D', 'I', 'R', 'J', 'R', 'N', '1'};
-constexpr uint32_t kJournalVersion = 2;  // 2: a team adoption carries its commit step
+constexpr uint32_t kJournalVersion = 3;  // 2: a team adoption carries its commit step; 3: the followed topology
 constexpr int kStateVersion = 1;
 constexpr const char* kStateFormat = "fdir-agent-state";
 constexpr int kMaxDimension = 256;     // rows, columns or length of a journaled matrix/vector
@@ -141,6 +141,111 @@ class In {
   size_t at_ = 0;
 };
 
+void EncodeIds(Out& out, const std::vector<int>& ids) {
+  std::vector<int32_t> wire(ids.begin(), ids.end());
+  out.List(wire);
+}
+
+std::vector<int> DecodeIds(In& in, const char* what) {
+  std::vector<int> ids;
+  for (int32_t id : in.List<int32_t>(what)) {
+    if (id < 0 || id >= transport::kMaxVehicles) in.Fail(fmt::format("{}: vehicle {} (0 to {})", what, id, transport::kMaxVehicles - 1));
+    ids.push_back(id);
+  }
+  if (ids.size() > static_cast<size_t>(transport::kMaxVehicles)) in.Fail(fmt::format("{}: {} vehicles", what, ids.size()));
+  return ids;
+}
+
+void EncodeSets(Out& out, const std::vector<NeighbourSet>& sets) {
+  out.Raw(static_cast<uint32_t>(sets.size()));
+  for (const NeighbourSet& set : sets) {
+    out.Raw(static_cast<int32_t>(set.seq));
+    out.Raw(static_cast<int64_t>(set.step_from));
+    out.Raw(set.t_switch);
+    out.Raw(static_cast<uint8_t>(set.pinned ? 1 : 0));
+    EncodeIds(out, set.in_neighbours);
+  }
+}
+
+std::vector<NeighbourSet> DecodeSets(In& in, const char* what) {
+  const auto count = in.Raw<uint32_t>(what);
+  if (count > 4096) in.Fail(fmt::format("{}: {} neighbour sets", what, count));
+  std::vector<NeighbourSet> sets;
+  for (uint32_t k = 0; k < count; ++k) {
+    NeighbourSet set;
+    set.seq = in.Raw<int32_t>("neighbour set seq");
+    set.step_from = static_cast<long>(in.Raw<int64_t>("neighbour set step_from"));
+    set.t_switch = in.Raw<double>("neighbour set t_switch");
+    set.pinned = in.Raw<uint8_t>("neighbour set pinned") != 0;
+    set.in_neighbours = DecodeIds(in, "neighbour set in-neighbours");
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+void EncodeFollowed(Out& out, const FollowedTopology& f) {
+  EncodeSets(out, f.inbox.sets);
+  EncodeSets(out, f.inbox.pending);
+  out.Raw(static_cast<int32_t>(f.inbox.in_force));
+  out.Raw(static_cast<int32_t>(f.inbox.neighbourhood.graph_seq));
+  out.Raw(static_cast<uint8_t>(f.inbox.neighbourhood.pinned ? 1 : 0));
+  EncodeIds(out, f.inbox.neighbourhood.in_neighbours);
+  EncodeIds(out, f.inbox.states);
+  EncodeIds(out, f.inbox.fdir);
+  out.Raw(static_cast<uint32_t>(f.inbox.fdir_from.size()));
+  for (const auto& [source, step, base] : f.inbox.fdir_from) {
+    out.Raw(static_cast<int32_t>(source));
+    out.Raw(static_cast<int64_t>(step));
+    out.Raw(base);
+  }
+  out.Raw(static_cast<uint32_t>(f.inbox.fdir_taken.size()));
+  for (const auto& [source, taken] : f.inbox.fdir_taken) {
+    out.Raw(static_cast<int32_t>(source));
+    out.Raw(taken);
+  }
+  out.Raw(static_cast<uint32_t>(f.reader_from_step.size()));
+  for (const auto& [source, step] : f.reader_from_step) {
+    out.Raw(static_cast<int32_t>(source));
+    out.Raw(static_cast<int64_t>(step));
+  }
+}
+
+FollowedTopology DecodeFollowed(In& in) {
+  FollowedTopology f;
+  f.inbox.sets = DecodeSets(in, "followed neighbour sets");
+  f.inbox.pending = DecodeSets(in, "followed pending sets");
+  f.inbox.in_force = in.Raw<int32_t>("followed set in force");
+  f.inbox.neighbourhood.graph_seq = in.Raw<int32_t>("followed graph seq");
+  f.inbox.neighbourhood.pinned = in.Raw<uint8_t>("followed pinned") != 0;
+  f.inbox.neighbourhood.in_neighbours = DecodeIds(in, "followed in-neighbours");
+  f.inbox.states = DecodeIds(in, "followed state sources");
+  f.inbox.fdir = DecodeIds(in, "followed report sources");
+  auto source = [&](const char* what) {
+    const auto id = in.Raw<int32_t>(what);
+    if (id < 0 || id >= transport::kMaxVehicles) in.Fail(fmt::format("{}: vehicle {}", what, id));
+    return static_cast<int>(id);
+  };
+  auto count = [&](const char* what) {
+    const auto n = in.Raw<uint32_t>(what);
+    if (n > static_cast<uint32_t>(transport::kMaxVehicles)) in.Fail(fmt::format("{}: {} entries", what, n));
+    return n;
+  };
+  for (uint32_t k = 0, n = count("followed report counts"); k < n; ++k) {
+    const int id = source("followed report count source");
+    const auto step = static_cast<long>(in.Raw<int64_t>("followed report count step"));
+    f.inbox.fdir_from.emplace_back(id, step, in.Raw<int32_t>("followed report count base"));
+  }
+  for (uint32_t k = 0, n = count("followed reports taken"); k < n; ++k) {
+    const int id = source("followed reports taken source");
+    f.inbox.fdir_taken.emplace_back(id, in.Raw<int32_t>("followed reports taken"));
+  }
+  for (uint32_t k = 0, n = count("followed readers"); k < n; ++k) {
+    const int id = source("followed reader source");
+    f.reader_from_step.emplace_back(id, static_cast<long>(in.Raw<int64_t>("followed reader step")));
+  }
+  return f;
+}
+
 std::string Encode(const JournalStep& s) {
   Out out;
   out.Raw(s.measurement);
@@ -160,6 +265,8 @@ std::string Encode(const JournalStep& s) {
     out.Raw(a.team_margin);
     out.Raw(a.commit_step);
   }
+  out.Raw(static_cast<uint8_t>(s.followed ? 1 : 0));
+  if (s.followed) EncodeFollowed(out, *s.followed);
   out.Raw(s.input.t);
   out.Vector(s.input.x);
   out.Raw(static_cast<uint8_t>(s.input.x_leader ? 1 : 0));
@@ -197,6 +304,7 @@ JournalStep Decode(In& in) {
     a.commit_step = in.Raw<int64_t>("team commit step");
     s.adoptions.push_back(std::move(a));
   }
+  if (in.Raw<uint8_t>("followed topology")) s.followed = DecodeFollowed(in);
   s.input.t = in.Raw<double>("law input t");
   s.input.x = in.Vector("law input x");
   if (in.Raw<uint8_t>("law input x_leader")) s.input.x_leader = in.Vector("law input x_leader");

@@ -203,4 +203,32 @@ void StepInbox::Prune(long step) {
   for (auto& [source, box] : states_) box.erase(box.begin(), box.lower_bound(step));
 }
 
+FollowedGraph StepInbox::Followed() const {
+  FollowedGraph f;
+  f.sets = tracker_.Stored();
+  f.pending = tracker_.PendingSets();
+  f.in_force = tracker_.in_force_seq();
+  f.neighbourhood = neighbourhood_;
+  f.states = sources_.states;
+  f.fdir = sources_.fdir;
+  for (const auto& [source, from] : fdir_from_) f.fdir_from.emplace_back(source, from.first, from.second);
+  for (const auto& [source, taken] : fdir_taken_) f.fdir_taken.emplace_back(source, taken);
+  return f;
+}
+
+void StepInbox::Restore(const FollowedGraph& f) {
+  tracker_.Restore(f.sets, f.pending, f.in_force);
+  neighbourhood_ = f.neighbourhood;
+  neighbourhood_changed_ = false;
+  sources_.states = f.states;
+  sources_.fdir = f.fdir;
+  states_.clear();
+  newest_.clear();
+  fdir_pending_.clear();
+  fdir_from_.clear();
+  for (const auto& [source, step, base] : f.fdir_from) fdir_from_[source] = {step, base};
+  fdir_taken_.clear();
+  for (const auto& [source, taken] : f.fdir_taken) fdir_taken_[source] = taken;
+}
+
 }  // namespace fdir::agent

@@ -43,6 +43,10 @@ template <typename Plain>
 inline constexpr bool kTransientLocal = false;
 template <>
 inline constexpr bool kTransientLocal<VehicleState> = true;
+// Neighbour sets (keep all): a restarted agent's new reader gets every set the graph_switcher sent
+// its vehicle, in order, those sent while the agent was out included (docs/design/restart.md).
+template <>
+inline constexpr bool kTransientLocal<NeighbourSet> = true;
 
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {

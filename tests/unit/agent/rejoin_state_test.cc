@@ -100,12 +100,29 @@ TEST(RejoinState, JournalReadsBackBitForBit) {
     EXPECT_EQ(b.neighbour_reports.size(), 1u);
     EXPECT_EQ(b.fdir_reports, 2);
   }
-  // A rejoined agent continues the same journal after its last whole record.
+  // A rejoined agent continues the same journal after its last whole record; under a switching
+  // topology a record also holds what the agent follows of the graph (when it changed).
+  JournalStep switched = Step(3);
+  FollowedTopology f;
+  f.inbox.sets = {NeighbourSet{0, 0, 0.0, true, {1}}, NeighbourSet{1, 80, 4.0, false, {2, 4}}};
+  f.inbox.pending = {NeighbourSet{2, transport::kPendingStep, 9.5, false, {4}}};
+  f.inbox.in_force = 1;
+  f.inbox.neighbourhood = {1, false, {2, 4}};
+  f.inbox.states = {0, 2, 4};
+  f.inbox.fdir = {2, 4};
+  f.inbox.fdir_from = {{4, 80L, 3}};
+  f.inbox.fdir_taken = {{2, 1}, {4, 0}};
+  f.reader_from_step = {{0, 0L}, {2, 0L}, {4, 79L}};
+  switched.followed = f;
   {
     StepJournal journal(path, read.bytes);
-    journal.Append(Step(3));
+    journal.Append(switched);
   }
-  EXPECT_EQ(ReadJournal(path, kWho).steps.size(), 4u);
+  const JournalContents again = ReadJournal(path, kWho);
+  ASSERT_EQ(again.steps.size(), 4u);
+  EXPECT_FALSE(again.steps[2].followed.has_value());
+  ASSERT_TRUE(again.steps[3].followed.has_value());
+  EXPECT_EQ(*again.steps[3].followed, f);
 }
 
 TEST(RejoinState, TornLastRecordIsDroppedAndCorruptRecordRefused) {

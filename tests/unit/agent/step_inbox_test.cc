@@ -316,5 +316,52 @@ TEST(StepInbox, SourceNoLongerHeardIsForgotten) {
   EXPECT_EQ(inbox.heard(), (std::vector<int>{0, 3}));
 }
 
+// A restarted agent (rejoin_state.h): an inbox restored from what another followed after step 10
+// follows the graph as that one does from step 11 on: the same set in force, the same sources, the
+// same report counts (a fresh inbox built from the scenario's step-0 view would wait for the wrong
+// neighbours and count reports from scratch).
+TEST(StepInbox, RestoredFromWhatItFollowedItGoesOnAsTheOriginal) {
+  InboxSources sources = SwitchingSources();
+  sources.states = {0, 1};
+  sources.fdir = {1};
+  StepInbox original(2, sources, {0, false, {1}});
+  original.AddNeighbourSet(Set(0, 0, {1}, false));
+  original.AddNeighbourSet(Set(1, 10, {3}, true));
+  original.AddNeighbourSet(Set(2, transport::kPendingStep, {1, 3}, false));  // an operator switch, pending
+  original.SetHeard({0, 1, 3}, {1, 3});
+  original.AddState(0, State(0, 10));
+  original.AddState(3, State(3, 10, 5));
+  ASSERT_TRUE(original.Gaps(Step(10, 0, 1)).complete());
+  original.TakeFdir(10);
+  original.Prune(10);
+  const FollowedGraph followed = original.Followed();
+  EXPECT_EQ(followed.in_force, 1);
+  EXPECT_EQ(followed.pending.size(), 1u);
+  EXPECT_EQ(followed.neighbourhood, (Neighbourhood{1, true, {3}}));
+  ASSERT_EQ(followed.fdir_from.size(), 1u);
+  EXPECT_EQ(followed.fdir_from[0], std::make_tuple(3, 10L, 5));
+
+  StepInbox restored(2, sources, {0, false, {1}});
+  restored.Restore(followed);
+  EXPECT_EQ(restored.Followed(), followed);
+  EXPECT_EQ(restored.heard(), (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(restored.tracker().Pending(), std::vector<int>{2});
+  for (StepInbox* inbox : {&original, &restored}) {
+    inbox->Prune(10);
+    inbox->AddState(0, State(0, 11));
+    inbox->AddState(3, State(3, 11, 6));  // one report published during step 10
+    EXPECT_EQ(inbox->Gaps(Step(11, 0, 1)).fdir, std::vector<int>{3});
+    EXPECT_TRUE(inbox->AddFdir(3, ReportAt(3, 10), 2));
+    ASSERT_TRUE(inbox->Gaps(Step(11, 0, 1)).complete());
+    EXPECT_EQ(inbox->TakeFdir(11).size(), 1u);
+    EXPECT_EQ(inbox->neighbourhood(), (Neighbourhood{1, true, {3}}));
+  }
+  EXPECT_EQ(restored.Followed(), original.Followed());
+  // A set in force that is not among the stored ones is refused.
+  FollowedGraph bad = followed;
+  bad.in_force = 7;
+  EXPECT_THROW(restored.Restore(bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fdir::agent

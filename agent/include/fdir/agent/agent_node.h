@@ -71,9 +71,10 @@ class AgentNode {
   /// this agent from those files (the law and the FDI by replaying the journal, checked against
   /// the checkpoint): Run() then rejoins the running team at the step the plant is at instead of
   /// the start-up handshake.
+  /// Under a switching topology the journal also holds the neighbour sets followed and the
+  /// readers kept (FollowedTopology), and the rebuilt agent subscribes to its current neighbours.
   /// @throws RejoinError naming the file (missing, corrupt, another vehicle or run, a journal that
-  /// does not reproduce the checkpoint); std::invalid_argument under a switching topology (the
-  /// neighbour sets followed are not persisted).
+  /// does not reproduce the checkpoint).
   void Persist(const std::string& out_dir, bool rejoin);
 
  private:
@@ -232,6 +233,11 @@ class AgentNode {
   std::optional<JournalStep> resend_;        // rejoining: the last step replayed (command sent again)
   long rejoin_step_ = -1;                    // rejoined: the first step this process computes
   bool rejoin_confirmed_ = true;             // rejoined: a measurement of rejoin_step_ or later came
+  std::optional<FollowedTopology> followed_;  // switching: the last one journaled (or replayed)
+  /// Switching, rejoining: the inbox and the readers as the previous process left them after
+  /// step `last` (its last journaled FollowedTopology): the readers of the vehicles it no longer
+  /// heard are destroyed, those of the vehicles it heard created.
+  void RestoreFollowed(const FollowedTopology& followed, long last);
   std::chrono::steady_clock::time_point rejoin_sent_{};
 };
 

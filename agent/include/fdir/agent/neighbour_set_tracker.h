@@ -31,6 +31,7 @@ struct NeighbourSet {
   double t_switch = 0.0;
   bool pinned = false;             // receives the leader's state (g_i0 = 1)
   std::vector<int> in_neighbours;  // followers it receives from, as sent (ascending), leader excluded
+  bool operator==(const NeighbourSet&) const = default;
 };
 
 class NeighbourSetTracker {
@@ -63,6 +64,16 @@ class NeighbourSetTracker {
   /// step < step_from <= step + lead (announced next), and of every pending set. Empty when no
   /// set is stored.
   std::vector<int> InNeighboursAround(long step, long lead) const;
+
+  // --- a restarted agent (rejoin_state.h): what the tracker holds, and the same put back ---------
+  /// The stored sets (ascending seq), the pending ones (ascending seq), the seq in force (-1: none).
+  std::vector<NeighbourSet> Stored() const;
+  std::vector<NeighbourSet> PendingSets() const;
+  int in_force_seq() const { return in_force_.value_or(-1); }
+  /// Replaces everything held by what Stored, PendingSets and in_force_seq returned.
+  /// @throws std::invalid_argument when `in_force` (>= 0) is not among `stored`, or a set is of
+  /// another vehicle's size (in-neighbours outside 0..kMaxVehicles - 1).
+  void Restore(const std::vector<NeighbourSet>& stored, const std::vector<NeighbourSet>& pending, int in_force);
 
  private:
   int vehicle_;

@@ -35,6 +35,7 @@
 
 #include <Eigen/Dense>
 
+#include "fdir/agent/step_inbox.h"
 #include "fdir/agent/vehicle_law.h"
 #include "fdir/transport/messages.h"
 #include "supervisor_free/reconfiguration.h"
@@ -73,12 +74,23 @@ struct TeamAdoption {
   supervisor_free::ReconfigurationResult ToResult() const;
 };
 
+/// Switching topology (topology.graphs): what the agent follows of the graph after a step, the
+/// graph_switcher's neighbour sets (each with the step it acts from, the one in force) and the
+/// readers it keeps (whom it hears, from which step, how its neighbours' FDIR reports are counted).
+/// A rejoining agent puts back the last one journaled and subscribes to the vehicles it names.
+struct FollowedTopology {
+  FollowedGraph inbox;                                 ///< StepInbox::Followed
+  std::vector<std::pair<int, long>> reader_from_step;  ///< per state reader: the step it was created for
+  bool operator==(const FollowedTopology&) const = default;
+};
+
 /// One computed step: every input of the law and the fault monitor, and what was sent.
 struct JournalStep {
   transport::Measurement measurement;
   std::vector<transport::FdirStatus> neighbour_reports;  ///< taken from the inbox for this step
   std::vector<transport::FaultApplied> fault_records;    ///< handed to the fault monitor
   std::vector<TeamAdoption> adoptions;                   ///< team decisions adopted, in order
+  std::optional<FollowedTopology> followed;              ///< switching: when it changed at this step
   LawInput input;                                        ///< what VehicleLaw::Step got
   transport::Command command;
   transport::Telemetry telemetry;

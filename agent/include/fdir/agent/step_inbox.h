@@ -31,6 +31,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -53,6 +54,21 @@ struct Neighbourhood {
   int graph_seq = 0;
   bool pinned = false;             ///< hears the leader's state (g_i0 = 1)
   std::vector<int> in_neighbours;  ///< followers whose states enter the consensus error
+  bool operator==(const Neighbourhood&) const = default;
+};
+
+/// Switching topology: what the inbox follows of the graph, the part of it that does not come from
+/// the step's data (a restarted agent's journal keeps it: rejoin_state.h, docs/design/restart.md).
+struct FollowedGraph {
+  std::vector<NeighbourSet> sets;     ///< the tracker's stored sets, ascending seq (step_from: when each acts)
+  std::vector<NeighbourSet> pending;  ///< operator switches awaiting their step
+  int in_force = -1;                  ///< seq of the set in force (-1: none yet)
+  Neighbourhood neighbourhood;        ///< the in-neighbours in force
+  std::vector<int> states, fdir;      ///< the sources heard (InboxSources::states, fdir)
+  /// Per follower whose reports count from a step on: (source, first step waited, its fdir_reports then).
+  std::vector<std::tuple<int, long, int32_t>> fdir_from;
+  std::vector<std::pair<int, int32_t>> fdir_taken;  ///< per source, reports applied (counted) so far
+  bool operator==(const FollowedGraph&) const = default;
 };
 
 /// What is still missing for a step (all empty/false: the step may be computed).
@@ -130,6 +146,12 @@ class StepInbox {
   /// count as taken, so the barrier waits only for those published after them.
   void CountTaken(int source, int32_t count);
   void CountFaultRecordsTaken(int32_t records) { fault_log_taken_ += records; }
+  /// Switching topology: what the inbox follows of the graph (FollowedGraph).
+  FollowedGraph Followed() const;
+  /// A restarted agent, after its replay: puts back what the previous process followed after its
+  /// last journaled step (the states and reports received are those of the new readers).
+  /// @throws std::invalid_argument as NeighbourSetTracker::Restore.
+  void Restore(const FollowedGraph& followed);
 
   bool dropped(int source) const { return dropped_.count(source) > 0; }
   bool skipped(int source, long step) const {
