@@ -963,8 +963,10 @@ void AgentNode::WriteCheckpointNow(long step) {
 
 void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& checkpoint) {
   const std::string file = JournalPath(state_dir_, id_);
+  std::map<int, std::vector<transport::FdirStatus>> taken;  // per neighbour, the reports applied
   for (size_t i = 0; i < journal.steps.size(); ++i) {
     const JournalStep& r = journal.steps[i];
+    for (const transport::FdirStatus& f : r.neighbour_reports) taken[f.vehicle].push_back(f);
     replay_ = &r;
     replay_adoption_ = 0;
     const transport::Measurement& m = r.measurement;
@@ -1012,6 +1014,8 @@ void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& ch
                                     "switching topology)", file));
     RestoreFollowed(*followed_, journal.steps.back().measurement.step);
   }
+  // The neighbours' report writers hand the new readers every report again (transient-local).
+  for (auto& [source, reports] : taken) inbox_.TakenBefore(source, std::move(reports));
 }
 
 void AgentNode::RestoreFollowed(const FollowedTopology& f, long last) {

@@ -1,8 +1,19 @@
 #include "fdir/agent/step_inbox.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace fdir::agent {
+namespace {
+/// The same report, bit for bit (what it says; not the transport's fields).
+bool SameReport(const transport::FdirStatus& a, const transport::FdirStatus& b) {
+  auto bits = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  return a.vehicle == b.vehicle && a.step == b.step && bits(a.t, b.t) && a.event == b.event && a.m == b.m && a.n == b.n &&
+         a.certified == b.certified && a.team_state == b.team_state && a.design_mode == b.design_mode &&
+         bits(a.fault_type, b.fault_type) && bits(a.effectiveness, b.effectiveness) && bits(a.K, b.K) &&
+         bits(a.t_fault, b.t_fault) && bits(a.t_detected, b.t_detected) && bits(a.certificate, b.certificate);
+}
+}  // namespace
 
 StepInbox::StepInbox(int self, InboxSources sources, Neighbourhood initial)
     : self_(self), sources_(std::move(sources)), neighbourhood_(std::move(initial)), tracker_(self) {}
@@ -64,6 +75,14 @@ bool StepInbox::AddFdir(int source, const transport::FdirStatus& status, int inp
   if (status.vehicle != source || status.n <= 0 || status.n > transport::kMaxStates || status.m != inputs) return false;
   if (std::find(sources_.fdir.begin(), sources_.fdir.end(), source) == sources_.fdir.end()) return false;
   if (const auto from = fdir_from_.find(source); from != fdir_from_.end() && status.step < from->second.first) return false;
+  if (const auto before = taken_before_.find(source); before != taken_before_.end()) {
+    auto& box = before->second;
+    const auto again = std::find_if(box.begin(), box.end(), [&](const transport::FdirStatus& f) { return SameReport(f, status); });
+    if (again != box.end()) {
+      box.erase(again);
+      return false;
+    }
+  }
   fdir_pending_[source].push_back(status);
   return true;
 }
@@ -201,6 +220,10 @@ std::vector<std::pair<int, int32_t>> StepInbox::GiveUpMissingReports(long step) 
 void StepInbox::Prune(long step) {
   pruned_before_ = std::max(pruned_before_, step);
   for (auto& [source, box] : states_) box.erase(box.begin(), box.lower_bound(step));
+}
+
+void StepInbox::TakenBefore(int source, std::vector<transport::FdirStatus> taken) {
+  taken_before_[source] = {taken.begin(), taken.end()};
 }
 
 FollowedGraph StepInbox::Followed() const {

@@ -23,12 +23,16 @@ namespace fdir::monitor {
 namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+std::tuple<int, int64_t, int32_t, double, int32_t> ReportKey(const transport::FdirStatus& r) {
+  return {r.vehicle, r.step, r.event, r.t, r.team_state};
+}
 }  // namespace
 
 MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, MonitorOptions options)
     : scenario_(scenario), participant_(participant), options_(std::move(options)), out_dir_(options_.out_dir), record_(scenario) {
   std::filesystem::create_directories(out_dir_);
   if (options_.resume) resumed_ = LoadEvents(out_dir_ + "/events.jsonl", &record_);
+  for (const transport::FdirStatus& r : record_.fdir_reports()) logged_reports_.insert(ReportKey(r));
   lost_mask_ = resumed_.lost_mask;
   events_ = std::make_unique<EventLog>(out_dir_ + "/events.jsonl", options_.resume);
   trajectory_ = std::make_unique<TrajectoryStream>(&record_, out_dir_ + "/trajectory.csv", options_.resume);
@@ -93,6 +97,10 @@ void MonitorNode::Drain() {
   transport::FdirStatus fdir;
   for (auto& reader : fdir_readers_)
     while (reader->Take(&fdir)) {
+      if (const auto logged = logged_reports_.find(ReportKey(fdir)); logged != logged_reports_.end()) {
+        logged_reports_.erase(logged);  // logged before the monitor was killed
+        continue;
+      }
       try {
         record_.Add(fdir);
         events_->Fdir(fdir);

@@ -47,6 +47,11 @@ inline constexpr bool kTransientLocal<VehicleState> = true;
 // its vehicle, in order, those sent while the agent was out included (docs/design/restart.md).
 template <>
 inline constexpr bool kTransientLocal<NeighbourSet> = true;
+// FDIR reports (keep all, a few per vehicle and fault): a restarted agent's new reader gets the
+// reports its neighbours wrote while it was out (it ignores those its previous process applied),
+// and so does a restarted monitor (it ignores those it had logged).
+template <>
+inline constexpr bool kTransientLocal<FdirStatus> = true;
 
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {

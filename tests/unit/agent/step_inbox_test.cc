@@ -190,6 +190,39 @@ TEST(StepInbox, RestartedAgentCountsTakenReportsAndGivesUpOnesThatNeverCome) {
   EXPECT_TRUE(inbox.GiveUpMissingReports(42).empty());
 }
 
+// FDIR report writers are transient-local: a restarted agent's new reader gets every report again,
+// those its previous process applied (ignored, TakenBefore), the one pending when it died and the one
+// published while it was out (both applied, in order, as by the previous process).
+TEST(StepInbox, RestartedAgentIgnoresReportsAppliedBeforeAndGetsTheOnesSentWhileOut) {
+  auto report = [](long step, int32_t event) {
+    transport::FdirStatus s = Report(1, event);
+    s.step = step;
+    s.t = 0.05 * static_cast<double>(step);
+    return s;
+  };
+  const transport::FdirStatus first = report(10, transport::kFdirDetected), second = report(12, transport::kFdirReconfigured);
+  const transport::FdirStatus pending = report(39, transport::kFdirDetected), while_out = report(40, transport::kFdirReconfigured);
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.CountTaken(1, 2);  // the replay: the previous process applied vehicle 1's first two reports
+  inbox.TakenBefore(1, {first, second});
+  for (const transport::FdirStatus& r : {first, second, pending, while_out}) inbox.AddFdir(1, r, 2);  // the history
+  inbox.AddState(0, State(0, 41));
+  inbox.AddState(1, State(1, 41, 4));
+  ASSERT_TRUE(inbox.Gaps(Step(41)).complete());  // nothing to wait for: no report is given up
+  const auto taken = inbox.TakeFdir(41);
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken[0].step, 39);
+  EXPECT_EQ(taken[1].step, 40);
+  // Without TakenBefore the history would be applied again: four reports, the first two twice.
+  StepInbox naive(2, Sources(), {0, true, {1}});
+  naive.CountTaken(1, 2);
+  for (const transport::FdirStatus& r : {first, second, pending, while_out}) naive.AddFdir(1, r, 2);
+  naive.AddState(0, State(0, 41));
+  naive.AddState(1, State(1, 41, 4));
+  ASSERT_TRUE(naive.Gaps(Step(41)).complete());
+  EXPECT_EQ(naive.TakeFdir(41)[0].step, 10);
+}
+
 TEST(StepInbox, OracleWaitsForThePlantsFaultLog) {
   StepInbox inbox(2, Sources(true), {0, true, {1}});
   inbox.AddState(0, State(0, 5));

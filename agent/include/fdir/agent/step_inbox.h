@@ -91,7 +91,8 @@ class StepInbox {
   /// topic's, a source not heard, a step already computed (late).
   bool AddState(int source, const transport::VehicleState& state);
   /// An FDIR report of `source`, whose model has `inputs` actuators. Ignored: another sender,
-  /// a source not in InboxSources::fdir, a malformed report (n outside 1..kMaxStates, m != inputs).
+  /// a source not in InboxSources::fdir, a malformed report (n outside 1..kMaxStates, m != inputs),
+  /// a report the previous process of a restarted agent took (TakenBefore).
   bool AddFdir(int source, const transport::FdirStatus& status, int inputs);
   /// A plant fault-log record. Ignored: another vehicle's.
   bool AddFaultRecord(const transport::FaultApplied& record);
@@ -146,6 +147,11 @@ class StepInbox {
   /// count as taken, so the barrier waits only for those published after them.
   void CountTaken(int source, int32_t count);
   void CountFaultRecordsTaken(int32_t records) { fault_log_taken_ += records; }
+  /// A restarted agent: the FDIR reports of `source` its previous process took (the journal's, in
+  /// order). FDIR report writers are transient-local (they hand a new reader every report they
+  /// wrote): a report equal to one of these, bit for bit, is one the previous process applied, and
+  /// AddFdir ignores it, once; the others (pending when it died, or sent while it was out) count.
+  void TakenBefore(int source, std::vector<transport::FdirStatus> taken);
   /// Switching topology: what the inbox follows of the graph (FollowedGraph).
   FollowedGraph Followed() const;
   /// A restarted agent, after its replay: puts back what the previous process followed after its
@@ -179,6 +185,7 @@ class StepInbox {
   std::map<int, std::deque<transport::FdirStatus>> fdir_pending_;  // per source, not yet applied
   std::map<int, int32_t> fdir_taken_;                               // per source, applied so far
   std::map<int, std::pair<long, int32_t>> fdir_from_;               // switching: (first step, fdir_reports then)
+  std::map<int, std::deque<transport::FdirStatus>> taken_before_;  // restarted: applied by the previous process
   std::deque<transport::FaultApplied> fault_log_;                  // received, not yet taken
   int32_t fault_log_taken_ = 0;
 };

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <set>
+#include <tuple>
 #include <memory>
 #include <vector>
 #include <string>
@@ -50,6 +51,9 @@ class MonitorNode {
   const std::string& out_dir_;
   RunRecord record_;
   ResumedEvents resumed_;
+  /// Resumed: the FDIR reports the killed monitor had logged (vehicle, step, event, t, team state).
+  /// The report writers hand a new reader every report (transient-local); these are not logged again.
+  std::multiset<std::tuple<int, int64_t, int32_t, double, int32_t>> logged_reports_;
   std::unique_ptr<EventLog> events_;
   std::unique_ptr<TrajectoryStream> trajectory_;
   std::vector<StepGap> gaps_;
