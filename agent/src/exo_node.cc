@@ -1,6 +1,8 @@
 #include "fdir/agent/exo_node.h"
 
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -39,21 +41,50 @@ bool ExoNode::Ready() const {
          state_writer_->MatchedReaders() >= listeners_ && status_writer_->MatchedReaders() >= 1;
 }
 
+void ExoNode::Publish(long step, double t) {
+  // w(t_k) of the plant's step k: the pinned vehicles wait for exactly this step (lockstep).
+  const SharedState shared = law_->Share(Eigen::VectorXd(), t);
+  transport::VehicleState s;
+  s.vehicle = id_;
+  s.step = step;
+  s.t = t;
+  s.n = static_cast<int32_t>(shared.x.size());
+  runtime::CopyTo(shared.x, &s.x);
+  state_writer_->Write(s);
+}
+
 int ExoNode::Run() {
   auto next_announce = Clock::now();
   bool running = false;
+  // Rejoining: the step the plant is at (its tick may have been sent while no exo process was up).
+  std::optional<std::pair<long, double>> plant_at;
+  const auto rejoin_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(scenario_.timing.lost_timeout));
   while (!running) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
       plant_watch_.Heard();
-      if (run.state == transport::kRunning) running = true;
+      if (run.state == transport::kRunning && !rejoin_) running = true;
+      if (rejoin_ && (run.state == transport::kRunning || run.state == transport::kHeld)) plant_at.emplace(run.step, run.t);
       if (run.state == transport::kAborted || run.state == transport::kFinished) {
         spdlog::error("exo node {}: the run did not start (aborted)", id_);
         return exit_code::kFailed;
       }
     }
-    if (!running && Clock::now() >= next_announce && Ready()) {
+    if (rejoin_ && plant_at && Ready()) {
+      Publish(plant_at->first, plant_at->second);  // a duplicate of a state published before is harmless
+      spdlog::info("exo node {}: rejoined the running team at step {} (t = {:.3f} s): w(t) published again", id_,
+                   plant_at->first, plant_at->second);
+      running = true;
+      break;
+    }
+    if (rejoin_ && Clock::now() > rejoin_deadline) {
+      spdlog::error("exo node {}: cannot rejoin: {} within lost_timeout = {} s", id_,
+                    plant_at ? "not every endpoint matched" : "no running plant heard", scenario_.timing.lost_timeout);
+      return exit_code::kFailed;
+    }
+    if (!rejoin_ && !running && Clock::now() >= next_announce && Ready()) {
       transport::ParticipantStatus status;
       status.vehicle = id_;
       status.state = transport::kReady;
@@ -69,19 +100,23 @@ int ExoNode::Run() {
   const int matched_at_start = state_writer_->MatchedReaders();  // the vehicles may leave before the end
   long published = 0;
   int exit = -1;
+  // Rejoined: kRejoined to the plant (it then waits for the dead process's readers no longer than
+  // for a restarted agent's), a few times: a volatile sample can precede the plant's match.
+  const auto announce_until = Clock::now() + 2s;
+  auto next_rejoin_announce = Clock::now();
   while (exit < 0) {
     if (runtime::ShutdownRequested()) return exit_code::kFailed;
+    if (rejoin_ && plant_at && Clock::now() >= next_rejoin_announce && Clock::now() < announce_until) {
+      transport::ParticipantStatus status;
+      status.vehicle = id_;
+      status.state = transport::kRejoined;
+      status.graph_seq = static_cast<int32_t>(plant_at->first);
+      status_writer_->Write(status);
+      next_rejoin_announce = Clock::now() + 200ms;
+    }
     transport::Measurement tick;
     while (tick_reader_->Take(&tick)) {
-      // w(t_k) of the plant's step k: the pinned vehicles wait for exactly this step (lockstep).
-      const SharedState shared = law_->Share(Eigen::VectorXd(), tick.t);
-      transport::VehicleState s;
-      s.vehicle = id_;
-      s.step = tick.step;
-      s.t = tick.t;
-      s.n = static_cast<int32_t>(shared.x.size());
-      runtime::CopyTo(shared.x, &s.x);
-      state_writer_->Write(s);
+      Publish(tick.step, tick.t);
       ++published;
     }
     transport::RunStatus run;

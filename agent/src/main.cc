@@ -24,14 +24,15 @@ int main(int argc, char** argv) {
                              "DIR/agent_state/vehicle_<id>.{journal,state}, so that a killed agent can be restarted");
         app.add_flag("--rejoin", rejoin,
                      "start from the state --persist wrote (same --run-id): rebuild the agent and rejoin the running team "
-                     "at the step the plant is at (docs/design/restart.md)");
+                     "at the step the plant is at (docs/design/restart.md); the exo node (chapter 6) needs no --persist");
       },
       [&] { return std::to_string(vehicle); }};
   return runtime::RunProcessMain(argc, argv, spec, [&](const runtime::ProcessContext& c) {
-    if (rejoin && persist_dir.empty()) throw runtime::UsageError("--rejoin: needs --persist DIR (the run's output folder)");
     if (c.scenario.exo && vehicle == c.scenario.exo->id) {  // chapter 6: the exo-system's process
+      // Its state is a function of time: --rejoin needs no files, and it persists nothing.
       if (!persist_dir.empty())
-        throw runtime::UsageError("--persist: the exo node (vehicle " + std::to_string(vehicle) + ") has no restart");
+        throw runtime::UsageError("--persist: the exo node (vehicle " + std::to_string(vehicle) +
+                                  ") persists nothing (its state is a function of time); restart it with --rejoin alone");
       std::optional<agent::ExoNode> exo;
       try {
         exo.emplace(c.scenario, &c.participant);
@@ -39,8 +40,10 @@ int main(int argc, char** argv) {
         runtime::ReportStartupFailure(c.participant, vehicle, e.what());
         throw runtime::StartupFailure(std::string("exo node ") + std::to_string(vehicle) + " cannot start: " + e.what());
       }
+      if (rejoin) exo->SetRejoin();
       return exo->Run();
     }
+    if (rejoin && persist_dir.empty()) throw runtime::UsageError("--rejoin: needs --persist DIR (the run's output folder)");
     if (!c.scenario.HasVehicle(vehicle))
       throw runtime::UsageError("--vehicle: " + std::to_string(vehicle) + " is not a vehicle of scenario '" +
                                 c.scenario.name + "'");

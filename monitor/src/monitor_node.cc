@@ -61,7 +61,9 @@ void MonitorNode::Drain() {
   // the telemetry, whose newest step and time mark the outage's start.
   transport::ParticipantStatus status;
   while (participant_reader_->Take(&status)) {
-    if (status.state != transport::kRejoined || !rejoins_seen_.insert({status.vehicle, status.graph_seq}).second) continue;
+    if (status.state != transport::kRejoined || !scenario_.HasVehicle(status.vehicle) ||  // not the exo node
+        !rejoins_seen_.insert({status.vehicle, status.graph_seq}).second)
+      continue;
     Rejoin r;
     r.vehicle = status.vehicle;
     r.step = status.graph_seq;

@@ -107,6 +107,14 @@ void PlantNode::StopHeartbeat() {
 void PlantNode::DrainParticipants() {
   transport::ParticipantStatus status;
   while (participant_reader_->Take(&status)) {
+    // A restarted exo node (chapter 6): no vehicle of the plant; its dead process's readers only
+    // make the end of the run wait as for a restarted agent's.
+    if (status.state == transport::kRejoined && scenario_.exo && status.vehicle == scenario_.exo->id) {
+      if (rejoin_logged_.insert({status.vehicle, status.graph_seq}).second)
+        spdlog::info("exo node {} rejoined (restarted) at step {} while the plant is at step {}", status.vehicle,
+                     status.graph_seq, plant_.step());
+      continue;
+    }
     // kAlive: waiting for a neighbour; kCertifying: running a team certificate inside this step
     // (every 100 ms). Either restarts the vehicle's silence clock; one that dies stops sending.
     // kRejoined: a restarted agent took its vehicle back (docs/design/restart.md); it needs this

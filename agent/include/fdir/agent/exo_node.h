@@ -23,6 +23,12 @@ class ExoNode {
 
   /// exit_code::kOk when the run finished, kFailed when it was aborted or interrupted.
   int Run();
+  /// Before Run(): a restarted exo node (auv_agent --rejoin). Its state is a function of time
+  /// alone (w(t_k) = e^{S t_k} w0), so nothing is persisted: Run() joins the running team instead
+  /// of the start-up handshake and publishes w(t_k) for the step the plant says it is at
+  /// (RunStatus: the tick of that step may have come while no exo process was up), then for every
+  /// tick as before (docs/design/restart.md §8).
+  void SetRejoin() { rejoin_ = true; }
 
  private:
   bool Ready() const;
@@ -32,6 +38,9 @@ class ExoNode {
   transport::Participant* participant_;
   std::unique_ptr<VehicleLaw> law_;
   int listeners_ = 0;
+  bool rejoin_ = false;
+  /// Publishes w(t) of step `step` (time `t`) on the state topic.
+  void Publish(long step, double t);
   std::unique_ptr<transport::Reader<transport::Measurement>> tick_reader_;
   std::unique_ptr<transport::Reader<transport::RunStatus>> run_reader_;
   std::unique_ptr<transport::Writer<transport::VehicleState>> state_writer_;

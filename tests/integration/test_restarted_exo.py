@@ -1,0 +1,61 @@
+"""A killed chapter-6 exo node is restarted (issue 12, item 2; docs/design/restart.md §8).
+
+Scenario ch6_A (the exo-system pins vehicle 1) for 10 s. The exo node's process is killed with
+SIGKILL while the mission runs with `run_scenario --restart`: the launcher starts it again with
+--rejoin, it publishes w(t) for the step the plant is at (its state is a function of time, nothing
+is persisted) and then for every tick. The pinned vehicle waits for it meanwhile, no state is
+skipped, and J is bit for bit that of the undisturbed run."""
+import json
+import os
+import signal
+import time
+
+import harness
+
+EXO = "auv_agent_exo_0"
+KILL_AFTER = 150  # steps recorded (of 500)
+
+
+def test(domain, tmp):
+    path = harness.write_scenario(tmp, harness.scenario_text(os.path.join("ch6", "ch6_A.yaml"), duration="10.0",
+                                                             lost_timeout="5.0"))
+    code, reference, output = harness.run(path, tmp + "/ref", domain)
+    harness.check(code == 0 and reference and reference["status"] == "finished", "undisturbed run failed (%d):\n%s"
+                  % (code, output))
+    out = tmp + "/out"
+    proc = harness.start_run(path, out, domain, max_warp=4.0, extra=["--restart"])
+    trajectory = os.path.join(out, "trajectory.csv")  # streamed by the monitor: a header, 6 rows a step
+    deadline = time.monotonic() + 60
+    recorded = 0
+    while proc.poll() is None and time.monotonic() < deadline and recorded < KILL_AFTER:
+        if os.path.exists(trajectory):
+            with open(trajectory) as f:
+                recorded = (sum(1 for _ in f) - 1) // 6
+        time.sleep(0.005)
+    harness.check(proc.poll() is None and recorded >= KILL_AFTER, "the run ended before the exo node could be killed:\n%s"
+                  % (proc.communicate()[0] if proc.poll() is not None else ""))
+    with open(os.path.join(out, "pids.json")) as f:
+        os.kill(json.load(f)[EXO], signal.SIGKILL)
+    output, _ = proc.communicate(timeout=120)
+    new_log_path = os.path.join(out, "logs", EXO + "_2.log")
+    new_log = open(new_log_path).read() if os.path.exists(new_log_path) else "(no log)"
+    harness.check(proc.returncode == 0, "the run with the killed exo node exited %d:\n%s\nrestarted exo node:\n%s"
+                  % (proc.returncode, output, new_log[-3000:]))
+    harness.check("%s killed by signal 9; restarting it with --rejoin" % EXO in output,
+                  "run_scenario did not say it restarted the exo node:\n" + output)
+    harness.check("rejoined the running team at step" in new_log, "the restarted exo node did not rejoin:\n" + new_log[-3000:])
+    for name in os.listdir(os.path.join(out, "logs")):
+        with open(os.path.join(out, "logs", name)) as f:
+            log = f.read()
+        harness.check("; dropped" not in log and "computed without it" not in log,
+                      "%s dropped or skipped a neighbour:\n%s" % (name, log[-2000:]))
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    harness.check(summary["lost_vehicles"] == [], "vehicles lost: %s" % summary["lost_vehicles"])
+    harness.check(summary["J"] == reference["J"], "J %.17g with the restart, %.17g undisturbed" % (summary["J"], reference["J"]))
+    step = new_log.split("rejoined the running team at step ")[1].split(" ")[0]
+    print("chapter 6: the exo node killed after step %d was recorded, restarted: rejoined at step %s; J %.12g identical "
+          "to the undisturbed run" % (KILL_AFTER, step, summary["J"]))
+
+
+if __name__ == "__main__":
+    harness.main(test)
