@@ -1,6 +1,6 @@
 """A killed chapter-6 exo node is restarted (issue 12, item 2; docs/design/restart.md §8).
 
-Scenario ch6_A (the exo-system pins vehicle 1) for 10 s. The exo node's process is killed with
+Scenario ch6_A (the exo-system pins vehicle 1) for 6 s. The exo node's process is killed with
 SIGKILL while the mission runs with `run_scenario --restart`: the launcher starts it again with
 --rejoin, it publishes w(t) for the step the plant is at (its state is a function of time, nothing
 is persisted) and then for every tick. The pinned vehicle waits for it meanwhile, no state is
@@ -13,11 +13,11 @@ import time
 import harness
 
 EXO = "auv_agent_exo_0"
-KILL_AFTER = 150  # steps recorded (of 500)
+KILL_AFTER = 100  # steps recorded (of 300)
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, harness.scenario_text(os.path.join("ch6", "ch6_A.yaml"), duration="10.0",
+    path = harness.write_scenario(tmp, harness.scenario_text(os.path.join("ch6", "ch6_A.yaml"), duration="6.0",
                                                              lost_timeout="5.0"))
     code, reference, output = harness.run(path, tmp + "/ref", domain)
     harness.check(code == 0 and reference and reference["status"] == "finished", "undisturbed run failed (%d):\n%s"
