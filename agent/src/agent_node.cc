@@ -767,7 +767,11 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
-      if (m.step < rejoin_step_) continue;  // rejoined: a step the previous process computed
+      // A step already taken is dropped: after a rejoin, one the previous process computed, or the
+      // current one twice (the plant repeats it on kRejoined, and a Cyclone writer hands a new Fast
+      // DDS reader its history too: computed twice, the law's states would advance twice).
+      if (m.step <= taken_step_) continue;
+      taken_step_ = m.step;
       if (!rejoin_confirmed_) {
         rejoin_confirmed_ = true;
         spdlog::info("vehicle {}: rejoined: the plant's measurement of step {} is here", id_, m.step);
@@ -1107,6 +1111,7 @@ bool AgentNode::Rejoin() {
     spdlog::warn("vehicle {}: neighbour {} was declared lost by the plant while this vehicle was out; dropped", id_, source);
   const long last = resend_->measurement.step;
   rejoin_step_ = last + 1;
+  taken_step_ = last;
   state_published_step_ = last;
   newest_measurement_step_ = last;
   rejoin_confirmed_ = false;

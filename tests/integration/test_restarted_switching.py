@@ -6,7 +6,8 @@ Its agent is killed with SIGKILL after the first switch (the monitor has recorde
 the mission runs with `run_scenario --restart`: the new process rebuilds
 its law from its journal, puts back the neighbour sets it followed and the readers it kept (the
 journal's FollowedTopology), subscribes to its current in-neighbours and takes its vehicle back; the
-next switches act on it as on the others. J is bit for bit that of the undisturbed run, no vehicle
+next switches act on it as on the others. The run with the kill is a mixed team (vehicle 3 on Fast
+DDS), the undisturbed one on Cyclone DDS. J is bit for bit that of the undisturbed run, no vehicle
 is lost, no neighbour dropped or skipped, and the subscription audit finds no foreign state."""
 import json
 import os
@@ -45,7 +46,10 @@ def test(domain, tmp):
                   % (code, output))
 
     out = tmp + "/out"
-    proc = harness.start_run(path, out, domain, max_warp=5.0, extra=["--restart"])
+    # A mixed team (vehicle 3 on Fast DDS, the plant on Cyclone): the numbers do not depend on the
+    # vendors (integration.backends_agree), and a Cyclone writer hands a new Fast DDS reader its
+    # history, so the restarted agent also sees its current measurement twice (it must compute it once).
+    proc = harness.start_run(path, out, domain, max_warp=5.0, extra=["--restart", "--dds", "mixed"])
     trajectory = os.path.join(out, "trajectory.csv")  # streamed by the monitor: a header, 7 rows a step
     deadline = time.monotonic() + 60
     recorded = 0

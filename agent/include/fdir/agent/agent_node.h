@@ -232,6 +232,7 @@ class AgentNode {
   std::chrono::steady_clock::time_point checkpoint_at_{};
   std::optional<JournalStep> resend_;        // rejoining: the last step replayed (command sent again)
   long rejoin_step_ = -1;                    // rejoined: the first step this process computes
+  long taken_step_ = -1;                     // the newest measurement step taken (a repeat is dropped)
   bool rejoin_confirmed_ = true;             // rejoined: a measurement of rejoin_step_ or later came
   std::optional<FollowedTopology> followed_;  // switching: the last one journaled (or replayed)
   /// Switching, rejoining: the inbox and the readers as the previous process left them after
