@@ -1,5 +1,6 @@
 #include "fdir/agent/exo_node.h"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -56,6 +57,7 @@ void ExoNode::Publish(long step, double t) {
 int ExoNode::Run() {
   auto next_announce = Clock::now();
   bool running = false;
+  long last_published = -1;  // the newest step whose w(t) this process published
   // Rejoining: the step the plant is at (its tick may have been sent while no exo process was up).
   std::optional<std::pair<long, double>> plant_at;
   const auto rejoin_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -74,6 +76,7 @@ int ExoNode::Run() {
     }
     if (rejoin_ && plant_at && Ready()) {
       Publish(plant_at->first, plant_at->second);  // a duplicate of a state published before is harmless
+      last_published = plant_at->first;
       spdlog::info("exo node {}: rejoined the running team at step {} (t = {:.3f} s): w(t) published again", id_,
                    plant_at->first, plant_at->second);
       running = true;
@@ -117,11 +120,18 @@ int ExoNode::Run() {
     transport::Measurement tick;
     while (tick_reader_->Take(&tick)) {
       Publish(tick.step, tick.t);
+      last_published = std::max(last_published, static_cast<long>(tick.step));
       ++published;
     }
     transport::RunStatus run;
     while (run_reader_->Take(&run)) {
       plant_watch_.Heard();
+      // Rejoined: a tick sent before the plant matched the new tick reader is lost (volatile); the
+      // plant's status names its step too (its heartbeat comes several times a second).
+      if (rejoin_ && (run.state == transport::kRunning || run.state == transport::kHeld) && run.step > last_published) {
+        Publish(run.step, run.t);
+        last_published = run.step;
+      }
       if (run.state == transport::kFinished) exit = exit_code::kOk;
       if (run.state == transport::kAborted) exit = exit_code::kFailed;
     }
