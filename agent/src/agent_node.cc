@@ -451,16 +451,19 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
                   "{:.1f} ms)", id_, report.t_reported, d.reason, d.evaluations, d.wall_ms);
   supervisor_free::ReconfigurationResult reported = d.adopted;
   reported.solve_ms = local.solve_ms;  // the local design's time; the team's is in the log
-  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason);
+  WriteTeamReport(m, report, reported, d.margin, d.code, d.evaluations, d.reason, d.stuck);
 }
 
 void AgentNode::WriteTeamReport(const transport::Measurement& m, const fdi::FaultReport& report,
                                 const supervisor_free::ReconfigurationResult& result, double margin, int32_t code,
-                                int evaluations, const std::string& reason) {
+                                int evaluations, const std::string& reason, const StuckFigures& stuck) {
   transport::FdirStatus s = RedesignStatus(m, report, result);
   s.team_margin = margin;
   s.team_state = code;
   s.team_evaluations = evaluations;
+  s.stuck_choice = stuck.choice;
+  s.steady_rate_compensated = stuck.compensated;
+  s.steady_rate_uncompensated = stuck.uncompensated;
   transport::SetText(s.team_reason, reason);  // a long reason loses its middle: its end says what is in force
   WriteFdir(s);
 }
@@ -473,7 +476,7 @@ void AgentNode::ApplyTeamCommits(const transport::Measurement& m) {
     law->Adopt(d.adopted);
     spdlog::info("vehicle {}: reconfigured from step {} (t = {:.3f} s), team certificate max Re eig = {:.5f}, links{} "
                  "re-tuned x{:.2f}: {}", id_, m.step, m.t, d.margin, List(d.retuned), d.retune_scale, d.reason);
-    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason);
+    WriteTeamReport(m, pending_team_->report, d.adopted, d.margin, d.code, d.evaluations, d.reason, d.stuck);
     pending_team_.reset();
   }
   // A neighbour's proposal that re-tunes this vehicle, committed for this step (replaying: the journal's).
@@ -619,6 +622,9 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
+  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
+  // own at this step was decided in Act); the sessions made at this step may have its vote.
+  if (team_cert_) team_cert_->StepReady(m.step);
   record_.input = replay_ ? replay_->input : InputFor(m, x);
   ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {
