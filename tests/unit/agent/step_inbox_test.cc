@@ -190,6 +190,39 @@ TEST(StepInbox, RestartedAgentCountsTakenReportsAndGivesUpOnesThatNeverCome) {
   EXPECT_TRUE(inbox.GiveUpMissingReports(42).empty());
 }
 
+// FDIR report writers are transient-local: a restarted agent's new reader gets every report again,
+// those its previous process applied (ignored, TakenBefore), the one pending when it died and the one
+// published while it was out (both applied, in order, as by the previous process).
+TEST(StepInbox, RestartedAgentIgnoresReportsAppliedBeforeAndGetsTheOnesSentWhileOut) {
+  auto report = [](long step, int32_t event) {
+    transport::FdirStatus s = Report(1, event);
+    s.step = step;
+    s.t = 0.05 * static_cast<double>(step);
+    return s;
+  };
+  const transport::FdirStatus first = report(10, transport::kFdirDetected), second = report(12, transport::kFdirReconfigured);
+  const transport::FdirStatus pending = report(39, transport::kFdirDetected), while_out = report(40, transport::kFdirReconfigured);
+  StepInbox inbox(2, Sources(), {0, true, {1}});
+  inbox.CountTaken(1, 2);  // the replay: the previous process applied vehicle 1's first two reports
+  inbox.TakenBefore(1, {first, second});
+  for (const transport::FdirStatus& r : {first, second, pending, while_out}) inbox.AddFdir(1, r, 2);  // the history
+  inbox.AddState(0, State(0, 41));
+  inbox.AddState(1, State(1, 41, 4));
+  ASSERT_TRUE(inbox.Gaps(Step(41)).complete());  // nothing to wait for: no report is given up
+  const auto taken = inbox.TakeFdir(41);
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken[0].step, 39);
+  EXPECT_EQ(taken[1].step, 40);
+  // Without TakenBefore the history would be applied again: four reports, the first two twice.
+  StepInbox naive(2, Sources(), {0, true, {1}});
+  naive.CountTaken(1, 2);
+  for (const transport::FdirStatus& r : {first, second, pending, while_out}) naive.AddFdir(1, r, 2);
+  naive.AddState(0, State(0, 41));
+  naive.AddState(1, State(1, 41, 4));
+  ASSERT_TRUE(naive.Gaps(Step(41)).complete());
+  EXPECT_EQ(naive.TakeFdir(41)[0].step, 10);
+}
+
 TEST(StepInbox, OracleWaitsForThePlantsFaultLog) {
   StepInbox inbox(2, Sources(true), {0, true, {1}});
   inbox.AddState(0, State(0, 5));
@@ -314,6 +347,53 @@ TEST(StepInbox, SourceNoLongerHeardIsForgotten) {
   EXPECT_FALSE(inbox.AddFdir(1, ReportAt(1, 5), 2));
   EXPECT_TRUE(inbox.TakeFdir(std::nullopt).empty());
   EXPECT_EQ(inbox.heard(), (std::vector<int>{0, 3}));
+}
+
+// A restarted agent (rejoin_state.h): an inbox restored from what another followed after step 10
+// follows the graph as that one does from step 11 on: the same set in force, the same sources, the
+// same report counts (a fresh inbox built from the scenario's step-0 view would wait for the wrong
+// neighbours and count reports from scratch).
+TEST(StepInbox, RestoredFromWhatItFollowedItGoesOnAsTheOriginal) {
+  InboxSources sources = SwitchingSources();
+  sources.states = {0, 1};
+  sources.fdir = {1};
+  StepInbox original(2, sources, {0, false, {1}});
+  original.AddNeighbourSet(Set(0, 0, {1}, false));
+  original.AddNeighbourSet(Set(1, 10, {3}, true));
+  original.AddNeighbourSet(Set(2, transport::kPendingStep, {1, 3}, false));  // an operator switch, pending
+  original.SetHeard({0, 1, 3}, {1, 3});
+  original.AddState(0, State(0, 10));
+  original.AddState(3, State(3, 10, 5));
+  ASSERT_TRUE(original.Gaps(Step(10, 0, 1)).complete());
+  original.TakeFdir(10);
+  original.Prune(10);
+  const FollowedGraph followed = original.Followed();
+  EXPECT_EQ(followed.in_force, 1);
+  EXPECT_EQ(followed.pending.size(), 1u);
+  EXPECT_EQ(followed.neighbourhood, (Neighbourhood{1, true, {3}}));
+  ASSERT_EQ(followed.fdir_from.size(), 1u);
+  EXPECT_EQ(followed.fdir_from[0], std::make_tuple(3, 10L, 5));
+
+  StepInbox restored(2, sources, {0, false, {1}});
+  restored.Restore(followed);
+  EXPECT_EQ(restored.Followed(), followed);
+  EXPECT_EQ(restored.heard(), (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(restored.tracker().Pending(), std::vector<int>{2});
+  for (StepInbox* inbox : {&original, &restored}) {
+    inbox->Prune(10);
+    inbox->AddState(0, State(0, 11));
+    inbox->AddState(3, State(3, 11, 6));  // one report published during step 10
+    EXPECT_EQ(inbox->Gaps(Step(11, 0, 1)).fdir, std::vector<int>{3});
+    EXPECT_TRUE(inbox->AddFdir(3, ReportAt(3, 10), 2));
+    ASSERT_TRUE(inbox->Gaps(Step(11, 0, 1)).complete());
+    EXPECT_EQ(inbox->TakeFdir(11).size(), 1u);
+    EXPECT_EQ(inbox->neighbourhood(), (Neighbourhood{1, true, {3}}));
+  }
+  EXPECT_EQ(restored.Followed(), original.Followed());
+  // A set in force that is not among the stored ones is refused.
+  FollowedGraph bad = followed;
+  bad.in_force = 7;
+  EXPECT_THROW(restored.Restore(bad), std::invalid_argument);
 }
 
 }  // namespace
