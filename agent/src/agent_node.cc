@@ -13,6 +13,7 @@
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/plant_watch.h"
+#include "fdir/runtime/process_usage.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
@@ -758,6 +759,7 @@ int AgentNode::Run() {
   // lost_timeout: the lost mask comes at once on RunStatus) and a margin more for that news; a
   // stall shorter than lost_timeout changes nothing. Only a state that never comes while its
   // sender lives (a lost sample) is skipped, at that step only.
+  const runtime::ProcessUsage usage_start = runtime::ProcessUsage::Now();
   const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout + kLossNoticeMargin)
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
@@ -856,6 +858,7 @@ int AgentNode::Run() {
                                        : std::clamp<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns, 100ms);
     participant_->WaitForData(wait);
   }
+  const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   command_writer_->WaitForAcknowledgments(5s);
   if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
@@ -886,6 +889,7 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
+  spdlog::info("vehicle {}: {}", id_, runtime::PerStepText(usage_used, steps_computed_));
   if (fault_monitor_)
     spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,
                  std::chrono::duration<double, std::milli>(fdi_max_).count());

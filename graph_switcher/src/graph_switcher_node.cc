@@ -7,6 +7,7 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
+#include "fdir/runtime/process_usage.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/transport/topics.h"
 
@@ -272,17 +273,21 @@ int GraphSwitcherNode::Run() {
     participant_->WaitForData(20ms);
   }
   if (running_) spdlog::info("graph_switcher: the run started");
+  const runtime::ProcessUsage usage_start = runtime::ProcessUsage::Now();
+  const long first_step = run_.step;
   while (!DrainRunStatus() && !runtime::ShutdownRequested()) {
     if (PlantLost()) return exit_code::kFailed;
     HandleCommands();
     participant_->WaitForData(50ms);
   }
   HandleCommands();
+  const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   ack_writer_->WaitForAcknowledgments(2s);
   WaitForAcknowledgments(2s);
   spdlog::info("graph_switcher: run {} at t = {:.3f} s; {} graph states published ({} scheduled)",
                run_.state == transport::kFinished ? "finished" : run_.state == transport::kAborted ? "aborted" : "stopped", run_.t,
                published_.size(), schedule.size());
+  spdlog::info("graph_switcher: {}", runtime::PerStepText(usage_used, static_cast<long>(run_.step) - first_step + 1));
   return exit_code::kOk;
 }
 

@@ -15,6 +15,7 @@
 #include "fdir/scenario/graph_checks.h"
 #include "supervisor_free/graph.h"
 #include "fdir/runtime/exit_codes.h"
+#include "fdir/runtime/process_usage.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/transport/topics.h"
@@ -285,6 +286,7 @@ int MonitorNode::Run() {
   // The monitor is not on the lockstep's critical path: it drains in batches
   // instead of waking for every sample (keep-all QoS holds them meanwhile),
   // streams what is final to disk and, every few seconds, a partial summary.
+  const runtime::ProcessUsage usage_start = runtime::ProcessUsage::Now();
   auto next_summary = Clock::now() + 5s;
   while (!final_status_) {
     if (runtime::ShutdownRequested()) break;
@@ -307,6 +309,8 @@ int MonitorNode::Run() {
     }
   }
   Stream(true);
+  // The recording alone: the team check and the plots after it are not a cost per step.
+  spdlog::info("team_monitor: {}", runtime::PerStepText(runtime::ProcessUsage::Now() - usage_start, record_.steps_recorded()));
   const std::string status = final_status_ && final_status_->state == transport::kFinished ? "finished" : "aborted";
   RunOutcome outcome = Outcome(status);
   if (final_status_ && trajectory_->next_step() <= final_status_->step - 1)

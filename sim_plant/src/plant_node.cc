@@ -9,6 +9,7 @@
 
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
+#include "fdir/runtime/process_usage.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_in_force.h"
@@ -475,6 +476,7 @@ int PlantNode::Run() {
     return exit_code::kFailed;
   }
   run_start_ = Clock::now();
+  const runtime::ProcessUsage usage_start = runtime::ProcessUsage::Now();
   for (auto& t : last_answer_) t = run_start_;
   PublishRunStatus(transport::kRunning);
   const bool lockstep = scenario_.timing.mode == scenario::TimeMode::kLockstep;
@@ -527,6 +529,7 @@ int PlantNode::Run() {
       next_status = publish_start + 100ms;
     }
   }
+  const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   StopHeartbeat();  // the end marker is the last status: no heartbeat after it
   PublishRunStatus(completed ? transport::kFinished : transport::kAborted);
   // A command that came too late still gets an answer, so its operator is not left waiting.
@@ -554,6 +557,7 @@ int PlantNode::Run() {
   auto per_step_us = [steps](std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count() / steps; };
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",
                per_step_us(publish_time), per_step_us(wait_time), per_step_us(integrate_time));
+  spdlog::info("sim_plant: {}", runtime::PerStepText(usage_used, plant_.step()));
   return completed ? exit_code::kOk : exit_code::kFailed;
 }
 
