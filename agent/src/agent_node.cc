@@ -673,6 +673,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
 
 FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
   const auto start = Clock::now();
+  const double cpu_start = runtime::ThreadCpuSeconds();
   std::vector<transport::FaultApplied> records;
   if (replay_) {
     records = replay_->fault_records;
@@ -682,6 +683,7 @@ FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eig
     record_.fault_records = records;
   }
   FaultMonitorOutput found = fault_monitor_->Observe(m, x, records);
+  fdi_cpu_seconds_ += runtime::ThreadCpuSeconds() - cpu_start;
   fdi_time_ += Clock::now() - start;
   fdi_max_ = std::max<std::chrono::nanoseconds>(fdi_max_, Clock::now() - start);
   return found;
@@ -884,11 +886,12 @@ int AgentNode::Run() {
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
   spdlog::info("vehicle {}: run {}; commands held late by the plant {}; timing per step: wait for neighbours {:.1f} us, "
-               "control and publish {:.1f} us; FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
+               "control and publish {:.1f} us; FDI {:.1f} us{}", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
                late_commands_,
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
-               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
+               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps,
+               fdi_worker_ ? "" : fmt::format(" (its own CPU {:.1f} us)", 1e6 * fdi_cpu_seconds_ / steps));
   spdlog::info("vehicle {}: {}", id_, runtime::PerStepText(usage_used, steps_computed_));
   if (fault_monitor_)
     spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,

@@ -27,6 +27,12 @@ ProcessUsage ProcessUsage::operator-(const ProcessUsage& earlier) const {
           involuntary_switches - earlier.involuntary_switches};
 }
 
+double ThreadCpuSeconds() {
+  timespec cpu{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu) != 0) return 0.0;
+  return static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec);
+}
+
 std::string PerStepText(const ProcessUsage& used, long steps) {
   const double n = static_cast<double>(std::max(1L, steps));
   return fmt::format("step loop over {} steps: CPU {:.1f} us, context switches {:.2f} ({:.2f} voluntary) per step",

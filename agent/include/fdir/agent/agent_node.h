@@ -167,6 +167,7 @@ class AgentNode {
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
   std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
+  double fdi_cpu_seconds_ = 0.0;         // the FDI calls' own CPU time (Observe runs on the main thread)
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours

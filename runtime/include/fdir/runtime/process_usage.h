@@ -19,6 +19,10 @@ struct ProcessUsage {
   ProcessUsage operator-(const ProcessUsage& earlier) const;
 };
 
+/// The calling thread's CPU time so far, s (CLOCK_THREAD_CPUTIME_ID): a call's own cost, not
+/// charged for the time it was preempted.
+double ThreadCpuSeconds();
+
 /// One log line's worth, per step: "step loop over N steps: CPU 123.4 us, context switches 5.67
 /// (4.12 voluntary) per step". steps < 1 counts as 1. step_bench parses exactly this text.
 std::string PerStepText(const ProcessUsage& used, long steps);
