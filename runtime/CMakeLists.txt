@@ -8,7 +8,7 @@ target_include_directories(fdir_cli PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/g
 target_link_libraries(fdir_cli PUBLIC CLI11::CLI11)
 
 add_library(fdir_runtime STATIC src/process_options.cc src/process_main.cc src/shutdown.cc src/startup_failure.cc
-            src/process_usage.cc)
+            src/process_usage.cc src/hop_times.cc)
 target_include_directories(fdir_runtime PUBLIC include)
 target_link_libraries(fdir_runtime PUBLIC fdir_cli fdir_scenario fdir_transport spdlog::spdlog)
 

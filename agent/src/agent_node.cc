@@ -126,6 +126,9 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   spdlog::info("vehicle {}{}: {}; pinned {}, {} in-neighbours, {} listeners", id_, law_->Reconfigurable() ? "" : " (leader)",
                law_->Describe(), view_.pinned, view_.in_neighbours.size(), view_.listeners);
   if (FdiAfterCommand()) fdi_worker_ = std::make_unique<FdiWorker>(*fault_monitor_, n_);
+  // Per step: measurement, own state and command, and a state of each source.
+  hops_ = runtime::HopTimes("auv_agent_" + std::to_string(id_),
+                            static_cast<std::size_t>(scenario.timing.Steps() + 1) * (3 + view_.sources.size()));
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   for (int source : view_.sources)
@@ -159,7 +162,10 @@ void AgentNode::Drain() {
   for (auto& [source, reader] : state_readers_)
     while (reader->Take(&s)) {
       ++samples_from_[source];
-      if (Audit(source, s)) inbox_.AddState(source, s);
+      if (Audit(source, s)) {
+        hops_.Note(runtime::HopTimes::kStateTaken, s.step, id_, source);
+        inbox_.AddState(source, s);
+      }
     }
   transport::FdirStatus f;
   for (auto& [source, reader] : fdir_readers_)
@@ -351,6 +357,7 @@ void AgentNode::PublishState(const transport::Measurement& m) {
   }
   s.fdir_reports = fdir_reports_published_;
   state_writer_->Write(s);
+  hops_.Note(runtime::HopTimes::kStateWritten, s.step, id_);
 }
 
 void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
@@ -659,6 +666,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   } else {
     Commit(c, t);  // on disk before the command is on the wire
     command_writer_->Write(c);
+    hops_.Note(runtime::HopTimes::kCommandWritten, c.step, id_);
   }
   if (fdi_worker_) {
     // Realtime, estimator: the command is on the wire; the FDI thread takes this step (and the ones
@@ -774,6 +782,7 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
+      hops_.Note(runtime::HopTimes::kMeasurementTaken, m.step, id_);
       if (m.step < rejoin_step_) continue;  // rejoined: a step the previous process computed
       if (!rejoin_confirmed_) {
         rejoin_confirmed_ = true;
@@ -893,6 +902,7 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps,
                fdi_worker_ ? "" : fmt::format(" (its own CPU {:.1f} us)", 1e6 * fdi_cpu_seconds_ / steps));
   spdlog::info("vehicle {}: {}", id_, runtime::PerStepText(usage_used, steps_computed_));
+  if (std::string error; !hops_.Write(&error)) spdlog::warn("vehicle {}: hop times: {}", id_, error);
   if (fault_monitor_)
     spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,
                  std::chrono::duration<double, std::milli>(fdi_max_).count());

@@ -30,7 +30,8 @@ constexpr int32_t kGraphSwitcherParticipantId = -2;
 }  // namespace
 
 PlantNode::PlantNode(const scenario::Scenario& scenario, transport::Participant* participant)
-    : scenario_(scenario), participant_(participant), plant_(scenario), steps_total_(scenario.timing.Steps()) {
+    : scenario_(scenario), participant_(participant), plant_(scenario), steps_total_(scenario.timing.Steps()),
+      hops_("sim_plant", 2 * static_cast<std::size_t>(steps_total_ + 1) * scenario.vehicles.size()) {
   for (const auto& v : plant_.vehicles()) {
     measurement_writers_.push_back(participant_->CreateWriter<transport::Measurement>(transport::MeasurementTopic(v.id)));
     command_readers_.push_back(participant_->CreateReader<transport::Command>(transport::CommandTopic(v.id)));
@@ -288,6 +289,7 @@ void PlantNode::PublishMeasurements() {
     m.m = static_cast<int32_t>(v.u_commanded.size());
     CopyTo(v.u_commanded, &m.u_held);
     measurement_writers_[i]->Write(m);
+    hops_.Note(runtime::HopTimes::kMeasurementWritten, m.step, m.vehicle);
     last_measurement_[i] = m;
   }
   if (exo_tick_writer_) {
@@ -310,6 +312,7 @@ void PlantNode::DrainCommands() {
         continue;
       }
       if (c.step != plant_.step()) continue;  // late (realtime) or duplicate: the step has gone
+      hops_.Note(runtime::HopTimes::kCommandTaken, c.step, c.vehicle);
       const auto& v = plant_.vehicle(c.vehicle);
       const auto index = static_cast<size_t>(plant_.index_of(c.vehicle));
       if (v.lost) continue;
@@ -558,6 +561,7 @@ int PlantNode::Run() {
   spdlog::info("sim_plant timing per step: publish {:.1f} us, wait for commands {:.1f} us, integrate {:.1f} us",
                per_step_us(publish_time), per_step_us(wait_time), per_step_us(integrate_time));
   spdlog::info("sim_plant: {}", runtime::PerStepText(usage_used, plant_.step()));
+  if (std::string error; !hops_.Write(&error)) spdlog::warn("sim_plant: hop times: {}", error);
   return completed ? exit_code::kOk : exit_code::kFailed;
 }
 

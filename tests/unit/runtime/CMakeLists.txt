@@ -4,7 +4,7 @@ add_executable(runtime_cli_test cli_test.cc)
 target_link_libraries(runtime_cli_test PRIVATE fdir_runtime GTest::gtest_main)
 gtest_discover_tests(runtime_cli_test)
 
-# The step-loop CPU and context switches every process logs for bench/step_bench.
-add_executable(process_usage_test process_usage_test.cc)
+# The step-loop CPU and context switches and the hop records every process gives bench/step_bench.
+add_executable(process_usage_test process_usage_test.cc hop_times_test.cc)
 target_link_libraries(process_usage_test PRIVATE fdir_runtime GTest::gtest_main)
 gtest_discover_tests(process_usage_test)

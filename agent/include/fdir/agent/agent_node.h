@@ -35,6 +35,7 @@
 #include "fdir/agent/step_inbox.h"
 #include "fdir/agent/team_cert_session.h"
 #include "fdir/agent/vehicle_law.h"
+#include "fdir/runtime/hop_times.h"
 #include "fdir/runtime/plant_watch.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/transport/participant.h"
@@ -167,6 +168,7 @@ class AgentNode {
   int exit_code_ = -1;
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
   std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
+  runtime::HopTimes hops_;              // FDIR_HOP_TIMES: this agent's hop records, for step_bench
   double fdi_cpu_seconds_ = 0.0;         // the FDI calls' own CPU time (Observe runs on the main thread)
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;

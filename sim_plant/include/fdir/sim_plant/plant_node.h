@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fdir/runtime/hop_times.h"
 #include "fdir/scenario/graph_in_force.h"
 #include "fdir/scenario/scenario.h"
 #include "fdir/sim_plant/team_plant.h"
@@ -80,6 +81,7 @@ class PlantNode {
   transport::Participant* participant_;
   TeamPlant plant_;
   long steps_total_;
+  runtime::HopTimes hops_;  // FDIR_HOP_TIMES: measurement writes and command takes, for step_bench
 
   std::vector<std::unique_ptr<transport::Writer<transport::Measurement>>> measurement_writers_;  // per vehicle
   std::unique_ptr<transport::Writer<transport::PlantTruth>> truth_writer_;
