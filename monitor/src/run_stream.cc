@@ -1,6 +1,7 @@
 #include "fdir/monitor/run_stream.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -400,6 +401,19 @@ std::vector<StepGap> TrajectoryStream::Advance(uint64_t lost_mask, bool final) {
   return gaps;
 }
 
+namespace {
+
+// What `out << v` writes at the stream's precision 17 (printf "%.17g"), through std::to_chars:
+// the same characters (both round correctly, "C" locale, nan and inf alike) without glibc
+// printf's multi-precision digit loop, which was most of the monitor's own CPU per step.
+void PutReal(std::ostream& out, double v) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, v, std::chars_format::general, 17);
+  out.write(text, written.ptr - text);
+}
+
+}  // namespace
+
 void TrajectoryStream::WriteStep(long k) {
   const auto& s = record_->scenario();
   for (int id : s.VehicleIds()) {
@@ -424,15 +438,20 @@ void TrajectoryStream::WriteStep(long k) {
 
     const StepRecord& r = record_->steps(id)[static_cast<size_t>(k)];
     const int ni = s.ModelOf(id).n(), mi = s.ModelOf(id).m(), ei = ErrorSizeOf(s, id);
-    out_ << r.truth.t << ',' << id;
-    for (int i = 0; i < n_; ++i) i < ni ? out_ << ',' << r.truth.x[static_cast<size_t>(i)] : out_ << ',';
-    for (int i = 0; i < m_; ++i) i < mi ? out_ << ',' << r.truth.u_commanded[static_cast<size_t>(i)] : out_ << ',';
+    PutReal(out_, r.truth.t);
+    out_ << ',' << id;
+    auto reals = [&](int width, int used, auto value) {
+      for (int i = 0; i < width; ++i) {
+        out_ << ',';
+        if (i < used) PutReal(out_, value(static_cast<size_t>(i)));
+      }
+    };
+    reals(n_, ni, [&](size_t i) { return r.truth.x[i]; });
+    reals(m_, mi, [&](size_t i) { return r.truth.u_commanded[i]; });
     // e is what the agent reported; nan once its agent is gone.
-    for (int i = 0; i < ne_; ++i)
-      i < ei ? out_ << ',' << (r.has_telemetry ? r.telemetry.e[static_cast<size_t>(i)] : NAN) : out_ << ',';
-    for (int i = 0; i < m_; ++i) i < mi ? out_ << ',' << r.truth.u_applied[static_cast<size_t>(i)] : out_ << ',';
-    for (int i = 0; i < m_; ++i)
-      i < mi ? out_ << ',' << (r.has_telemetry ? r.telemetry.u_feedback[static_cast<size_t>(i)] : NAN) : out_ << ',';
+    reals(ne_, ei, [&](size_t i) { return r.has_telemetry ? r.telemetry.e[i] : NAN; });
+    reals(m_, mi, [&](size_t i) { return r.truth.u_applied[i]; });
+    reals(m_, mi, [&](size_t i) { return r.has_telemetry ? r.telemetry.u_feedback[i] : NAN; });
     for (int i = 0; i < m_; ++i) i < mi ? out_ << ',' << fault_state_[id][static_cast<size_t>(i)] : out_ << ',';
     for (int i = 0; i < m_; ++i) i < mi ? out_ << ',' << fdi_state_[id][static_cast<size_t>(i)] : out_ << ',';
     out_ << '\n';
