@@ -1,6 +1,5 @@
 #include "fdi/estimator_fdi.h"
 #include "fdi/zero_order_hold.h"
-#include "exact_products.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +9,6 @@
 
 namespace fdi {
 
-using namespace exact;
 using fdir::supervisor_free::ActuatorFault;
 using fdir::supervisor_free::FaultType;
 
@@ -195,17 +193,9 @@ EstimatorFdi::EstimatorFdi(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   }
   isolated_.assign(m_, false);
   imposed_.assign(m_, false);
-  w_ = noise_std_.array().square().inverse().matrix();
   PrecomputeDetector();
   if (gain_len_ > 0) gain_ = PrecomputeGainTest(gain_len_);
   if (config_.excitation_threshold > 0) recent_gain_ = PrecomputeGainTest(recent_len_);
-  // The detectors' work space, once (sizes from the precomputed regressors).
-  Scratch& s = scratch_;
-  s.xk.resize(n_), s.next.resize(n_), s.e.resize(n_), s.known.resize(m_ + q_), s.rD.resize(m_);
-  s.rhs.resize(det_St_[0].rows());
-  const Eigen::Index pf = std::max(gain_.FF_inv.rows(), recent_gain_.FF_inv.rows());
-  s.lane_e.resize(std::max(det_St_[0].rows(), pf)), s.lane_o.resize(s.lane_e.size());
-  s.sd.resize(n_, m_), s.tmp.resize(n_, m_), s.wsd.resize(n_, m_), s.NDD.resize(m_, m_);
 }
 
 EstimatorFdi::GainTest EstimatorFdi::PrecomputeGainTest(int len) const {
@@ -224,7 +214,7 @@ EstimatorFdi::GainTest EstimatorFdi::PrecomputeGainTest(int len) const {
     Eigen::MatrixXd SF(n_, pf);
     for (int i = 0; i < pf; ++i) SF.col(i) = S.col(F[i]);
     N.noalias() += SF.transpose() * W.asDiagonal() * SF;
-    g.SFt.push_back(SF.transpose());
+    g.SF.push_back(SF);
   }
   // The current's random-walk prior on the F columns (F index of theta index i: i - m for i >= n + 2m).
   ForEachKnotPrior(w, [&](int a, int b, double var) {
@@ -240,8 +230,6 @@ EstimatorFdi::GainTest EstimatorFdi::PrecomputeGainTest(int len) const {
   Require(ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-13,
           "the gain detector's regression over " + std::to_string(len) + " samples is singular (gain_window or excitation_window too short?)");
   g.FF_inv = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(pf, pf)) * d.asDiagonal();
-  g.rF.resize(pf);
-  g.NFD.resize(pf, m_);
   return g;
 }
 
@@ -249,60 +237,27 @@ bool EstimatorFdi::GainDetect(const GainTest& g, std::vector<bool>& detected, Ei
   const int last = Last();
   if (g.len <= 0 || last - first_ < g.len) return false;
   const int start = last - g.len, pf = static_cast<int>(g.FF_inv.rows());
-  // The sums of the Schur complement on d, over the window: the nominal-input prediction xk, its
-  // sensitivity sd to d, the weighted residual e = W (y - xk), rF = sum SF' e, rD = sum sd' e,
-  // NFD = sum SF' W sd, NDD = sum sd' W sd (the same as the Eigen expressions
-  //   xk = Ad xk + Bd known; sd = Ad sd + Bd diag(u); e = W .* (y - xk); Wsd = diag(W) sd;
-  //   rF += SF' e; rD += sd' e; NFD += SF' Wsd; NDD += sd' Wsd,
-  // bit for bit, see AddAx). Work space: scratch_, no allocation.
-  Scratch& s = scratch_;
-  const int nb = m_ + q_;  // columns of Bd_
-  s.xk = y_[Index(start)];
-  s.known.setZero();
-  s.sd.setZero();
-  g.rF.setZero();
-  s.rD.setZero();
-  g.NFD.setZero();
-  s.NDD.setZero();
-  double* xk = s.xk.data();
-  double* next = s.next.data();
-  double* sd = s.sd.data();
-  double* tmp = s.tmp.data();
-  double* wsd = s.wsd.data();
-  double* e = s.e.data();
-  const double* Ad = Ad_.data();
-  const double* Bd = Bd_.data();
-  const double* w = w_.data();
-  // The Sentry models' sizes (n = 4, m = 2) at compile time; NFD is then in Eigen's GEMM case.
-  const bool fused = n_ == 4 && m_ == 2 && n_ + pf + m_ >= 20;
+  const Eigen::VectorXd W = noise_std_.array().square().inverse().matrix();
+  Eigen::VectorXd xk = y_[Index(start)], next(n_), known = Eigen::VectorXd::Zero(m_ + q_), We(n_);
+  Eigen::MatrixXd sd = Eigen::MatrixXd::Zero(n_, m_), Wsd(n_, m_), tmp(n_, m_);
+  Eigen::VectorXd rF = Eigen::VectorXd::Zero(pf), rD = Eigen::VectorXd::Zero(m_);
+  Eigen::MatrixXd NFD = Eigen::MatrixXd::Zero(pf, m_), NDD = Eigen::MatrixXd::Zero(m_, m_);
   for (int j = 0; j < g.len; ++j) {
-    const double* u = u_[Index(start + j)].data();
-    for (int k = 0; k < m_; ++k) s.known(k) = nominal_[k].gain * u[k] + nominal_[k].offset;
-    for (int i = 0; i < n_; ++i) next[i] = 0.0;
-    AddAx(Ad, n_, n_, xk, next);
-    AddAx(Bd, n_, nb, s.known.data(), next);
-    std::swap(xk, next);
-    SetAB(Ad, n_, n_, sd, m_, tmp);
-    for (int k = 0; k < m_; ++k)
-      for (int i = 0; i < n_; ++i) sd[i + k * n_] = tmp[i + k * n_] + Bd[i + k * n_] * u[k];
-    const double* y = y_[Index(start + j + 1)].data();
-    for (int i = 0; i < n_; ++i) e[i] = w[i] * (y[i] - xk[i]);
-    for (int k = 0; k < m_; ++k)
-      for (int i = 0; i < n_; ++i) wsd[i + k * n_] = w[i] * sd[i + k * n_];
-    const double* SFt = g.SFt[j + 1].data();
-    if (fused) {
-      GainSampleFused<4, 2>(SFt, pf, e, wsd, g.rF.data(), g.NFD.data());
-    } else {
-      AddAtxStored(SFt, n_, pf, e, g.rF.data(), s.lane_e.data(), s.lane_o.data());
-      AddAtBStored(SFt, n_, pf, wsd, m_, g.NFD.data(), s.lane_e.data());
-    }
-    AddAtx(sd, n_, m_, e, s.rD.data());
-    AddAtB(sd, n_, m_, wsd, m_, s.NDD.data());
+    const Eigen::VectorXd& u = u_[Index(start + j)];
+    for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
+    tmp.noalias() = Ad_ * sd;
+    for (int k = 0; k < m_; ++k) sd.col(k) = tmp.col(k) + Bd_.col(k) * u(k);
+    We = W.cwiseProduct(y_[Index(start + j + 1)] - xk);
+    Wsd = W.asDiagonal() * sd;
+    const Eigen::MatrixXd& SF = g.SF[j + 1];
+    rF.noalias() += SF.transpose() * We;
+    rD.noalias() += sd.transpose() * We;
+    NFD.noalias() += SF.transpose() * Wsd;
+    NDD.noalias() += sd.transpose() * Wsd;
   }
-  const Eigen::VectorXd& rF = g.rF;
-  const Eigen::VectorXd& rD = s.rD;
-  const Eigen::MatrixXd& NFD = g.NFD;
-  const Eigen::MatrixXd& NDD = s.NDD;
   // Schur complement on d: cov(d) = (N_DD - N_DF N_FF^-1 N_FD)^-1.
   const Eigen::MatrixXd FinvNFD = g.FF_inv * NFD;
   const Eigen::MatrixXd M = NDD - NFD.transpose() * FinvNFD;
@@ -343,7 +298,7 @@ std::vector<Eigen::MatrixXd> EstimatorFdi::Sensitivities(const Window& w, int le
 void EstimatorFdi::PrecomputeDetector() {
   const Window w{Model::kDetector, 0, det_len_ - det_post_, KnotsFor(det_len_)};
   const int p = Params(w);
-  for (const Eigen::MatrixXd& S : Sensitivities(w, det_len_)) det_St_.push_back(S.transpose());
+  det_S_ = Sensitivities(w, det_len_);
   // Normal matrix: the same regression on zero data (only its covariance is used).
   OutputErrorRegression zero(Ad_, Bd_, noise_std_, p);
   zero.Start(Eigen::VectorXd::Zero(n_));
@@ -508,34 +463,21 @@ OutputErrorRegression EstimatorFdi::Build(const Window& w, int end, const std::v
 void EstimatorFdi::Detect(double t) {
   const int last = Last();
   if (last - first_ < det_len_) return;
-  // theta = N^-1 sum S_j' W (y_j - xk_j), xk the nominal-input prediction from y at the window's start
-  // (the same as the Eigen expressions xk = Ad xk + Bd known; rhs += S' (W .* (y - xk)), bit for
-  // bit, see AddAx). Work space: scratch_, no allocation.
+  // theta = N^-1 sum S_j' W (y_j - xk_j), xk the nominal-input prediction from y at the window's start.
   const int start = last - det_len_;
-  Scratch& s = scratch_;
-  const int nb = m_ + q_, np = static_cast<int>(s.rhs.size());
-  s.xk = y_[Index(start)];
-  s.known.setZero();
-  double* xk = s.xk.data();
-  double* next = s.next.data();
-  double* e = s.e.data();
-  const double* w = w_.data();
-  // The window's first sample: its residual is 0 (xk starts at y), rhs = S_0' 0 as Eigen sums it.
-  s.rhs.setZero();
-  for (int i = 0; i < n_; ++i) e[i] = w[i] * (y_[Index(start)](i) - xk[i]);
-  AddAtxStored(det_St_[0].data(), n_, np, e, s.rhs.data(), s.lane_e.data(), s.lane_o.data());
+  const Eigen::VectorXd w = noise_std_.array().square().inverse().matrix();
+  Eigen::VectorXd xk = y_[Index(start)], next(n_);
+  Eigen::VectorXd rhs = det_S_[0].transpose() * (w.asDiagonal() * (y_[Index(start)] - xk));
+  Eigen::VectorXd known(m_ + q_);
+  known.setZero();
   for (int j = 0; j < det_len_; ++j) {
-    const double* u = u_[Index(start + j)].data();
-    for (int k = 0; k < m_; ++k) s.known(k) = nominal_[k].gain * u[k] + nominal_[k].offset;
-    for (int i = 0; i < n_; ++i) next[i] = 0.0;
-    AddAx(Ad_.data(), n_, n_, xk, next);
-    AddAx(Bd_.data(), n_, nb, s.known.data(), next);
-    std::swap(xk, next);
-    const double* y = y_[Index(start + j + 1)].data();
-    for (int i = 0; i < n_; ++i) e[i] = w[i] * (y[i] - xk[i]);
-    AddAtxStored(det_St_[j + 1].data(), n_, np, e, s.rhs.data(), s.lane_e.data(), s.lane_o.data());
+    const Eigen::VectorXd& u = u_[Index(start + j)];
+    for (int k = 0; k < m_; ++k) known(k) = nominal_[k].gain * u(k) + nominal_[k].offset;
+    next.noalias() = Ad_ * xk;  // (into a preallocated vector: no allocation per sample)
+    next.noalias() += Bd_ * known;
+    xk.swap(next);
+    rhs.noalias() += det_S_[j + 1].transpose() * (w.asDiagonal() * (y_[Index(start + j + 1)] - xk));
   }
-  const Eigen::VectorXd& rhs = s.rhs;
   const Eigen::VectorXd c = det_c_rows_ * rhs;
   std::vector<bool> detected(m_, false);
   bool any = false;

@@ -316,11 +316,8 @@ class EstimatorFdi {
   // data-independent part (everything but d) precomputed: sensitivities and the inverse normal matrix.
   struct GainTest {
     int len = 0;
-    std::vector<Eigen::MatrixXd> SFt;  // len + 1 of pf x n: SF_j', stored transposed for GainDetect's loop
-    Eigen::MatrixXd FF_inv;            // pf x pf
-    // GainDetect's sums of this test's size, sized once (a step allocates nothing); no state between calls.
-    mutable Eigen::VectorXd rF;        // pf
-    mutable Eigen::MatrixXd NFD;       // pf x m
+    std::vector<Eigen::MatrixXd> SF;  // len + 1 of n x pf
+    Eigen::MatrixXd FF_inv;           // pf x pf
   };
   GainTest PrecomputeGainTest(int len) const;
   /// Flags the channels with |d_k| / sigma(d_k) > detection_threshold; *z (m, when given): those statistics.
@@ -362,22 +359,13 @@ class EstimatorFdi {
   Eigen::MatrixXd G_;        // (m + q_) x qw_: the current in the regression's input space
   int knot_len_;
   // The detector's regressors do not depend on the data: sensitivities and covariance rows once.
-  std::vector<Eigen::MatrixXd> det_St_;  // det_len + 1 of (n + p) x n: S_j', stored transposed for Detect's loop
+  std::vector<Eigen::MatrixXd> det_S_;  // det_len + 1 of n x (n + p)
   Eigen::MatrixXd det_c_rows_;          // m x (n + p): rows of N^-1 giving c
   Eigen::VectorXd det_c_sigma_;         // m
   GainTest gain_;         // the gain detector (gain_window)
   GainTest recent_gain_;  // the recent-gain test (excitation_window), run while a channel is excited
   double dt_;
   Eigen::VectorXd noise_std_;
-  Eigen::VectorXd w_;  // n: 1 / noise_std^2, the measurement weights
-  // Work space of the detectors' per-sample loops (Detect, GainDetect), sized once in the constructor:
-  // a step allocates nothing. Mutable: it holds no state between calls.
-  struct Scratch {
-    Eigen::VectorXd xk, next, known, e, rhs, rD;  // n, n, m + q, n, n + p (detector), m
-    Eigen::VectorXd lane_e, lane_o;               // max(n + p, pf of either gain test): the two lanes of AddAtxStored
-    Eigen::MatrixXd sd, tmp, wsd, NDD;            // n x m (three), m x m
-  };
-  mutable Scratch scratch_;
   EstimatorFdiConfig config_;
   int det_len_, det_post_, search_len_, search_max_len_, pre_len_, refine_len_, buffer_len_, gain_len_, recent_len_, isolation_len_, persistence_len_, class_min_len_, steps_per_s_, unflagged_len_;
 
