@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,6 +33,16 @@
 
 namespace fdir::agent {
 
+/// Stuck compensation of a team-certified re-design (issue 14 item 3, docs/design/team_certificate.md
+/// §5.2): the team's predicted steady cost rate 1/2 sum_i (e_si' Q e_si + u_si' R u_si) with the design's
+/// ubar and without it (two steady-error queries), and which is in force.
+struct StuckFigures {
+  int32_t choice = 0;  ///< transport::StuckChoiceCode (kStuckNotEvaluated: no stuck channel or no commit)
+  double compensated = std::numeric_limits<double>::quiet_NaN();    ///< with ubar (NaN: not computed / no answer)
+  double uncompensated = std::numeric_limits<double>::quiet_NaN();  ///< without
+  int queries = 0;     ///< steady-error query sessions run
+};
+
 /// What the team decided about one re-design (the FDIR report's team fields carry it).
 struct TeamDecision {
   int32_t code = 0;            ///< transport::TeamCertCode
@@ -44,6 +55,7 @@ struct TeamDecision {
   long commit_step = 0;        ///< the step from which `adopted` acts (the proposal's step; +1 when neighbours re-tune)
   double retune_scale = 1.0;   ///< cooperative: the factor of the re-tuned neighbours' gains (1: none re-tuned)
   std::vector<int> retuned;    ///< cooperative: the re-tuned neighbours (this vehicle's links)
+  StuckFigures stuck;          ///< stuck channels: the compensation in force and both predicted rates
 };
 
 /// Per certification, at the proposer: for the benchmark and the log.
@@ -79,9 +91,19 @@ class TeamCertSession {
   /// (SearchCooperativeGain, each evaluation a trial session: its own rows first, then with its links
   /// re-tuned) and proposes the best; commits at `step`, or at `step + 1` when neighbours re-tune
   /// (they have sent Command(step) already: TeamDecision::commit_step).
+  /// With stuck channels (local.stuck_method != kNone) and a gain to commit, the team also predicts the
+  /// steady cost rate with the design's ubar and without it (two steady-error queries, with the gain to
+  /// commit: after the commit of the local gain, before the commit of a searched one) and
+  /// design.team_certificate.stuck_compensation decides which goes in force (default: the smaller;
+  /// TeamDecision::adopted then has ubar = 0 and Pi the stuck offset when none is chosen).
   /// `keep_alive` is called about every 100 ms of wall time while sessions run.
   TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
                       const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);
+
+  /// The same-step barrier (docs/design/team_certificate.md §4): this vehicle's FDI of `step` has run
+  /// and it does not propose at it (Decide declares the steps it proposes at itself). Sessions made at
+  /// `step` get this vehicle's vote only from then on.
+  void StepReady(long step);
 
   /// True while a session that re-tunes this vehicle from a step <= `step` runs here: Command(step)
   /// must wait for its decision (the plant has already moved on: the proposer commits at once).
@@ -102,6 +124,11 @@ class TeamCertSession {
   /// One session rooted here, run to its end at this vehicle (or the wall timeout).
   supervisor_free::TeamCertOutcome RunSession(const supervisor_free::TeamProposal& proposal, long now_step,
                                               const std::function<void()>& keep_alive);
+  /// Waits while another vehicle's session older than `id` runs here; pre-empts a newer one.
+  void AwaitIdle(long id, long now_step, const std::function<void()>& tick);
+  /// The next session id of a proposal made at `step`: ((step + 1) 64 + id) 1024 + counter, so ids
+  /// order sessions by step, then proposer id (the barrier's order), then within a decision.
+  long NextId(long step);
   std::vector<supervisor_free::TeamCertMessage> TakeInbox();
   void Send(const std::vector<supervisor_free::TeamCertMessage>& messages);
 
@@ -117,6 +144,9 @@ class TeamCertSession {
   std::map<int, supervisor_free::TeamCertMessage> partial_;  // per sender: the message being reassembled
   std::chrono::steady_clock::time_point last_heard_;
   long sessions_started_ = 0;
+  long counter_ = 0;       // sessions of the decision running (NextId)
+  long declared_ = -1;     // the last step declared to the barrier
+  long preemptions_ = 0;   // this vehicle's proposals pre-empted by a lower id's (all decisions)
   long seq_ = 0;
   TeamCertTiming timing_;
 };
