@@ -13,6 +13,7 @@
 #include "fdir/runtime/conversions.h"
 #include "fdir/runtime/exit_codes.h"
 #include "fdir/runtime/plant_watch.h"
+#include "fdir/runtime/process_usage.h"
 #include "fdir/runtime/shutdown.h"
 #include "fdir/runtime/wire_codec.h"
 #include "fdir/scenario/graph_checks.h"
@@ -126,6 +127,9 @@ AgentNode::AgentNode(const scenario::Scenario& scenario, int vehicle_id, transpo
   spdlog::info("vehicle {}{}: {}; pinned {}, {} in-neighbours, {} listeners", id_, law_->Reconfigurable() ? "" : " (leader)",
                law_->Describe(), view_.pinned, view_.in_neighbours.size(), view_.listeners);
   if (FdiAfterCommand()) fdi_worker_ = std::make_unique<FdiWorker>(*fault_monitor_, n_);
+  // Per step: measurement, own state and command, and a state of each source.
+  hops_ = runtime::HopTimes("auv_agent_" + std::to_string(id_),
+                            static_cast<std::size_t>(scenario.timing.Steps() + 1) * (3 + view_.sources.size()));
   measurement_reader_ = participant_->CreateReader<transport::Measurement>(transport::MeasurementTopic(id_));
   run_reader_ = participant_->CreateReader<transport::RunStatus>(transport::kRunStatusTopic);
   for (int source : view_.sources)
@@ -159,7 +163,10 @@ void AgentNode::Drain() {
   for (auto& [source, reader] : state_readers_)
     while (reader->Take(&s)) {
       ++samples_from_[source];
-      if (Audit(source, s)) inbox_.AddState(source, s);
+      if (Audit(source, s)) {
+        hops_.Note(runtime::HopTimes::kStateTaken, s.step, id_, source);
+        inbox_.AddState(source, s);
+      }
     }
   transport::FdirStatus f;
   for (auto& [source, reader] : fdir_readers_)
@@ -351,6 +358,7 @@ void AgentNode::PublishState(const transport::Measurement& m) {
   }
   s.fdir_reports = fdir_reports_published_;
   state_writer_->Write(s);
+  hops_.Note(runtime::HopTimes::kStateWritten, s.step, id_);
 }
 
 void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
@@ -661,6 +669,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   } else {
     Commit(c, t);  // on disk before the command is on the wire
     command_writer_->Write(c);
+    hops_.Note(runtime::HopTimes::kCommandWritten, c.step, id_);
   }
   if (fdi_worker_) {
     // Realtime, estimator: the command is on the wire; the FDI thread takes this step (and the ones
@@ -675,6 +684,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
 
 FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
   const auto start = Clock::now();
+  const double cpu_start = runtime::ThreadCpuSeconds();
   std::vector<transport::FaultApplied> records;
   if (replay_) {
     records = replay_->fault_records;
@@ -684,6 +694,7 @@ FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eig
     record_.fault_records = records;
   }
   FaultMonitorOutput found = fault_monitor_->Observe(m, x, records);
+  fdi_cpu_seconds_ += runtime::ThreadCpuSeconds() - cpu_start;
   fdi_time_ += Clock::now() - start;
   fdi_max_ = std::max<std::chrono::nanoseconds>(fdi_max_, Clock::now() - start);
   return found;
@@ -761,6 +772,7 @@ int AgentNode::Run() {
   // lost_timeout: the lost mask comes at once on RunStatus) and a margin more for that news; a
   // stall shorter than lost_timeout changes nothing. Only a state that never comes while its
   // sender lives (a lost sample) is skipped, at that step only.
+  const runtime::ProcessUsage usage_start = runtime::ProcessUsage::Now();
   const auto neighbour_timeout = lockstep_ ? Seconds(scenario_.timing.lost_timeout + kLossNoticeMargin)
                                            : Seconds(0.5 * scenario_.timing.control_period / scenario_.timing.warp);
   while (exit_code_ < 0) {
@@ -773,6 +785,7 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
+      hops_.Note(runtime::HopTimes::kMeasurementTaken, m.step, id_);
       // A step already taken is dropped: after a rejoin, one the previous process computed, or the
       // current one twice (the plant repeats it on kRejoined, and a Cyclone writer hands a new Fast
       // DDS reader its history too: computed twice, the law's states would advance twice).
@@ -863,6 +876,7 @@ int AgentNode::Run() {
                                        : std::clamp<std::chrono::nanoseconds>(neighbour_timeout - (Clock::now() - *waiting_since_), 0ns, 100ms);
     participant_->WaitForData(wait);
   }
+  const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   command_writer_->WaitForAcknowledgments(5s);
   if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
   telemetry_writer_->WaitForAcknowledgments(5s);
@@ -888,11 +902,14 @@ int AgentNode::Run() {
                  "readers created {}, removed {}; history retransmitted to a new reader (discarded) {}",
                  id_, states_received_, foreign_states_, readers_created_, readers_removed_, historical_states_);
   spdlog::info("vehicle {}: run {}; commands held late by the plant {}; timing per step: wait for neighbours {:.1f} us, "
-               "control and publish {:.1f} us; FDI {:.1f} us", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
+               "control and publish {:.1f} us; FDI {:.1f} us{}", id_, exit_code_ == exit_code::kOk ? "finished" : "aborted",
                late_commands_,
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
-               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps);
+               std::chrono::duration<double, std::micro>(fdi_time_).count() / steps,
+               fdi_worker_ ? "" : fmt::format(" (its own CPU {:.1f} us)", 1e6 * fdi_cpu_seconds_ / steps));
+  spdlog::info("vehicle {}: {}", id_, runtime::PerStepText(usage_used, steps_computed_));
+  if (std::string error; !hops_.Write(&error)) spdlog::warn("vehicle {}: hop times: {}", id_, error);
   if (fault_monitor_)
     spdlog::info("vehicle {}: longest FDI call {:.2f} ms (wall; realtime: on its own thread, with the skipped steps it caught up on)", id_,
                  std::chrono::duration<double, std::milli>(fdi_max_).count());
