@@ -8,6 +8,7 @@ import csv
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -84,6 +85,46 @@ def start_run(scenario_path, out_dir, domain, max_warp, extra=(), probe=False):
             not (os.path.exists(log) and "recording" in open(log).read()):
         time.sleep(0.05)
     return proc
+
+
+def read_json(path):
+    """The JSON document at `path`, or None while it is not (yet) there or being renamed into place."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def wait_for_recorded_steps(proc, out_dir, steps, rows_per_step, timeout=60):
+    """Waits until the monitor's streamed trajectory.csv (a header, then rows_per_step rows a step)
+    holds `steps` steps while the run started by start_run goes on; fails the test otherwise."""
+    trajectory = os.path.join(out_dir, "trajectory.csv")
+    deadline = time.monotonic() + timeout
+    recorded = 0
+    while proc.poll() is None and time.monotonic() < deadline and recorded < steps:
+        if os.path.exists(trajectory):
+            with open(trajectory) as f:
+                recorded = (sum(1 for _ in f) - 1) // rows_per_step
+        time.sleep(0.005)
+    if proc.poll() is not None:
+        check(False, "the run ended before step %d was recorded:\n%s" % (steps, proc.communicate()[0]))
+    check(recorded >= steps, "the monitor did not record step %d within %d s" % (steps, timeout))
+
+
+def kill_and_finish(proc, out_dir, name, timeout=120):
+    """SIGKILLs the run's process `name` (pids.json); run_scenario --restart must start it again
+    (logging to logs/<name>_2.log) and the run end with exit 0. Returns (the launcher's output, that log)."""
+    with open(os.path.join(out_dir, "pids.json")) as f:
+        os.kill(json.load(f)[name], signal.SIGKILL)
+    output, _ = proc.communicate(timeout=timeout)
+    log_path = os.path.join(out_dir, "logs", name + "_2.log")
+    new_log = open(log_path).read() if os.path.exists(log_path) else "(no log)"
+    check(proc.returncode == 0, "the run with %s killed exited %d:\n%s\nrestarted process:\n%s"
+          % (name, proc.returncode, output, new_log[-3000:]))
+    check("%s killed by signal 9; restarting it with --rejoin" % name in output,
+          "run_scenario did not say it restarted %s:\n%s" % (name, output))
+    return output, new_log
 
 
 def tool_command(domain, name, args):

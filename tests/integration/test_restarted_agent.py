@@ -13,7 +13,6 @@ state file that is not JSON, and a journal with a corrupt record."""
 import json
 import os
 import shutil
-import signal
 import subprocess
 import time
 
@@ -22,14 +21,6 @@ import harness
 KILLED = 3
 FAULTS = ("faults:\n  - {t: 5, vehicle: 3, actuator: 2, type: outage}\n"
           "  - {t: 6, vehicle: 1, actuator: 2, type: outage}\nfdi:\n")
-
-
-def read_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None  # not yet written, or being renamed
 
 
 def rejoin(domain, path, out_dir, run_id):
@@ -53,26 +44,19 @@ def test(domain, tmp):
     deadline = time.monotonic() + 60
     state = None
     while proc.poll() is None and time.monotonic() < deadline:
-        state = read_json(state_path)
+        state = harness.read_json(state_path)
         if state and state["step"] >= 200 and state["fdir_reports"] >= 1:
             break
         time.sleep(0.02)
     if proc.poll() is not None:
         harness.check(False, "the run ended before the agent could be killed:\n%s" % proc.communicate()[0])
     harness.check(state and state["step"] >= 200, "the state file never reached step 200: %s" % state)
-    with open(os.path.join(out, "pids.json")) as f:
-        pid = json.load(f)["auv_agent_%d" % KILLED]
-    os.kill(pid, signal.SIGKILL)
-    output, _ = proc.communicate(timeout=120)
-    new_log_path = os.path.join(out, "logs", "auv_agent_%d_2.log" % KILLED)
-    new_log = open(new_log_path).read() if os.path.exists(new_log_path) else "(no log)"
-    harness.check(proc.returncode == 0, "the run with the killed agent exited %d:\n%s\nrestarted agent:\n%s"
-                  % (proc.returncode, output, new_log[-3000:]))
+    output, new_log = harness.kill_and_finish(proc, out, "auv_agent_%d" % KILLED)
     harness.check("auv_agent_%d killed by signal 9; restarting it with --rejoin (restart 1 of 3" % KILLED in output,
                   "run_scenario did not say it restarted the agent:\n" + output)
     harness.check("equals the state file's" in new_log,
                   "the restarted agent did not check its replay against the state file:\n" + new_log[-3000:])
-    summary = read_json(os.path.join(out, "summary.json"))
+    summary = harness.read_json(os.path.join(out, "summary.json"))
     harness.check(summary["lost_vehicles"] == [], "vehicles lost: %s" % summary["lost_vehicles"])
     rejoins = summary["rejoins"]
     harness.check(len(rejoins) == 1 and rejoins[0]["vehicle"] == KILLED, "summary.json rejoins: %s" % rejoins)
@@ -98,7 +82,7 @@ def test(domain, tmp):
     harness.check(summary["J"] == reference["J"], "J %.17g with the restart, %.17g undisturbed" % (summary["J"], reference["J"]))
 
     # Bad input: each refused before the agent joins anything, exit 2, naming the file.
-    run_id = read_json(os.path.join(out, "run.json"))["run_id"]
+    run_id = harness.read_json(os.path.join(out, "run.json"))["run_id"]
     code, text = rejoin(domain, path, out, "00000000000000ff")
     harness.check(code == 2 and state_path in text and "is another run" in text,
                   "a state file of another run: exit %d\n%s" % (code, text))

@@ -7,8 +7,6 @@ is persisted) and then for every tick. The pinned vehicle waits for it meanwhile
 skipped, and J is bit for bit that of the undisturbed run."""
 import json
 import os
-import signal
-import time
 
 import harness
 
@@ -24,25 +22,8 @@ def test(domain, tmp):
                   % (code, output))
     out = tmp + "/out"
     proc = harness.start_run(path, out, domain, max_warp=4.0, extra=["--restart"])
-    trajectory = os.path.join(out, "trajectory.csv")  # streamed by the monitor: a header, 6 rows a step
-    deadline = time.monotonic() + 60
-    recorded = 0
-    while proc.poll() is None and time.monotonic() < deadline and recorded < KILL_AFTER:
-        if os.path.exists(trajectory):
-            with open(trajectory) as f:
-                recorded = (sum(1 for _ in f) - 1) // 6
-        time.sleep(0.005)
-    harness.check(proc.poll() is None and recorded >= KILL_AFTER, "the run ended before the exo node could be killed:\n%s"
-                  % (proc.communicate()[0] if proc.poll() is not None else ""))
-    with open(os.path.join(out, "pids.json")) as f:
-        os.kill(json.load(f)[EXO], signal.SIGKILL)
-    output, _ = proc.communicate(timeout=120)
-    new_log_path = os.path.join(out, "logs", EXO + "_2.log")
-    new_log = open(new_log_path).read() if os.path.exists(new_log_path) else "(no log)"
-    harness.check(proc.returncode == 0, "the run with the killed exo node exited %d:\n%s\nrestarted exo node:\n%s"
-                  % (proc.returncode, output, new_log[-3000:]))
-    harness.check("%s killed by signal 9; restarting it with --rejoin" % EXO in output,
-                  "run_scenario did not say it restarted the exo node:\n" + output)
+    harness.wait_for_recorded_steps(proc, out, KILL_AFTER, rows_per_step=6)
+    output, new_log = harness.kill_and_finish(proc, out, EXO)
     harness.check("rejoined the running team at step" in new_log, "the restarted exo node did not rejoin:\n" + new_log[-3000:])
     for name in os.listdir(os.path.join(out, "logs")):
         with open(os.path.join(out, "logs", name)) as f:

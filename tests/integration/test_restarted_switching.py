@@ -9,12 +9,9 @@ journal's FollowedTopology), subscribes to its current in-neighbours and takes i
 next switches act on it as on the others. The run with the kill is a mixed team (vehicle 3 on Fast
 DDS), the undisturbed one on Cyclone DDS. J is bit for bit that of the undisturbed run, no vehicle
 is lost, no neighbour dropped or skipped, and the subscription audit finds no foreign state."""
-import json
 import os
 import re
 import shutil
-import signal
-import time
 
 import harness
 
@@ -23,14 +20,6 @@ SCHEDULE = "  schedule: [[0, G1], [3, G3], [6, G2]]\n  period: 9\n"  # G1 again 
 KILL_AFTER = 70  # steps recorded (the switches act at steps 60, 120, 180)
 AUDIT = re.compile(r"vehicle %d: state samples received (\d+), from vehicles not in-neighbours "
                    r"\(current or announced\) (\d+)" % KILLED)
-
-
-def read_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None  # not yet written, or being renamed
 
 
 def test(domain, tmp):
@@ -50,30 +39,11 @@ def test(domain, tmp):
     # vendors (integration.backends_agree), and a Cyclone writer hands a new Fast DDS reader its
     # history, so the restarted agent also sees its current measurement twice (it must compute it once).
     proc = harness.start_run(path, out, domain, max_warp=5.0, extra=["--restart", "--dds", "mixed"])
-    trajectory = os.path.join(out, "trajectory.csv")  # streamed by the monitor: a header, 7 rows a step
-    deadline = time.monotonic() + 60
-    recorded = 0
-    while proc.poll() is None and time.monotonic() < deadline and recorded < KILL_AFTER:
-        if os.path.exists(trajectory):
-            with open(trajectory) as f:
-                recorded = (sum(1 for _ in f) - 1) // 7
-        time.sleep(0.005)
-    if proc.poll() is not None:
-        harness.check(False, "the run ended before the agent could be killed:\n%s" % proc.communicate()[0])
-    harness.check(recorded >= KILL_AFTER, "the monitor never recorded step %d" % KILL_AFTER)
-    with open(os.path.join(out, "pids.json")) as f:
-        pid = json.load(f)["auv_agent_%d" % KILLED]
-    os.kill(pid, signal.SIGKILL)
-    output, _ = proc.communicate(timeout=120)
-    new_log_path = os.path.join(out, "logs", "auv_agent_%d_2.log" % KILLED)
-    new_log = open(new_log_path).read() if os.path.exists(new_log_path) else "(no log)"
-    harness.check(proc.returncode == 0, "the run with the killed agent exited %d:\n%s\nrestarted agent:\n%s"
-                  % (proc.returncode, output, new_log[-3000:]))
-    harness.check("auv_agent_%d killed by signal 9; restarting it with --rejoin" % KILLED in output,
-                  "run_scenario did not say it restarted the agent:\n" + output)
+    harness.wait_for_recorded_steps(proc, out, KILL_AFTER, rows_per_step=7)
+    output, new_log = harness.kill_and_finish(proc, out, "auv_agent_%d" % KILLED)
     harness.check("as the previous process left it after step" in new_log,
                   "the restarted agent did not put back the neighbour sets it followed:\n" + new_log[-3000:])
-    summary = read_json(os.path.join(out, "summary.json"))
+    summary = harness.read_json(os.path.join(out, "summary.json"))
     harness.check(summary["lost_vehicles"] == [], "vehicles lost: %s" % summary["lost_vehicles"])
     rejoins = summary["rejoins"]
     harness.check(len(rejoins) == 1 and rejoins[0]["vehicle"] == KILLED and KILL_AFTER <= rejoins[0]["step"] < 120,

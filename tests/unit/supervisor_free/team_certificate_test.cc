@@ -356,8 +356,39 @@ TEST(TeamCertificate, RejectsBadConfiguration) {
   EXPECT_THROW(SearchTeamGain([](const MatrixXd&) { return Certificate{}; }, {t.loops[0].K}, {0}, so), DesignError);
 }
 
-// Asynchronous delivery, as over DDS: every message takes a random number of ticks, per link in order
-// (a DDS writer's samples arrive in order); a vehicle runs whenever something arrived. The tree then
+// Links as over DDS: every message takes 1..6 ticks, per link in order (a DDS writer's samples
+// arrive in order). The delays come from the caller's generator.
+class AsyncLinks {
+ public:
+  explicit AsyncLinks(std::mt19937& rng) : rng_(rng) {}
+  void Post(std::vector<TeamCertMessage> msgs) {
+    for (auto& m : msgs) {
+      long& last = link_clock_[{m.from, m.to}];
+      last = std::max(last, tick + delay_(rng_));
+      flight_.emplace(last, std::move(m));
+    }
+  }
+  /// The next tick: the messages due by then, per receiving vehicle.
+  std::map<int, std::vector<TeamCertMessage>> Advance() {
+    ++tick;
+    std::map<int, std::vector<TeamCertMessage>> inbox;
+    while (!flight_.empty() && flight_.begin()->first <= tick) {
+      inbox[flight_.begin()->second.to].push_back(flight_.begin()->second);
+      flight_.erase(flight_.begin());
+    }
+    return inbox;
+  }
+  bool empty() const { return flight_.empty(); }
+  long tick = 0;
+
+ private:
+  std::mt19937& rng_;
+  std::uniform_int_distribution<int> delay_{1, 6};
+  std::map<std::pair<int, int>, long> link_clock_;  // (from, to) -> last delivery tick (FIFO per link)
+  std::multimap<long, TeamCertMessage> flight_;
+};
+
+// Asynchronous delivery (AsyncLinks); a vehicle runs whenever something arrived. The tree then
 // depends on the delays, but the sums are exact, so the margin is bit for bit the synchronous one.
 // Proposals follow one another as soon as the proposer is done (as the agent's search does), so a
 // later session can overtake the end of an earlier one on some link. Returns the proposer's outcomes.
@@ -367,29 +398,14 @@ std::vector<TeamCertOutcome> Asynchronous(const TeamData& t, const std::vector<T
   std::map<int, TeamCertNode> nodes;
   for (const auto& c : MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o)) nodes.emplace(c.id, TeamCertNode(c));
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> delay(1, 6);
-  std::map<std::pair<int, int>, long> link_clock;  // (from, to) -> last delivery tick (FIFO per link)
-  std::multimap<long, TeamCertMessage> flight;
-  long tick = 0;
-  auto post = [&](std::vector<TeamCertMessage> msgs) {
-    for (auto& m : msgs) {
-      long& last = link_clock[{m.from, m.to}];
-      last = std::max(last, tick + delay(rng));
-      flight.emplace(last, std::move(m));
-    }
-  };
+  AsyncLinks links(rng);
+  auto post = [&](std::vector<TeamCertMessage> msgs) { links.Post(std::move(msgs)); };
   const int proposer = proposals.front().proposer;
   std::vector<TeamCertOutcome> outcomes;
   size_t next = 0;
   post(nodes.at(proposer).Propose(proposals[next++], 5));
-  while (!flight.empty() && tick < 100000) {
-    ++tick;
-    std::map<int, std::vector<TeamCertMessage>> inbox;
-    while (!flight.empty() && flight.begin()->first <= tick) {
-      inbox[flight.begin()->second.to].push_back(flight.begin()->second);
-      flight.erase(flight.begin());
-    }
-    for (auto& [id, msgs] : inbox) {
+  while (!links.empty() && links.tick < 100000) {
+    for (auto& [id, msgs] : links.Advance()) {
       const bool was = nodes.at(id).Running();
       post(nodes.at(id).Round(msgs, 5));
       if (id == proposer && was && !nodes.at(id).Running()) {
@@ -446,17 +462,9 @@ SameStepRun SameStep(const TeamData& t, const std::map<int, MatrixXd>& gains, un
   std::map<int, TeamCertNode> nodes;
   for (const auto& c : MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops, o)) nodes.emplace(c.id, TeamCertNode(c));
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> delay(1, 6), ready(1, 3000);
-  std::map<std::pair<int, int>, long> link_clock;
-  std::multimap<long, TeamCertMessage> flight;
-  long tick = 0;
-  auto post = [&](std::vector<TeamCertMessage> msgs) {
-    for (auto& m : msgs) {
-      long& last = link_clock[{m.from, m.to}];
-      last = std::max(last, tick + delay(rng));
-      flight.emplace(last, std::move(m));
-    }
-  };
+  std::uniform_int_distribution<int> ready(1, 3000);
+  AsyncLinks links(rng);
+  auto post = [&](std::vector<TeamCertMessage> msgs) { links.Post(std::move(msgs)); };
   constexpr long kStep = 5, kNow = 4;
   struct Proposer {
     std::vector<TeamProposal> todo;
@@ -494,15 +502,10 @@ SameStepRun SameStep(const TeamData& t, const std::map<int, MatrixXd>& gains, un
     pr.mine = true;
     pr.session = p.id;
   };
-  while (tick < 200000) {
-    ++tick;
+  while (links.tick < 200000) {
+    auto inbox = links.Advance();
     for (auto& [id, n] : nodes)
-      if (tick == ready_at[id]) post(n.SetStepStatus(kStep, proposers.count(id) > 0, kNow));
-    std::map<int, std::vector<TeamCertMessage>> inbox;
-    while (!flight.empty() && flight.begin()->first <= tick) {
-      inbox[flight.begin()->second.to].push_back(flight.begin()->second);
-      flight.erase(flight.begin());
-    }
+      if (links.tick == ready_at[id]) post(n.SetStepStatus(kStep, proposers.count(id) > 0, kNow));
     for (auto& [id, msgs] : inbox) post(nodes.at(id).Round(msgs, kNow));
     bool all_done = true;
     for (auto& [id, pr] : proposers) {
@@ -518,10 +521,10 @@ SameStepRun SameStep(const TeamData& t, const std::map<int, MatrixXd>& gains, un
       }
       if (pr.next < pr.todo.size()) {
         all_done = false;
-        if (tick >= ready_at[id] && !pr.mine && tick % 7 == 0) start(id);  // retries are not immediate
+        if (links.tick >= ready_at[id] && !pr.mine && links.tick % 7 == 0) start(id);  // retries are not immediate
       }
     }
-    if (all_done && flight.empty()) {
+    if (all_done && links.empty()) {
       run.finished = true;
       break;
     }
