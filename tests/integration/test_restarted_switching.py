@@ -1,6 +1,6 @@
 """A killed agent is restarted under a switching topology (issue 12, item 2; docs/design/restart.md).
 
-The chapter-5 team (scenarios/ch5_switching.yaml, its stored off-line design) with its graphs
+The chapter-5 team (scenarios/ch5_switching.yaml, with the quadratic K_2 design) with its graphs
 switching every 3 s. Follower 3's in-neighbours change at every switch (G1: 2; G3: 4; G2: 1 and 2).
 Its agent is killed with SIGKILL after the first switch (the monitor has recorded step 70), while
 the mission runs with `run_scenario --restart`: the new process rebuilds
@@ -11,7 +11,6 @@ DDS), the undisturbed one on Cyclone DDS. J is bit for bit that of the undisturb
 is lost, no neighbour dropped or skipped, and the subscription audit finds no foreign state."""
 import os
 import re
-import shutil
 
 import harness
 
@@ -26,10 +25,11 @@ def test(domain, tmp):
     text = harness.scenario_text("ch5_switching.yaml", duration="12.0", lost_timeout="5.0")
     old = "  schedule: [[0, G1], [100, G3], [200, G2], [300, G3]]\n  period: 400\n"
     harness.check(old in text, "test bug: the ch5 schedule changed")
-    path = harness.write_scenario(tmp, text.replace(old, SCHEDULE))
-    # The switching design depends on the graphs, the models and the design only: the shipped one
-    # (minutes of CPU to compute) is valid here, and run_scenario checks its input hash.
-    shutil.copy(os.path.join(harness.SCENARIOS, "ch5_switching.hull.design.json"), os.path.join(tmp, "scenario.hull.design.json"))
+    # K_2 by the common quadratic Lyapunov function (k2: quad), computed at start-up in well under a
+    # second: the convex-hull design of the shipped scenario takes minutes of CPU, and a fresh clone
+    # has no stored one. The restart does not depend on which K_2 the switching design is.
+    harness.check("ch5: {k2: hull," in text, "test bug: the ch5 design line changed")
+    path = harness.write_scenario(tmp, text.replace(old, SCHEDULE).replace("ch5: {k2: hull,", "ch5: {k2: quad,"))
     code, reference, output = harness.run(path, tmp + "/ref", domain)
     harness.check(code == 0 and reference and reference["status"] == "finished", "undisturbed run failed (%d):\n%s"
                   % (code, output))
