@@ -684,7 +684,8 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
 
 FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eigen::VectorXd& x) {
   const auto start = Clock::now();
-  const double cpu_start = runtime::ThreadCpuSeconds();
+  // The thread clock is a system call (no vDSO): read only when the benchmark records (hops_.on()).
+  const double cpu_start = hops_.on() ? runtime::ThreadCpuSeconds() : 0.0;
   std::vector<transport::FaultApplied> records;
   if (replay_) {
     records = replay_->fault_records;
@@ -694,7 +695,7 @@ FaultMonitorOutput AgentNode::Observe(const transport::Measurement& m, const Eig
     record_.fault_records = records;
   }
   FaultMonitorOutput found = fault_monitor_->Observe(m, x, records);
-  fdi_cpu_seconds_ += runtime::ThreadCpuSeconds() - cpu_start;
+  if (hops_.on()) fdi_cpu_seconds_ += runtime::ThreadCpuSeconds() - cpu_start;
   fdi_time_ += Clock::now() - start;
   fdi_max_ = std::max<std::chrono::nanoseconds>(fdi_max_, Clock::now() - start);
   return found;
@@ -785,12 +786,12 @@ int AgentNode::Run() {
     TakeRunStatus();
     transport::Measurement m;
     while (measurement_reader_->Take(&m)) {
-      hops_.Note(runtime::HopTimes::kMeasurementTaken, m.step, id_);
       // A step already taken is dropped: after a rejoin, one the previous process computed, or the
       // current one twice (the plant repeats it on kRejoined, and a Cyclone writer hands a new Fast
       // DDS reader its history too: computed twice, the law's states would advance twice).
       if (m.step <= taken_step_) continue;
       taken_step_ = m.step;
+      hops_.Note(runtime::HopTimes::kMeasurementTaken, m.step, id_);  // the first take of a step only
       if (!rejoin_confirmed_) {
         rejoin_confirmed_ = true;
         spdlog::info("vehicle {}: rejoined: the plant's measurement of step {} is here", id_, m.step);
@@ -907,7 +908,7 @@ int AgentNode::Run() {
                std::chrono::duration<double, std::micro>(neighbour_wait_).count() / steps,
                std::chrono::duration<double, std::micro>(compute_time_).count() / steps,
                std::chrono::duration<double, std::micro>(fdi_time_).count() / steps,
-               fdi_worker_ ? "" : fmt::format(" (its own CPU {:.1f} us)", 1e6 * fdi_cpu_seconds_ / steps));
+               fdi_worker_ || !hops_.on() ? "" : fmt::format(" (its own CPU {:.1f} us)", 1e6 * fdi_cpu_seconds_ / steps));
   spdlog::info("vehicle {}: {}", id_, runtime::PerStepText(usage_used, steps_computed_));
   if (std::string error; !hops_.Write(&error)) spdlog::warn("vehicle {}: hop times: {}", id_, error);
   if (fault_monitor_)

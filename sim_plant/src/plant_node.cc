@@ -382,7 +382,12 @@ bool PlantNode::CollectLockstep() {
       next_status = now + 100ms;
     }
     if (live_all_answered()) break;
-    participant_->WaitForData(std::max<std::chrono::nanoseconds>(next_loss - Clock::now(), 1ms));
+    // Woken once, when every command still missing could be in, not once per command. A status
+    // (kAlive, kRejoined) alone does not wake the plant: it is taken at the next wake, at the
+    // latest at next_loss (before any loss is decided) or 100 ms.
+    long missing = 0;
+    for (const auto& v : plant_.vehicles()) missing += !v.lost && !answered_.count(v.id);
+    participant_->WaitForSamples(missing, std::max<std::chrono::nanoseconds>(next_loss - Clock::now(), 1ms));
     DrainCommands();
   }
   UpdateStalls(step_start, Clock::now());
@@ -450,8 +455,11 @@ void PlantNode::HandleFaultCommands(const std::string& closed) {
 }
 
 void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
-  for (const auto& v : truth) {
-    transport::PlantTruth t;
+  truth_batch_.resize(truth.size());
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const VehicleTruth& v = truth[i];
+    transport::PlantTruth& t = truth_batch_[i];
+    t = transport::PlantTruth{};
     t.vehicle = v.id;
     t.step = plant_.step() - 1;  // Advance() has moved on
     t.t = static_cast<double>(t.step) * plant_.control_period();
@@ -461,10 +469,12 @@ void PlantNode::PublishTruth(const std::vector<VehicleTruth>& truth) {
     CopyTo(v.u_commanded, &t.u_commanded);
     CopyTo(v.u_applied, &t.u_applied);
     t.command_step = held_step_[static_cast<size_t>(plant_.index_of(v.id))];
-    // The truth is for the monitor only: a dead or stalled monitor costs samples, never the mission.
-    if (!truth_writer_->TryWrite(t) && truth_dropped_++ == 0)
-      spdlog::warn("truth of step {} dropped: the monitor does not take it (dead or stalled?)", t.step);
   }
+  // The truth is for the monitor only: a dead or stalled monitor costs samples, never the mission.
+  // One batch per step: the monitor gets one datagram instead of one per vehicle (Cyclone).
+  const int dropped = truth_writer_->TryWriteBatch(truth_batch_);
+  if (dropped > 0 && (truth_dropped_ += dropped) == dropped)
+    spdlog::warn("truth of step {} dropped: the monitor does not take it (dead or stalled?)", plant_.step() - 1);
 }
 
 int PlantNode::Run() {

@@ -24,7 +24,10 @@ class BackendParticipant : public Participant {
 
   Backend backend() const override { return kBackend; }
   bool WaitForData(std::chrono::nanoseconds timeout) override { return core_->wake().Wait(timeout); }
-  void Wake() override { core_->wake().Notify(); }
+  bool WaitForSamples(long samples, std::chrono::nanoseconds timeout) override {
+    return core_->wake().Wait(timeout, samples);
+  }
+  void Wake() override { core_->wake().Wake(); }
 
  protected:
   std::unique_ptr<ErasedWriter> CreateErasedWriter(MessageType type, const std::string& topic) override {

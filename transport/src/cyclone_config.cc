@@ -38,7 +38,10 @@ std::string MakeCycloneConfig(const NetworkOptions& network, VendorLog log) {
   // matched until its lease runs out) postpones its deletion by this much (Cyclone: 1 s). Every
   // process waits for the acknowledgements it needs before it ends (WaitForAcknowledgments), so
   // the linger only ever waits for the dead: a process that saw the plant die exits at once.
-  xml << "<Internal><WriterLingerDuration>100 ms</WriterLingerDuration></Internal>";
+  // WriteBatch: a write stays in its writer's send buffer until flushed, so that TryWriteBatch sends
+  // a burst in one datagram per reader; every other write flushes at once (cyclone_participant.cc),
+  // so that nothing else waits. Off in a user's CYCLONEDDS_URI, a batch is sent sample by sample.
+  xml << "<Internal><WriterLingerDuration>100 ms</WriterLingerDuration><WriteBatch>true</WriteBatch></Internal>";
   // Writer-history watermarks stay at Cyclone's defaults: raising them to let
   // keep-all writers buffer for a dead reader tripled the lockstep step time.
   // The lockstep stream topics are keep-last instead (message_types.h), so a

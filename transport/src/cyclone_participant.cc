@@ -160,13 +160,21 @@ class CycloneParticipant final : public BackendParticipant<CycloneParticipant, C
     }
     ~TypedWriter() override { dds_delete(writer_); }
 
+    // The domain batches writes (cyclone_config.cc): each write is flushed here unless it is held
+    // for a batch.
     void Write(const void* sample) override {
       CycloneType<Plain> wire;
       ToCyclone(*static_cast<const Plain*>(sample), &wire);
       const dds_return_t result = dds_write(writer_, &wire);
+      dds_write_flush(writer_);
       if (result < 0) core_->Fail("dds_write '" + topic_ + "'", result);
     }
     bool TryWrite(const void* sample) override {
+      const bool written = TryWriteHeld(sample);
+      dds_write_flush(writer_);
+      return written;
+    }
+    bool TryWriteHeld(const void* sample) override {
       CycloneType<Plain> wire;
       ToCyclone(*static_cast<const Plain*>(sample), &wire);
       const dds_return_t result = dds_write(writer_, &wire);
@@ -174,6 +182,7 @@ class CycloneParticipant final : public BackendParticipant<CycloneParticipant, C
       if (result < 0) core_->Fail("dds_write '" + topic_ + "'", result);
       return true;
     }
+    void Flush() override { dds_write_flush(writer_); }
     int MatchedReaders() const override {
       dds_publication_matched_status_t status{};
       dds_get_publication_matched_status(writer_, &status);

@@ -180,6 +180,9 @@ class FastParticipant final : public BackendParticipant<FastParticipant, FastCor
                     std::to_string(result()) + ")");
       return true;
     }
+    // Fast DDS 2.9 sends each write of a synchronous writer at once: no batching.
+    bool TryWriteHeld(const void* sample) override { return TryWrite(sample); }
+    void Flush() override {}
     int MatchedReaders() const override {
       dds::PublicationMatchedStatus status;
       writer_->get_publication_matched_status(status);

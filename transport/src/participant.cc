@@ -144,6 +144,16 @@ std::unique_ptr<Writer<T>> Participant::CreateWriter(const std::string& topic) {
       stamped.run_id = run_->id.load();
       return impl_->TryWrite(&stamped);
     }
+    int TryWriteBatch(std::span<const T> samples) override {
+      int dropped = 0;
+      for (const T& sample : samples) {
+        T stamped = sample;
+        stamped.run_id = run_->id.load();
+        if (!impl_->TryWriteHeld(&stamped)) ++dropped;
+      }
+      impl_->Flush();
+      return dropped;
+    }
     int MatchedReaders() const override { return impl_->MatchedReaders(); }
     bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
       return impl_->WaitForAcknowledgments(timeout);

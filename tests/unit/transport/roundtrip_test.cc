@@ -62,6 +62,34 @@ TEST_P(RoundTripTest, EveryFieldOfEveryType) {
   ExpectRoundTrip<TeamCertChunk>("rt_team_cert");
 }
 
+// TryWriteBatch (the plant's truth of every vehicle per step): every sample arrives, in order,
+// field by field, also a batch larger than one datagram (Cyclone packs a batch into as few as
+// fit), and the writes before and after it are not held back by it.
+TEST_P(RoundTripTest, BatchArrivesCompleteAndInOrder) {
+  Connect(domains::kBatch);
+  auto writer = writer_side_->CreateWriter<PlantTruth>("batch");
+  auto reader = reader_side_->CreateReader<PlantTruth>("batch");
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
+  int expected = 0;
+  for (int size : {1, 7, 64, 200}) {  // 200 truths: several datagrams
+    SCOPED_TRACE(size);
+    std::vector<PlantTruth> batch;
+    for (int i = 0; i < size; ++i) batch.push_back(Make<PlantTruth>(expected + i));
+    EXPECT_EQ(writer->TryWriteBatch(batch), 0);
+    writer->Write(Make<PlantTruth>(expected + size));  // a plain write after the batch
+    for (int i = 0; i <= size; ++i) {
+      PlantTruth received{};
+      ASSERT_TRUE(ReceiveOne(*reader_side_, *reader, &received)) << "sample " << i;
+      ExpectSame(Make<PlantTruth>(expected + i), received);
+    }
+    expected += size + 1;
+  }
+  PlantTruth extra{};
+  EXPECT_FALSE(reader->Take(&extra));
+  EXPECT_EQ(writer->TryWriteBatch({}), 0);  // an empty batch sends nothing, and is no error
+  EXPECT_FALSE(reader_side_->WaitForData(std::chrono::milliseconds(50)) && reader->Take(&extra));
+}
+
 // Keep-all history (the record topics, here Telemetry): a burst far beyond any
 // default history depth is neither dropped nor reordered.
 TEST_P(RoundTripTest, BurstArrivesCompleteAndInOrder) {

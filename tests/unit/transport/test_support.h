@@ -29,7 +29,9 @@ inline constexpr int kDiscoveryCheck = 175;  // ctest run of transport_discovery
 inline constexpr int kHostNamePeers = 176;   // + backend index
 inline constexpr int kUnreadSamples = 178;   // + backend index
 inline constexpr int kRunFilter = 180;       // + pair index (4 pairs)
-// 184..197: by-hand runs (40-participant discovery check, latency).
+inline constexpr int kBatch = 184;           // + pair index (4 pairs)
+inline constexpr int kWaitForSamples = 188;  // + backend index
+// 190..197: by-hand runs (40-participant discovery check, latency).
 // 198..199: runtime_operator_request_test (tests/unit/runtime), + backend index.
 }  // namespace domains
 

@@ -114,6 +114,54 @@ TEST_P(WakeupTest, WriterThreadNeverStallsTheReader) {
   EXPECT_EQ(next, kCount) << "stalled: a wake-up was lost";
 }
 
+// WaitForSamples(n): woken once the n-th sample since the last wait is in, not by the first; a
+// sample that arrived before the wait counts (no wake-up lost), and a timeout starts the count anew.
+TEST_P(WakeupTest, WaitForSamplesWakesWhenTheLastIsIn) {
+  auto writer_side = MakeParticipant(GetParam(), Domain(domains::kWaitForSamples));
+  auto reader_side = MakeParticipant(GetParam(), Domain(domains::kWaitForSamples));
+  auto writer = writer_side->CreateWriter<Command>("for_samples");
+  auto reader = reader_side->CreateReader<Command>("for_samples");
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
+  reader_side->WaitForData(nanoseconds::zero());  // forget any discovery-time state
+  Command received{};
+
+  // Two of three in before the wait: it times out, and the count starts again.
+  writer->Write(MakeCommand(0));
+  writer->Write(MakeCommand(1));
+  ASSERT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
+  std::this_thread::sleep_for(milliseconds(20));
+  EXPECT_FALSE(reader_side->WaitForSamples(3, milliseconds(50)));
+  int taken = 0;
+  while (reader->Take(&received)) ++taken;
+  EXPECT_EQ(taken, 2);
+
+  // One in before the wait, the second 150 ms into it: woken by the second, not before.
+  writer->Write(MakeCommand(2));
+  ASSERT_TRUE(writer->WaitForAcknowledgments(std::chrono::seconds(10)));
+  std::this_thread::sleep_for(milliseconds(20));
+  std::thread late_writer([&] {
+    std::this_thread::sleep_for(milliseconds(150));
+    writer->Write(MakeCommand(3));
+  });
+  const auto start = Clock::now();
+  EXPECT_TRUE(reader_side->WaitForSamples(2, std::chrono::seconds(10)));
+  const auto waited = Clock::now() - start;
+  late_writer.join();
+  EXPECT_GE(waited, milliseconds(140));
+  EXPECT_LT(waited, std::chrono::seconds(5));
+  taken = 0;
+  while (reader->Take(&received)) ++taken;
+  EXPECT_EQ(taken, 2);
+
+  // Wake() ends a wait for more samples than will ever come.
+  std::thread waker([&] {
+    std::this_thread::sleep_for(milliseconds(50));
+    reader_side->Wake();
+  });
+  EXPECT_TRUE(reader_side->WaitForSamples(100, std::chrono::seconds(10)));
+  waker.join();
+}
+
 TEST_P(WakeupTest, WakeFromAnotherThread) {
   auto participant = MakeParticipant(GetParam(), Domain(domains::kWake));
   // Before the wait: the next wait returns at once.

@@ -170,7 +170,7 @@ class AgentNode {
   std::chrono::nanoseconds neighbour_wait_{0}, compute_time_{0}, fdi_time_{0};  // benchmark figures
   std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
   runtime::HopTimes hops_;              // FDIR_HOP_TIMES: this agent's hop records, for step_bench
-  double fdi_cpu_seconds_ = 0.0;         // the FDI calls' own CPU time (Observe runs on the main thread)
+  double fdi_cpu_seconds_ = 0.0;         // the FDI calls' own CPU time (main thread; taken only when hops_.on())
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours

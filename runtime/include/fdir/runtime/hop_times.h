@@ -6,6 +6,8 @@
 // records of each (step, vehicle) into one-way latencies: from the write to the moment the
 // process that needs the sample has it in hand (receive thread, listener and wake-up included).
 // Off (the default), a record is one branch. Nothing here changes a message or a result.
+// The agents also take their FDI calls' own CPU time (the thread clock, a system call) only when
+// this is on: the figure is the benchmark's, and off it costs nothing per step.
 #pragma once
 
 #include <cstdint>

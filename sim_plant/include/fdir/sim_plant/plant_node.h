@@ -115,6 +115,7 @@ class PlantNode {
   } longest_hold_;  // realtime: the oldest command held at a deadline (steps behind), whose, when
   long rejected_commands_ = 0;
   long truth_dropped_ = 0;  // truth samples no monitor took (TryWrite timed out)
+  std::vector<transport::PlantTruth> truth_batch_;  // one step's truth, every vehicle (reused)
   std::chrono::steady_clock::time_point run_start_;
   uint64_t stalled_mask_ = 0;
   std::vector<std::chrono::steady_clock::time_point> stall_start_;  // per vehicle index: its silence's start

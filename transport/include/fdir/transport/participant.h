@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,11 @@ class Writer {
   /// (a dead reader until its lease expires), so that an observer is never on the team's
   /// critical path. Other failures throw as Write does.
   virtual bool TryWrite(const T& sample) = 0;
+  /// TryWrite of each sample in order, handed to the network together: Cyclone DDS packs them
+  /// into as few datagrams per reader as fit (its write batching), Fast DDS sends them one by one.
+  /// Returns how many were dropped (as TryWrite). For an observer's burst of samples per step
+  /// (the plant's truth of every vehicle: one datagram instead of one per vehicle).
+  virtual int TryWriteBatch(std::span<const T> samples) = 0;
   /// Number of readers discovered and matched on this topic.
   virtual int MatchedReaders() const = 0;
   /// Blocks until every matched reader acknowledged all samples (or timeout).
@@ -172,6 +178,14 @@ class Participant {
   /// previous call returned, or until timeout; false on timeout. No wake-up is
   /// lost: data that arrives between two calls makes the next one return at once.
   virtual bool WaitForData(std::chrono::nanoseconds timeout) = 0;
+  /// WaitForData for a caller that knows how many samples it still needs (the plant: one command
+  /// per vehicle that has not answered): blocks until `samples` samples (>= 1, on any reader) have
+  /// arrived since the previous WaitForData or WaitForSamples returned, Wake(), or timeout (false).
+  /// The receive threads wake this thread once, when the last one is in, not once per sample.
+  /// A sample counts even if it was taken after that return, so the caller may wake early (and
+  /// asks again), never late; other topics' samples count too, a caller that must react to one of
+  /// them at once asks for 1.
+  virtual bool WaitForSamples(long samples, std::chrono::nanoseconds timeout) = 0;
   /// Makes a pending or the next WaitForData return true (e.g. from a signal handler thread).
   virtual void Wake() = 0;
 
@@ -191,6 +205,10 @@ class Participant {
     virtual ~ErasedWriter() = default;
     virtual void Write(const void* sample) = 0;
     virtual bool TryWrite(const void* sample) = 0;  // false: timed out (a lagging or dead reader)
+    // TryWrite that may leave the sample in the writer's send buffer until Flush (Cyclone's write
+    // batching); a backend without batching sends it at once.
+    virtual bool TryWriteHeld(const void* sample) = 0;
+    virtual void Flush() = 0;  // sends what TryWriteHeld left in the buffer
     virtual int MatchedReaders() const = 0;
     virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
   };
