@@ -41,7 +41,11 @@ std::string MakeCycloneConfig(const NetworkOptions& network, VendorLog log) {
   // WriteBatch: a write stays in its writer's send buffer until flushed, so that TryWriteBatch sends
   // a burst in one datagram per reader; every other write flushes at once (cyclone_participant.cc),
   // so that nothing else waits. Off in a user's CYCLONEDDS_URI, a batch is sent sample by sample.
-  xml << "<Internal><WriterLingerDuration>100 ms</WriterLingerDuration><WriteBatch>true</WriteBatch></Internal>";
+  // SocketReceiveBufferSize: ask for 4 MiB, as Fast DDS's (fast_qos.cc), and accept what Linux grants
+  // (net.core.rmem_max caps it). Cyclone's default 1 MiB overflowed at 64 vehicles (20,069 receive-buffer
+  // drops in a 100 s ring of 63 followers, each a retransmission after a heartbeat).
+  xml << "<Internal><WriterLingerDuration>100 ms</WriterLingerDuration><WriteBatch>true</WriteBatch>"
+      << "<SocketReceiveBufferSize max=\"4 MiB\"/></Internal>";
   // Writer-history watermarks stay at Cyclone's defaults: raising them to let
   // keep-all writers buffer for a dead reader tripled the lockstep step time.
   // The lockstep stream topics are keep-last instead (message_types.h), so a
