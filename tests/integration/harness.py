@@ -16,6 +16,9 @@ import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUN_SCENARIO = os.path.join(REPO, "launch_scripts", "run_scenario")
+# The launch scripts' helpers (netns_lab, repro_common) are the tests' helpers too.
+sys.path.insert(0, os.path.join(REPO, "launch_scripts"))
+from repro_common import load_json  # noqa: E402  (None while the file is not there or half-written)
 SCENARIOS = os.path.join(REPO, "scenarios")
 
 
@@ -85,15 +88,6 @@ def start_run(scenario_path, out_dir, domain, max_warp, extra=(), probe=False):
             not (os.path.exists(log) and "recording" in open(log).read()):
         time.sleep(0.05)
     return proc
-
-
-def read_json(path):
-    """The JSON document at `path`, or None while it is not (yet) there or being renamed into place."""
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
 
 
 def wait_for_recorded_steps(proc, out_dir, steps, rows_per_step, timeout=60):

@@ -20,8 +20,7 @@ import sys
 
 import harness
 
-sys.path.insert(0, os.path.join(harness.REPO, "launch_scripts"))
-import netns_lab  # noqa: E402
+import netns_lab
 
 LOSS, DELAY = 0.10, 0.050
 DURATION = 8.0  # s of simulated time at warp 1: the consensus error falls from ~180 m to ~5 m

@@ -44,7 +44,7 @@ def test(domain, tmp):
     deadline = time.monotonic() + 60
     state = None
     while proc.poll() is None and time.monotonic() < deadline:
-        state = harness.read_json(state_path)
+        state = harness.load_json(state_path)
         if state and state["step"] >= 200 and state["fdir_reports"] >= 1:
             break
         time.sleep(0.02)
@@ -56,7 +56,7 @@ def test(domain, tmp):
                   "run_scenario did not say it restarted the agent:\n" + output)
     harness.check("equals the state file's" in new_log,
                   "the restarted agent did not check its replay against the state file:\n" + new_log[-3000:])
-    summary = harness.read_json(os.path.join(out, "summary.json"))
+    summary = harness.load_json(os.path.join(out, "summary.json"))
     harness.check(summary["lost_vehicles"] == [], "vehicles lost: %s" % summary["lost_vehicles"])
     rejoins = summary["rejoins"]
     harness.check(len(rejoins) == 1 and rejoins[0]["vehicle"] == KILLED, "summary.json rejoins: %s" % rejoins)
@@ -82,7 +82,7 @@ def test(domain, tmp):
     harness.check(summary["J"] == reference["J"], "J %.17g with the restart, %.17g undisturbed" % (summary["J"], reference["J"]))
 
     # Bad input: each refused before the agent joins anything, exit 2, naming the file.
-    run_id = harness.read_json(os.path.join(out, "run.json"))["run_id"]
+    run_id = harness.load_json(os.path.join(out, "run.json"))["run_id"]
     code, text = rejoin(domain, path, out, "00000000000000ff")
     harness.check(code == 2 and state_path in text and "is another run" in text,
                   "a state file of another run: exit %d\n%s" % (code, text))

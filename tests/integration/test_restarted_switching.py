@@ -43,7 +43,7 @@ def test(domain, tmp):
     output, new_log = harness.kill_and_finish(proc, out, "auv_agent_%d" % KILLED)
     harness.check("as the previous process left it after step" in new_log,
                   "the restarted agent did not put back the neighbour sets it followed:\n" + new_log[-3000:])
-    summary = harness.read_json(os.path.join(out, "summary.json"))
+    summary = harness.load_json(os.path.join(out, "summary.json"))
     harness.check(summary["lost_vehicles"] == [], "vehicles lost: %s" % summary["lost_vehicles"])
     rejoins = summary["rejoins"]
     harness.check(len(rejoins) == 1 and rejoins[0]["vehicle"] == KILLED and KILL_AFTER <= rejoins[0]["step"] < 120,

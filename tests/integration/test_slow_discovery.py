@@ -20,8 +20,7 @@ import sys
 import harness
 import switching_scenario
 
-sys.path.insert(0, os.path.join(harness.REPO, "launch_scripts"))
-import netns_lab  # noqa: E402
+import netns_lab
 
 DISCOVERY_DELAY = 0.15  # s; the lead of 10 steps takes ~0.05-0.1 s of wall time in this lab
 # The chapter-3 switching team with a switch every second, G1 -> G2 -> G3.
