@@ -6,7 +6,10 @@
 // once. A waiter that knows how many samples it needs asks for that many: the receive thread
 // wakes it only when they are in (one wake-up instead of one per sample), and only then pays the
 // condition variable's futex call. A condition variable (not a poll loop) keeps wake-ups in the
-// microsecond range.
+// microsecond range. Both vendors call the data-available listener once per sample (Cyclone with
+// reset_on_invoke; Fast DDS per new change: WakeupTest.WaitForSamplesWakesWhenTheLastIsIn checks
+// it on both); a vendor that called it once for several would make a waiter for n wake at its
+// timeout instead, late but with nothing lost.
 #pragma once
 
 #include <chrono>
