@@ -878,7 +878,14 @@ int AgentNode::Run() {
   }
   const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   command_writer_->WaitForAcknowledgments(5s);
-  if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
+  if (fdir_writer_) {
+    // A restarted neighbour's previous process left its report reader matched (until its DDS lease
+    // expires), and it never acknowledges: with more readers than the listeners and the monitor, one
+    // is dead, and the live ones (which acknowledge within milliseconds) get 1 s, not 5 s, so that the
+    // run does not end 5 s late after every restart. Switching: the listeners are not known here.
+    const bool dead_reader = !neighbour_set_reader_ && fdir_writer_->MatchedReaders() > view_.listeners + 1;
+    fdir_writer_->WaitForAcknowledgments(dead_reader ? 1s : 5s);
+  }
   telemetry_writer_->WaitForAcknowledgments(5s);
   if (team_cert_) {
     const TeamCertTiming& tc = team_cert_->timing();
@@ -1095,6 +1102,9 @@ bool AgentNode::Rejoin() {
     if (state_writer_ && state_writer_->MatchedReaders() < listeners) return false;
     if (fdir_writer_ && fdir_writer_->MatchedReaders() < listeners + 1) return false;
     if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
+    // A team-certificate session held at the current step is run again for this vehicle (restart.md §5):
+    // its links' chunks must reach it.
+    if (team_cert_ && !team_cert_->Matched(lost)) return false;
     return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
            status_writer_->MatchedReaders() >= 1;
   };

@@ -90,10 +90,13 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
   last_heard_ = Clock::now();
 }
 
-bool TeamCertSession::Matched() const {
-  if (writer_->MatchedReaders() < static_cast<int>(links_.size())) return false;
+bool TeamCertSession::Matched(uint64_t lost) const {
+  int live = 0;
+  for (int j : links_)
+    if (!(lost & (uint64_t{1} << j))) ++live;
+  if (writer_->MatchedReaders() < live) return false;
   for (const auto& [j, reader] : readers_)
-    if (reader->MatchedWriters() < 1) return false;
+    if (!(lost & (uint64_t{1} << j)) && reader->MatchedWriters() < 1) return false;
   return true;
 }
 
@@ -254,6 +257,7 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
   };
   sf::TeamProposal proposal = proposal_in;
   bool given_up = false;
+  std::optional<Clock::time_point> first_drop;  // the first drop of this proposal for a member's silence
   for (;;) {
     AwaitIdle(proposal.id, now_step, tick);
     last_heard_ = Clock::now();
@@ -270,7 +274,23 @@ sf::TeamCertOutcome TeamCertSession::RunSession(const sf::TeamProposal& proposal
         Send(node_->Abandon("silent " + std::to_string(Ms(timeout_)).substr(0, 6) + " ms: vehicle lost"));
     }
     const bool preempted = node_->outcome().session != proposal.id || node_->outcome().preempted;
-    if (!preempted) break;
+    if (!preempted) {
+      // Dropped for a member's silence (or another vehicle's abort for it): the member may be a
+      // restarting agent (docs/design/restart.md §5). Nothing was applied anywhere and the plant holds
+      // the step, so the same proposal runs again, with a new id, until lost_timeout has passed since the
+      // first drop (a restart must complete within it): a member back by then gives the decision the
+      // undisturbed team gives, whatever the moment of the death inside the session.
+      const sf::TeamCertOutcome& o = node_->outcome();
+      if (o.state != sf::TeamCertState::kDropped || counter_ >= kMaxSessions) break;
+      const auto now = Clock::now();
+      if (!first_drop) first_drop = now;
+      if (now - *first_drop >= 2 * timeout_) break;
+      ++reruns_;
+      spdlog::warn("vehicle {}: team-certificate session {} dropped ({}); running the same proposal again (a member may "
+                   "be restarting; {:.0f} ms left)", id_, proposal.id, o.reason, Ms(2 * timeout_ - (now - *first_drop)));
+      proposal.id = NextId(proposal.barrier_step);
+      continue;
+    }
     // Pre-empted: a lower-id vehicle proposes at this step. Take part in its sessions; retry once none
     // has run here for kRetryQuiet (its sessions follow one another closely), with a new id.
     ++preemptions_;
@@ -308,6 +328,7 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
                                      const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive) {
   const auto start = Clock::now();
   const long messages_before = timing_.messages_total;
+  const long reruns_before = reruns_;
   TeamDecision d;
   d.adopted = local;
   d.commit_step = step;
@@ -315,6 +336,9 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   auto finish = [&]() -> TeamDecision {
     d.wall_ms = Ms(Clock::now() - start);
     d.messages = timing_.messages_total - messages_before;
+    d.reruns = static_cast<int>(reruns_ - reruns_before);
+    if (d.reruns > 0)  // first: a long reason loses its middle, its end says what is in force
+      d.reason = std::to_string(d.reruns) + " session(s) run again after a member fell silent; " + d.reason;
     return d;
   };
   if (local.status != sf::DesignStatus::kCertified) {

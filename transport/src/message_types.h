@@ -48,6 +48,16 @@ template <>
 inline constexpr int32_t kHistoryDepth<FaultCommand> = kRequestHistoryDepth;
 template <>
 inline constexpr int32_t kHistoryDepth<GraphSwitchCommand> = kRequestHistoryDepth;
+// The team-certificate chunks (issue 12): keep-last, so that a dead link's reader (matched until its
+// DDS lease expires, seconds after a kill) cannot make the writer buffer every chunk of the sessions
+// that follow and block, then fail (Fast DDS and Cyclone keep-last writers drop the oldest sample for
+// it instead). A session is lock-step across its members: a writer cannot be more than one Arnoldi
+// step (a few chunks per link) ahead of a live member's reader, and a whole session is about 140
+// messages per vehicle for N = 7 (820 for N = 32), so a live reader never loses one. 256 chunks of
+// about 600 bytes stay below Cyclone's writer-history watermark (500 kB).
+inline constexpr int32_t kTeamCertHistoryDepth = 256;
+template <>
+inline constexpr int32_t kHistoryDepth<TeamCertChunk> = kTeamCertHistoryDepth;
 // Transient-local topics (their writers keep kHistoryDepth samples for readers matched later);
 // every other topic is volatile.
 template <typename Plain>

@@ -55,6 +55,7 @@ struct TeamDecision {
   long commit_step = 0;        ///< the step from which `adopted` acts (the proposal's step; +1 when neighbours re-tune)
   double retune_scale = 1.0;   ///< cooperative: the factor of the re-tuned neighbours' gains (1: none re-tuned)
   std::vector<int> retuned;    ///< cooperative: the re-tuned neighbours (this vehicle's links)
+  int reruns = 0;              ///< sessions run again after a member's silence (a restarting agent)
   StuckFigures stuck;          ///< stuck channels: the compensation in force and both predicted rates
 };
 
@@ -79,7 +80,8 @@ class TeamCertSession {
                   const supervisor_free::AgentLoop& loop, const Eigen::MatrixXd& K_healthy);
 
   /// Every link's reader matched and the writer matched by every link (start-up handshake).
-  bool Matched() const;
+  /// `lost`: a mask of vehicles the plant declared lost, whose endpoints are not waited for (a rejoin).
+  bool Matched(uint64_t lost = 0) const;
 
   /// Between and during steps: takes what arrived, runs a round, sends. `loop` is the loop in
   /// force (a new session starts from it); `now_step` the last step the plant has integrated
@@ -147,6 +149,7 @@ class TeamCertSession {
   long counter_ = 0;       // sessions of the decision running (NextId)
   long declared_ = -1;     // the last step declared to the barrier
   long preemptions_ = 0;   // this vehicle's proposals pre-empted by a lower id's (all decisions)
+  long reruns_ = 0;        // sessions run again after a drop for a member's silence (RunSession)
   long seq_ = 0;
   TeamCertTiming timing_;
 };
