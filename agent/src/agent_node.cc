@@ -386,19 +386,29 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
     result->status = supervisor_free::DesignStatus::kUncertified;
     result->message = e.what();
   }
-  if (!result) return;  // its rows did not change
-  const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
-  if (certified)
-    spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
-                 "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
-                 result->solve_ms, result->certificate.margin);
-  else
-    spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
-                  "gain ({})", id_, List(lost), m.t, result->message);
-  // The same report as after a fault: the loop now in force, with the faults it was designed for.
   fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
   report.t_reported = m.t;
-  WriteFdir(RedesignStatus(m, report, *result));
+  if (result) {  // its rows changed
+    const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
+    if (certified)
+      spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
+                   "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
+                   result->solve_ms, result->certificate.margin);
+    else
+      spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
+                    "gain ({})", id_, List(lost), m.t, result->message);
+    // The same report as after a fault: the loop now in force, with the faults it was designed for.
+    WriteFdir(RedesignStatus(m, report, *result));
+  }
+  // This vehicle's last team decision was dropped (a member fell silent inside it: this loss, in
+  // lockstep the step after the held one): it proposes again, to the remaining team, at this step,
+  // the step at which every vehicle takes the loss (docs/design/restart.md §5). In ComputeAndPublish,
+  // once this step's state is out: the members wait for it before they vote.
+  if (law_->team_certifiable() && team_cert_ && last_report_ && last_team_code_ == transport::kTeamDropped) {
+    spdlog::info("vehicle {}: its team decision of the faults reported at t = {:.3f} s was dropped; proposing again to the "
+                 "team without vehicle(s){}", id_, last_report_->t_reported, List(lost));
+    repropose_ = true;
+  }
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
@@ -440,6 +450,7 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
     adoption.commit_step = d.commit_step;
     record_.adoptions.push_back(std::move(adoption));
   }
+  last_team_code_ = d.code;
   if (d.commit_step > m.step) {
     // Cooperative: the re-tuned neighbours have sent Command(m.step); everyone switches at the next step.
     spdlog::info("vehicle {}: team decision at t = {:.3f} s acts from step {}: {} ({} team certificates, {:.1f} ms, {} "
@@ -620,6 +631,11 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       if (s.event != transport::kFdirReconfigured || s.n != scenario_.ModelOf(s.vehicle).n()) continue;
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
       spdlog::info("vehicle {}: neighbour {} reports a reconfigured loop (t = {:.3f} s)", id_, s.vehicle, s.t);
+    }
+    if (std::exchange(repropose_, false)) {  // after a loss (OnVehiclesLost): the dropped decision again
+      fdi::FaultReport report = *last_report_;
+      report.t_reported = m.t;
+      ReconfigureWithTeam(m, report, *law_->team_certifiable());
     }
     if (!FdiAfterCommand()) {
       // Lockstep: the FDI of step k, run while the neighbours' states travel (ObserveEarly), or now.
@@ -879,11 +895,12 @@ int AgentNode::Run() {
   const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   command_writer_->WaitForAcknowledgments(5s);
   if (fdir_writer_) {
-    // A restarted neighbour's previous process left its report reader matched (until its DDS lease
-    // expires), and it never acknowledges: with more readers than the listeners and the monitor, one
-    // is dead, and the live ones (which acknowledge within milliseconds) get 1 s, not 5 s, so that the
-    // run does not end 5 s late after every restart. Switching: the listeners are not known here.
-    const bool dead_reader = !neighbour_set_reader_ && fdir_writer_->MatchedReaders() > view_.listeners + 1;
+    // A restarted neighbour's previous process, or a lost one's, left its report reader matched (until
+    // its DDS lease expires), and it never acknowledges: with more readers than the listeners and the
+    // monitor, or a vehicle lost, one may be dead, and the live ones (which acknowledge within
+    // milliseconds) get 1 s, not 5 s, so that the run does not end 5 s late after every restart or
+    // loss. Switching: the listeners are not known here.
+    const bool dead_reader = topology_lost_ != 0 || (!neighbour_set_reader_ && fdir_writer_->MatchedReaders() > view_.listeners + 1);
     fdir_writer_->WaitForAcknowledgments(dead_reader ? 1s : 5s);
   }
   telemetry_writer_->WaitForAcknowledgments(5s);

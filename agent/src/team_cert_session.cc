@@ -338,7 +338,7 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     d.messages = timing_.messages_total - messages_before;
     d.reruns = static_cast<int>(reruns_ - reruns_before);
     if (d.reruns > 0)  // first: a long reason loses its middle, its end says what is in force
-      d.reason = std::to_string(d.reruns) + " session(s) run again after a member fell silent; " + d.reason;
+      d.reason = std::to_string(d.reruns) + " rerun(s) for a silent member; " + d.reason;
     return d;
   };
   if (local.status != sf::DesignStatus::kCertified) {

@@ -550,9 +550,10 @@ int PlantNode::Run() {
   // A command that came too late still gets an answer, so its operator is not left waiting.
   HandleFaultCommands(completed ? "the mission has ended" : "the mission was aborted");
   truth_writer_->WaitForAcknowledgments(10s);
-  // After a restarted agent rejoined, the dead process's RunStatus reader stays matched until its
-  // DDS lease expires and never acknowledges: the live readers acknowledge within milliseconds.
-  status_writer_->WaitForAcknowledgments(rejoin_logged_.empty() ? 10s : 2s);
+  // After a restarted agent rejoined, or a vehicle was lost (its process is likely dead), the dead
+  // process's RunStatus reader stays matched until its DDS lease expires and never acknowledges: the
+  // live readers acknowledge within milliseconds.
+  status_writer_->WaitForAcknowledgments(rejoin_logged_.empty() && lost_mask() == 0 ? 10s : 2s);
   fault_ack_writer_->WaitForAcknowledgments(2s);
   const double wall = std::chrono::duration<double>(Clock::now() - run_start_).count();
   spdlog::info("sim_plant: {} after {} steps, {:.2f} s wall, {} deadline misses, {} rejected commands, lost mask {:#x}",

@@ -36,7 +36,7 @@ def kill_inside_search(path, out, domain, victim, delay):
 
 
 def test(domain, tmp):
-    path = harness.write_scenario(tmp, harness.scenario_text(duration="6.5", lost_timeout="2.0").replace("fdi:\n", FAULT))
+    path = harness.write_scenario(tmp, harness.scenario_text(duration="6.5", lost_timeout="4.0").replace("fdi:\n", FAULT))
     code, reference, output = harness.run(path, tmp + "/ref", domain, dds="mixed")
     harness.check(code == 0 and reference, "undisturbed run failed (%d):\n%s" % (code, output))
     ref_team = reference["reconfigurations"][0]["team_certificate"]
@@ -55,7 +55,7 @@ def test(domain, tmp):
         team = summary["reconfigurations"][0]["team_certificate"]
         proposer = open(os.path.join(out, "logs", PROPOSER_LOG)).read()
         reran = proposer.count("running the same proposal again")
-        harness.check(reran >= 1 and "run again after a member fell silent" in team["reason"],
+        harness.check(reran >= 1 and "rerun(s) for a silent member" in team["reason"],
                       "vehicle 3 did not run a session again (%d):\n%s\n%s" % (reran, team, proposer[-3000:]))
         harness.check(decisions(summary) == decisions(reference),
                       "decisions differ with vehicle %d killed:\n%s\n%s" % (victim, summary["reconfigurations"],

@@ -201,6 +201,8 @@ class AgentNode {
     fdi::FaultReport report;
   };
   std::optional<PendingTeamAdoption> pending_team_;  // a cooperative decision acts from its commit step
+  bool repropose_ = false;      // a dropped team decision is proposed again at this step (after the state goes out)
+  int32_t last_team_code_ = 0;  // transport::TeamCertCode of this vehicle's last team decision (kTeamDropped: proposed again after a loss)
   /// The FDIR report of a re-design (after a fault or a lost neighbour): the loop in force, the
   /// faults it is for, certified or not.
   transport::FdirStatus RedesignStatus(const transport::Measurement& m, const fdi::FaultReport& report,
