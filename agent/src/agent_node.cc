@@ -865,6 +865,10 @@ int AgentNode::Run() {
         if (gaps.graph)
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
+        if (gaps.fault_log)
+          spdlog::warn("vehicle {}: the plant's fault-log record(s) announced by the measurement of step {} never arrived "
+                       "within {:.2f} s; the oracle FDI goes on without them", id_, current.step,
+                       std::chrono::duration<double>(neighbour_timeout).count());
         if (lockstep_)
           for (const auto& [source, count] : inbox_.GiveUpMissingReports(current.step))
             spdlog::warn("vehicle {}: {} FDIR report(s) of neighbour {} announced by its state of step {} never arrived "
@@ -1064,6 +1068,8 @@ void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& ch
   }
   // The neighbours' report writers hand the new readers every report again (transient-local).
   for (auto& [source, reports] : taken) inbox_.TakenBefore(source, std::move(reports));
+  // So does the plant's fault log (an oracle FDI's records): the ones the previous process took are skipped.
+  inbox_.SkipFaultRecordsTaken();
 }
 
 void AgentNode::RestoreFollowed(const FollowedTopology& f, long last) {

@@ -89,6 +89,10 @@ bool StepInbox::AddFdir(int source, const transport::FdirStatus& status, int inp
 
 bool StepInbox::AddFaultRecord(const transport::FaultApplied& record) {
   if (!sources_.fault_log || record.vehicle != self_) return false;
+  if (fault_log_skip_ > 0) {  // taken by the previous process (SkipFaultRecordsTaken)
+    --fault_log_skip_;
+    return false;
+  }
   fault_log_.push_back(record);
   return true;
 }

@@ -27,6 +27,9 @@ using namespace std::chrono_literals;
 std::tuple<int, int64_t, int32_t, double, int32_t> ReportKey(const transport::FdirStatus& r) {
   return {r.vehicle, r.step, r.event, r.t, r.team_state};
 }
+std::tuple<int, int64_t, int32_t, int64_t, int32_t> FaultKey(const transport::FaultApplied& a) {
+  return {a.vehicle, a.step, a.actuator, a.request_id, a.scenario_index};
+}
 }  // namespace
 
 MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Participant* participant, MonitorOptions options)
@@ -34,6 +37,7 @@ MonitorNode::MonitorNode(const scenario::Scenario& scenario, transport::Particip
   std::filesystem::create_directories(out_dir_);
   if (options_.resume) resumed_ = LoadEvents(out_dir_ + "/events.jsonl", &record_);
   for (const transport::FdirStatus& r : record_.fdir_reports()) logged_reports_.insert(ReportKey(r));
+  for (const transport::FaultApplied& a : record_.applied_faults()) logged_faults_.insert(FaultKey(a));
   lost_mask_ = resumed_.lost_mask;
   events_ = std::make_unique<EventLog>(out_dir_ + "/events.jsonl", options_.resume);
   trajectory_ = std::make_unique<TrajectoryStream>(&record_, out_dir_ + "/trajectory.csv", options_.resume);
@@ -90,6 +94,10 @@ void MonitorNode::Drain() {
   }
   transport::FaultApplied applied;
   while (fault_applied_reader_->Take(&applied)) {
+    if (const auto logged = logged_faults_.find(FaultKey(applied)); logged != logged_faults_.end()) {
+      logged_faults_.erase(logged);  // logged before the monitor was killed (the fault log is transient-local)
+      continue;
+    }
     try {
       events_->Fault(applied);
       record_.Add(applied);

@@ -77,6 +77,15 @@ inline constexpr bool kTransientLocal<NeighbourSet> = true;
 // and so does a restarted monitor (it ignores those it had logged).
 template <>
 inline constexpr bool kTransientLocal<FdirStatus> = true;
+// The plant's fault log (what an oracle FDI reads): a restarted agent's new reader gets the records
+// published while it was out (it skips the ones its previous process took), and a restarted monitor
+// those it missed (it skips the ones in its events.jsonl). Bounded: one record per fault applied,
+// at most kFaultLogHistoryDepth kept (a scenario or an operator applies a few).
+inline constexpr int32_t kFaultLogHistoryDepth = 1024;
+template <>
+inline constexpr int32_t kHistoryDepth<FaultApplied> = kFaultLogHistoryDepth;
+template <>
+inline constexpr bool kTransientLocal<FaultApplied> = true;
 
 template <typename F>
 decltype(auto) VisitMessageType(MessageType type, F&& f) {

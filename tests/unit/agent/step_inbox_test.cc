@@ -396,5 +396,36 @@ TEST(StepInbox, RestoredFromWhatItFollowedItGoesOnAsTheOriginal) {
   EXPECT_THROW(restored.Restore(bad), std::invalid_argument);
 }
 
+// The plant's fault log is transient-local (issue 12): a restarted oracle agent's new reader gets every
+// record of its vehicle again. The one its previous process took (the journal replayed it) is skipped;
+// the one published while no process was up is taken at its step, so the step waits for nothing.
+TEST(StepInbox, RestartedOracleAgentSkipsTheFaultRecordsTakenBeforeAndGetsTheOneSentWhileOut) {
+  auto record = [](long step, int32_t actuator) {
+    transport::FaultApplied r;
+    r.vehicle = 2;
+    r.step = step;
+    r.actuator = actuator;
+    return r;
+  };
+  StepInbox inbox(2, Sources(true), {0, true, {1}});
+  inbox.CountFaultRecordsTaken(1);  // the replay: the previous process took the record of step 10
+  inbox.SkipFaultRecordsTaken();
+  EXPECT_FALSE(inbox.AddFaultRecord(record(10, 1)));  // the history: taken before, skipped
+  EXPECT_TRUE(inbox.AddFaultRecord(record(40, 2)));   // published while the agent was out
+  inbox.AddState(0, State(0, 40));
+  inbox.AddState(1, State(1, 40));
+  ASSERT_TRUE(inbox.Gaps(Step(40, 2)).complete());
+  const auto taken = inbox.TakeFaultRecords(2);
+  ASSERT_EQ(taken.size(), 1u);
+  EXPECT_EQ(taken[0].step, 40);
+  EXPECT_EQ(taken[0].actuator, 2);
+  // Without the skip, the step would get the record of step 10 a second time in place of the new one.
+  StepInbox naive(2, Sources(true), {0, true, {1}});
+  naive.CountFaultRecordsTaken(1);
+  naive.AddFaultRecord(record(10, 1));
+  naive.AddFaultRecord(record(40, 2));
+  EXPECT_EQ(naive.TakeFaultRecords(2).front().step, 10);
+}
+
 }  // namespace
 }  // namespace fdir::agent

@@ -147,6 +147,11 @@ class StepInbox {
   /// count as taken, so the barrier waits only for those published after them.
   void CountTaken(int source, int32_t count);
   void CountFaultRecordsTaken(int32_t records) { fault_log_taken_ += records; }
+  /// A restarted agent, after its replay: the fault log is transient-local, so the new reader gets
+  /// every record of this vehicle again, in order; the first fault_log_taken_ (the previous process
+  /// took them, the journal replayed them) are ignored, the rest (pending at the death, or published
+  /// while no process was up) are taken as usual. Call before any record is added.
+  void SkipFaultRecordsTaken() { fault_log_skip_ = fault_log_taken_; }
   /// A restarted agent: the FDIR reports of `source` its previous process took (the journal's, in
   /// order). FDIR report writers are transient-local (they hand a new reader every report they
   /// wrote): a report equal to one of these, bit for bit, is one the previous process applied, and
@@ -188,6 +193,7 @@ class StepInbox {
   std::map<int, std::deque<transport::FdirStatus>> taken_before_;  // restarted: applied by the previous process
   std::deque<transport::FaultApplied> fault_log_;                  // received, not yet taken
   int32_t fault_log_taken_ = 0;
+  int32_t fault_log_skip_ = 0;      // SkipFaultRecordsTaken: own records still to ignore
 };
 
 }  // namespace fdir::agent

@@ -54,6 +54,8 @@ class MonitorNode {
   /// Resumed: the FDIR reports the killed monitor had logged (vehicle, step, event, t, team state).
   /// The report writers hand a new reader every report (transient-local); these are not logged again.
   std::multiset<std::tuple<int, int64_t, int32_t, double, int32_t>> logged_reports_;
+  /// Resumed: the fault-log records it had logged (vehicle, step, actuator, request id, scenario index).
+  std::multiset<std::tuple<int, int64_t, int32_t, int64_t, int32_t>> logged_faults_;
   std::unique_ptr<EventLog> events_;
   std::unique_ptr<TrajectoryStream> trajectory_;
   std::vector<StepGap> gaps_;
