@@ -30,7 +30,7 @@ def test(domain, tmp):
     rows = 7  # trajectory rows per step: every vehicle
     harness.wait_for_recorded_steps(proc, out, 50, rows)
     output, new_log = harness.kill_and_finish(proc, out, "auv_agent_%d" % KILLED)
-    summary = harness.read_json(os.path.join(out, "summary.json"))
+    summary = harness.load_json(os.path.join(out, "summary.json"))
     harness.check([r["vehicle"] for r in summary["rejoins"]] == [KILLED], "rejoins: %s" % summary["rejoins"])
     harness.check("fault-log record(s)" not in new_log, "the restarted agent missed the fault log:\n" + new_log[-3000:])
 

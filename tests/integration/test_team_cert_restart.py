@@ -32,7 +32,7 @@ def kill_inside_search(path, out, domain, victim, delay):
         harness.check(False, "the run ended before vehicle 3 searched:\n%s" % proc.communicate()[0])
     time.sleep(delay)
     output, new_log = harness.kill_and_finish(proc, out, "auv_agent_%d" % victim)
-    return harness.read_json(os.path.join(out, "summary.json")), output, new_log
+    return harness.load_json(os.path.join(out, "summary.json")), output, new_log
 
 
 def test(domain, tmp):
