@@ -555,6 +555,8 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
       return;
     }
     result = law_->Reconfigure(report);
+  } catch (const RejoinError&) {
+    throw;  // a replay that does not reproduce the journal: the rejoin is refused, naming the step
   } catch (const std::exception& e) {
     // A report the design cannot take (every actuator lost: nothing to reconfigure with, or a
     // design that fails) leaves the law untouched: the gain in force stays, reported uncertified.
