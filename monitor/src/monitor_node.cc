@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -73,9 +74,29 @@ void MonitorNode::Drain() {
     r.vehicle = status.vehicle;
     r.step = status.graph_seq;
     r.t = static_cast<double>(r.step) * scenario_.timing.control_period;
-    const auto heard = heard_telemetry_.find(r.vehicle);
-    r.outage_step = heard == heard_telemetry_.end() ? 0 : heard->second.first + 1;
-    r.outage_seconds = heard == heard_telemetry_.end() ? 0.0 : std::chrono::duration<double>(Clock::now() - heard->second.second).count();
+    // The previous process sent telemetry up to step R - 2 or R - 1 (R = r.step); the new one sends
+    // R - 1 again, then R on. The outage is the largest gap between first-heard times among R - 2, R - 1
+    // and R (now for a step not heard yet): right also when the announcement is heard after the new
+    // process's telemetry (its reader matched late; it happened under load).
+    const auto now = Clock::now();
+    const auto& heard = heard_telemetry_[r.vehicle];
+    auto at = [&](long step) -> std::optional<Clock::time_point> {
+      const auto it = heard.find(step);
+      return it == heard.end() ? std::nullopt : std::optional<Clock::time_point>(it->second);
+    };
+    const auto before = at(r.step - 2), last = at(r.step - 1), first = at(r.step);
+    const auto gap_before = before && last ? *last - *before : Clock::duration::min();  // R - 1 came from the new process
+    const auto gap_after = last ? first.value_or(now) - *last : Clock::duration::min();    // R - 1 from the previous one
+    if (gap_before > gap_after) {
+      r.outage_step = r.step - 1;
+      r.outage_seconds = std::chrono::duration<double>(gap_before).count();
+    } else if (last) {
+      r.outage_step = r.step;
+      r.outage_seconds = std::chrono::duration<double>(gap_after).count();
+    } else {  // R - 1 not heard: out from it
+      r.outage_step = before ? r.step - 1 : 0;
+      r.outage_seconds = before ? std::chrono::duration<double>(now - *before).count() : 0.0;
+    }
     rejoins_.push_back(r);
     spdlog::info("team_monitor: vehicle {} rejoined at step {} (a restarted agent); out from step {}, {:.2f} s", r.vehicle,
                  r.step, r.outage_step, r.outage_seconds);
@@ -89,8 +110,10 @@ void MonitorNode::Drain() {
   transport::Telemetry telemetry;
   while (telemetry_reader_->Take(&telemetry)) {
     record_.Add(telemetry);
-    auto heard = heard_telemetry_.try_emplace(telemetry.vehicle, -1, Clock::now()).first;
-    if (telemetry.step > heard->second.first) heard->second = {telemetry.step, Clock::now()};
+    auto& heard = heard_telemetry_[telemetry.vehicle];
+    heard.try_emplace(telemetry.step, Clock::now());  // the first time: a re-sent step keeps its first
+    // The steps around a rejoin are all it needs, however late its announcement comes (seconds).
+    while (heard.size() > 4096) heard.erase(heard.begin());
   }
   transport::FaultApplied applied;
   while (fault_applied_reader_->Take(&applied)) {

@@ -81,7 +81,9 @@ class MonitorNode {
   std::map<int, size_t> open_stall_;       // vehicle -> its entry in stalls_ while it lasts
   std::map<int, double> start_wall_;       // vehicle -> plant wall seconds its open stall's silence began
   std::unique_ptr<transport::Reader<transport::ParticipantStatus>> participant_reader_;  // kRejoined
-  std::map<int, std::pair<long, std::chrono::steady_clock::time_point>> heard_telemetry_;  // vehicle -> newest step, when
+  /// vehicle -> step -> when its telemetry was first heard (the newest 4096 steps): a rejoin's
+  /// outage is the largest gap among the steps around it, whenever its announcement is heard.
+  std::map<int, std::map<long, std::chrono::steady_clock::time_point>> heard_telemetry_;
   std::vector<Rejoin> rejoins_;
   std::set<std::pair<int, int32_t>> rejoins_seen_;  // (vehicle, step): an agent repeats its announcement
   runtime::PlantWatch plant_watch_{scenario_.timing.plant_timeout};
