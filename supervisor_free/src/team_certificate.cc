@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <set>
 #include <string>
+
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "linalg.h"
 #include "supervisor_free/design_error.h"
@@ -111,10 +114,58 @@ std::vector<double> EncodeProposal(const TeamProposal& p) {
     d.push_back(id);
     d.push_back(c);
   }
+  d.push_back(p.transient_horizon);
+  d.push_back(p.transient_dt);
+  d.push_back(static_cast<double>(p.steady_session));
   d.push_back(static_cast<double>(p.barrier_step));
   d.push_back(p.trial ? 1.0 : 0.0);
   return d;
 }
+
+// The transient query's fields of an encoded proposal (before the barrier step; DecodeResidual checked the
+// size): horizon T, grid dt, steady session. T = 0: no transient query.
+struct TransientFields {
+  double horizon = 0.0, dt = 0.0;
+  long steady_session = -1;
+};
+TransientFields DecodeTransient(const std::vector<double>& d) {
+  TransientFields f;
+  f.horizon = d.at(d.size() - 5);
+  f.dt = d.at(d.size() - 4);
+  const double s = d.at(d.size() - 3);
+  if (!(f.horizon >= 0) || !std::isfinite(f.horizon) || (f.horizon > 0 && !(f.dt > 0 && f.dt <= f.horizon)) ||
+      f.horizon / std::max(f.dt, 1e-300) > 1e7)
+    throw DesignError("TeamCertNode: proposal transient horizon " + std::to_string(f.horizon) + " s with grid " +
+                      std::to_string(f.dt) + " s (need T >= 0 and, for T > 0, 0 < dt <= T, at most 1e7 points)");
+  if (!(s >= -1) || s > 9.2e18 || s != std::floor(s)) throw DesignError("TeamCertNode: proposal steady session " + std::to_string(s));
+  f.steady_session = static_cast<long>(s);
+  return f;
+}
+
+// Solves H'P + PH = -I (H Hurwitz, d x d) by Bartels-Stewart on the complex Schur form H = U T U*:
+// T* X + X T = -I, P = U X U*. Returns the real symmetric part (empty on a non-finite result).
+MatrixXd LyapunovOfHurwitz(const MatrixXd& H) {
+  const Eigen::Index d = H.rows();
+  Eigen::ComplexSchur<MatrixXd> schur(H);
+  const Eigen::MatrixXcd& T = schur.matrixT();
+  const Eigen::MatrixXcd& U = schur.matrixU();
+  Eigen::MatrixXcd X = Eigen::MatrixXcd::Zero(d, d);
+  for (Eigen::Index j = 0; j < d; ++j)
+    for (Eigen::Index i = 0; i < d; ++i) {
+      std::complex<double> r = i == j ? -1.0 : 0.0;
+      for (Eigen::Index k = 0; k < i; ++k) r -= std::conj(T(k, i)) * X(k, j);
+      for (Eigen::Index k = 0; k < j; ++k) r -= X(i, k) * T(k, j);
+      X(i, j) = r / (std::conj(T(i, i)) + T(j, j));
+    }
+  const MatrixXd P = (U * X * U.adjoint()).real();
+  if (!P.allFinite()) return MatrixXd();
+  return 0.5 * (P + P.transpose());
+}
+
+// A transient ratio sent up the tree: finite (an unbounded tail is this large).
+constexpr double kUnbounded = 1e300;
+// The vote's max-combined entries of a transient query: [ratio, -vehicle, channel, t, tail].
+constexpr Eigen::Index kPeakEntries = 5;
 
 // The barrier step of an encoded proposal (before the trial flag; DecodeResidual checked the size).
 long DecodeBarrier(const std::vector<double>& d) {
@@ -161,10 +212,10 @@ VectorXd DecodeResidual(const std::vector<double>& d, Eigen::Index n) {
   const size_t retune = p + 1 + static_cast<size_t>(r);
   if (retune >= d.size()) throw DesignError("TeamCertNode: truncated proposal (no retune field)");
   const double pairs = d[retune];
-  if (!(pairs >= 0) || pairs > 1e6 || retune + 1 + 2 * static_cast<size_t>(pairs) + 2 != d.size())
+  if (!(pairs >= 0) || pairs > 1e6 || retune + 1 + 2 * static_cast<size_t>(pairs) + 5 != d.size())
     throw DesignError("TeamCertNode: proposal has " + std::to_string(d.size()) + " doubles, expected " +
-                      std::to_string(retune + 3 + 2 * static_cast<size_t>(std::max(0.0, std::min(pairs, 1e6)))) +
-                      " (loops, residual, retune, barrier step, trial flag)");
+                      std::to_string(retune + 6 + 2 * static_cast<size_t>(std::max(0.0, std::min(pairs, 1e6)))) +
+                      " (loops, residual, retune, transient horizon, grid and steady session, barrier step, trial flag)");
   if (d.back() != 0.0 && d.back() != 1.0) throw DesignError("TeamCertNode: proposal trial flag " + std::to_string(d.back()));
   VectorXd res = Eigen::Map<const VectorXd>(d.data() + p + 1, static_cast<Eigen::Index>(r));
   if (!res.allFinite()) throw DesignError("TeamCertNode: non-finite proposal residual");
@@ -225,6 +276,13 @@ TeamCertNode::TeamCertNode(TeamCertNodeConfig config) : cfg_(std::move(config)) 
   internal::RequireFinite(cfg_.loop.B_eff, where, "loop.B_eff");
   internal::RequireFinite(cfg_.loop.K, where, "loop.K");
   CheckRows(cfg_, where);
+  if (cfg_.u_max.size() && cfg_.u_max.size() != cfg_.loop.K.rows())
+    throw DesignError(where + ": u_max has " + std::to_string(cfg_.u_max.size()) + " entries, expected empty or m = " +
+                      std::to_string(cfg_.loop.K.rows()));
+  for (Eigen::Index k = 0; k < cfg_.u_max.size(); ++k)
+    if (!(cfg_.u_max(k) > 0) || !std::isfinite(cfg_.u_max(k)))
+      throw DesignError(where + ": u_max[" + std::to_string(k) + "] is " + std::to_string(cfg_.u_max(k)) +
+                        ", expected a finite limit > 0");
   if (!(cfg_.retune_bound >= 0)) throw DesignError(where + ": retune_bound is " + std::to_string(cfg_.retune_bound));
   if (cfg_.Q.size() && (cfg_.Q.rows() != n_ || cfg_.Q.cols() != n_))
     throw DesignError(where + ": Q is " + std::to_string(cfg_.Q.rows()) + " x " + std::to_string(cfg_.Q.cols()) +
@@ -306,6 +364,14 @@ std::vector<TeamCertMessage> TeamCertNode::SetStepStatus(long step, bool proposi
   return out;
 }
 
+void TeamCertNode::SetCurrentError(long step, const VectorXd& e) {
+  if (e.size() != n_ || !e.allFinite())
+    throw DesignError("TeamCertNode(vehicle " + std::to_string(cfg_.id) + "): SetCurrentError with " +
+                      std::to_string(e.size()) + " entries (n = " + std::to_string(n_) + "), or non-finite");
+  error_step_ = step;
+  error_ = e;
+}
+
 void TeamCertNode::SetLoop(const AgentLoop& loop) {
   if (Running()) throw DesignError("TeamCertNode(vehicle " + std::to_string(cfg_.id) + "): SetLoop during session " +
                                    std::to_string(outcome_.session));
@@ -335,6 +401,15 @@ std::vector<TeamCertMessage> TeamCertNode::Propose(const TeamProposal& proposal,
   root.proposer = cfg_.id;
   root.data = EncodeProposal(proposal);
   JoinSession(root, now_step, {}, out);
+  if (Running() && transient_ && proposal.offset_u.size()) {
+    if (proposal.offset_u.size() != candidate_.K.rows() || !proposal.offset_u.allFinite()) {
+      Drop(std::string(CodeText(kBadProposal)) + ": offset_u has " + std::to_string(proposal.offset_u.size()) +
+               " entries, expected m = " + std::to_string(candidate_.K.rows()),
+           out);
+      return out;
+    }
+    offset_u_ = proposal.offset_u;
+  }
   if (Running()) Advance(now_step, out);
   return out;
 }
@@ -357,7 +432,9 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   own_partial_.clear();
   Q_.clear();
   step_ = -1;
-  seeded_ = voted_ = tree_ready_ = query_ = trial_ = false;
+  seeded_ = voted_ = tree_ready_ = query_ = trial_ = transient_ = false;
+  horizon_ = grid_dt_ = 0.0;
+  peak_.resize(0);
   rhs_.resize(0);
   x_.resize(0);
   norm0_ = 0.0;
@@ -395,6 +472,17 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
     }
     query_ = residual.size() > 0;
     trial_ = tree.data.back() == 1.0;
+    const TransientFields tf = DecodeTransient(tree.data);
+    transient_ = tf.horizon > 0;
+    if (transient_ && (query_ || barrier_ < 0))
+      throw DesignError("TeamCertNode: a transient query with a residual or without a barrier step");
+    horizon_ = tf.horizon;
+    grid_dt_ = tf.dt;
+    offset_u_ = VectorXd::Zero(candidate_.K.rows());
+    const auto es = steady_slices_.find(tf.steady_session);
+    offset_e_ = transient_ && tf.steady_session >= 0 && es != steady_slices_.end() ? es->second : VectorXd::Zero(n_);
+    if (transient_ && tf.steady_session >= 0 && es == steady_slices_.end())
+      throw DesignError("TeamCertNode: steady session " + std::to_string(tf.steady_session) + " not answered here");
     if (query_) {
       // b = L_alpha(:, proposer) (x) Pi: this vehicle's slice is l_{i,proposer} Pi (its own row).
       double l = tree.proposer == cfg_.id ? cfg_.l_self : 0.0;
@@ -413,7 +501,7 @@ void TeamCertNode::JoinSession(const TeamCertMessage& tree, long now_step, const
   D_ = candidate_.B_eff * candidate_.K;
   z_.resize(n_);
   for (Eigen::Index k = 0; k < n_; ++k) z_(k) = SeedEntry(cfg_.id, k);
-  if (!cfg_.leader_follower && !query_)
+  if (!cfg_.leader_follower && !query_ && !transient_)
     for (int l : cfg_.links) Send(out, l, TeamCertKind::kSeed, TeamCertPhase::kNone, 0, {z_.data(), z_.data() + n_});
 }
 
@@ -424,16 +512,33 @@ bool TeamCertNode::ReducedUp(TeamCertPhase phase, int step, const VectorXd& own,
   auto& got = ups_[key];
   for (int c : children_)
     if (!got.count(c)) return false;
+  // A transient query's vote ends with kPeakEntries max-combined entries (sent as they are): the
+  // largest ratio (a tie to the lower vehicle id: -vehicle is the second key) and the largest tail.
+  // max is exact, associative and commutative, so, like the sums, the same whatever the tree.
+  const Eigen::Index maxed = transient_ && phase == TeamCertPhase::kVote ? kPeakEntries : 0;
+  const Eigen::Index sums = own.size() - maxed;
+  VectorXd peak = own.tail(maxed);
   // Exact fixed-point sum (see ToFixedLimbs): the same total whatever the tree.
-  std::vector<__int128> acc(static_cast<size_t>(own.size()), 0);
+  std::vector<__int128> acc(static_cast<size_t>(sums), 0);
   bool valid = true;
-  if (!AddFixedLimbs(ToFixedLimbs(own), acc, valid)) throw DesignError("TeamCertNode: own partial not encodable");
+  if (!AddFixedLimbs(ToFixedLimbs(own.head(sums)), acc, valid)) throw DesignError("TeamCertNode: own partial not encodable");
   for (int c : children_) {
-    if (!AddFixedLimbs(got[c], acc, valid)) {
+    std::vector<double> limbs = got[c];
+    VectorXd theirs;
+    if (maxed > 0 && static_cast<Eigen::Index>(limbs.size()) >= maxed) {
+      theirs = Eigen::Map<const VectorXd>(limbs.data() + limbs.size() - maxed, maxed);
+      limbs.resize(limbs.size() - static_cast<size_t>(maxed));
+    }
+    if (!AddFixedLimbs(limbs, acc, valid) || (maxed > 0 && theirs.size() != maxed)) {
       Drop("partial sum of vehicle " + std::to_string(c) + " has " + std::to_string(got[c].size()) +
-               " doubles, expected " + std::to_string(1 + 4 * own.size()) + " (fixed-point limbs)",
+               " doubles, expected " + std::to_string(1 + 4 * sums + maxed) + " (fixed-point limbs" +
+               (maxed ? std::string(", then the transient peak)") : std::string(")")),
            out);
       return false;
+    }
+    if (maxed > 0) {
+      if (theirs(0) > peak(0) || (theirs(0) == peak(0) && theirs(1) > peak(1))) peak.head(4) = theirs.head(4);
+      peak(4) = std::max(peak(4), theirs(4));
     }
   }
   own_partial_.erase(key);
@@ -446,9 +551,12 @@ bool TeamCertNode::ReducedUp(TeamCertPhase phase, int step, const VectorXd& own,
       for (int limb = 0; limb < 4; ++limb)
         limbs[1 + 4 * k + static_cast<size_t>(limb)] = static_cast<double>(static_cast<std::uint32_t>(u >> (32 * limb)));
     }
+    limbs.insert(limbs.end(), peak.data(), peak.data() + peak.size());
     Send(out, parent_, TeamCertKind::kUp, phase, step, std::move(limbs));
   } else {
-    OnTotal(phase, step, FromFixed(acc, valid), /*now_step=*/-1, out);
+    VectorXd total(sums + maxed);
+    total << FromFixed(acc, valid), peak;
+    OnTotal(phase, step, total, /*now_step=*/-1, out);
   }
   return true;
 }
@@ -469,12 +577,13 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
     if (!outcome_.converged) code = kNotConverged;
     else if (!outcome_.certified) code = kNotCertified;
     else if (ok != n || n != outcome_.team_size) code = kRefused;
-    if (query_ || trial_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query or a trial changes no loop
+    if (query_ || trial_ || transient_) code = outcome_.converged ? kAnswered : kNotConverged;  // a query or a trial changes no loop
     const int refused = static_cast<int>(total(3));
     if (refused > 0) code = kRetuneRefused;  // also in a trial: the search must not pick a gain a vehicle refuses
     const double steady2 = total(2);
-    total = VectorXd(7);
-    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2, refused;
+    const VectorXd peak = transient_ ? VectorXd(total.tail(kPeakEntries)) : VectorXd();
+    total = VectorXd(7 + peak.size());
+    total << (code == kOk ? 1.0 : 0.0), code, outcome_.margin, ok, n, steady2, refused, peak;
     phase = TeamCertPhase::kDecision;
   }
   if (!total.allFinite() && phase != TeamCertPhase::kDecision) {
@@ -498,6 +607,14 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
         outcome_.krylov_dim = 0;
         outcome_.margin = std::numeric_limits<double>::quiet_NaN();
         x_ = VectorXd::Zero(n_);
+        step_ = -2;
+        return;
+      }
+      if (transient_ && norm == 0.0 && max_steps_ >= 1) {  // e(k) = e_s: the commands stay constant
+        outcome_.converged = true;
+        outcome_.krylov_dim = 0;
+        outcome_.margin = std::numeric_limits<double>::quiet_NaN();
+        PredictTransient(MatrixXd(0, 0));
         step_ = -2;
         return;
       }
@@ -556,6 +673,17 @@ void TeamCertNode::OnTotal(TeamCertPhase phase, int step, const VectorXd& total_
         outcome_.steady_cost_rate = 0.5 * total(5);
         outcome_.steady_error = -x_;
         outcome_.reason.clear();
+        if (query_) {  // a transient query of the same loops may settle to it (TeamProposal::steady_session)
+          steady_slices_[outcome_.session] = -x_;
+          while (steady_slices_.size() > 8) steady_slices_.erase(steady_slices_.begin());
+        }
+        if (transient_ && total.size() == 7 + kPeakEntries) {
+          outcome_.transient_peak = total(7);
+          outcome_.transient_vehicle = static_cast<int>(-total(8));
+          outcome_.transient_channel = static_cast<int>(total(9));
+          outcome_.transient_time = total(10);
+          outcome_.transient_tail = total(11) >= kUnbounded ? std::numeric_limits<double>::infinity() : total(11);
+        }
       } else if (commit) {
         if (commit_from_ >= 0) cfg_.loop = committed_;  // the previous commit is the loop in force now
         committed_ = candidate_;
@@ -603,6 +731,7 @@ void TeamCertNode::EndStep(int step, double beta, std::vector<TeamCertMessage>& 
     const MatrixXd Hd = H_.topLeftCorner(d, d);
     outcome_.margin = internal::MaxRealEig(Hd);
     outcome_.certified = outcome_.margin < -o.min_decay;
+    if (transient_) PredictTransient(Hd);
     if (query_) {
       // M x = b on the invariant Krylov space of b: x = Q H^-1 (|b| e_1); e_s = -x.
       VectorXd rhs = VectorXd::Zero(d);
@@ -618,6 +747,52 @@ void TeamCertNode::EndStep(int step, double beta, std::vector<TeamCertMessage>& 
   } else {
     outcome_.margin = std::numeric_limits<double>::quiet_NaN();
     outcome_.certified = false;
+  }
+}
+
+void TeamCertNode::PredictTransient(const MatrixXd& Hd) {
+  // e_i(t) = e_s,i + |v_0| Q_i exp(H t) e_1, u_i(t) = K_i e_i(t) + ubar_i (header comment).
+  const Eigen::Index d = Hd.rows();
+  const MatrixXd& K = candidate_.K;
+  MatrixXd Qi(n_, d);
+  for (Eigen::Index k = 0; k < d; ++k) Qi.col(k) = Q_[static_cast<size_t>(k)];
+  const VectorXd u_inf = K * offset_e_ + offset_u_;
+  peak_ = VectorXd(kPeakEntries);
+  peak_ << 0.0, -cfg_.id, -1, 0.0, 0.0;
+  if (!cfg_.u_max.size()) return;  // no limits here: ratio 0
+  const long points = static_cast<long>(std::floor(horizon_ / grid_dt_ + 1e-9));
+  const MatrixXd step = d ? MatrixXd((Hd * grid_dt_).exp()) : MatrixXd(0, 0);
+  VectorXd y = VectorXd::Zero(d);
+  if (d) y(0) = 1.0;
+  const MatrixXd KQ = norm0_ * (K * Qi);  // m x d
+  for (long s = 0; s <= points; ++s) {
+    if (s > 0) y = step * y;
+    const VectorXd u = u_inf + KQ * y;
+    for (Eigen::Index k = 0; k < u.size(); ++k) {
+      const double r = std::abs(u(k)) / cfg_.u_max(k);
+      if (!(r <= peak_(0))) {  // strictly larger (NaN counts as unbounded)
+        peak_(0) = std::isfinite(r) ? std::min(r, kUnbounded) : kUnbounded;
+        peak_(2) = static_cast<double>(k);
+        peak_(3) = static_cast<double>(s) * grid_dt_;
+      }
+    }
+  }
+  // Beyond T: |y(t)|^2 <= y(T)'P y(T) / lambda_min(P) for H Hurwitz (P: H'P + PH = -I).
+  double reach = 0.0;
+  if (d) {
+    reach = kUnbounded;
+    if (internal::MaxRealEig(Hd) < 0) {
+      const MatrixXd P = LyapunovOfHurwitz(Hd);
+      if (P.size()) {
+        const double lmin = Eigen::SelfAdjointEigenSolver<MatrixXd>(P).eigenvalues()(0);
+        if (lmin > 0) reach = std::sqrt(std::max(0.0, y.dot(P * y)) / lmin);
+      }
+    }
+  }
+  for (Eigen::Index k = 0; k < K.rows(); ++k) {
+    const double bound = reach >= kUnbounded ? kUnbounded
+                                             : (std::abs(u_inf(k)) + KQ.row(k).norm() * reach) / cfg_.u_max(k);
+    peak_(4) = std::max(peak_(4), std::isfinite(bound) ? std::min(bound, kUnbounded) : kUnbounded);
   }
 }
 
@@ -649,6 +824,17 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
       // v_0: z (LF) or (L (x) I) z (LL, needs the in-neighbours' seeds); b for a query.
       if (query_) {
         w_ = rhs_;
+      } else if (transient_) {
+        // The prediction starts from this vehicle's error of the proposal's step: wait until it has
+        // declared that step (its error is set before, SetCurrentError).
+        if (ready_step_ != std::numeric_limits<long>::max() && ready_step_ < barrier_) break;
+        if (error_step_ != barrier_) {
+          Drop("no consensus error of step " + std::to_string(barrier_) + " at vehicle " + std::to_string(cfg_.id) +
+                   " (has step " + std::to_string(error_step_) + ")",
+               out);
+          break;
+        }
+        w_ = error_ - offset_e_;
       } else if (cfg_.leader_follower) {
         w_ = z_;
       } else {
@@ -694,9 +880,16 @@ void TeamCertNode::Advance(long now_step, std::vector<TeamCertMessage>& out) {
         break;
       }
       voted_ = true;
-      VectorXd part(4);
-      part << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step && !retune_refused_) ? 1.0 : 0.0),
+      VectorXd part(4 + (transient_ ? kPeakEntries : 0));
+      part.head(4) << ((outcome_.converged && outcome_.certified && now_step < outcome_.commit_step && !retune_refused_) ? 1.0 : 0.0),
           1.0, (query_ && x_.size() == n_) ? SteadyStage(x_) : 0.0, retune_refused_ ? 1.0 : 0.0;
+      if (transient_) {
+        if (peak_.size() != kPeakEntries) {  // not converged here: no prediction (the decision says so)
+          peak_ = VectorXd(kPeakEntries);
+          peak_ << kUnbounded, -cfg_.id, -1, 0, kUnbounded;
+        }
+        part.tail(kPeakEntries) = peak_;
+      }
       ReducedUp(TeamCertPhase::kVote, 0, part, out);
       progress = true;
     }

@@ -43,6 +43,21 @@
 // feedback part of J, team_cost.h) is one more global sum (carried with the votes). Nothing is committed
 // (state Answered). ChooseStuckCompensation uses it.
 //
+// Transient query under actuator limits (issue 14 item 4). Each vehicle holds its current consensus
+// error e_i(k) (SetCurrentError) and its limits u_max_i (TeamCertNodeConfig::u_max). The Arnoldi run
+// starts from v_0 = e(k) - e_s (e_s: the slices of an answered steady-error query of the same loops,
+// TeamProposal::steady_session, or 0); on its invariant Krylov space the team's linear prediction is
+//   e(t) = e_s + |v_0| Q exp(H t) e_1   exactly (every vehicle holds its slice Q_i and the same H),
+// so each vehicle computes its own predicted command u_i(t) = K_i e_i(t) + ubar_i (ubar: the proposer's
+// constant compensation, TeamProposal::offset_u) with no further messages, at t = 0, dt, ..., T
+// (TeamProposal::transient_horizon T, transient_dt), and bounds it for every t >= T: with P solving
+// H'P + PH = -I (H Hurwitz), |y(t)|^2 <= y(T)'P y(T) / lambda_min(P), y = exp(H t) e_1, hence
+// |u_ik(t) - u_ik(inf)| <= |v_0| |K_ik Q_i| |y(t)|. Its peak ratio max_t |u_ik(t)| / u_max_ik on the
+// grid and its tail bound ratio are combined by a convergecast max (with the votes; ties to the lower
+// vehicle id, so the same at every vehicle whatever the tree). Nothing is committed (state Answered).
+// Not covered: the leader's feedforward FF_i u_0, noise, the current, the sampling between grid points
+// (the commands are taken at them), the other vehicles' own FDI reports during T.
+//
 // Propose / verify / commit. The proposer (the faulty vehicle) floods a proposal (id, commit step,
 // the loops it proposes: its own and possibly re-tuned neighbours') over the links; the first link
 // a vehicle hears it from (lowest id on a tie) becomes its tree parent. After the Arnoldi run each
@@ -125,6 +140,9 @@ struct TeamCertNodeConfig {
   AgentLoop loop;                            ///< the loop in force (B_eff n x m, K m x n)
   Eigen::MatrixXd Q;                         ///< n x n weight of e in a steady-error query (empty: I)
   Eigen::MatrixXd R;                         ///< m x m weight of u = K e in a query (empty: no u term)
+  /// Actuator limits of this vehicle's channels (m entries > 0; empty: no limits, its ratio is 0 in a
+  /// transient query).
+  Eigen::VectorXd u_max;
   /// Cooperative re-tuning (TeamProposal::retune): the largest |entry| this vehicle accepts for its
   /// re-tuned gain c K (0: it accepts no re-tuning and votes against any proposal that re-tunes it).
   double retune_bound = 0.0;
@@ -156,6 +174,16 @@ struct TeamProposal {
   /// step (TeamCertNode::SetStepStatus), and a vehicle that proposes at that step too with a lower id
   /// pre-empts it: the proposals of one step are decided in ascending proposer id.
   long barrier_step = -1;
+  /// Transient query (> 0, seconds; see the header comment): the team predicts every vehicle's command
+  /// from its current error over [0, T] on a grid of transient_dt and bounds it beyond T; answered,
+  /// nothing committed. Needs barrier_step >= 0: a vehicle starts only once it has declared that step
+  /// (its error of that step is set, SetCurrentError).
+  double transient_horizon = 0.0;
+  double transient_dt = 0.0;
+  /// Transient query: the steady-error query session whose slices e_s the prediction settles to (-1: 0).
+  long steady_session = -1;
+  /// Transient query: the proposer's constant command ubar (m; empty: 0). Not sent: used at the proposer.
+  Eigen::VectorXd offset_u = {};
 };
 
 enum class TeamCertState { kIdle, kRunning, kCommitted, kRejected, kDropped, kAnswered };
@@ -181,6 +209,18 @@ struct TeamCertOutcome {
   double steady_cost_rate = 0.0;   ///< query: 1/2 sum_i (e_si' Q e_si + u_si' R u_si), u_si = K_i e_si:
                                    ///< the rate at which J grows at steady state (a global sum)
   Eigen::VectorXd steady_error;    ///< query: this vehicle's slice of e_s (n)
+  /// Transient query (TeamProposal::transient_horizon): max over the team, channels and the grid of
+  /// |u_ik(t)| / u_max_ik (0: no vehicle has limits), where (vehicle, channel from 0, t) it is, and the
+  /// largest bound of the same ratio for t beyond the horizon (+inf: H not Hurwitz on the Krylov space).
+  double transient_peak = 0.0;
+  int transient_vehicle = -1;
+  int transient_channel = -1;
+  double transient_time = 0.0;
+  double transient_tail = 0.0;
+  /// Transient query answered with every ratio (grid and tail) <= 1.
+  bool WithinLimits() const {
+    return state == TeamCertState::kAnswered && converged && transient_peak <= 1.0 && transient_tail <= 1.0;
+  }
 };
 
 class TeamCertNode {
@@ -221,6 +261,10 @@ class TeamCertNode {
   void SetLoop(const AgentLoop& loop);
   const TeamCertOutcome& outcome() const { return outcome_; }
 
+  /// This vehicle's consensus error at control step `step` (n; a transient query of barrier step
+  /// `step` starts from it). @throws DesignError on a wrong size or non-finite entries.
+  void SetCurrentError(long step, const Eigen::VectorXd& e);
+
   /// Vehicles were lost (issue 14): this vehicle's row of the remaining graph replaces its own, from
   /// `rows` (MakeTeamCertConfigs of the graph without them, this vehicle's entry): l_ii, the
   /// in-neighbour weights and the links. A lost vehicle is then no link: no session waits for it
@@ -247,6 +291,7 @@ class TeamCertNode {
   double SteadyStage(const Eigen::VectorXd& e) const;
   void EndStep(int step, double beta, std::vector<TeamCertMessage>& out);
   bool ReducedUp(TeamCertPhase phase, int step, const Eigen::VectorXd& own, std::vector<TeamCertMessage>& out);
+  void PredictTransient(const Eigen::MatrixXd& Hd);
   void OnTotal(TeamCertPhase phase, int step, const Eigen::VectorXd& total, long now_step,
                std::vector<TeamCertMessage>& out);
 
@@ -278,6 +323,13 @@ class TeamCertNode {
   double s1_ = 0.0, norm_max_ = 0.0;
   bool seeded_ = false;
   bool query_ = false;              // steady-error query (proposal.residual given)
+  bool transient_ = false;          // transient query (proposal.transient_horizon > 0)
+  double horizon_ = 0.0, grid_dt_ = 0.0;
+  Eigen::VectorXd offset_e_, offset_u_;  // transient: e_s slice and ubar (zero when none)
+  Eigen::VectorXd peak_;            // transient: [ratio, -vehicle, channel, t, tail] of this vehicle
+  long error_step_ = -1;            // SetCurrentError
+  Eigen::VectorXd error_;
+  std::map<long, Eigen::VectorXd> steady_slices_;  // answered steady queries: session -> e_s slice (last few)
   bool trial_ = false;              // TeamProposal::trial: answer the margin, commit nothing
   Eigen::VectorXd rhs_;             // query: b_i = l_{i,proposer} Pi
   Eigen::VectorXd x_;               // query: slice of M^-1 b

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include <unsupported/Eigen/KroneckerProduct>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <set>
 
 #include "case_study.h"
@@ -779,6 +782,200 @@ TEST(TeamCertificate, LostVehicleIsNoLinkAfterSetRows) {
   n3.Propose({22, 3, 2000, {}, {}}, 0);
   ASSERT_TRUE(n3.Running());
   EXPECT_THROW(n3.SetRows(MakeTeamCertConfigs(testing::CaseA(), remaining, rem_loops)[2]), DesignError);
+}
+
+// Issue 14 item 4: the centralised prediction of every vehicle's command from the current error,
+// u_j(t) = K_j e_j(t) + (j = proposer ? ubar : 0), e(t) = e_s + expm(M t) (e(0) - e_s), on the grid
+// t = 0, dt, ..., T: the largest ratio |u_jk| / u_max_jk (vehicle, channel, t), and the largest ratio
+// on a grid beyond T (up to t_end) for the tail bound.
+struct CentralPeak {
+  double ratio = 0.0, time = 0.0, beyond = 0.0;
+  int vehicle = -1, channel = -1;
+};
+CentralPeak CentralTransient(const TeamData& t, const std::vector<int>& ids, const Eigen::VectorXd& e0,
+                             const Eigen::VectorXd& es, const std::map<int, Eigen::VectorXd>& u_max, int proposer,
+                             const Eigen::VectorXd& ubar, double T, double dt, double t_end) {
+  const MatrixXd M = TeamClosedLoopMatrix(testing::CaseA(), t.L, t.loops);
+  const MatrixXd step = (M * dt).exp();
+  Eigen::VectorXd v = e0 - es;
+  CentralPeak c;
+  const long points = static_cast<long>(std::floor(T / dt + 1e-9)), last = static_cast<long>(std::floor(t_end / dt));
+  for (long s = 0; s <= last; ++s) {
+    if (s > 0) v = step * v;
+    for (size_t j = 0; j < ids.size(); ++j) {
+      if (!u_max.count(ids[j])) continue;
+      Eigen::VectorXd u = t.loops[j].K * (es + v).segment(4 * static_cast<Eigen::Index>(j), 4);
+      if (ids[j] == proposer && ubar.size()) u += ubar;
+      for (Eigen::Index k = 0; k < u.size(); ++k) {
+        const double r = std::abs(u(k)) / u_max.at(ids[j])(k);
+        if (s <= points && r > c.ratio) c = {r, static_cast<double>(s) * dt, c.beyond, ids[j], static_cast<int>(k)};
+        if (s >= points) c.beyond = std::max(c.beyond, r);
+      }
+    }
+  }
+  return c;
+}
+
+TeamProposal TransientProposal(long id, int proposer, double T, double dt) {
+  TeamProposal p;
+  p.id = id;
+  p.proposer = proposer;
+  p.commit_step = 10;
+  p.barrier_step = 6;
+  p.transient_horizon = T;
+  p.transient_dt = dt;
+  return p;
+}
+
+// The team's own transient prediction (one Arnoldi run from the current error, then each vehicle
+// alone, then a convergecast max) against the centralised one on random graphs, gains, errors and
+// limits, LF and LL: the peak ratio to 1e-6, the same vehicle, channel and time; the tail bound is
+// above the centralised ratios beyond T (stable teams) and unbounded for unstable ones; every vehicle
+// holds the same figures; another proposer (another tree) gives them bit for bit.
+TEST(TeamCertificate, TransientQueryAgreesWithCentralisedOnRandomTeams) {
+  std::mt19937 rng(1412);
+  std::normal_distribution<double> nrm(0, 1);
+  std::uniform_real_distribution<double> uni(0.2, 2.0);
+  int stable = 0, unstable = 0, limited_somewhere = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int N = 3 + trial % 5;
+    TeamData t;
+    t.lf = trial % 2 == 0;
+    t.graph = RandomGraph(rng, N, t.lf, trial % 3 != 0);
+    t.L = t.lf ? FollowerLaplacianOf(t.graph).L22 : LaplacianOf(t.graph);
+    const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), MatrixXd::Identity(4, 4), kI2, t.graph);
+    for (int j = 0; j < N; ++j) {
+      MatrixXd K = h.K;
+      for (Eigen::Index a = 0; a < K.size(); ++a) K(a) += 0.5 * nrm(rng) * std::abs(K(a));
+      t.loops.push_back({testing::CaseB(), K});
+    }
+    const std::vector<int> ids = FollowerIds(t.graph);
+    // e = (L_alpha (x) I) delta: a consensus error (LL: in range(L (x) I)).
+    Eigen::VectorXd delta(4 * N);
+    for (Eigen::Index k = 0; k < delta.size(); ++k) delta(k) = nrm(rng);
+    const Eigen::VectorXd e0 = Eigen::kroneckerProduct(t.L, MatrixXd::Identity(4, 4)) * delta;
+    std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), t.graph, t.loops);
+    std::map<int, Eigen::VectorXd> u_max;
+    for (size_t j = 0; j < cfg.size(); ++j)
+      if (j % 3 != 1) {  // some vehicles without limits
+        cfg[j].u_max = Eigen::Vector2d(uni(rng), uni(rng));
+        u_max[cfg[j].id] = cfg[j].u_max;
+      }
+    limited_somewhere += !u_max.empty();
+    const int proposer = ids[static_cast<size_t>(trial % N)];
+    const Eigen::VectorXd ubar = Eigen::Vector2d(0.1 * nrm(rng), 0.1 * nrm(rng));
+    auto team = [&](int who, const Eigen::VectorXd& offset) {
+      TeamCertNetwork net(cfg);
+      for (size_t j = 0; j < ids.size(); ++j)
+        net.node(ids[j]).SetCurrentError(6, e0.segment(4 * static_cast<Eigen::Index>(j), 4));
+      TeamProposal p = TransientProposal(7, who, 20.0, 0.05);
+      p.offset_u = offset;
+      net.Certify(p, 5);
+      for (size_t j = 0; j < ids.size(); ++j) {  // the same figures at every vehicle; nothing committed
+        EXPECT_EQ(net.node(ids[j]).outcome().transient_peak, net.node(who).outcome().transient_peak) << trial;
+        EXPECT_EQ(net.node(ids[j]).outcome().transient_tail, net.node(who).outcome().transient_tail) << trial;
+        EXPECT_EQ(net.node(ids[j]).LoopAt(100).K, t.loops[j].K);
+      }
+      return net.node(who).outcome();
+    };
+    const TeamCertOutcome o = team(proposer, ubar);
+    ASSERT_EQ(o.state, TeamCertState::kAnswered) << trial << ": " << o.reason;
+    const CentralPeak c = CentralTransient(t, ids, e0, Eigen::VectorXd::Zero(4 * N), u_max, proposer, ubar, 20.0, 0.05, 120.0);
+    EXPECT_NEAR(o.transient_peak, c.ratio, 1e-6 * std::max(1.0, c.ratio)) << trial;
+    EXPECT_EQ(o.transient_vehicle, c.vehicle) << trial;
+    EXPECT_EQ(o.transient_channel, c.channel) << trial;
+    EXPECT_NEAR(o.transient_time, c.time, 1e-9) << trial;
+    const double central_margin = CertifyTeam(testing::CaseA(), t.L, t.loops, t.lf).margin;
+    if (central_margin < -1e-3) {
+      ++stable;
+      ASSERT_TRUE(std::isfinite(o.transient_tail)) << trial;
+      EXPECT_GE(o.transient_tail * (1 + 1e-9), c.beyond) << trial;  // a bound, valid beyond T
+    } else if (central_margin > 1e-3) {
+      ++unstable;
+      EXPECT_FALSE(std::isfinite(o.transient_tail)) << trial;
+      EXPECT_FALSE(o.WithinLimits()) << trial;
+    }
+    EXPECT_EQ(o.WithinLimits(), o.transient_peak <= 1 && o.transient_tail <= 1) << trial;
+    // Another proposer, another tree: bit for bit the same (no ubar, which only the proposer adds).
+    const TeamCertOutcome a = team(ids.front(), Eigen::VectorXd()), b = team(ids.back(), Eigen::VectorXd());
+    EXPECT_EQ(a.transient_peak, b.transient_peak) << trial;
+    EXPECT_EQ(a.transient_tail, b.transient_tail) << trial;
+    EXPECT_EQ(a.transient_vehicle, b.transient_vehicle) << trial;
+  }
+  EXPECT_GT(stable, 3);
+  EXPECT_GT(unstable, 0);
+  EXPECT_EQ(limited_somewhere, 24);
+}
+
+// With a stuck channel the prediction settles to the steady error of the proposer's residual: the
+// transient query names the steady-error query answered just before (steady_session), and agrees with
+// e(t) = e_s + expm(M t)(e(0) - e_s) computed centrally. Bad input: a transient query naming a query
+// never answered, or a vehicle without its error of the step, is dropped with the reason.
+TEST(TeamCertificate, TransientQuerySettlesToTheSteadyError) {
+  const Graph g = testing::CaseGraphLL();
+  const MatrixXd L = LaplacianOf(g);
+  const HealthyDesign h = DesignHealthy(testing::CaseA(), testing::CaseB(), 100 * MatrixXd::Identity(4, 4), kI2, g);
+  TeamData t;
+  t.graph = g;
+  t.L = L;
+  t.lf = false;
+  t.loops.assign(6, AgentLoop{testing::CaseB(), h.K});
+  MatrixXd B3 = testing::CaseB();
+  B3.col(1).setZero();  // vehicle 3's stern plane stuck
+  t.loops[2] = AgentLoop{B3, h.K};
+  ASSERT_LT(CertifyTeam(testing::CaseA(), L, t.loops, false).margin, 0.0);
+  const std::vector<int> ids = FollowerIds(g);
+  const Eigen::VectorXd pi = testing::CaseB().col(1) * 0.3;
+  const Eigen::VectorXd es = SteadyStateError(testing::CaseA(), L, t.loops, 2, pi, false);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> nrm(0, 1);
+  Eigen::VectorXd x(24);
+  for (Eigen::Index k = 0; k < 24; ++k) x(k) = nrm(rng);
+  const Eigen::VectorXd e0 = Eigen::kroneckerProduct(L, MatrixXd::Identity(4, 4)) * x;
+  std::vector<TeamCertNodeConfig> cfg = MakeTeamCertConfigs(testing::CaseA(), g, t.loops);
+  std::map<int, Eigen::VectorXd> u_max;
+  for (auto& c : cfg) u_max[c.id] = c.u_max = Eigen::Vector2d(0.5, 0.5);
+  TeamCertNetwork net(cfg);
+  for (size_t j = 0; j < ids.size(); ++j) net.node(ids[j]).SetCurrentError(6, e0.segment(4 * static_cast<Eigen::Index>(j), 4));
+  TeamProposal q{30, 3, 10, {}, pi};
+  net.Certify(q, 5);
+  ASSERT_EQ(net.node(3).outcome().state, TeamCertState::kAnswered);
+  const Eigen::VectorXd ubar = Eigen::Vector2d(0.05, 0.0);
+  TeamProposal p = TransientProposal(31, 3, 30.0, 0.05);
+  p.steady_session = 30;
+  p.offset_u = ubar;
+  net.Certify(p, 5);
+  const TeamCertOutcome& o = net.node(3).outcome();
+  ASSERT_EQ(o.state, TeamCertState::kAnswered) << o.reason;
+  const CentralPeak c = CentralTransient(t, ids, e0, es, u_max, 3, ubar, 30.0, 0.05, 200.0);
+  EXPECT_NEAR(o.transient_peak, c.ratio, 1e-6 * c.ratio);
+  EXPECT_EQ(o.transient_vehicle, c.vehicle);
+  EXPECT_EQ(o.transient_channel, c.channel);
+  EXPECT_GE(o.transient_tail * (1 + 1e-9), c.beyond);
+  // Without the steady session the prediction decays to 0 instead: another peak beyond T.
+  TeamProposal p0 = TransientProposal(32, 3, 30.0, 0.05);
+  net.Certify(p0, 5);
+  const CentralPeak c0 = CentralTransient(t, ids, e0, Eigen::VectorXd::Zero(24), u_max, 3, Eigen::VectorXd(), 30.0, 0.05, 30.0);
+  EXPECT_NEAR(net.node(3).outcome().transient_peak, c0.ratio, 1e-6 * c0.ratio);
+  // Bad input.
+  TeamProposal bad = TransientProposal(33, 3, 30.0, 0.05);
+  bad.steady_session = 12345;
+  net.Certify(bad, 5);
+  EXPECT_EQ(net.node(3).outcome().state, TeamCertState::kDropped);
+  EXPECT_NE(net.node(3).outcome().reason.find("steady session 12345"), std::string::npos) << net.node(3).outcome().reason;
+  TeamCertNetwork fresh(cfg);  // nobody has its error of step 6
+  fresh.Certify(TransientProposal(34, 3, 30.0, 0.05), 5);
+  EXPECT_EQ(fresh.node(3).outcome().state, TeamCertState::kDropped);
+  int said = 0;  // the vehicle that dropped it says why (the others: aborted by it)
+  for (int id : ids) said += fresh.node(id).outcome().reason.find("no consensus error of step 6") != std::string::npos;
+  EXPECT_GE(said, 1);
+  TeamProposal no_grid = TransientProposal(35, 3, 30.0, 0.0);
+  net.Certify(no_grid, 5);
+  EXPECT_EQ(net.node(3).outcome().state, TeamCertState::kDropped);
+  EXPECT_THROW(net.node(3).SetCurrentError(6, Eigen::VectorXd::Zero(3)), DesignError);
+  TeamCertNodeConfig neg = cfg[0];
+  neg.u_max = Eigen::Vector2d(0.5, 0.0);
+  EXPECT_THROW(TeamCertNode{neg}, DesignError);
 }
 
 }  // namespace
