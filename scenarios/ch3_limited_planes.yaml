@@ -1,7 +1,12 @@
 # Chapter-3 leader-follower team (scenarios/ch3_leader_follower.yaml) with both diving planes of every
 # vehicle limited to +-0.5 rad (issue 14 item 4): the plant saturates each plane at its limit and
-# summary.json reports the seconds each actuator spent there (saturation_seconds). The design does
-# not yet take the limits into account.
+# summary.json reports the seconds each actuator spent there (saturation_seconds). The healthy design
+# ignores the limits: from these initial states (50 m apart, pitch up to 5 rad) the planes sit at their
+# limits for the whole mission and the team never reaches consensus. So the re-design for vehicle 3's
+# stern plane losing 70 % at t = 200 s is refused: the team's transient query predicts a command of
+# about 3800 u_max for the certified gain and 950 u_max at the smallest factor tried
+# (docs/design/team_certificate.md §7; summary.json reconfigurations[].team_certificate.reason).
+# scenarios/ch3_limited_planes_fault.yaml: the same team from nearby states, where the limits fit.
 # fdi.mode is oracle here (the team has no fault): the estimator FDI does not know the limits and
 # takes a plane held at its limit for a stuck plane (with mode estimator, vehicles 2, 3, 4 and 6
 # classify both planes as lost within seconds, and their agents stop: "AnalyseFaults: every actuator
@@ -55,5 +60,8 @@ design:
   method: ch3_cost
   Q: 100
   R: identity
+faults:
+  - {t: 200, vehicle: 3, actuator: 2, type: loe, effectiveness: 0.3}
 fdi:
   mode: oracle
+  delay: 0

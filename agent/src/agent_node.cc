@@ -433,6 +433,8 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
       status.certificate = law_->certificate();
       status_writer_->Write(status);
     };
+    // With actuator limits the transient query starts from this step's consensus error.
+    if (team_cert_->WantsError()) team_cert_->SetCurrentError(m.step, law.ConsensusError(InputFor(m, ToVector(m.x, n_))));
     d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
     TeamAdoption adoption = TeamAdoption::Of(d.adopted);
     adoption.team_code = d.code;
@@ -630,10 +632,14 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
-  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
-  // own at this step was decided in Act); the sessions made at this step may have its vote.
-  if (team_cert_) team_cert_->StepReady(m.step);
   record_.input = replay_ ? replay_->input : InputFor(m, x);
+  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
+  // own at this step was decided in Act); the sessions made at this step may have its vote. With
+  // actuator limits a transient query of this step starts from this step's consensus error.
+  if (team_cert_) {
+    if (team_cert_->WantsError()) team_cert_->SetCurrentError(m.step, law_->team_certifiable()->ConsensusError(record_.input));
+    team_cert_->StepReady(m.step);
+  }
   ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {
     const Eigen::VectorXd probe = fdi_worker_ ? fdi_worker_->Probe(m.t, m_) : fault_monitor_->Probe(m.t, m_);

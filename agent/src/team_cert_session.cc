@@ -31,6 +31,11 @@ constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N
 // the session ids of one decision (counter below 1024, see NextId) bound the retries.
 constexpr auto kRetryQuiet = 50ms;
 constexpr long kMaxSessions = 1000;
+// Actuator limits (docs/design/team_certificate.md §7): the transient query's horizon (the grid is the
+// control period; a Lyapunov bound covers every t beyond it), and the factors tried on a certified gain
+// whose predicted command exceeds the limits, in this order (each team-certified by a trial first).
+constexpr double kTransientHorizon = 60.0;
+constexpr double kLimitScales[] = {1.0, 0.8, 0.64, 0.5, 0.4, 0.32, 0.25};
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -66,6 +71,7 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
           std::chrono::duration<double>(scenario.timing.lost_timeout / 2.0))),
       A_(scenario.ModelOf(vehicle_id).A),
       design_(scenario.design.team_certificate),
+      period_(scenario.timing.control_period),
       participant_(participant) {
   const sf::Graph graph = scenario::GraphOf(scenario);
   const std::vector<int> followers = sf::FollowerIds(graph);
@@ -81,9 +87,11 @@ TeamCertSession::TeamCertSession(const scenario::Scenario& scenario, int vehicle
       // The weights of J: a steady-error query's cost rate is the rate at which J grows at steady state.
       c.Q = scenario.design.Q;
       c.R = scenario.design.R;
+      c.u_max = scenario.ModelOf(vehicle_id).u_max;
       links_ = c.links;
       node_ = std::make_unique<sf::TeamCertNode>(std::move(c));
     }
+  for (int f : followers) limits_ = limits_ || scenario.ModelOf(f).u_max.size() > 0;
   if (!node_) throw std::invalid_argument("TeamCertSession: vehicle " + std::to_string(vehicle_id) + " is not a follower");
   writer_ = participant_->CreateWriter<transport::TeamCertChunk>(transport::TeamCertTopic(id_));
   for (int j : links_) readers_[j] = participant_->CreateReader<transport::TeamCertChunk>(transport::TeamCertTopic(j));
@@ -370,9 +378,11 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   auto choose_stuck = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit) {
     const Eigen::VectorXd pi_design = local.Pi;
     const Eigen::VectorXd pi_none = local.Pi - local.B_eff * local.ubar;  // c = sum_k b^k u_hat^k
+    long ids[2] = {-1, -1};  // the two queries' sessions (a transient query settles to the chosen one's e_s)
     auto rate = [&](const Eigen::VectorXd& pi) {
       sf::TeamProposal p;
       p.id = NextId(step);
+      ids[d.stuck.queries] = p.id;
       p.proposer = id_;
       p.barrier_step = step;
       p.commit_step = commit;
@@ -381,10 +391,15 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
       p.residual = pi;
       ++d.stuck.queries;
       const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
+      if (o.state == sf::TeamCertState::kDropped && !dropped) {
+        dropped = true;
+        drop_reason = o.reason;
+      }
       return o.state == sf::TeamCertState::kAnswered && o.converged && std::isfinite(o.steady_cost_rate)
                  ? o.steady_cost_rate
                  : std::numeric_limits<double>::quiet_NaN();
     };
+    d.stuck = StuckFigures{};
     d.stuck.compensated = rate(pi_design);
     d.stuck.uncompensated = rate(pi_none);
     using Policy = scenario::TeamCertificateDesign::StuckCompensation;
@@ -401,8 +416,116 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     spdlog::info("vehicle {}: stuck compensation: predicted steady cost rate {:.6g} with the design's ubar, {:.6g} without "
                  "({} queries); in force: {}", id_, d.stuck.compensated, d.stuck.uncompensated, d.stuck.queries,
                  none ? "none" : "the design's ubar");
+    const long chosen = ids[none ? 1 : 0];
+    return (none ? std::isfinite(d.stuck.uncompensated) : std::isfinite(d.stuck.compensated)) ? chosen : -1L;
   };
-  const sf::TeamCertOutcome first = certify(local.K, false);
+  // Actuator limits (docs/design/team_certificate.md §7): the team predicts every vehicle's command from
+  // this step's errors with K (and the neighbours re-tuned by `retune`) in force, settling to the chosen
+  // stuck compensation's steady error; the proposer adds its constant ubar.
+  auto transient = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit, long steady) {
+    sf::TeamProposal p;
+    p.id = NextId(step);
+    p.proposer = id_;
+    p.barrier_step = step;
+    p.commit_step = commit;
+    p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
+    p.retune = retune;
+    p.transient_horizon = kTransientHorizon;
+    p.transient_dt = period_;
+    p.steady_session = steady;
+    if (d.adopted.ubar.size() == local.B_eff.cols()) p.offset_u = d.adopted.ubar;
+    ++d.transient_queries;
+    const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
+    if (o.state == sf::TeamCertState::kDropped && !dropped) {
+      dropped = true;
+      drop_reason = o.reason;
+    }
+    return o;
+  };
+  auto peak_text = [](const sf::TeamCertOutcome& o) {
+    if (!(o.state == sf::TeamCertState::kAnswered && o.converged)) return std::string("no prediction");
+    return fmt::format("|u|/u_max {:.2f} (v{} ch{} t={:.1f}s), tail {:.2f}", o.transient_peak, o.transient_vehicle,
+                       o.transient_channel + 1, o.transient_time, o.transient_tail);
+  };
+  // The certified gain K0 (team margin margin0), else K0 scaled by kLimitScales (each certified by a
+  // trial first), whose predicted command fits the limits is committed; none: refused, gain kept.
+  auto fit_limits = [&](const Eigen::MatrixXd& K0, const std::map<int, double>& retune, long commit, double margin0,
+                        int32_t code, const std::string& what) {
+    sf::TeamCertOutcome best;  // the smallest predicted peak (reported when refused)
+    best.transient_peak = std::numeric_limits<double>::infinity();
+    double best_scale = 1.0;
+    int uncertified = 0;
+    for (double c : kLimitScales) {
+      const Eigen::MatrixXd K = c * K0;
+      double margin = margin0;
+      if (c != 1.0) {
+        const sf::TeamCertOutcome t = certify(K, true, retune, commit);
+        if (dropped) break;
+        if (!(t.state == sf::TeamCertState::kAnswered && t.converged && t.margin < -design_.min_decay)) {
+          ++uncertified;
+          continue;
+        }
+        margin = t.margin;
+      }
+      d.adopted.ubar = local.ubar;
+      d.adopted.Pi = local.Pi;
+      const long steady = stuck ? choose_stuck(K, retune, commit) : -1L;
+      if (dropped) break;
+      const sf::TeamCertOutcome tr = transient(K, retune, commit, steady);
+      if (dropped) break;
+      const double worst = tr.state == sf::TeamCertState::kAnswered && tr.converged
+                               ? std::max(tr.transient_peak, tr.transient_tail)
+                               : std::numeric_limits<double>::infinity();
+      spdlog::info("vehicle {}: actuator limits: gain x{:.2f} (team margin {:+.4f}): predicted {}", id_, c, margin,
+                   peak_text(tr));
+      if (worst < std::max(best.transient_peak, best.transient_tail) || !std::isfinite(best.transient_peak)) {
+        best = tr;
+        best_scale = c;
+      }
+      if (!tr.WithinLimits()) continue;
+      const sf::TeamCertOutcome fin = certify(K, false, retune, commit);
+      d.peak_ratio = tr.transient_peak;
+      d.tail_ratio = tr.transient_tail;
+      d.limit_scale = c;
+      if (fin.state != sf::TeamCertState::kCommitted) break;
+      d.code = c != 1.0 && code == transport::kTeamCommitted ? transport::kTeamSearched : code;
+      d.margin = fin.margin;
+      d.commit_step = commit;
+      d.adopted.status = sf::DesignStatus::kCertified;
+      d.adopted.K = K;
+      d.adopted.certificate.margin = fin.margin;
+      d.adopted.certificate.certified = true;
+      d.reason = what + (c != 1.0 ? fmt::format("; x{:.2f} for the limits", c) : std::string("; within the limits")) +
+                 ": " + peak_text(tr) + fmt::format(", margin {:+.4f}, committed at step {}", fin.margin, commit);
+      return finish();
+    }
+    // Nothing fits (or a session was dropped): the gain in force and its compensation stay.
+    d.stuck = StuckFigures{};
+    d.adopted.ubar = local.ubar;
+    d.adopted.Pi = local.Pi;
+    d.adopted.status = sf::DesignStatus::kUncertified;
+    d.retune_scale = 1.0;
+    d.retuned.clear();
+    d.commit_step = step;
+    if (dropped) {
+      d.code = transport::kTeamDropped;
+      d.reason = what + "; dropped (" + drop_reason + "): gain in force kept";
+      return finish();
+    }
+    d.code = transport::kTeamRejected;
+    d.peak_ratio = best.transient_peak;
+    d.tail_ratio = best.transient_tail;
+    d.limit_scale = best_scale;
+    d.reason = what + "; refused for the limits: best x" + fmt::format("{:.2f}", best_scale) + " predicts " +
+               peak_text(best) + (uncertified ? fmt::format(" ({} smaller uncertified)", uncertified) : std::string()) +
+               ": gain in force kept";
+    return finish();
+  };
+  // With limits the first certificate is a trial: nothing is committed before the transient query.
+  const sf::TeamCertOutcome first = certify(local.K, limits_);
+  if (limits_ && first.state == sf::TeamCertState::kAnswered && first.converged && first.margin < -design_.min_decay)
+    return fit_limits(local.K, {}, step, first.margin, transport::kTeamCommitted,
+                      "local re-design team-certified (" + Fixed(first.margin) + ")");
   if (first.state == sf::TeamCertState::kCommitted) {
     d.code = transport::kTeamCommitted;
     d.margin = first.margin;
@@ -474,6 +597,15 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   }
   // Neighbours re-tuned: they have sent Command(step) already, so everyone commits at step + 1.
   const long commit = found.scale != 1.0 ? step + 1 : step;
+  if (limits_) {
+    if (found.scale != 1.0) {
+      d.retune_scale = found.scale;
+      d.retuned = links_;
+    }
+    return fit_limits(found.search.K, retune_of(found.scale), commit, found.search.margin,
+                      found.scale != 1.0 ? transport::kTeamCooperative : transport::kTeamSearched,
+                      rejected + "; searched gain " + searched + " " + Fixed(found.search.margin));
+  }
   // The queries before the commit: a re-tuned vehicle then applies its gain at the commit step while
   // no session runs (TakeCommitted); the query re-tunes it as the commit will.
   if (stuck) choose_stuck(found.search.K, retune_of(found.scale), commit);

@@ -15,7 +15,7 @@ foreach(name leader_follower_consensus lockstep_determinism backends_agree lost_
              killed_plant ros2_naming ch4_own_fdi team_certificate team_certificate_lost
              slow_discovery lossy_links stalled_agent dead_switcher every_actuator_lost
              lost_neighbour_topology ch4_independent_check team_cooperative restarted_agent
-             team_same_step restarted_switching restarted_exo)
+             team_same_step restarted_switching restarted_exo team_limits)
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${_domain})
   set_tests_properties(integration.${name} PROPERTIES

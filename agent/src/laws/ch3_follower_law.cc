@@ -55,6 +55,10 @@ void Ch3FollowerLaw::AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin)
   controller_.SetGains(designer_.gains());
 }
 
+Eigen::VectorXd Ch3FollowerLaw::ConsensusError(const LawInput& in) const {
+  return controller_.Compute(in.x, in.x_leader, in.neighbours, in.u0).e;
+}
+
 supervisor_free::AgentLoop Ch3FollowerLaw::TeamLoop() const { return {designer_.effective_input(), designer_.gains().K}; }
 
 runtime::LoopInForce Ch3FollowerLaw::Loop() const {

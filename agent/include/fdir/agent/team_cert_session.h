@@ -56,6 +56,13 @@ struct TeamDecision {
   double retune_scale = 1.0;   ///< cooperative: the factor of the re-tuned neighbours' gains (1: none re-tuned)
   std::vector<int> retuned;    ///< cooperative: the re-tuned neighbours (this vehicle's links)
   StuckFigures stuck;          ///< stuck channels: the compensation in force and both predicted rates
+  /// Actuator limits (docs/design/team_certificate.md §7): the transient query of the gain put in force
+  /// (or, refused, of the last gain tried): the team's peak |u_ik| / u_max_ik to the horizon and the
+  /// bound beyond it (NaN: no query), and the factor applied to the certified gain to fit the limits.
+  double peak_ratio = std::numeric_limits<double>::quiet_NaN();
+  double tail_ratio = std::numeric_limits<double>::quiet_NaN();
+  double limit_scale = 1.0;
+  int transient_queries = 0;
 };
 
 /// Per certification, at the proposer: for the benchmark and the log.
@@ -96,6 +103,10 @@ class TeamCertSession {
   /// commit: after the commit of the local gain, before the commit of a searched one) and
   /// design.team_certificate.stuck_compensation decides which goes in force (default: the smaller;
   /// TeamDecision::adopted then has ubar = 0 and Pi the stuck offset when none is chosen).
+  /// With actuator limits on any follower (WantsError), no gain is committed before a transient query
+  /// (docs/design/team_certificate.md §7) predicts every vehicle's command within its limits over the
+  /// horizon and beyond: the certified gain, else the same gain scaled by 0.8, 0.64, ... 0.25 (each
+  /// team-certified by a trial first); none: refused with the predicted peak, gain in force kept.
   /// `keep_alive` is called about every 100 ms of wall time while sessions run.
   TeamDecision Decide(long step, const supervisor_free::AgentLoop& in_force, const supervisor_free::ReconfigurationResult& local,
                       const Eigen::MatrixXd& K_healthy, const std::function<void()>& keep_alive);
@@ -104,6 +115,10 @@ class TeamCertSession {
   /// and it does not propose at it (Decide declares the steps it proposes at itself). Sessions made at
   /// `step` get this vehicle's vote only from then on.
   void StepReady(long step);
+  /// Actuator limits on some follower: the transient query needs every vehicle's consensus error of the
+  /// step (SetCurrentError before StepReady, and the proposer's before Decide).
+  bool WantsError() const { return limits_; }
+  void SetCurrentError(long step, const Eigen::VectorXd& e) { node_->SetCurrentError(step, e); }
 
   /// True while a session that re-tunes this vehicle from a step <= `step` runs here: Command(step)
   /// must wait for its decision (the plant has already moved on: the proposer commits at once).
@@ -135,7 +150,9 @@ class TeamCertSession {
   const int id_;
   const std::chrono::nanoseconds timeout_;
   const Eigen::MatrixXd A_;                      // the team's model (MakeTeamCertConfigs)
-  const scenario::TeamCertificateDesign design_;  // min_decay, gain_bound, retune_limit  // a session silent this long is dropped (lost vehicle)
+  const scenario::TeamCertificateDesign design_;
+  const double period_;                          // the control period: the transient query's grid
+  bool limits_ = false;                          // some follower's model has u_max  // min_decay, gain_bound, retune_limit  // a session silent this long is dropped (lost vehicle)
   transport::Participant* participant_;
   std::vector<int> links_;
   std::unique_ptr<supervisor_free::TeamCertNode> node_;

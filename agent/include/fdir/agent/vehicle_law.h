@@ -68,6 +68,9 @@ class TeamCertifiable {
   /// vehicle's gain; K replaces the gain in force (everything else of the loop stays), and the
   /// team's margin becomes its certificate.
   virtual void AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin) = 0;
+  /// The consensus error e_i of step `in` (n; what K multiplies): a transient query under actuator
+  /// limits starts from it (docs/design/team_certificate.md §7). Changes nothing.
+  virtual Eigen::VectorXd ConsensusError(const LawInput& in) const = 0;
 };
 
 class VehicleLaw {

@@ -33,6 +33,7 @@ class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
   void Adopt(const supervisor_free::ReconfigurationResult& result) override;
   Eigen::MatrixXd HealthyGain() const override { return designer_.healthy().K; }
   void AdoptTeamGain(const Eigen::MatrixXd& K, double team_margin) override;
+  Eigen::VectorXd ConsensusError(const LawInput& in) const override;
   std::optional<supervisor_free::ReconfigurationResult> OnTopology(const supervisor_free::Graph& remaining,
                                                                   const std::vector<supervisor_free::ActuatorFault>& faults) override;
 
