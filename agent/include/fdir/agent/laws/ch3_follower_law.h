@@ -6,7 +6,7 @@
 // vehicle, the same re-design for its rows of the graph that remains. It
 // shares its real state x_i. With actuator limits (models' u_max) a re-design whose stuck
 // compensation needs more than u_max on a usable channel is refused with the
-// reason (docs/design/team_certificate.md §5); without limits nothing changes.
+// reason (docs/design/team_certificate.md §7); without limits nothing changes.
 #pragma once
 
 #include "fdir/agent/gain_designer.h"
@@ -41,7 +41,7 @@ class Ch3FollowerLaw final : public VehicleLaw, public TeamCertifiable {
   GainDesigner designer_;
   FollowerController controller_;
   supervisor_free::ReconfigurationMode preferred_;  // design.reconfiguration: the mode tried first
-  Eigen::VectorXd u_max_;  // the model's actuator limits (empty: none; docs/design/team_certificate.md §5)
+  Eigen::VectorXd u_max_;  // the model's actuator limits (empty: none; docs/design/team_certificate.md §7)
 };
 
 }  // namespace fdir::agent
