@@ -31,6 +31,10 @@ constexpr int kMaxMessageDoubles = 1 << 20;  // a longer message is malformed (N
 // the session ids of one decision (counter below 1024, see NextId) bound the retries.
 constexpr auto kRetryQuiet = 50ms;
 constexpr long kMaxSessions = 1000;
+// TeamCertChunk::to of a message for every link of the sender (its topic is read by its links only):
+// a product and a total sent down the tree carry the same data to several links, so they go once
+// (Send), not once per link; a vehicle that is not the sender's child ignores a total (not its parent).
+constexpr int32_t kEveryLink = -1;
 // Actuator limits (docs/design/team_certificate.md §7): the transient query's horizon (the grid is the
 // control period; a Lyapunov bound covers every t beyond it), and the factors tried on a certified gain
 // whose predicted command exceeds the limits, in this order (each team-certified by a trial first).
@@ -110,7 +114,7 @@ std::vector<sf::TeamCertMessage> TeamCertSession::TakeInbox() {
   transport::TeamCertChunk c;
   for (auto& [j, reader] : readers_) {
     while (reader->Take(&c)) {
-      if (c.to != id_) continue;  // to another link of j
+      if (c.to != id_ && c.to != kEveryLink) continue;  // to another link of j
       if (c.vehicle != j || c.length < 0 || c.length > kMaxMessageDoubles || c.count < 0 ||
           c.count > transport::kTeamCertChunkDoubles || c.offset < 0 || c.offset + c.count > c.length ||
           !ValidKind(c.kind) || !ValidPhase(c.phase)) {
@@ -125,7 +129,7 @@ std::vector<sf::TeamCertMessage> TeamCertSession::TakeInbox() {
         m = sf::TeamCertMessage{};
         m.session = c.session;
         m.from = c.vehicle;
-        m.to = c.to;
+        m.to = id_;
         m.kind = static_cast<sf::TeamCertKind>(c.kind);
         m.phase = static_cast<sf::TeamCertPhase>(c.phase);
         m.step = c.step;
@@ -149,10 +153,24 @@ std::vector<sf::TeamCertMessage> TeamCertSession::TakeInbox() {
 }
 
 void TeamCertSession::Send(const std::vector<sf::TeamCertMessage>& messages) {
-  for (const sf::TeamCertMessage& m : messages) {
+  for (size_t k = 0; k < messages.size(); ++k) {
+    const sf::TeamCertMessage& m = messages[k];
+    // The node sends a product to every link and a total to every child, one after the other with the
+    // same data: one sample for all of them (kEveryLink).
+    bool every = false;
+    if (m.kind == sf::TeamCertKind::kProduct || m.kind == sf::TeamCertKind::kDown) {
+      auto same = [&](const sf::TeamCertMessage& o) {
+        return o.kind == m.kind && o.session == m.session && o.phase == m.phase && o.step == m.step &&
+               o.commit_step == m.commit_step && o.proposer == m.proposer && o.data == m.data;
+      };
+      while (k + 1 < messages.size() && same(messages[k + 1])) {
+        every = true;
+        ++k;
+      }
+    }
     transport::TeamCertChunk c;
     c.vehicle = id_;
-    c.to = m.to;
+    c.to = every ? kEveryLink : m.to;
     c.session = m.session;
     c.kind = static_cast<int32_t>(m.kind);
     c.phase = static_cast<int32_t>(m.phase);
