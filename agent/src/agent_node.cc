@@ -386,19 +386,29 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
     result->status = supervisor_free::DesignStatus::kUncertified;
     result->message = e.what();
   }
-  if (!result) return;  // its rows did not change
-  const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
-  if (certified)
-    spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
-                 "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
-                 result->solve_ms, result->certificate.margin);
-  else
-    spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
-                  "gain ({})", id_, List(lost), m.t, result->message);
-  // The same report as after a fault: the loop now in force, with the faults it was designed for.
   fdi::FaultReport report = last_report_.value_or(fdi::FaultReport{});
   report.t_reported = m.t;
-  WriteFdir(RedesignStatus(m, report, *result));
+  if (result) {  // its rows changed
+    const bool certified = result->status == supervisor_free::DesignStatus::kCertified;
+    if (certified)
+      spdlog::info("vehicle {}: re-designed for the graph without vehicle(s){} at t = {:.3f} s ({} mode, {:.3f} ms), "
+                   "certificate max Re eig = {:.5f}", id_, List(lost), m.t, supervisor_free::ToString(result->mode_used),
+                   result->solve_ms, result->certificate.margin);
+    else
+      spdlog::error("vehicle {}: no certified gain for the graph without vehicle(s){} at t = {:.3f} s; keeping the current "
+                    "gain ({})", id_, List(lost), m.t, result->message);
+    // The same report as after a fault: the loop now in force, with the faults it was designed for.
+    WriteFdir(RedesignStatus(m, report, *result));
+  }
+  // This vehicle's last team decision was dropped (a member fell silent inside it: this loss, in
+  // lockstep the step after the held one): it proposes again, to the remaining team, at this step,
+  // the step at which every vehicle takes the loss (docs/design/restart.md §5). In ComputeAndPublish,
+  // once this step's state is out: the members wait for it before they vote.
+  if (law_->team_certifiable() && team_cert_ && last_report_ && last_team_code_ == transport::kTeamDropped) {
+    spdlog::info("vehicle {}: its team decision of the faults reported at t = {:.3f} s was dropped; proposing again to the "
+                 "team without vehicle(s){}", id_, last_report_->t_reported, List(lost));
+    repropose_ = true;
+  }
 }
 
 void AgentNode::WriteFdir(const transport::FdirStatus& status) {
@@ -433,6 +443,8 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
       status.certificate = law_->certificate();
       status_writer_->Write(status);
     };
+    // With actuator limits the transient query starts from this step's consensus error.
+    if (team_cert_->WantsError()) team_cert_->SetCurrentError(m.step, law.ConsensusError(InputFor(m, ToVector(m.x, n_))));
     d = team_cert_->Decide(m.step, law.TeamLoop(), local, law.HealthyGain(), keep_alive);
     TeamAdoption adoption = TeamAdoption::Of(d.adopted);
     adoption.team_code = d.code;
@@ -440,6 +452,7 @@ void AgentNode::ReconfigureWithTeam(const transport::Measurement& m, const fdi::
     adoption.commit_step = d.commit_step;
     record_.adoptions.push_back(std::move(adoption));
   }
+  last_team_code_ = d.code;
   if (d.commit_step > m.step) {
     // Cooperative: the re-tuned neighbours have sent Command(m.step); everyone switches at the next step.
     spdlog::info("vehicle {}: team decision at t = {:.3f} s acts from step {}: {} ({} team certificates, {:.1f} ms, {} "
@@ -544,6 +557,8 @@ void AgentNode::Reconfigure(const transport::Measurement& m, const fdi::FaultRep
       return;
     }
     result = law_->Reconfigure(report);
+  } catch (const RejoinError&) {
+    throw;  // a replay that does not reproduce the journal: the rejoin is refused, naming the step
   } catch (const std::exception& e) {
     // A report the design cannot take (every actuator lost: nothing to reconfigure with, or a
     // design that fails) leaves the law untouched: the gain in force stays, reported uncertified.
@@ -621,6 +636,11 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       law_->OnNeighbourLoop(s.vehicle, runtime::NeighbourLoopOf(s, scenario_.ModelOf(s.vehicle).B));
       spdlog::info("vehicle {}: neighbour {} reports a reconfigured loop (t = {:.3f} s)", id_, s.vehicle, s.t);
     }
+    if (std::exchange(repropose_, false)) {  // after a loss (OnVehiclesLost): the dropped decision again
+      fdi::FaultReport report = *last_report_;
+      report.t_reported = m.t;
+      ReconfigureWithTeam(m, report, *law_->team_certifiable());
+    }
     if (!FdiAfterCommand()) {
       // Lockstep: the FDI of step k, run while the neighbours' states travel (ObserveEarly), or now.
       FaultMonitorOutput found = early_ && early_->first == m.step ? std::move(early_->second) : Observe(m, x);
@@ -630,10 +650,14 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
       Act(m, fdi_worker_->Take());  // realtime: what the FDI thread found since the last step
     }
   }
-  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
-  // own at this step was decided in Act); the sessions made at this step may have its vote.
-  if (team_cert_) team_cert_->StepReady(m.step);
   record_.input = replay_ ? replay_->input : InputFor(m, x);
+  // The team certificate's same-step barrier: this vehicle's FDI of m.step has run (a proposal of its
+  // own at this step was decided in Act); the sessions made at this step may have its vote. With
+  // actuator limits a transient query of this step starts from this step's consensus error.
+  if (team_cert_) {
+    if (team_cert_->WantsError()) team_cert_->SetCurrentError(m.step, law_->team_certifiable()->ConsensusError(record_.input));
+    team_cert_->StepReady(m.step);
+  }
   ControlOutput out = law_->Step(record_.input);
   if (fault_monitor_) {
     const Eigen::VectorXd probe = fdi_worker_ ? fdi_worker_->Probe(m.t, m_) : fault_monitor_->Probe(m.t, m_);
@@ -850,6 +874,10 @@ int AgentNode::Run() {
         if (gaps.graph)
           spdlog::warn("vehicle {}: no neighbour set for graph {} at step {}; keeping graph {}", id_, current.graph_seq,
                        current.step, inbox_.neighbourhood().graph_seq);
+        if (gaps.fault_log)
+          spdlog::warn("vehicle {}: the plant's fault-log record(s) announced by the measurement of step {} never arrived "
+                       "within {:.2f} s; the oracle FDI goes on without them", id_, current.step,
+                       std::chrono::duration<double>(neighbour_timeout).count());
         if (lockstep_)
           for (const auto& [source, count] : inbox_.GiveUpMissingReports(current.step))
             spdlog::warn("vehicle {}: {} FDIR report(s) of neighbour {} announced by its state of step {} never arrived "
@@ -879,7 +907,15 @@ int AgentNode::Run() {
   }
   const runtime::ProcessUsage usage_used = runtime::ProcessUsage::Now() - usage_start;
   command_writer_->WaitForAcknowledgments(5s);
-  if (fdir_writer_) fdir_writer_->WaitForAcknowledgments(5s);
+  if (fdir_writer_) {
+    // A restarted neighbour's previous process, or a lost one's, left its report reader matched (until
+    // its DDS lease expires), and it never acknowledges: with more readers than the listeners and the
+    // monitor, or a vehicle lost, one may be dead, and the live ones (which acknowledge within
+    // milliseconds) get 1 s, not 5 s, so that the run does not end 5 s late after every restart or
+    // loss. Switching: the listeners are not known here.
+    const bool dead_reader = topology_lost_ != 0 || (!neighbour_set_reader_ && fdir_writer_->MatchedReaders() > view_.listeners + 1);
+    fdir_writer_->WaitForAcknowledgments(dead_reader ? 1s : 5s);
+  }
   telemetry_writer_->WaitForAcknowledgments(5s);
   if (team_cert_) {
     const TeamCertTiming& tc = team_cert_->timing();
@@ -1041,6 +1077,8 @@ void AgentNode::Replay(const JournalContents& journal, const AgentCheckpoint& ch
   }
   // The neighbours' report writers hand the new readers every report again (transient-local).
   for (auto& [source, reports] : taken) inbox_.TakenBefore(source, std::move(reports));
+  // So does the plant's fault log (an oracle FDI's records): the ones the previous process took are skipped.
+  inbox_.SkipFaultRecordsTaken();
 }
 
 void AgentNode::RestoreFollowed(const FollowedTopology& f, long last) {
@@ -1096,6 +1134,9 @@ bool AgentNode::Rejoin() {
     if (state_writer_ && state_writer_->MatchedReaders() < listeners) return false;
     if (fdir_writer_ && fdir_writer_->MatchedReaders() < listeners + 1) return false;
     if (fault_log_reader_ && fault_log_reader_->MatchedWriters() < 1) return false;
+    // A team-certificate session held at the current step is run again for this vehicle (restart.md §5):
+    // its links' chunks must reach it.
+    if (team_cert_ && !team_cert_->Matched(lost)) return false;
     return command_writer_->MatchedReaders() >= 1 && telemetry_writer_->MatchedReaders() >= 1 &&
            status_writer_->MatchedReaders() >= 1;
   };
