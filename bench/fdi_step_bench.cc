@@ -5,8 +5,10 @@
 // so that a change meant only to make it faster can be shown to change no number: the digests of
 // two builds must be equal.
 //
-//   fdi_step_bench [--repeats R]
-//     --repeats  runs of every case; the CPU figure is the median (default 3)
+//   fdi_step_bench [--repeats R] [--excitation]
+//     --repeats     runs of every case; the CPU figure is the median (default 3)
+//     --excitation  the excitation on suspicion on (fdi::WithExcitationOnSuspicion); the digest then
+//                   differs from the passive FDI's, by design
 //
 // CPU time is this thread's (CLOCK_THREAD_CPUTIME_ID) around Observe + Update only, so the
 // figures are comparable on a loaded machine (a preempted call is not charged for the wait).
@@ -113,7 +115,12 @@ int main(int argc, char** argv) {
   fdir::runtime::ConfigureApp(app, "fdi_step_bench");
   int repeats = 3;
   fdir::runtime::AddIntFlag(app, "--repeats", &repeats, 1, 100, "runs of every case; the CPU figure is their median (default 3)");
+  bool excitation = false;
+  app.add_flag("--excitation", excitation, "the excitation on suspicion on (fdi::WithExcitationOnSuspicion; default: off, the library default)");
   if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
+  const fdi::EstimatorFdiConfig fdi_config =
+      excitation ? fdi::WithExcitationOnSuspicion(fdi::EstimatorFdiConfig{}) : fdi::EstimatorFdiConfig{};
+  if (excitation) std::printf("Excitation on suspicion: on\n\n");
   std::printf("| case | calls | CPU us per call (median of %d) | events | reports | digest |\n|---|---|---|---|---|---|\n", repeats);
   Digest all;
   for (const auto& c : Cases()) {
@@ -121,7 +128,7 @@ int main(int argc, char** argv) {
     Digest d;
     fdi::sim::SimRecord last;
     for (int r = 0; r < repeats; ++r) {
-      last = fdi::sim::RunClosedLoop(c.config);
+      last = fdi::sim::RunClosedLoop(c.config, fdi_config);
       us.push_back(1e6 * last.observe_cpu_seconds / std::max(1, last.steps));
       Digest one;
       Add(one, last);

@@ -351,10 +351,7 @@ void EstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, cons
     gap_.reset();
   } else if (have_previous) {
     // The dither the agent was told to add over [t_{k-1}, t_k) (the status it depends on only changes here).
-    const Eigen::VectorXd probe = ProbingSignal(t_.back());
-    probe_energy_ += probe.squaredNorm() * (t_k - t_.back());
-    if (probe.squaredNorm() > 0) probe_time_ += t_k - t_.back();
-    if (probe.size()) probe_peak_ = std::max(probe_peak_, probe.cwiseAbs().maxCoeff());
+    probe_.Add(ProbingSignal(t_.back()), t_k - t_.back());
     u_.back() = u_commanded_prev;
   }
   ++accepted_;
@@ -1000,9 +997,10 @@ FaultReport EstimatorFdi::CurrentEstimate() const {
     r.confidence.push_back(in_force_confidence_[k]);
     r.t_fault = std::max(r.t_fault, status_[k].t_fault_start);
   }
-  r.probe_energy = probe_energy_;
-  r.probe_time = probe_time_;
-  r.probe_peak = probe_peak_;
+  r.probe_energy = probe_.energy;
+  r.probe_time = probe_.seconds;
+  r.probe_peak = probe_.peak;
+  r.probes = probe_.probes;
   return r;
 }
 

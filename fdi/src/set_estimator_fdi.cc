@@ -144,10 +144,7 @@ void SetEstimatorFdi::Observe(double t_k, const Eigen::VectorXd& x_measured_k, c
   }
   // The dither the agent was told to add over [t_{k-1}, t_k) (it changes only here): its cost.
   if (last_t_ && u_commanded_prev.size() != 0 && std::isfinite(t_k)) {
-    const Eigen::VectorXd d = ProbingSignal(*last_t_);
-    probe_energy_ += d.squaredNorm() * (t_k - *last_t_);
-    if (d.squaredNorm() > 0.0) probe_time_ += t_k - *last_t_;
-    if (d.size()) probe_peak_ = std::max(probe_peak_, d.cwiseAbs().maxCoeff());
+    probe_.Add(ProbingSignal(*last_t_), t_k - *last_t_);
   }
   Eigen::VectorXd e;
   const bool usable = x_measured_k.allFinite() && (!last_t_ || t_k - *last_t_ <= max_interval_);
@@ -235,9 +232,10 @@ FaultReport SetEstimatorFdi::Expand(const FaultReport& reduced) const {
     }
     out.sets.push_back(s);
   }
-  out.probe_energy = probe_energy_;
-  out.probe_time = probe_time_;
-  out.probe_peak = probe_peak_;
+  out.probe_energy = probe_.energy;
+  out.probe_time = probe_.seconds;
+  out.probe_peak = probe_.peak;
+  out.probes = probe_.probes;
   return out;
 }
 

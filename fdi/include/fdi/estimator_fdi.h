@@ -140,6 +140,7 @@
 
 #include "fdi/fault_report.h"
 #include "fdi/output_error_regression.h"
+#include "fdi/probe_account.h"
 
 namespace fdi {
 
@@ -196,6 +197,17 @@ struct EstimatorFdiConfig {
 /// Refuses a configuration with a field out of its valid range or inconsistent with another (or a
 /// bad dt): std::invalid_argument naming the field and its value. The constructor calls it.
 void ValidateConfig(const EstimatorFdiConfig& config, double dt);
+
+/// `c` with the excitation on suspicion at the setting measured with fdi_bench (docs/design/fdi.md
+/// §5.1): excitation_threshold 2.5, excitation_time 2 s, probe_snr 1.25, i.e. a 0.08 / 0.1 rad dither
+/// (stern / bow plane of the chapter-3 model) at the default noise, 0.15 rad (the bound) at 3x.
+/// Scenario field `fdi.excitation`.
+inline EstimatorFdiConfig WithExcitationOnSuspicion(EstimatorFdiConfig c) {
+  c.excitation_threshold = 2.5;
+  c.excitation_time = 2.0;
+  c.probe_snr = 1.25;
+  return c;
+}
 
 enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
 const char* ToString(ChannelState state);
@@ -271,13 +283,15 @@ class EstimatorFdi {
   /// The ProbingSignal amplitude per channel (rad, m): designed from the noise, see probe_snr.
   const Eigen::VectorXd& probe_amplitude() const { return probe_amplitude_; }
   /// The largest |ProbingSignal| entry added so far (rad; 0 when none was added).
-  double probe_peak() const { return probe_peak_; }
+  double probe_peak() const { return probe_.peak; }
+  /// Dither onsets so far (ProbeAccount::probes: a channel's dither going from off to on).
+  int probes() const { return probe_.probes; }
   /// Suspicions opened so far (each excited its channel for at most excitation_time).
   int excitations() const { return excitations_; }
   /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
   /// direct share of the LQR cost J) and the time during which it was non-zero (s).
-  double probe_energy() const { return probe_energy_; }
-  double probe_time() const { return probe_time_; }
+  double probe_energy() const { return probe_.energy; }
+  double probe_time() const { return probe_.seconds; }
   /// Samples used so far (Observe calls that were neither rejected nor inside a data gap).
   int steps() const { return accepted_; }
 
@@ -425,9 +439,8 @@ class EstimatorFdi {
   std::vector<double> probe_origin_;              // per channel: the square wave's phase origin (s)
   std::vector<double> excite_until_, excite_after_;  // per channel: the suspicion's end; the earliest next one
   int excitations_ = 0;
-  double probe_peak_ = 0.0;
   Eigen::VectorXd probe_amplitude_;               // m, rad
-  double probe_energy_ = 0.0, probe_time_ = 0.0;
+  ProbeAccount probe_;                            // what the dither asked for cost (over [t_{k-1}, t_k) at step k)
   std::optional<Episode> episode_;
   std::vector<bool> isolated_;                    // in the open episode
   std::vector<bool> imposed_;                     // in the open episode: decided from outside (Impose)

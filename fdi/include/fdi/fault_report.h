@@ -25,6 +25,7 @@ struct FaultReport {
   double probe_energy = 0.0;
   double probe_time = 0.0;
   double probe_peak = 0.0;  ///< the largest |dither| entry added so far (input units)
+  int probes = 0;           ///< dither onsets so far (ProbeAccount::probes)
 };
 
 }  // namespace fdi

@@ -131,8 +131,8 @@ class SetEstimatorFdi {
   const std::vector<MemberTestStatus>& member_tests() const { return member_; }
   /// All the dither added so far (common and member test): integral of |d|^2 dt (input units^2 s), and
   /// the time it was non-zero (s).
-  double probe_energy() const { return probe_energy_; }
-  double probe_time() const { return probe_time_; }
+  double probe_energy() const { return probe_.energy; }
+  double probe_time() const { return probe_.seconds; }
   /// The faults in force now.
   FaultReport CurrentEstimate() const { return Expand(inner_.CurrentEstimate()); }
   /// The estimator on the reduced model (virtual channel j = set j, command sum_k u_k / input_unit).
@@ -177,7 +177,7 @@ class SetEstimatorFdi {
   std::optional<double> last_member_t_;    // time of the regression's newest sample
   std::vector<FdiEvent> member_events_;
   std::optional<FaultReport> held_;        // the inner estimator's newest report, held while a member test runs
-  double probe_energy_ = 0.0, probe_time_ = 0.0, probe_peak_ = 0.0;
+  ProbeAccount probe_;  // what the dither asked for cost
 };
 
 }  // namespace fdi

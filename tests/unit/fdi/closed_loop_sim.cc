@@ -108,7 +108,7 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
   std::vector<int> latest(m, -1);  // per actuator, the newest injected fault
   // Per channel the applied-input model: u_applied = gain u + offset.
   Eigen::VectorXd gain = Eigen::VectorXd::Ones(m), offset = Eigen::VectorXd::Zero(m);
-  Eigen::VectorXd u_prev(0), u_applied_prev = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd u_prev(0), u_applied_prev = Eigen::VectorXd::Zero(m), dither_prev = Eigen::VectorXd::Zero(m);
   std::size_t next_fault = 0;
   const int steps = static_cast<int>(std::lround(c.duration / c.dt));
   for (int k = 0; k <= steps; ++k) {
@@ -137,7 +137,20 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
     Eigen::VectorXd ref = Eigen::VectorXd::Zero(n);
     ref(2) = DepthReference(t);
     Eigen::VectorXd u = -K * (y - ref);
-    if (c.probing) u += fdi.ProbingSignal(t);
+    if (c.probing) {
+      const Eigen::VectorXd d = fdi.ProbingSignal(t);
+      u += d;
+      // What was applied, summed here on its own (not with fdi::ProbeAccount): the tests compare the FDI's account with it.
+      bool on = false;
+      for (Eigen::Index a = 0; a < m; ++a) {
+        rec.applied_probe_energy += d(a) * d(a) * c.dt;
+        rec.applied_probe_peak = std::max(rec.applied_probe_peak, std::fabs(d(a)));
+        if (d(a) != 0.0 && dither_prev(a) == 0.0) ++rec.applied_probes;
+        on = on || d(a) != 0.0;
+      }
+      if (on) rec.applied_probe_time += c.dt;
+      dither_prev = d;
+    }
     rec.max_abs_command = std::max(rec.max_abs_command, u.cwiseAbs().maxCoeff());
     rec.mean_abs_command += u.cwiseAbs().mean() / steps;
 
@@ -187,6 +200,7 @@ SimRecord RunClosedLoop(const SimConfig& c, const EstimatorFdiConfig& fdi_config
   rec.probe_time = fdi.probe_time();
   rec.probe_peak = fdi.probe_peak();
   rec.excitations = fdi.excitations();
+  rec.probes = fdi.probes();
   return rec;
 }
 

@@ -77,6 +77,11 @@ struct SimRecord {
   double probe_time = 0.0;          // EstimatorFdi::probe_time at the end (s)
   double probe_peak = 0.0;          // EstimatorFdi::probe_peak at the end (rad)
   int excitations = 0;              // EstimatorFdi::excitations at the end (suspicions opened)
+  int probes = 0;                   // EstimatorFdi::probes at the end (dither onsets)
+  // The dither the simulation added to the commands (config.probing), summed on their own: energy
+  // sum |d|^2 dt (rad^2 s), time with d != 0 (s), largest |d_k| (rad), onsets per channel.
+  double applied_probe_energy = 0.0, applied_probe_time = 0.0, applied_probe_peak = 0.0;
+  int applied_probes = 0;
   int steps = 0;
 };
 

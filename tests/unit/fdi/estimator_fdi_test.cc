@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "closed_loop_sim.h"
 #include "fdi/estimator_fdi.h"
 #include "fdi/output_error_regression.h"
+#include "fdi/probe_account.h"
 #include "fdi/zero_order_hold.h"
 
 namespace fdi {
@@ -176,6 +179,56 @@ TEST(EstimatorFdi, ExcitationOnSuspicionRaisesNoAlarmOnHealthyMissions) {
     // Each excitation lasts at most excitation_time (the dither is on only while one is open).
     EXPECT_LE(r.probe_time, r.excitations * on.excitation_time + 1e-9) << high;
     EXPECT_LE(r.probe_peak, on.probe_amplitude_max) << high;
+  }
+}
+
+// The account of a dither (fdi::ProbeAccount, what the FDI and the agent report): energy, time on,
+// peak and onsets of a hand-made sequence; a sign change of a running square wave is no onset.
+TEST(ProbeAccount, CountsEnergyTimePeakAndOnsets) {
+  const double a = 0.1, b = 0.08, dt = 0.5;
+  const std::vector<Eigen::Vector2d> d = {{0, 0}, {a, 0}, {a, 0}, {-a, b}, {0, b}, {0, 0}, {a, 0}};
+  ProbeAccount account;
+  for (const auto& step : d) account.Add(step, dt);
+  EXPECT_DOUBLE_EQ(account.energy, dt * (4 * a * a + 2 * b * b));
+  EXPECT_DOUBLE_EQ(account.seconds, 5 * dt);
+  EXPECT_EQ(account.peak, a);
+  EXPECT_EQ(account.probes, 3);  // channel 1 at steps 1 and 6, channel 2 at step 3
+}
+
+// What the FDI reports its dither cost (FaultReport, probe_*(), probes()) is what was added to the
+// commands: the closed loop sums the dither it applied on its own, step by step. A healthy mission
+// (each suspicion one onset) and an outage at rest (the episode's probe besides), both noise levels.
+TEST(EstimatorFdi, TheReportedDitherCostIsWhatWasApplied) {
+  const EstimatorFdiConfig on = WithExcitationOnSuspicion(EstimatorFdiConfig{});
+  for (const bool fault : {false, true}) {
+    for (const bool high : {false, true}) {
+      sim::SimConfig config;
+      config.noise_std = high ? HighNoiseStd() : DefaultNoiseStd();
+      config.seed = 1062;
+      config.t_start = 400.0;  // at rest
+      config.duration = fault ? 60.0 : 200.0;
+      if (fault) config.faults = {Fault(420.0, 2, InjectedFault::Type::kOutage, 1.0, std::nullopt)};
+      const auto r = sim::RunClosedLoop(config, on);
+      const std::string label = std::string(fault ? "outage" : "healthy") + (high ? ", 3x noise" : ", default noise");
+      ASSERT_GT(r.applied_probe_time, 0.0) << label;
+      EXPECT_NEAR(r.probe_energy, r.applied_probe_energy, 1e-12 * r.applied_probe_energy) << label;
+      EXPECT_NEAR(r.probe_time, r.applied_probe_time, 1e-9) << label;
+      EXPECT_EQ(r.probe_peak, r.applied_probe_peak) << label;
+      EXPECT_EQ(r.probes, r.applied_probes) << label;
+      EXPECT_LE(r.probe_peak, on.probe_amplitude_max) << label;
+      if (!fault) {
+        EXPECT_EQ(r.probes, r.excitations) << label;  // no episode: every dither is a suspicion's
+      } else {
+        ASSERT_FALSE(r.reports.empty()) << label;
+        const FaultReport& last = r.reports.back().report;  // what it had cost by that report: a part of the whole
+        EXPECT_GT(last.probes, 0) << label;
+        EXPECT_LE(last.probes, r.probes) << label;
+        EXPECT_LE(last.probe_energy, r.probe_energy) << label;
+        EXPECT_LE(last.probe_time, r.probe_time) << label;
+      }
+      std::printf("%s: %d dither onsets (%d suspicions), %.2f s, energy %.4f rad^2 s, peak %.3f rad\n", label.c_str(),
+                  r.probes, r.excitations, r.probe_time, r.probe_energy, r.probe_peak);
+    }
   }
 }
 
