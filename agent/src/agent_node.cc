@@ -401,7 +401,12 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
   WriteFdir(RedesignStatus(m, report, *result));
 }
 
-void AgentNode::WriteFdir(const transport::FdirStatus& status) {
+void AgentNode::WriteFdir(transport::FdirStatus status) {
+  // What the dither cost so far (the commands before this report's step).
+  status.probe_energy = excitation_.energy;
+  status.probe_time = excitation_.seconds;
+  status.probe_peak = excitation_.peak;
+  status.probes = excitation_.probes;
   if (!replay_) fdir_writer_->Write(status);  // replaying: sent by the previous process
   ++fdir_reports_published_;
   last_fdir_ = status;
@@ -639,6 +644,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
     const Eigen::VectorXd probe = fdi_worker_ ? fdi_worker_->Probe(m.t, m_) : fault_monitor_->Probe(m.t, m_);
     out.u += probe;
     out.u_feedback += probe;
+    excitation_.Add(probe, scenario_.timing.control_period);
   }
   if (!replay_) {
     // Step m.step + 1's readers exist, and are matched, before the plant can start that step.
@@ -660,6 +666,10 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
+  t.probe_energy = excitation_.energy;
+  t.probe_time = excitation_.seconds;
+  t.probe_peak = excitation_.peak;
+  t.probes = excitation_.probes;
   if (replay_) {
     // The replayed step must give the command the previous process sent, bit for bit.
     if (c.u != replay_->command.u || fdir_reports_published_ != replay_->fdir_reports)

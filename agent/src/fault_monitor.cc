@@ -49,7 +49,8 @@ class EstimatorMonitor final : public FaultMonitor {
  public:
   EstimatorMonitor(const scenario::Scenario& scenario, int vehicle_id)
       : fdi_(scenario.ModelOf(vehicle_id).A, scenario.ModelOf(vehicle_id).B, scenario.ModelOf(vehicle_id).Bw,
-             scenario.timing.control_period, SensorNoiseStd(scenario, scenario.ModelOf(vehicle_id).n())) {}
+             scenario.timing.control_period, SensorNoiseStd(scenario, scenario.ModelOf(vehicle_id).n()),
+             scenario.fdi.excitation ? fdi::WithExcitationOnSuspicion(fdi::EstimatorFdiConfig{}) : fdi::EstimatorFdiConfig{}) {}
 
   const char* mode() const override { return "estimator"; }
   bool NeedsFaultLog() const override { return false; }

@@ -237,6 +237,17 @@ void WriteSummary(const RunRecord& record, const RunOutcome& outcome, const std:
       j["team_checks"].push_back({{"t", c.t}, {"event", c.event}, {"vehicle", c.vehicle}, {"margin", c.margin}, {"stable", c.stable}});
     j["team_margin_final"] = checks.back().margin;
   }
+  // The FDI's dither (excitation) per vehicle: what it cost, as the agent's last telemetry counts it
+  // (cumulative, so a lost sample or a monitor restart loses nothing of it). docs/design/fdi.md §5.2.
+  j["excitation"] = nlohmann::json::object();
+  for (int id : s.VehicleIds()) {
+    const std::vector<StepRecord>& steps = record.steps(id);
+    const auto last = std::find_if(steps.rbegin(), steps.rend(), [](const StepRecord& r) { return r.has_telemetry; });
+    if (last == steps.rend()) continue;
+    const transport::Telemetry& t = last->telemetry;
+    j["excitation"][std::to_string(id)] = {{"energy", t.probe_energy}, {"seconds", t.probe_time}, {"peak", t.probe_peak},
+                                           {"probes", t.probes}, {"through_t", t.t}};
+  }
   // Actuator limits (models' u_max): seconds each actuator spent at its limit (the plant clamps to it exactly).
   for (const auto& v : s.vehicles) {
     const scenario::Model& model = s.ModelOf(v.id);

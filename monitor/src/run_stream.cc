@@ -127,6 +127,7 @@ void EventLog::Fdir(const transport::FdirStatus& r) {
     j["stuck"] = {{"choice", r.stuck_choice},
                   {"compensated", std::isfinite(r.steady_rate_compensated) ? json(r.steady_rate_compensated) : json()},
                   {"uncompensated", std::isfinite(r.steady_rate_uncompensated) ? json(r.steady_rate_uncompensated) : json()}};
+  j["probe"] = {{"energy", r.probe_energy}, {"seconds", r.probe_time}, {"peak", r.probe_peak}, {"probes", r.probes}};
   j["fault_type"] = json::array();
   for (int k = 0; k < r.m && k < transport::kMaxInputs; ++k) j["fault_type"].push_back(r.fault_type[static_cast<size_t>(k)]);
   Line(j);
@@ -241,6 +242,13 @@ ResumedEvents LoadEvents(const std::string& path, RunRecord* record) {
           r.stuck_choice = t.at("choice").get<int32_t>();
           r.steady_rate_compensated = rate(t.at("compensated"));
           r.steady_rate_uncompensated = rate(t.at("uncompensated"));
+        }
+        if (j.contains("probe")) {
+          const json& p = j.at("probe");
+          r.probe_energy = p.at("energy").get<double>();
+          r.probe_time = p.at("seconds").get<double>();
+          r.probe_peak = p.at("peak").get<double>();
+          r.probes = p.at("probes").get<int32_t>();
         }
         record->Add(r);
       } else if (event == "graph_switch") {

@@ -843,7 +843,7 @@ void ParseDisturbance(const YAML::Node& node, Scenario* s) {
 }
 
 void ParseFdi(const YAML::Node& node, Scenario* s) {
-  CheckKeys(node, "fdi", {"mode", "delay", "severity_error"}, {});
+  CheckKeys(node, "fdi", {"mode", "delay", "severity_error", "excitation"}, {});
   if (node["mode"]) {
     const std::string mode = ReadString(node["mode"], "fdi.mode");
     if (mode == "estimator") s->fdi.mode = FdiMode::kEstimator;
@@ -861,6 +861,11 @@ void ParseFdi(const YAML::Node& node, Scenario* s) {
     if (!(std::fabs(s->fdi.severity_error) < 1))
       throw ScenarioError("fdi.severity_error", "must satisfy |e| < 1 (a relative error of the reported severity), got " +
                                                     node["severity_error"].Scalar());
+  }
+  if (node["excitation"]) {
+    s->fdi.excitation = ReadBool(node["excitation"], "fdi.excitation");
+    if (s->fdi.excitation && s->fdi.mode != FdiMode::kEstimator)
+      throw ScenarioError("fdi.excitation", "true needs fdi.mode: estimator (the oracle adds no dither)");
   }
 }
 

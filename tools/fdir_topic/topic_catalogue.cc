@@ -13,7 +13,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Measurement, vehicle, step, t, n, x, lost_mas
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(VehicleState, vehicle, step, t, n, x, m, u0, fdir_reports, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Command, vehicle, step, m, u, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlantTruth, vehicle, step, t, n, x, m, u_commanded, u_applied, run_id)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback, run_id)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Telemetry, vehicle, step, t, n, e, m, u, u_feedback, probe_energy, probe_time,
+                                   probe_peak, probes, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ParticipantStatus, vehicle, state, certificate, reason, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunStatus, state, step, steps_total, t, lost_mask, deadline_misses, wall_seconds,
                                    stalled_mask, run_id)
@@ -21,7 +22,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FdirStatus, vehicle, step, t, event, fdi_mode
                                    stuck_value, confidence, t_fault, t_detected, t_reconfigured, solve_ms, n, P, K,
                                    certificate, design_mode, certified, team_margin, team_state,
                                    team_evaluations, team_reason, stuck_choice,
-                                   steady_rate_compensated, steady_rate_uncompensated, run_id)
+                                   steady_rate_compensated, steady_rate_uncompensated, probe_energy, probe_time,
+                                   probe_peak, probes, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultCommand, request_id, vehicle, actuator, type, effectiveness, has_value, value,
                                    apply_now, t_apply, run_id)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FaultAck, request_id, accepted, t_apply, reason, run_id)

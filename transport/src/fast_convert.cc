@@ -99,6 +99,10 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.m, fast.m());
   visit(plain.u, fast.u());
   visit(plain.u_feedback, fast.u_feedback());
+  visit(plain.probe_energy, fast.probe_energy());
+  visit(plain.probe_time, fast.probe_time());
+  visit(plain.probe_peak, fast.probe_peak());
+  visit(plain.probes, fast.probes());
   visit(plain.run_id, fast.run_id());
 }
 
@@ -158,6 +162,10 @@ void Fields(P& plain, F& fast, V&& visit) {
   visit(plain.stuck_choice, fast.stuck_choice());
   visit(plain.steady_rate_compensated, fast.steady_rate_compensated());
   visit(plain.steady_rate_uncompensated, fast.steady_rate_uncompensated());
+  visit(plain.probe_energy, fast.probe_energy());
+  visit(plain.probe_time, fast.probe_time());
+  visit(plain.probe_peak, fast.probe_peak());
+  visit(plain.probes, fast.probes());
   visit(plain.run_id, fast.run_id());
 }
 

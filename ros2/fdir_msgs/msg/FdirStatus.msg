@@ -28,4 +28,8 @@ uint8[160] team_reason  # text, NUL-terminated (char[] in the IDL): why the gain
 int32 stuck_choice  # StuckChoiceCode: what the team's steady-error prediction chose
 float64 steady_rate_compensated  # the team's predicted steady cost rate with the design's ubar (NaN: none)
 float64 steady_rate_uncompensated  # ... without stuck compensation (NaN: none)
+float64 probe_energy  # the FDI's dither added to the commands so far: sum |d|^2 dt
+float64 probe_time  # s with a dither on some channel
+float64 probe_peak  # largest |d| entry
+int32 probes  # dither onsets (a channel's dither going from off to on)
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)

@@ -8,4 +8,8 @@ float64[12] e
 int32 m
 float64[6] u
 float64[6] u_feedback
+float64 probe_energy  # the FDI's dither added to the commands so far: sum |d|^2 dt
+float64 probe_time  # s with a dither on some channel
+float64 probe_peak  # largest |d| entry
+int32 probes  # dither onsets (a channel's dither going from off to on)
 uint64 run_id  # the sender's run (RunIdentity, chosen at launch; 0: none)

@@ -1,8 +1,10 @@
 // The estimator fault monitor (agent/src/fault_monitor.cc): fed the command the plant says it held,
 // and surfacing the FDI's data gaps to the agent (which logs them) without raising a fault from them.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -96,6 +98,57 @@ TEST(FaultMonitor, EstimatorReportsADataGapAndRaisesNoFaultFromIt) {
   EXPECT_EQ(gaps, 1);
   EXPECT_EQ(events, 0);
   EXPECT_EQ(reports, 0);
+}
+
+// fdi.excitation: the scenario switches the excitation on suspicion on (fdi::WithExcitationOnSuspicion).
+// On noisy measurements of a healthy vehicle the monitor then asks for a dither now and then, bounded
+// by 0.15 rad and never raising a fault; with the scenario's default (off) it never does.
+TEST(EstimatorMonitor, TheScenarioSwitchesTheExcitationOnSuspicion) {
+  scenario::Scenario s = scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
+  ASSERT_FALSE(s.fdi.excitation);
+  const int id = 1;
+  const auto& model = s.ModelOf(id);
+  const double h = s.timing.control_period;
+  const auto zoh = fdir::supervisor_free::DiscretizeZeroOrderHold(model.A, model.B, h);
+  for (const bool on : {false, true}) {
+    s.fdi.excitation = on;
+    const auto monitor = MakeFaultMonitor(s, id);
+    std::mt19937_64 rng(17);
+    std::normal_distribution<double> normal;
+    const Eigen::Vector4d noise(0.005, 0.0005, 0.01, 0.001);  // fdi::DefaultNoiseStd()
+    Eigen::VectorXd x = (Eigen::VectorXd(4) << 0, 0, 500, 0).finished();
+    Eigen::VectorXd held = Eigen::VectorXd::Zero(2);
+    int dithered = 0, events = 0;
+    double peak = 0.0;
+    for (long k = 0; k < 2400; ++k) {  // 120 s
+      const double t = k * h;
+      transport::Measurement m;
+      m.vehicle = id;
+      m.step = k;
+      m.t = t;
+      if (k > 0) {
+        m.held_step = k - 1;
+        m.m = 2;
+        runtime::CopyTo(held, &m.u_held);
+      }
+      Eigen::VectorXd y = x;
+      for (int i = 0; i < 4; ++i) y(i) += noise(i) * normal(rng);
+      events += static_cast<int>(monitor->Observe(m, y, {}).news.size());
+      // The agent's command: its law's (a slow sinusoid here) plus the dither the monitor asks for.
+      const Eigen::VectorXd probe = monitor->Probe(t, 2);
+      dithered += probe.squaredNorm() > 0;
+      peak = std::max(peak, probe.cwiseAbs().maxCoeff());
+      held = Eigen::Vector2d(0.05 * std::sin(0.3 * t), 0.05 * std::cos(0.2 * t)) + probe;
+      x = zoh.Ad * x + zoh.Bd * held;
+    }
+    EXPECT_EQ(events, 0) << on;
+    if (on) {
+      EXPECT_GT(dithered, 0);
+      EXPECT_LE(peak, fdi::EstimatorFdiConfig{}.probe_amplitude_max);
+    } else {
+      EXPECT_EQ(dithered, 0);
+    }
+  }
 }
 
 // Realtime under load: the agent computes only the newest of a backlog of measurements. Fed only the

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include "fdir/monitor/results_writer.h"
 #include "fdir/monitor/run_stream.h"
 
 namespace fdir::monitor {
@@ -45,6 +48,11 @@ void AddStep(RunRecord* record, long k) {
     t.m = 2;
     for (int i = 0; i < 4; ++i) t.e[static_cast<size_t>(i)] = std::exp(-0.1 * k) / (id + 1.0) + i;
     t.u_feedback[1] = std::cbrt(3.0) * k;
+    // The dither's running account (the agent's): grows with k, differs per vehicle.
+    t.probe_energy = 0.001 * k * (id + 1);
+    t.probe_time = 0.05 * k;
+    t.probe_peak = 0.01 * (id + 1);
+    t.probes = static_cast<int32_t>(k + id);
     record->Add(t);
   }
 }
@@ -144,6 +152,10 @@ TEST_F(RunStreamTest, ResumeReloadsTheTeamAndStuckFieldsOfAnFdirReport) {
   r.stuck_choice = transport::kStuckUncompensated;
   r.steady_rate_compensated = 494.70123456789012;
   r.steady_rate_uncompensated = std::nan("");
+  r.probe_energy = 0.38912345678901234;
+  r.probe_time = 38.300000000000004;
+  r.probe_peak = 0.1;
+  r.probes = 25;
   {
     EventLog events(Path("events.jsonl"), false);
     events.Fdir(r);
@@ -158,6 +170,10 @@ TEST_F(RunStreamTest, ResumeReloadsTheTeamAndStuckFieldsOfAnFdirReport) {
   EXPECT_EQ(b.stuck_choice, transport::kStuckUncompensated);
   EXPECT_EQ(b.steady_rate_compensated, r.steady_rate_compensated);
   EXPECT_TRUE(std::isnan(b.steady_rate_uncompensated));
+  EXPECT_EQ(b.probe_energy, r.probe_energy);  // the dither's cost before the report
+  EXPECT_EQ(b.probe_time, r.probe_time);
+  EXPECT_EQ(b.probe_peak, r.probe_peak);
+  EXPECT_EQ(b.probes, r.probes);
   // A report without a stuck choice stays without one.
   r.stuck_choice = transport::kStuckNotEvaluated;
   {
@@ -170,6 +186,39 @@ TEST_F(RunStreamTest, ResumeReloadsTheTeamAndStuckFieldsOfAnFdirReport) {
   ASSERT_EQ(plain.fdir_reports().size(), 1u);
   EXPECT_EQ(plain.fdir_reports()[0].stuck_choice, transport::kStuckNotEvaluated);
   EXPECT_EQ(plain.fdir_reports()[0].steady_rate_compensated, 0.0);
+}
+
+// summary.json "excitation": per vehicle, what its last telemetry says the dither cost (cumulative
+// totals: a later step without telemetry does not reset them); a vehicle never heard has no entry.
+TEST_F(RunStreamTest, TheSummaryReportsEachVehiclesDitherFromItsLastTelemetry) {
+  const scenario::Scenario s = ShortTeam();
+  RunRecord record(s);
+  for (long k = 0; k <= 3; ++k) AddStep(&record, k);
+  transport::PlantTruth truth;  // step 4: the plant's truth only (the agents' telemetry lost)
+  for (int id : s.VehicleIds()) {
+    truth.vehicle = id;
+    truth.step = 4;
+    truth.t = 0.2;
+    truth.n = 4;
+    truth.m = 2;
+    record.Add(truth);
+  }
+  RunOutcome outcome;
+  outcome.status = "finished";
+  WriteSummary(record, outcome, Path("summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(Read(Path("summary.json")));
+  ASSERT_TRUE(j.contains("excitation")) << j.dump();
+  for (int id : s.VehicleIds()) {
+    const nlohmann::json& e = j["excitation"][std::to_string(id)];
+    EXPECT_EQ(e["energy"].get<double>(), 0.001 * 3 * (id + 1)) << id;
+    EXPECT_EQ(e["seconds"].get<double>(), 0.05 * 3) << id;
+    EXPECT_EQ(e["peak"].get<double>(), 0.01 * (id + 1)) << id;
+    EXPECT_EQ(e["probes"].get<int>(), 3 + id) << id;
+    EXPECT_EQ(e["through_t"].get<double>(), 3 * s.timing.control_period) << id;
+  }
+  RunRecord silent(s);
+  WriteSummary(silent, outcome, Path("summary2.json"));
+  EXPECT_TRUE(nlohmann::json::parse(Read(Path("summary2.json")))["excitation"].empty());
 }
 
 TEST_F(RunStreamTest, ResumeRefusesAnotherScenariosTrajectory) {

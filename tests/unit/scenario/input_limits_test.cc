@@ -110,6 +110,10 @@ TEST(InputLimits, LevelsAndInitialStatesAreBounded) {
   ExpectError(Edited("  mode: estimator", "  mode: oracle\n  severity_error: 1"), "fdi.severity_error", "|e| < 1");
   ExpectError(Edited("  mode: estimator", "  mode: oracle\n  delay: 5000"), "fdi.delay", "at most timing.duration");
   EXPECT_NO_THROW(ParseScenario(Edited("  mode: estimator", "  mode: oracle\n  severity_error: -0.5")));
+  ExpectError(Edited("  mode: estimator", "  mode: oracle\n  excitation: true"), "fdi.excitation", "needs fdi.mode: estimator");
+  ExpectError(Edited("  mode: estimator", "  mode: estimator\n  excitation: maybe"), "fdi.excitation", "expected true or false");
+  EXPECT_TRUE(ParseScenario(Edited("  mode: estimator", "  mode: estimator\n  excitation: true")).fdi.excitation);
+  EXPECT_FALSE(ParseScenario(Edited("  mode: estimator", "  mode: oracle\n  excitation: false")).fdi.excitation);
   ExpectError(Edited("fdi:", "disturbance:\n  measurement_noise_std: 1e4\nfdi:"), "disturbance.measurement_noise_std",
               "must be in [0, 1000]");
 }

@@ -120,6 +120,10 @@ Telemetry MakeTelemetry(int seed) {
   s.m = Int32(seed, 5);
   s.u = Array<kMaxInputs>(seed, 6);
   s.u_feedback = Array<kMaxInputs>(seed, 7);
+  s.probe_energy = Real(seed, 8);
+  s.probe_time = Real(seed, 9);
+  s.probe_peak = Real(seed, 10);
+  s.probes = Int32(seed, 11);
   s.run_id = kSampleRun;
   return s;
 }
@@ -179,6 +183,10 @@ FdirStatus MakeFdirStatus(int seed) {
   s.stuck_choice = Int32(seed, 24);
   s.steady_rate_compensated = Real(seed, 25);
   s.steady_rate_uncompensated = seed % 2 == 0 ? std::numeric_limits<double>::quiet_NaN() : Real(seed, 26);
+  s.probe_energy = Real(seed, 27);
+  s.probe_time = Real(seed, 28);
+  s.probe_peak = Real(seed, 29);
+  s.probes = Int32(seed, 30);
   s.run_id = kSampleRun;
   return s;
 }
@@ -365,6 +373,10 @@ void ExpectSame(const Telemetry& expected, const Telemetry& actual) {
   EXPECT_EQ(expected.m, actual.m);
   EXPECT_EQ(expected.u, actual.u);
   EXPECT_EQ(expected.u_feedback, actual.u_feedback);
+  EXPECT_EQ(Bits(expected.probe_energy), Bits(actual.probe_energy));
+  EXPECT_EQ(Bits(expected.probe_time), Bits(actual.probe_time));
+  EXPECT_EQ(Bits(expected.probe_peak), Bits(actual.probe_peak));
+  EXPECT_EQ(expected.probes, actual.probes);
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 
@@ -418,6 +430,10 @@ void ExpectSame(const FdirStatus& expected, const FdirStatus& actual) {
   EXPECT_EQ(expected.stuck_choice, actual.stuck_choice);
   EXPECT_EQ(Bits(expected.steady_rate_compensated), Bits(actual.steady_rate_compensated));
   EXPECT_EQ(Bits(expected.steady_rate_uncompensated), Bits(actual.steady_rate_uncompensated));
+  EXPECT_EQ(Bits(expected.probe_energy), Bits(actual.probe_energy));
+  EXPECT_EQ(Bits(expected.probe_time), Bits(actual.probe_time));
+  EXPECT_EQ(Bits(expected.probe_peak), Bits(actual.probe_peak));
+  EXPECT_EQ(expected.probes, actual.probes);
   EXPECT_EQ(expected.run_id, actual.run_id);
 }
 

@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "fdi/probe_account.h"
 #include "fdir/agent/fault_monitor.h"
 #include "fdir/agent/fdi_worker.h"
 #include "fdir/agent/rejoin_state.h"
@@ -98,7 +99,7 @@ class AgentNode {
   void Act(const transport::Measurement& m, const FaultMonitorOutput& found);
   /// A fault report: re-design, then an FDIR report of the outcome.
   void Reconfigure(const transport::Measurement& m, const fdi::FaultReport& report);
-  void WriteFdir(const transport::FdirStatus& status);
+  void WriteFdir(transport::FdirStatus status);  // stamps the dither's account (excitation_)
   /// The plant's lost mask changed (topology_lost_): the graph without the lost vehicles is this
   /// vehicle's graph from step m on. Says when it has no spanning tree; a follower whose rows
   /// change re-designs (VehicleLaw::OnTopology, certified only) and reports the loop in force.
@@ -171,6 +172,9 @@ class AgentNode {
   std::chrono::nanoseconds fdi_max_{0};  // the longest FDI call (wall)
   runtime::HopTimes hops_;              // FDIR_HOP_TIMES: this agent's hop records, for step_bench
   double fdi_cpu_seconds_ = 0.0;         // the FDI calls' own CPU time (Observe runs on the main thread)
+  // The FDI's dither added to the commands sent (through the last step computed): in every
+  // Telemetry and FdirStatus (docs/design/fdi.md §5.2). Rebuilt by a journal's replay like the law.
+  fdi::ProbeAccount excitation_;
   std::optional<std::pair<long, FaultMonitorOutput>> early_;  // ObserveEarly: step, output
   long steps_computed_ = 0;
   long late_commands_ = 0;  // steps whose measurement says the plant held an older command than ours

@@ -92,6 +92,12 @@ struct Telemetry {
   int32_t m = 0;
   InputArray u{};            // full command
   InputArray u_feedback{};   // feedback part K e (the part the team cost weighs)
+  // The FDI's dither (excitation) this agent added to its commands through this step's: what it cost
+  // (docs/design/fdi.md §5.2, fdi::ProbeAccount).
+  double probe_energy = 0.0;   // sum over steps of |d|^2 dt (input units^2 s; with R = I its direct share of J)
+  double probe_time = 0.0;     // s with a dither on some channel
+  double probe_peak = 0.0;     // largest |d| entry (input units)
+  int32_t probes = 0;          // dither onsets: a channel's dither going from off to on
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 
@@ -173,6 +179,11 @@ struct FdirStatus {
   int32_t stuck_choice = 0;    // StuckChoiceCode (issue 14 item 3): what the team's steady-error prediction chose
   double steady_rate_compensated = 0.0;    // team-predicted steady cost rate with the design's ubar (NaN: none)
   double steady_rate_uncompensated = 0.0;  // ... without stuck compensation (NaN: none)
+  // The FDI's dither added to this vehicle's commands before this report's step (as in Telemetry).
+  double probe_energy = 0.0;   // sum |d|^2 dt (input units^2 s)
+  double probe_time = 0.0;     // s with a dither on some channel
+  double probe_peak = 0.0;     // largest |d| entry
+  int32_t probes = 0;          // dither onsets
   uint64_t run_id = 0;         // the sender's run (stamped by the transport; 0: none)
 };
 /// FdirStatus.team_state: what the team certificate (docs/design/team_certificate.md) decided.
