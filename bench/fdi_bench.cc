@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   app.add_option("--excitation-threshold", config.excitation_threshold, "EstimatorFdiConfig::excitation_threshold (0: no excitation on suspicion)");
   app.add_option("--excitation-time", config.excitation_time, "EstimatorFdiConfig::excitation_time (s)");
   app.add_option("--probe-snr", config.probe_snr, "EstimatorFdiConfig::probe_snr");
+  app.add_option("--excitation-patrol", config.excitation_patrol, "EstimatorFdiConfig::excitation_patrol (s; 0: off)");
   if (const auto status = fdir::runtime::ParseCommandLine(app, argc, argv)) return *status;
   try {
     fdi::ValidateConfig(config, 0.05);
@@ -117,8 +118,9 @@ int main(int argc, char** argv) {
       {"default", fdi::DefaultNoiseStd(), false}, {"3x", fdi::HighNoiseStd(), true}};
 
   std::printf("## Estimator FDI (ch3 model, dt 0.05 s, current intensity 4e-4, fault 20 s into the run, %d vehicles per case; "
-              "excitation_threshold %g, excitation_time %g s, probe_snr %g)\n\n",
-              seeds, fdi_config.excitation_threshold, fdi_config.excitation_time, fdi_config.probe_snr);
+              "excitation_threshold %g, excitation_time %g s, probe_snr %g, excitation_patrol %g s)\n\n",
+              seeds, fdi_config.excitation_threshold, fdi_config.excitation_time, fdi_config.probe_snr,
+              fdi_config.excitation_patrol);
   std::printf("Delays in s after the fault (stuck held: after it became visible, |u_cmd - u_bar| >= 0.05 rad), mean / max. "
               "visible: the applied input differed from the command by >= 0.05 rad at some step (an LOE or outage at a "
               "near-zero command is not, and cannot be detected). correct: the last report gives the actuator the "

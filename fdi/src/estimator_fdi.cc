@@ -88,6 +88,11 @@ void ValidateConfig(const EstimatorFdiConfig& c, double dt) {
              "excitation_threshold", c.excitation_threshold, "must be 0 or in [2, detection_threshold)");
   field("excitation_time", c.excitation_time, dt, 600, one_sample);
   field("excitation_window", c.excitation_window, 2 * dt, 600, "at least two samples");
+  field("excitation_patrol", c.excitation_patrol, 0, 3600, "0 switches the patrol off");
+  consistent(c.excitation_patrol == 0 || c.excitation_patrol >= 2 * c.excitation_time, "excitation_patrol",
+             c.excitation_patrol, "must be 0 or >= 2 excitation_time (a channel's next excitation waits excitation_time)");
+  consistent(c.excitation_patrol == 0 || c.excitation_threshold > 0, "excitation_patrol", c.excitation_patrol,
+             "needs excitation_threshold > 0 (the recent-gain test runs with the excitation on suspicion)");
   consistent(c.excitation_threshold == 0 || c.probe_snr > 0, "probe_snr", c.probe_snr,
              "must be > 0 when excitation_threshold is on (the excitation is the ProbingSignal)");
   for (size_t k = 0; k < c.stuck_gain.size(); ++k)
@@ -508,7 +513,10 @@ void EstimatorFdi::Detect(double t) {
 void EstimatorFdi::UpdateSuspicions(double t, const Eigen::VectorXd& z) {
   for (int k = 0; k < m_; ++k) {
     if (status_[k].state != ChannelState::kHealthy && status_[k].state != ChannelState::kLoe) continue;
-    if (Excited(k, t) || t < excite_after_[k] || !(z(k) > config_.excitation_threshold)) continue;
+    // The patrol: excitation_patrol after the last excitation began (excite_after_ - 2 excitation_time).
+    const bool patrol = config_.excitation_patrol > 0 &&
+                        t >= excite_after_[k] - 2 * config_.excitation_time + config_.excitation_patrol;
+    if (Excited(k, t) || t < excite_after_[k] || !(z(k) > config_.excitation_threshold || patrol)) continue;
     // The hypothesis set {healthy, faulty} is open on k: excite it (ProbingSignal) for excitation_time.
     status_[k].t_excited = t;
     excite_until_[k] = t + config_.excitation_time;

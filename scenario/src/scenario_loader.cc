@@ -866,6 +866,8 @@ void ParseFdi(const YAML::Node& node, Scenario* s) {
     s->fdi.excitation = ReadBool(node["excitation"], "fdi.excitation");
     if (s->fdi.excitation && s->fdi.mode != FdiMode::kEstimator)
       throw ScenarioError("fdi.excitation", "true needs fdi.mode: estimator (the oracle adds no dither)");
+  } else if (s->fdi.mode != FdiMode::kEstimator) {
+    s->fdi.excitation = false;  // the default is the estimator's
   }
 }
 

@@ -187,6 +187,13 @@ struct EstimatorFdiConfig {
   double excitation_threshold = 0.0;
   double excitation_time = 2.0;       ///< s a suspicion's excitation lasts; a channel's next one opens excitation_time after it ended at the earliest
   double excitation_window = 4.0;     ///< s, window of the recent-gain test (run only while a channel is excited)
+  /// s; 0: off (the default). A healthy (or LOE) channel not excited for this long is excited
+  /// anyway, without a suspicion (a patrol): at rest a loss at a small command raises no suspicion
+  /// for tens of seconds, so the wait for the dither is bounded by this instead. Costs a dither of
+  /// excitation_time every excitation_patrol seconds on every channel, healthy or not (reported
+  /// like every dither). 0 or >= 2 excitation_time; needs excitation_threshold > 0 (the recent-gain
+  /// test runs with it).
+  double excitation_patrol = 0.0;
   double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
   /// Per channel (empty: 0 on every channel): the gain a channel keeps when it is stuck, i.e. the stuck
   /// class is {(stuck_gain_k, u): |u| >= stuck_min}. A channel that stands for a set of g identical
@@ -286,7 +293,7 @@ class EstimatorFdi {
   double probe_peak() const { return probe_.peak; }
   /// Dither onsets so far (ProbeAccount::probes: a channel's dither going from off to on).
   int probes() const { return probe_.probes; }
-  /// Suspicions opened so far (each excited its channel for at most excitation_time).
+  /// Suspicions (and patrols, excitation_patrol) opened so far (each excited its channel for at most excitation_time).
   int excitations() const { return excitations_; }
   /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
   /// direct share of the LQR cost J) and the time during which it was non-zero (s).

@@ -100,12 +100,12 @@ TEST(FaultMonitor, EstimatorReportsADataGapAndRaisesNoFaultFromIt) {
   EXPECT_EQ(reports, 0);
 }
 
-// fdi.excitation: the scenario switches the excitation on suspicion on (fdi::WithExcitationOnSuspicion).
-// On noisy measurements of a healthy vehicle the monitor then asks for a dither now and then, bounded
-// by 0.15 rad and never raising a fault; with the scenario's default (off) it never does.
+// fdi.excitation (default true): the excitation on suspicion (fdi::WithExcitationOnSuspicion). On noisy
+// measurements of a healthy vehicle the monitor then asks for a dither now and then, bounded by
+// 0.15 rad and never raising a fault; with `fdi.excitation: false` it never does.
 TEST(EstimatorMonitor, TheScenarioSwitchesTheExcitationOnSuspicion) {
   scenario::Scenario s = scenario::LoadScenario(std::string(FDIR_SCENARIO_DIR) + "/ch3_leader_follower.yaml");
-  ASSERT_FALSE(s.fdi.excitation);
+  ASSERT_TRUE(s.fdi.excitation);  // the default
   const int id = 1;
   const auto& model = s.ModelOf(id);
   const double h = s.timing.control_period;

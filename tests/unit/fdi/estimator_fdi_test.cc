@@ -232,6 +232,46 @@ TEST(EstimatorFdi, TheReportedDitherCostIsWhatWasApplied) {
   }
 }
 
+// The patrol (EstimatorFdiConfig::excitation_patrol): each channel is excited at least every
+// excitation_patrol seconds, suspicion or not (2 s each, and never sooner than 2 s after the last
+// ended), and nothing is detected on a healthy mission. An LOE 0.5 of the stern plane at rest, which
+// raises no suspicion for seconds, is then reported sooner.
+TEST(EstimatorFdi, ThePatrolExcitesEveryChannelAtItsIntervalAndFindsAnLoeAtRestSooner) {
+  const EstimatorFdiConfig suspicion = WithExcitationOnSuspicion(EstimatorFdiConfig{});
+  EstimatorFdiConfig patrol = suspicion;
+  patrol.excitation_patrol = 6.0;
+  sim::SimConfig healthy;
+  healthy.t_start = 400.0;
+  healthy.duration = 60.0;
+  healthy.seed = 1062;
+  const auto none = sim::RunClosedLoop(healthy, suspicion), patrolled = sim::RunClosedLoop(healthy, patrol);
+  EXPECT_EQ(sim::CountDetections(patrolled), 0);
+  // From the first look (after the 5 s detection window): at least every 6 s, at most every 4 s per channel.
+  EXPECT_GE(patrolled.probes, 2 * 9);
+  EXPECT_LE(patrolled.probes, 2 * 14);
+  EXPECT_GT(patrolled.probes, none.probes);
+  EXPECT_LE(patrolled.probe_time, patrolled.probes * patrol.excitation_time + 1e-9);
+  std::printf("healthy 60 s at rest: %d dither onsets with the patrol, %d without\n", patrolled.probes, none.probes);
+  double with = 0.0, without = 0.0;
+  for (int seed = 0; seed < 2; ++seed) {
+    sim::SimConfig config;
+    config.seed = 1062 + 7 * seed;
+    config.t_start = 400.0;
+    config.duration = 40.0;
+    config.faults = {Fault(420.0, 2, InjectedFault::Type::kLoe, 0.5, std::nullopt)};
+    const auto a = sim::Evaluate(sim::RunClosedLoop(config, patrol), config, 0);
+    const auto b = sim::Evaluate(sim::RunClosedLoop(config, suspicion), config, 0);
+    ASSERT_TRUE(a.report_delay) << seed;
+    EXPECT_TRUE(a.classified_right) << seed;
+    EXPECT_FALSE(a.wrong_channel) << seed;
+    with += *a.report_delay;
+    without += b.report_delay.value_or(config.duration - 20.0);
+  }
+  std::printf("LOE 0.5 of the stern plane at rest, mean classified report: %.2f s with the patrol, %.2f s without\n",
+              with / 2, without / 2);
+  EXPECT_LT(with, without);
+}
+
 // A fault striking while the excitation on suspicion dithers a channel (fdi_bench's vehicles, ramp,
 // fault 20 s in; each case was classified wrongly before the episode accounted for the dither):
 // * stuck 0.3 of the bow plane while the stern plane is dithered, both noise levels: the stern
@@ -489,6 +529,9 @@ TEST(EstimatorFdi, RefusesABadConfigurationNamingTheField) {
   names([](auto& c) { c.excitation_time = 0.0; }, "excitation_time");
   names([](auto& c) { c.excitation_window = NAN; }, "excitation_window");
   names([](auto& c) { c.excitation_threshold = 2.5, c.probe_snr = 0.0; }, "probe_snr");  // no dither to excite with
+  names([](auto& c) { c.excitation_patrol = 6.0; }, "excitation_patrol");  // no recent-gain test without the suspicion
+  names([](auto& c) { c.excitation_threshold = 2.5, c.excitation_patrol = 3.0; }, "excitation_patrol");  // < 2 excitation_time
+  names([](auto& c) { c.excitation_threshold = 2.5, c.excitation_patrol = -1.0; }, "excitation_patrol");
   // Inconsistent with another field.
   names([](auto& c) { c.detection_post = 6.0; }, "detection_post");  // > detection_window
   names([](auto& c) { c.refine_window = 10.0; }, "refine_window");   // < change_search

@@ -114,6 +114,8 @@ TEST(InputLimits, LevelsAndInitialStatesAreBounded) {
   ExpectError(Edited("  mode: estimator", "  mode: estimator\n  excitation: maybe"), "fdi.excitation", "expected true or false");
   EXPECT_TRUE(ParseScenario(Edited("  mode: estimator", "  mode: estimator\n  excitation: true")).fdi.excitation);
   EXPECT_FALSE(ParseScenario(Edited("  mode: estimator", "  mode: oracle\n  excitation: false")).fdi.excitation);
+  EXPECT_FALSE(ParseScenario(Edited("  mode: estimator", "  mode: oracle")).fdi.excitation);  // the default is the estimator's
+  EXPECT_TRUE(ParseScenario(testing::ReadFile(kDefault)).fdi.excitation);
   ExpectError(Edited("fdi:", "disturbance:\n  measurement_noise_std: 1e4\nfdi:"), "disturbance.measurement_noise_std",
               "must be in [0, 1000]");
 }

@@ -237,7 +237,7 @@ struct Fdi {
   FdiMode mode = FdiMode::kEstimator;
   double delay = 0.0;           // oracle: s between the fault and its report
   double severity_error = 0.0;  // oracle: relative error of the reported severity
-  bool excitation = false;      // estimator: excitation on suspicion (fdi::WithExcitationOnSuspicion)
+  bool excitation = true;       // estimator: excitation on suspicion (fdi::WithExcitationOnSuspicion); false for the oracle
 };
 
 /// What the plant adds to the ideal model: measurement noise and a random-walk
