@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "closed_loop_sim.h"
 #include "fdi/estimator_fdi.h"
 #include "fdi/output_error_regression.h"
+#include "fdi/probe_account.h"
 #include "fdi/zero_order_hold.h"
 
 namespace fdi {
@@ -177,6 +180,96 @@ TEST(EstimatorFdi, ExcitationOnSuspicionRaisesNoAlarmOnHealthyMissions) {
     EXPECT_LE(r.probe_time, r.excitations * on.excitation_time + 1e-9) << high;
     EXPECT_LE(r.probe_peak, on.probe_amplitude_max) << high;
   }
+}
+
+// The account of a dither (fdi::ProbeAccount, what the FDI and the agent report): energy, time on,
+// peak and onsets of a hand-made sequence; a sign change of a running square wave is no onset.
+TEST(ProbeAccount, CountsEnergyTimePeakAndOnsets) {
+  const double a = 0.1, b = 0.08, dt = 0.5;
+  const std::vector<Eigen::Vector2d> d = {{0, 0}, {a, 0}, {a, 0}, {-a, b}, {0, b}, {0, 0}, {a, 0}};
+  ProbeAccount account;
+  for (const auto& step : d) account.Add(step, dt);
+  EXPECT_DOUBLE_EQ(account.energy, dt * (4 * a * a + 2 * b * b));
+  EXPECT_DOUBLE_EQ(account.seconds, 5 * dt);
+  EXPECT_EQ(account.peak, a);
+  EXPECT_EQ(account.probes, 3);  // channel 1 at steps 1 and 6, channel 2 at step 3
+}
+
+// What the FDI reports its dither cost (FaultReport, probe_*(), probes()) is what was added to the
+// commands: the closed loop sums the dither it applied on its own, step by step. A healthy mission
+// (each suspicion one onset) and an outage at rest (the episode's probe besides), both noise levels.
+TEST(EstimatorFdi, TheReportedDitherCostIsWhatWasApplied) {
+  const EstimatorFdiConfig on = WithExcitationOnSuspicion(EstimatorFdiConfig{});
+  for (const bool fault : {false, true}) {
+    for (const bool high : {false, true}) {
+      sim::SimConfig config;
+      config.noise_std = high ? HighNoiseStd() : DefaultNoiseStd();
+      config.seed = 1062;
+      config.t_start = 400.0;  // at rest
+      config.duration = fault ? 60.0 : 200.0;
+      if (fault) config.faults = {Fault(420.0, 2, InjectedFault::Type::kOutage, 1.0, std::nullopt)};
+      const auto r = sim::RunClosedLoop(config, on);
+      const std::string label = std::string(fault ? "outage" : "healthy") + (high ? ", 3x noise" : ", default noise");
+      ASSERT_GT(r.applied_probe_time, 0.0) << label;
+      EXPECT_NEAR(r.probe_energy, r.applied_probe_energy, 1e-12 * r.applied_probe_energy) << label;
+      EXPECT_NEAR(r.probe_time, r.applied_probe_time, 1e-9) << label;
+      EXPECT_EQ(r.probe_peak, r.applied_probe_peak) << label;
+      EXPECT_EQ(r.probes, r.applied_probes) << label;
+      EXPECT_LE(r.probe_peak, on.probe_amplitude_max) << label;
+      if (!fault) {
+        EXPECT_EQ(r.probes, r.excitations) << label;  // no episode: every dither is a suspicion's
+      } else {
+        ASSERT_FALSE(r.reports.empty()) << label;
+        const FaultReport& last = r.reports.back().report;  // what it had cost by that report: a part of the whole
+        EXPECT_GT(last.probes, 0) << label;
+        EXPECT_LE(last.probes, r.probes) << label;
+        EXPECT_LE(last.probe_energy, r.probe_energy) << label;
+        EXPECT_LE(last.probe_time, r.probe_time) << label;
+      }
+      std::printf("%s: %d dither onsets (%d suspicions), %.2f s, energy %.4f rad^2 s, peak %.3f rad\n", label.c_str(),
+                  r.probes, r.excitations, r.probe_time, r.probe_energy, r.probe_peak);
+    }
+  }
+}
+
+// The patrol (EstimatorFdiConfig::excitation_patrol): each channel is excited at least every
+// excitation_patrol seconds, suspicion or not (2 s each, and never sooner than 2 s after the last
+// ended), and nothing is detected on a healthy mission. An LOE 0.5 of the stern plane at rest, which
+// raises no suspicion for seconds, is then reported sooner.
+TEST(EstimatorFdi, ThePatrolExcitesEveryChannelAtItsIntervalAndFindsAnLoeAtRestSooner) {
+  const EstimatorFdiConfig suspicion = WithExcitationOnSuspicion(EstimatorFdiConfig{});
+  EstimatorFdiConfig patrol = suspicion;
+  patrol.excitation_patrol = 6.0;
+  sim::SimConfig healthy;
+  healthy.t_start = 400.0;
+  healthy.duration = 60.0;
+  healthy.seed = 1062;
+  const auto none = sim::RunClosedLoop(healthy, suspicion), patrolled = sim::RunClosedLoop(healthy, patrol);
+  EXPECT_EQ(sim::CountDetections(patrolled), 0);
+  // From the first look (after the 5 s detection window): at least every 6 s, at most every 4 s per channel.
+  EXPECT_GE(patrolled.probes, 2 * 9);
+  EXPECT_LE(patrolled.probes, 2 * 14);
+  EXPECT_GT(patrolled.probes, none.probes);
+  EXPECT_LE(patrolled.probe_time, patrolled.probes * patrol.excitation_time + 1e-9);
+  std::printf("healthy 60 s at rest: %d dither onsets with the patrol, %d without\n", patrolled.probes, none.probes);
+  double with = 0.0, without = 0.0;
+  for (int seed = 0; seed < 2; ++seed) {
+    sim::SimConfig config;
+    config.seed = 1062 + 7 * seed;
+    config.t_start = 400.0;
+    config.duration = 40.0;
+    config.faults = {Fault(420.0, 2, InjectedFault::Type::kLoe, 0.5, std::nullopt)};
+    const auto a = sim::Evaluate(sim::RunClosedLoop(config, patrol), config, 0);
+    const auto b = sim::Evaluate(sim::RunClosedLoop(config, suspicion), config, 0);
+    ASSERT_TRUE(a.report_delay) << seed;
+    EXPECT_TRUE(a.classified_right) << seed;
+    EXPECT_FALSE(a.wrong_channel) << seed;
+    with += *a.report_delay;
+    without += b.report_delay.value_or(config.duration - 20.0);
+  }
+  std::printf("LOE 0.5 of the stern plane at rest, mean classified report: %.2f s with the patrol, %.2f s without\n",
+              with / 2, without / 2);
+  EXPECT_LT(with, without);
 }
 
 // A fault striking while the excitation on suspicion dithers a channel (fdi_bench's vehicles, ramp,
@@ -436,6 +529,9 @@ TEST(EstimatorFdi, RefusesABadConfigurationNamingTheField) {
   names([](auto& c) { c.excitation_time = 0.0; }, "excitation_time");
   names([](auto& c) { c.excitation_window = NAN; }, "excitation_window");
   names([](auto& c) { c.excitation_threshold = 2.5, c.probe_snr = 0.0; }, "probe_snr");  // no dither to excite with
+  names([](auto& c) { c.excitation_patrol = 6.0; }, "excitation_patrol");  // no recent-gain test without the suspicion
+  names([](auto& c) { c.excitation_threshold = 2.5, c.excitation_patrol = 3.0; }, "excitation_patrol");  // < 2 excitation_time
+  names([](auto& c) { c.excitation_threshold = 2.5, c.excitation_patrol = -1.0; }, "excitation_patrol");
   // Inconsistent with another field.
   names([](auto& c) { c.detection_post = 6.0; }, "detection_post");  // > detection_window
   names([](auto& c) { c.refine_window = 10.0; }, "refine_window");   // < change_search
