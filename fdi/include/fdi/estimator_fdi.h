@@ -140,6 +140,7 @@
 
 #include "fdi/fault_report.h"
 #include "fdi/output_error_regression.h"
+#include "fdi/probe_account.h"
 
 namespace fdi {
 
@@ -186,6 +187,13 @@ struct EstimatorFdiConfig {
   double excitation_threshold = 0.0;
   double excitation_time = 2.0;       ///< s a suspicion's excitation lasts; a channel's next one opens excitation_time after it ended at the earliest
   double excitation_window = 4.0;     ///< s, window of the recent-gain test (run only while a channel is excited)
+  /// s; 0: off (the default). A healthy (or LOE) channel not excited for this long is excited
+  /// anyway, without a suspicion (a patrol): at rest a loss at a small command raises no suspicion
+  /// for tens of seconds, so the wait for the dither is bounded by this instead. Costs a dither of
+  /// excitation_time every excitation_patrol seconds on every channel, healthy or not (reported
+  /// like every dither). 0 or >= 2 excitation_time; needs excitation_threshold > 0 (the recent-gain
+  /// test runs with it).
+  double excitation_patrol = 0.0;
   double max_sample_interval = 1.5;   ///< in dt: a longer interval between samples is a data gap
   /// Per channel (empty: 0 on every channel): the gain a channel keeps when it is stuck, i.e. the stuck
   /// class is {(stuck_gain_k, u): |u| >= stuck_min}. A channel that stands for a set of g identical
@@ -196,6 +204,17 @@ struct EstimatorFdiConfig {
 /// Refuses a configuration with a field out of its valid range or inconsistent with another (or a
 /// bad dt): std::invalid_argument naming the field and its value. The constructor calls it.
 void ValidateConfig(const EstimatorFdiConfig& config, double dt);
+
+/// `c` with the excitation on suspicion at the setting measured with fdi_bench (docs/design/fdi.md
+/// §5.1): excitation_threshold 2.5, excitation_time 2 s, probe_snr 1.25, i.e. a 0.08 / 0.1 rad dither
+/// (stern / bow plane of the chapter-3 model) at the default noise, 0.15 rad (the bound) at 3x.
+/// Scenario field `fdi.excitation`.
+inline EstimatorFdiConfig WithExcitationOnSuspicion(EstimatorFdiConfig c) {
+  c.excitation_threshold = 2.5;
+  c.excitation_time = 2.0;
+  c.probe_snr = 1.25;
+  return c;
+}
 
 enum class ChannelState { kHealthy, kSuspected, kAmbiguous, kLoe, kOutage, kStuck };
 const char* ToString(ChannelState state);
@@ -271,13 +290,15 @@ class EstimatorFdi {
   /// The ProbingSignal amplitude per channel (rad, m): designed from the noise, see probe_snr.
   const Eigen::VectorXd& probe_amplitude() const { return probe_amplitude_; }
   /// The largest |ProbingSignal| entry added so far (rad; 0 when none was added).
-  double probe_peak() const { return probe_peak_; }
-  /// Suspicions opened so far (each excited its channel for at most excitation_time).
+  double probe_peak() const { return probe_.peak; }
+  /// Dither onsets so far (ProbeAccount::probes: a channel's dither going from off to on).
+  int probes() const { return probe_.probes; }
+  /// Suspicions (and patrols, excitation_patrol) opened so far (each excited its channel for at most excitation_time).
   int excitations() const { return excitations_; }
   /// What the probing cost so far: integral of |ProbingSignal|^2 dt (rad^2 s; with R = I this is its
   /// direct share of the LQR cost J) and the time during which it was non-zero (s).
-  double probe_energy() const { return probe_energy_; }
-  double probe_time() const { return probe_time_; }
+  double probe_energy() const { return probe_.energy; }
+  double probe_time() const { return probe_.seconds; }
   /// Samples used so far (Observe calls that were neither rejected nor inside a data gap).
   int steps() const { return accepted_; }
 
@@ -425,9 +446,8 @@ class EstimatorFdi {
   std::vector<double> probe_origin_;              // per channel: the square wave's phase origin (s)
   std::vector<double> excite_until_, excite_after_;  // per channel: the suspicion's end; the earliest next one
   int excitations_ = 0;
-  double probe_peak_ = 0.0;
   Eigen::VectorXd probe_amplitude_;               // m, rad
-  double probe_energy_ = 0.0, probe_time_ = 0.0;
+  ProbeAccount probe_;                            // what the dither asked for cost (over [t_{k-1}, t_k) at step k)
   std::optional<Episode> episode_;
   std::vector<bool> isolated_;                    // in the open episode
   std::vector<bool> imposed_;                     // in the open episode: decided from outside (Impose)
