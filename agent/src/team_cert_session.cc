@@ -396,22 +396,31 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   std::string drop_reason;
   // One session; commit at `step` (Command(step) is the first to use the gain), now = step - 1:
   // the plant has integrated up to step - 1 and cannot go further without this vehicle's command.
-  auto certify = [&](const Eigen::MatrixXd& K, bool trial, const std::map<int, double>& retune = {}, long commit = -1) {
+  // Every session of this decision: the proposer's loop with K (neighbours re-tuned by `retune`), and
+  // the first drop's reason kept for the summary.
+  auto proposal = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit) {
     sf::TeamProposal p;
     p.id = NextId(step);
     p.proposer = id_;
     p.barrier_step = step;
-    p.commit_step = commit >= 0 ? commit : step;
+    p.commit_step = commit;
     p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
     p.retune = retune;
-    p.trial = trial;
-    ++d.evaluations;
+    return p;
+  };
+  auto run = [&](const sf::TeamProposal& p) {
     const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
     if (o.state == sf::TeamCertState::kDropped && !dropped) {
       dropped = true;
       drop_reason = o.reason;
     }
     return o;
+  };
+  auto certify = [&](const Eigen::MatrixXd& K, bool trial, const std::map<int, double>& retune = {}, long commit = -1) {
+    sf::TeamProposal p = proposal(K, retune, commit >= 0 ? commit : step);
+    p.trial = trial;
+    ++d.evaluations;
+    return run(p);
   };
   // Stuck channels (issue 14 item 3): the team's predicted steady cost rate with the design's ubar and
   // without it, for the gain K to commit (neighbours re-tuned by `retune`), and the choice. A query
@@ -422,21 +431,11 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
     const Eigen::VectorXd pi_none = local.Pi - local.B_eff * local.ubar;  // c = sum_k b^k u_hat^k
     long ids[2] = {-1, -1};  // the two queries' sessions (a transient query settles to the chosen one's e_s)
     auto rate = [&](const Eigen::VectorXd& pi) {
-      sf::TeamProposal p;
-      p.id = NextId(step);
+      sf::TeamProposal p = proposal(K, retune, commit);
       ids[d.stuck.queries] = p.id;
-      p.proposer = id_;
-      p.barrier_step = step;
-      p.commit_step = commit;
-      p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
-      p.retune = retune;
       p.residual = pi;
       ++d.stuck.queries;
-      const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
-      if (o.state == sf::TeamCertState::kDropped && !dropped) {
-        dropped = true;
-        drop_reason = o.reason;
-      }
+      const sf::TeamCertOutcome o = run(p);
       return o.state == sf::TeamCertState::kAnswered && o.converged && std::isfinite(o.steady_cost_rate)
                  ? o.steady_cost_rate
                  : std::numeric_limits<double>::quiet_NaN();
@@ -465,24 +464,13 @@ TeamDecision TeamCertSession::Decide(long step, const sf::AgentLoop& in_force, c
   // this step's errors with K (and the neighbours re-tuned by `retune`) in force, settling to the chosen
   // stuck compensation's steady error; the proposer adds its constant ubar.
   auto transient = [&](const Eigen::MatrixXd& K, const std::map<int, double>& retune, long commit, long steady) {
-    sf::TeamProposal p;
-    p.id = NextId(step);
-    p.proposer = id_;
-    p.barrier_step = step;
-    p.commit_step = commit;
-    p.loops = {{id_, sf::AgentLoop{local.B_eff, K}}};
-    p.retune = retune;
+    sf::TeamProposal p = proposal(K, retune, commit);
     p.transient_horizon = kTransientHorizon;
     p.transient_dt = period_;
     p.steady_session = steady;
     if (d.adopted.ubar.size() == local.B_eff.cols()) p.offset_u = d.adopted.ubar;
     ++d.transient_queries;
-    const sf::TeamCertOutcome o = RunSession(p, step - 1, keep_alive);
-    if (o.state == sf::TeamCertState::kDropped && !dropped) {
-      dropped = true;
-      drop_reason = o.reason;
-    }
-    return o;
+    return run(p);
   };
   auto peak_text = [](const sf::TeamCertOutcome& o) {
     if (!(o.state == sf::TeamCertState::kAnswered && o.converged)) return std::string("no prediction");
