@@ -26,6 +26,15 @@
 namespace fdir::agent {
 namespace {
 
+// The dither's cost so far, as Telemetry and FdirStatus carry it (the same four fields).
+template <typename Message>
+void CopyProbeAccount(const fdi::ProbeAccount& a, Message* m) {
+  m->probe_energy = a.energy;
+  m->probe_time = a.seconds;
+  m->probe_peak = a.peak;
+  m->probes = a.probes;
+}
+
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 using runtime::CopyTo;
@@ -413,10 +422,7 @@ void AgentNode::OnVehiclesLost(const transport::Measurement& m) {
 
 void AgentNode::WriteFdir(transport::FdirStatus status) {
   // What the dither cost so far (the commands before this report's step).
-  status.probe_energy = excitation_.energy;
-  status.probe_time = excitation_.seconds;
-  status.probe_peak = excitation_.peak;
-  status.probes = excitation_.probes;
+  CopyProbeAccount(excitation_, &status);
   if (!replay_) fdir_writer_->Write(status);  // replaying: sent by the previous process
   ++fdir_reports_published_;
   last_fdir_ = status;
@@ -690,10 +696,7 @@ void AgentNode::ComputeAndPublish(const transport::Measurement& m) {
   t.m = m_;
   CopyTo(out.u, &t.u);
   CopyTo(out.u_feedback, &t.u_feedback);
-  t.probe_energy = excitation_.energy;
-  t.probe_time = excitation_.seconds;
-  t.probe_peak = excitation_.peak;
-  t.probes = excitation_.probes;
+  CopyProbeAccount(excitation_, &t);
   if (replay_) {
     // The replayed step must give the command the previous process sent, bit for bit.
     if (c.u != replay_->command.u || fdir_reports_published_ != replay_->fdir_reports)
